@@ -1,0 +1,54 @@
+// saccade: the one program. Without a subcommand it runs the main job; each subcommand is
+// registered from its own file (Command.h). Exit codes: 0 ok, 1 runtime failure, 2 bad usage/input.
+#include <cstdio>
+#include <fstream>
+
+#include "core/Log.h"
+#include "host/Command.h"
+
+namespace saccade::host {
+
+int reportError(const core::Error& error) {
+  core::logError(error.message);
+  return core::exitCode(error);
+}
+
+core::Status writeJsonFile(const std::string& path, const std::string& jsonText) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) return core::makeError(core::ErrorCode::BadInput, path + ": cannot write JSON file");
+    out << jsonText << "\n";
+    out.flush();
+    if (!out) return core::makeError(core::ErrorCode::Runtime, path + ": write failed");
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0)
+    return core::makeError(core::ErrorCode::Runtime, path + ": cannot write JSON file");
+  return {};
+}
+
+}  // namespace saccade::host
+
+int main(int argc, char** argv) {
+  using namespace saccade::host;
+  CLI::App app{"Saccade: visual attention plays endless runners from pixels (Vulkan compute + ImGui)."};
+  app.set_version_flag("--version", "saccade 0.1.0");
+  app.require_subcommand(0, 1);
+  CommandList commands;
+  addGpuInfoCommand(app, commands);
+  addFoveateCommand(app, commands);
+  addDemoCommand(app, commands);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);  // prints help or the usage error
+    return code == 0 ? 0 : 2;
+  }
+  for (const auto& c : commands)
+    if (c.app->parsed()) return c.run();
+  // No subcommand: the main job (until the debugger exists, the demo).
+  for (const auto& c : commands)
+    if (c.app->get_name() == "demo") return c.run();
+  return 0;
+}

@@ -1,0 +1,5 @@
+# saccade_warnings: the INTERFACE target every project target links for its warning flags.
+add_library(saccade_warnings INTERFACE)
+target_compile_options(saccade_warnings INTERFACE
+  -Wall -Wextra -Wconversion -Wsign-conversion -Wshadow -Wnon-virtual-dtor -Wpedantic
+  $<$<BOOL:${SACCADE_WERROR}>:-Werror>)
