@@ -2,4 +2,6 @@
 add_library(saccade_warnings INTERFACE)
 target_compile_options(saccade_warnings INTERFACE
   -Wall -Wextra -Wconversion -Wsign-conversion -Wshadow -Wnon-virtual-dtor -Wpedantic
+  # Vulkan structs are initialised as {VK_STRUCTURE_TYPE_...}: the rest is zero by the language.
+  -Wno-missing-field-initializers
   $<$<BOOL:${SACCADE_WERROR}>:-Werror>)

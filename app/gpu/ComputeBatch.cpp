@@ -1,0 +1,232 @@
+// Implementation of ComputeBatch and the transfer helpers (ComputeBatch.h).
+#include "gpu/ComputeBatch.h"
+
+#include <cassert>
+#include <cstring>
+
+#include "gpu/Context.h"
+#include "gpu/VkCheck.h"
+
+namespace saccade::gpu {
+
+core::Result<ComputeBatch> ComputeBatch::create(const GpuContext& ctx) {
+  ComputeBatch b;
+  b.m_ctx = &ctx;
+  VkCommandBufferAllocateInfo ai{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
+  ai.commandPool = ctx.commandPool();
+  ai.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
+  ai.commandBufferCount = 1;
+  SACCADE_VK_TRY(vkAllocateCommandBuffers(ctx.device(), &ai, &b.m_cmd));
+  VkFenceCreateInfo fi{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
+  SACCADE_VK_TRY(vkCreateFence(ctx.device(), &fi, nullptr, &b.m_fence));
+  if (ctx.info().timestampValidBits > 0) {
+    VkQueryPoolCreateInfo qi{VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO};
+    qi.queryType = VK_QUERY_TYPE_TIMESTAMP;
+    qi.queryCount = kMaxMarks + 1;
+    SACCADE_VK_TRY(vkCreateQueryPool(ctx.device(), &qi, nullptr, &b.m_queries));
+  }
+  return b;
+}
+
+ComputeBatch& ComputeBatch::operator=(ComputeBatch&& o) noexcept {
+  if (this != &o) {
+    destroy();
+    m_ctx = o.m_ctx;
+    m_cmd = o.m_cmd;
+    m_fence = o.m_fence;
+    m_queries = o.m_queries;
+    m_markNames = std::move(o.m_markNames);
+    m_times = std::move(o.m_times);
+    m_recording = o.m_recording;
+    o.m_ctx = nullptr;
+    o.m_cmd = VK_NULL_HANDLE;
+    o.m_fence = VK_NULL_HANDLE;
+    o.m_queries = VK_NULL_HANDLE;
+  }
+  return *this;
+}
+
+void ComputeBatch::destroy() {
+  if (!m_ctx) return;
+  VkDevice dev = m_ctx->device();
+  if (m_queries) vkDestroyQueryPool(dev, m_queries, nullptr);
+  if (m_fence) vkDestroyFence(dev, m_fence, nullptr);
+  if (m_cmd) vkFreeCommandBuffers(dev, m_ctx->commandPool(), 1, &m_cmd);
+  m_ctx = nullptr;
+}
+
+core::Status ComputeBatch::begin() {
+  assert(m_ctx && !m_recording && "ComputeBatch::begin on an invalid or recording batch");
+  SACCADE_VK_TRY(vkResetCommandBuffer(m_cmd, 0));
+  VkCommandBufferBeginInfo bi{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
+  bi.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
+  SACCADE_VK_TRY(vkBeginCommandBuffer(m_cmd, &bi));
+  m_recording = true;
+  m_markNames.clear();
+  if (m_queries) {
+    vkCmdResetQueryPool(m_cmd, m_queries, 0, kMaxMarks + 1);
+    vkCmdWriteTimestamp(m_cmd, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, m_queries, 0);
+  }
+  return {};
+}
+
+void ComputeBatch::dispatch(const Kernel& kernel, std::initializer_list<Binding> bindings, const void* push,
+                            uint32_t pushBytes, uint32_t groupsX, uint32_t groupsY, uint32_t groupsZ) {
+  assert(m_recording && "dispatch outside begin()/submitAndWait()");
+  assert(bindings.size() == kernel.desc().buffers + kernel.desc().images && "binding count does not match the kernel");
+  assert(pushBytes == kernel.desc().pushBytes && "push-constant size does not match the kernel");
+  std::vector<VkDescriptorBufferInfo> bufferInfos(bindings.size());
+  std::vector<VkDescriptorImageInfo> imageInfos(bindings.size());
+  std::vector<VkWriteDescriptorSet> writes;
+  uint32_t i = 0;
+  for (const Binding& b : bindings) {
+    VkWriteDescriptorSet w{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
+    w.dstBinding = i;
+    w.descriptorCount = 1;
+    if (b.buffer) {
+      bufferInfos[i] = {b.buffer->handle(), 0, VK_WHOLE_SIZE};
+      w.descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+      w.pBufferInfo = &bufferInfos[i];
+    } else {
+      imageInfos[i] = {VK_NULL_HANDLE, b.image->view(), VK_IMAGE_LAYOUT_GENERAL};
+      w.descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_IMAGE;
+      w.pImageInfo = &imageInfos[i];
+    }
+    writes.push_back(w);
+    ++i;
+  }
+  vkCmdBindPipeline(m_cmd, VK_PIPELINE_BIND_POINT_COMPUTE, kernel.pipeline());
+  if (!writes.empty())
+    m_ctx->cmdPushDescriptorSet()(m_cmd, VK_PIPELINE_BIND_POINT_COMPUTE, kernel.layout(), 0,
+                                  static_cast<uint32_t>(writes.size()), writes.data());
+  if (pushBytes) vkCmdPushConstants(m_cmd, kernel.layout(), VK_SHADER_STAGE_COMPUTE_BIT, 0, pushBytes, push);
+  vkCmdDispatch(m_cmd, groupsX, groupsY, groupsZ);
+}
+
+void ComputeBatch::barrier() {
+  VkMemoryBarrier mb{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
+  mb.srcAccessMask = VK_ACCESS_SHADER_WRITE_BIT | VK_ACCESS_TRANSFER_WRITE_BIT;
+  mb.dstAccessMask = VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT | VK_ACCESS_TRANSFER_READ_BIT |
+                     VK_ACCESS_TRANSFER_WRITE_BIT | VK_ACCESS_HOST_READ_BIT;
+  vkCmdPipelineBarrier(m_cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT,
+                       VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT |
+                           VK_PIPELINE_STAGE_HOST_BIT,
+                       0, 1, &mb, 0, nullptr, 0, nullptr);
+}
+
+void ComputeBatch::fill(const Buffer& buffer, uint32_t value) {
+  vkCmdFillBuffer(m_cmd, buffer.handle(), 0, VK_WHOLE_SIZE, value);
+}
+
+void ComputeBatch::copy(const Buffer& src, const Buffer& dst, VkDeviceSize bytes) {
+  VkBufferCopy region{0, 0, bytes};
+  vkCmdCopyBuffer(m_cmd, src.handle(), dst.handle(), 1, &region);
+}
+
+void ComputeBatch::initImage(const Image& image) {
+  VkImageMemoryBarrier ib{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER};
+  ib.srcAccessMask = 0;
+  ib.dstAccessMask = VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT | VK_ACCESS_TRANSFER_READ_BIT |
+                     VK_ACCESS_TRANSFER_WRITE_BIT;
+  ib.oldLayout = VK_IMAGE_LAYOUT_UNDEFINED;
+  ib.newLayout = VK_IMAGE_LAYOUT_GENERAL;
+  ib.srcQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
+  ib.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
+  ib.image = image.handle();
+  ib.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
+  vkCmdPipelineBarrier(m_cmd, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT,
+                       VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT, 0, 0, nullptr, 0,
+                       nullptr, 1, &ib);
+}
+
+void ComputeBatch::copyToImage(const Buffer& src, const Image& dst) {
+  VkBufferImageCopy r{};
+  r.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+  r.imageExtent = {dst.width(), dst.height(), 1};
+  vkCmdCopyBufferToImage(m_cmd, src.handle(), dst.handle(), VK_IMAGE_LAYOUT_GENERAL, 1, &r);
+}
+
+void ComputeBatch::copyFromImage(const Image& src, const Buffer& dst) {
+  VkBufferImageCopy r{};
+  r.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+  r.imageExtent = {src.width(), src.height(), 1};
+  vkCmdCopyImageToBuffer(m_cmd, src.handle(), VK_IMAGE_LAYOUT_GENERAL, dst.handle(), 1, &r);
+}
+
+void ComputeBatch::mark(std::string stageName) {
+  if (!m_queries || m_markNames.size() >= kMaxMarks) return;
+  m_markNames.push_back(std::move(stageName));
+  vkCmdWriteTimestamp(m_cmd, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, m_queries,
+                      static_cast<uint32_t>(m_markNames.size()));
+}
+
+core::Status ComputeBatch::submitAndWait() {
+  assert(m_recording && "submitAndWait without begin()");
+  m_recording = false;
+  SACCADE_VK_TRY(vkEndCommandBuffer(m_cmd));
+  VkSubmitInfo si{VK_STRUCTURE_TYPE_SUBMIT_INFO};
+  si.commandBufferCount = 1;
+  si.pCommandBuffers = &m_cmd;
+  SACCADE_VK_TRY(vkResetFences(m_ctx->device(), 1, &m_fence));
+  SACCADE_VK_TRY(vkQueueSubmit(m_ctx->queue(), 1, &si, m_fence));
+  SACCADE_VK_TRY(vkWaitForFences(m_ctx->device(), 1, &m_fence, VK_TRUE, UINT64_MAX));
+  m_times.clear();
+  if (m_queries && !m_markNames.empty()) {
+    std::vector<uint64_t> ticks(m_markNames.size() + 1);
+    SACCADE_VK_TRY(vkGetQueryPoolResults(m_ctx->device(), m_queries, 0, static_cast<uint32_t>(ticks.size()),
+                                         ticks.size() * sizeof(uint64_t), ticks.data(), sizeof(uint64_t),
+                                         VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT));
+    const uint32_t bits = m_ctx->info().timestampValidBits;
+    const uint64_t mask = bits >= 64 ? ~0ull : ((1ull << bits) - 1);
+    const double nsPerTick = static_cast<double>(m_ctx->info().limits.timestampPeriod);
+    for (size_t i = 0; i < m_markNames.size(); ++i) {
+      const uint64_t dt = (ticks[i + 1] - ticks[i]) & mask;
+      m_times.push_back({m_markNames[i], static_cast<double>(dt) * nsPerTick * 1e-6});
+    }
+  }
+  return {};
+}
+
+double ComputeBatch::totalMs() const {
+  double t = 0;
+  for (const auto& s : m_times) t += s.ms;
+  return t;
+}
+
+core::Status submitOnce(const GpuContext& ctx, const std::function<void(ComputeBatch&)>& record) {
+  auto batch = ComputeBatch::create(ctx);
+  if (!batch) return batch.error();
+  SACCADE_TRY(batch->begin());
+  record(*batch);
+  return batch->submitAndWait();
+}
+
+core::Status upload(const GpuContext& ctx, const Buffer& dst, std::span<const std::byte> bytes) {
+  if (bytes.size() > dst.size()) return core::makeError(core::ErrorCode::Runtime, "upload larger than the buffer");
+  if (dst.mapped()) {
+    std::memcpy(dst.mapped(), bytes.data(), bytes.size());
+    return {};
+  }
+  auto staging = Buffer::create(ctx, bytes.size(), MemoryKind::Host);
+  if (!staging) return staging.error();
+  std::memcpy(staging->mapped(), bytes.data(), bytes.size());
+  return submitOnce(ctx, [&](ComputeBatch& b) { b.copy(*staging, dst, bytes.size()); });
+}
+
+core::Status download(const GpuContext& ctx, const Buffer& src, std::span<std::byte> bytes) {
+  if (bytes.size() > src.size()) return core::makeError(core::ErrorCode::Runtime, "download larger than the buffer");
+  if (src.mapped()) {
+    std::memcpy(bytes.data(), src.mapped(), bytes.size());
+    return {};
+  }
+  auto staging = Buffer::create(ctx, bytes.size(), MemoryKind::Host);
+  if (!staging) return staging.error();
+  SACCADE_TRY(submitOnce(ctx, [&](ComputeBatch& b) {
+    b.copy(src, *staging, bytes.size());
+    b.barrier();
+  }));
+  std::memcpy(bytes.data(), staging->mapped(), bytes.size());
+  return {};
+}
+
+}  // namespace saccade::gpu

@@ -1,0 +1,100 @@
+// ComputeBatch: records dispatches, barriers, copies and per-stage GPU timestamps into one command
+// buffer, submits it and waits (batched submission); submitOnce() wraps the one-shot case.
+// Reusable: begin() again after submitAndWait(). Owned by one thread.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <initializer_list>
+#include <span>
+#include <string>
+#include <vector>
+
+#include <vulkan/vulkan.h>
+
+#include "core/Result.h"
+#include "gpu/Buffer.h"
+#include "gpu/Image.h"
+#include "gpu/Kernel.h"
+
+namespace saccade::gpu {
+
+class GpuContext;
+
+// One descriptor for a dispatch: a storage buffer or a storage image (in GENERAL layout).
+struct Binding {
+  Binding(const Buffer& b) : buffer(&b) {}  // NOLINT: implicit for brace lists
+  Binding(const Image& i) : image(&i) {}    // NOLINT
+  const Buffer* buffer = nullptr;
+  const Image* image = nullptr;
+};
+
+struct StageTime {
+  std::string name;
+  double ms = 0.0;  // GPU time from the previous mark (or the batch start) to this one
+};
+
+class ComputeBatch {
+ public:
+  static constexpr uint32_t kMaxMarks = 64;
+  static core::Result<ComputeBatch> create(const GpuContext& ctx);
+  ComputeBatch() = default;
+  ~ComputeBatch() { destroy(); }
+  ComputeBatch(ComputeBatch&& o) noexcept { *this = std::move(o); }
+  ComputeBatch& operator=(ComputeBatch&& o) noexcept;
+  ComputeBatch(const ComputeBatch&) = delete;
+  ComputeBatch& operator=(const ComputeBatch&) = delete;
+
+  core::Status begin();
+  void dispatch(const Kernel& kernel, std::initializer_list<Binding> bindings, const void* push,
+                uint32_t pushBytes, uint32_t groupsX, uint32_t groupsY = 1, uint32_t groupsZ = 1);
+  template <class Push>
+  void dispatch(const Kernel& kernel, std::initializer_list<Binding> bindings, const Push& push,
+                uint32_t groupsX, uint32_t groupsY = 1, uint32_t groupsZ = 1) {
+    dispatch(kernel, bindings, &push, static_cast<uint32_t>(sizeof(Push)), groupsX, groupsY, groupsZ);
+  }
+  // Makes all earlier compute/transfer writes visible to later compute/transfer/host access.
+  void barrier();
+  void fill(const Buffer& buffer, uint32_t value);
+  void copy(const Buffer& src, const Buffer& dst, VkDeviceSize bytes);
+  // Moves a fresh image to GENERAL (contents undefined) so kernels and copies can use it.
+  void initImage(const Image& image);
+  void copyToImage(const Buffer& src, const Image& dst);
+  void copyFromImage(const Image& src, const Buffer& dst);
+  // Marks the end of a stage: its GPU time runs from the previous mark.
+  void mark(std::string stageName);
+
+  core::Status submitAndWait();
+  // Per-stage GPU times of the last submitted batch (empty if timestamps are unsupported).
+  const std::vector<StageTime>& stageTimes() const { return m_times; }
+  double totalMs() const;
+
+ private:
+  void destroy();
+  const GpuContext* m_ctx = nullptr;
+  VkCommandBuffer m_cmd = VK_NULL_HANDLE;
+  VkFence m_fence = VK_NULL_HANDLE;
+  VkQueryPool m_queries = VK_NULL_HANDLE;
+  std::vector<std::string> m_markNames;
+  std::vector<StageTime> m_times;
+  bool m_recording = false;
+};
+
+// Records `record` into a fresh batch, submits it and waits.
+core::Status submitOnce(const GpuContext& ctx, const std::function<void(ComputeBatch&)>& record);
+
+// Host <-> buffer transfers that work for both memory kinds (staging through a Host buffer when the
+// target is not mapped).
+core::Status upload(const GpuContext& ctx, const Buffer& dst, std::span<const std::byte> bytes);
+core::Status download(const GpuContext& ctx, const Buffer& src, std::span<std::byte> bytes);
+template <class T>
+core::Status uploadSpan(const GpuContext& ctx, const Buffer& dst, std::span<const T> data) {
+  return upload(ctx, dst, std::as_bytes(data));
+}
+template <class T>
+core::Status downloadSpan(const GpuContext& ctx, const Buffer& src, std::span<T> data) {
+  return download(ctx, src, std::as_writable_bytes(data));
+}
+
+}  // namespace saccade::gpu

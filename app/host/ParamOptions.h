@@ -1,0 +1,28 @@
+// The --preset FILE and --set name=value options every pipeline subcommand shares, and their
+// application to a registry (preset first, then each --set in order).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "core/Params.h"
+
+namespace saccade::host {
+
+struct ParamOptions {
+  std::string preset;
+  std::vector<std::string> sets;
+
+  void addTo(CLI::App& cmd) {
+    cmd.add_option("--preset", preset, "Parameter preset (TOML) to load before --set overrides");
+    cmd.add_option("--set", sets, "Override a parameter: --set name=value (repeatable)")->take_all();
+  }
+  core::Status apply(core::ParamRegistry& registry) const {
+    if (!preset.empty()) SACCADE_TRY(registry.loadTomlFile(preset));
+    return registry.applyOverrides(sets);
+  }
+};
+
+}  // namespace saccade::host

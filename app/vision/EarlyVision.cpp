@@ -1,0 +1,138 @@
+// Implementation of the early-vision GPU stages (EarlyVision.h).
+#include "vision/EarlyVision.h"
+
+#include <cstring>
+
+namespace saccade::vision {
+
+using gpu::Buffer;
+using gpu::MemoryKind;
+
+core::Point2f toWorking(core::Point2f s, int sourceW, int sourceH, int workW, int workH) {
+  const float sx = static_cast<float>(workW) / static_cast<float>(sourceW);
+  const float sy = static_cast<float>(workH) / static_cast<float>(sourceH);
+  return {(s.x + 0.5f) * sx - 0.5f, (s.y + 0.5f) * sy - 0.5f};
+}
+
+size_t EarlyVision::pyramidPixels(int width, int height, int levels) {
+  size_t n = 0;
+  for (int l = 0; l < levels; ++l)
+    n += static_cast<size_t>(std::max(1, width >> l)) * static_cast<size_t>(std::max(1, height >> l));
+  return n;
+}
+
+core::Result<EarlyVision> EarlyVision::create(const gpu::GpuContext& ctx, const EarlyVisionSettings& s) {
+  if (s.width < 2 || s.height < 2 || s.levels < 1)
+    return core::makeError(core::ErrorCode::BadInput, "early vision: bad working size or level count");
+  EarlyVision ev;
+  ev.m_ctx = &ctx;
+  ev.m_width = s.width;
+  ev.m_height = s.height;
+  ev.m_levels = s.levels;
+  auto make = [&](gpu::Kernel& k, const char* name, uint32_t buffers, uint32_t pushBytes) -> core::Status {
+    auto r = gpu::Kernel::create(ctx, {name, buffers, 0, pushBytes, {}});
+    if (!r) return r.error();
+    k = std::move(r.value());
+    return {};
+  };
+  SACCADE_TRY(make(ev.m_resizeKernel, "frame_resize", 2, 16));
+  SACCADE_TRY(make(ev.m_downsampleKernel, "foveate_downsample", 1, 24));
+  SACCADE_TRY(make(ev.m_blendKernel, "foveate_blend", 2, 24));
+  SACCADE_TRY(make(ev.m_grayKernel, "edges_gray", 2, 4));
+  SACCADE_TRY(make(ev.m_sobelKernel, "edges_sobel", 4, 12));
+
+  const VkDeviceSize px = static_cast<VkDeviceSize>(s.width) * static_cast<VkDeviceSize>(s.height);
+  auto alloc = [&](Buffer& b, VkDeviceSize bytes, MemoryKind kind) -> core::Status {
+    auto r = Buffer::create(ctx, bytes, kind);
+    if (!r) return r.error();
+    b = std::move(r.value());
+    return {};
+  };
+  SACCADE_TRY(alloc(ev.m_input, 960 * 320 * 4, MemoryKind::Host));
+  SACCADE_TRY(alloc(ev.m_pyramid, pyramidPixels(s.width, s.height, s.levels) * 16, MemoryKind::Device));
+  SACCADE_TRY(alloc(ev.m_fovea, px * 16, MemoryKind::Device));
+  SACCADE_TRY(alloc(ev.m_gray, px * 4, MemoryKind::Device));
+  SACCADE_TRY(alloc(ev.m_magnitude, px * 4, MemoryKind::Device));
+  SACCADE_TRY(alloc(ev.m_mask, px * 4, MemoryKind::Device));
+  SACCADE_TRY(alloc(ev.m_counter, 4, MemoryKind::Host));
+  return ev;
+}
+
+core::Status EarlyVision::record(gpu::ComputeBatch& batch, const core::Frame& frame, core::Point2f gaze,
+                                 const EarlyVisionSettings& s) {
+  if (!frame.valid()) return core::makeError(core::ErrorCode::BadInput, "early vision: invalid frame");
+  if (s.width != m_width || s.height != m_height || s.levels != m_levels)
+    return core::makeError(core::ErrorCode::Runtime, "early vision: shape changed; recreate the stage");
+  const VkDeviceSize bytes = frame.rgba.size();
+  if (bytes > m_input.size()) {
+    auto r = Buffer::create(*m_ctx, bytes, MemoryKind::Host);
+    if (!r) return r.error();
+    m_input = std::move(r.value());
+  }
+  std::memcpy(m_input.mapped(), frame.rgba.data(), bytes);
+  *static_cast<uint32_t*>(m_counter.mapped()) = 0;
+
+  const uint32_t W = static_cast<uint32_t>(m_width), H = static_cast<uint32_t>(m_height);
+  struct { uint32_t srcW, srcH, dstW, dstH; } resizePush{static_cast<uint32_t>(frame.width),
+                                                          static_cast<uint32_t>(frame.height), W, H};
+  // The resized frame is written straight into pyramid level 0.
+  batch.dispatch(m_resizeKernel, {m_input, m_pyramid}, resizePush, gpu::groupsFor(W, 16), gpu::groupsFor(H, 16));
+  batch.barrier();
+  batch.mark("resize");
+
+  uint32_t offset = 0;
+  for (int l = 0; l + 1 < m_levels; ++l) {
+    const uint32_t sw = std::max(1u, W >> l), sh = std::max(1u, H >> l);
+    const uint32_t dw = std::max(1u, W >> (l + 1)), dh = std::max(1u, H >> (l + 1));
+    struct { uint32_t srcOffset, srcW, srcH, dstOffset, dstW, dstH; } push{offset, sw, sh, offset + sw * sh, dw, dh};
+    batch.dispatch(m_downsampleKernel, {m_pyramid}, push, gpu::groupsFor(dw, 16), gpu::groupsFor(dh, 16));
+    batch.barrier();
+    offset += sw * sh;
+  }
+  struct { uint32_t W, H, levels; float gazeX, gazeY, invRadius; } blendPush{
+      W, H, static_cast<uint32_t>(m_levels), gaze.x, gaze.y, 1.0f / std::max(s.radiusPx, 1e-3f)};
+  batch.dispatch(m_blendKernel, {m_pyramid, m_fovea}, blendPush, gpu::groupsFor(W, 16), gpu::groupsFor(H, 16));
+  batch.barrier();
+  batch.mark("foveate");
+
+  const uint32_t n = W * H;
+  batch.dispatch(m_grayKernel, {m_fovea, m_gray}, n, gpu::groupsFor(n, 256));
+  batch.barrier();
+  struct { uint32_t W, H; float threshold; } sobelPush{W, H, s.sobelThreshold};
+  batch.dispatch(m_sobelKernel, {m_gray, m_magnitude, m_mask, m_counter}, sobelPush, gpu::groupsFor(W, 16),
+                 gpu::groupsFor(H, 16));
+  batch.barrier();
+  batch.mark("edges");
+  return {};
+}
+
+uint32_t EarlyVision::edgeCount() const { return *static_cast<const uint32_t*>(m_counter.mapped()); }
+
+namespace {
+template <class T>
+core::Status readInto(const gpu::GpuContext& ctx, const Buffer& b, std::vector<T>& out, size_t count) {
+  out.resize(count);
+  return gpu::downloadSpan(ctx, b, std::span<T>(out));
+}
+}  // namespace
+
+core::Status EarlyVision::readWorking(std::vector<float>& v) const {
+  return readInto(*m_ctx, m_pyramid, v, static_cast<size_t>(m_width) * static_cast<size_t>(m_height) * 4);
+}
+core::Status EarlyVision::readPyramid(std::vector<float>& v) const {
+  return readInto(*m_ctx, m_pyramid, v, pyramidPixels(m_width, m_height, m_levels) * 4);
+}
+core::Status EarlyVision::readFovea(std::vector<float>& v) const {
+  return readInto(*m_ctx, m_fovea, v, static_cast<size_t>(m_width) * static_cast<size_t>(m_height) * 4);
+}
+core::Status EarlyVision::readGray(std::vector<float>& v) const {
+  return readInto(*m_ctx, m_gray, v, static_cast<size_t>(m_width) * static_cast<size_t>(m_height));
+}
+core::Status EarlyVision::readMagnitude(std::vector<float>& v) const {
+  return readInto(*m_ctx, m_magnitude, v, static_cast<size_t>(m_width) * static_cast<size_t>(m_height));
+}
+core::Status EarlyVision::readMask(std::vector<uint32_t>& v) const {
+  return readInto(*m_ctx, m_mask, v, static_cast<size_t>(m_width) * static_cast<size_t>(m_height));
+}
+
+}  // namespace saccade::vision

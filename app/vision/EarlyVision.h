@@ -1,0 +1,64 @@
+// EarlyVision: the first GPU stages of the pipeline — frame resize to the working size, the
+// foveation pyramid and blend (thesis 3.3.3), gray conversion and Sobel edges with their count.
+// Records into a caller's ComputeBatch so later stages share one submission; outputs stay on the
+// GPU for those stages and can be read back as debug taps. Owned by one thread.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "core/Frame.h"
+#include "core/Result.h"
+#include "gpu/Buffer.h"
+#include "gpu/ComputeBatch.h"
+#include "gpu/Context.h"
+#include "gpu/Kernel.h"
+#include "vision/VisionParams.h"
+
+namespace saccade::vision {
+
+// Source pixel -> working-image pixel (pixel-centre mapping, as the resize kernel samples).
+core::Point2f toWorking(core::Point2f sourcePx, int sourceW, int sourceH, int workW, int workH);
+
+class EarlyVision {
+ public:
+  // Shapes (width, height, levels) are fixed at creation; other settings apply per record().
+  static core::Result<EarlyVision> create(const gpu::GpuContext& ctx, const EarlyVisionSettings& settings);
+
+  // Uploads `frame` and records resize -> pyramid -> foveate -> gray -> sobel with a stage mark after
+  // each step. `gaze` is in working-image px. Call before the batch is submitted.
+  core::Status record(gpu::ComputeBatch& batch, const core::Frame& frame, core::Point2f gaze,
+                      const EarlyVisionSettings& settings);
+
+  // Valid after the batch has been submitted and waited for.
+  uint32_t edgeCount() const;
+  core::Status readWorking(std::vector<float>& rgba) const;    // resized frame, W*H*4
+  core::Status readPyramid(std::vector<float>& rgba) const;    // every level, back to back
+  core::Status readFovea(std::vector<float>& rgba) const;      // foveated image, W*H*4
+  core::Status readGray(std::vector<float>& gray) const;       // W*H
+  core::Status readMagnitude(std::vector<float>& mag) const;   // W*H
+  core::Status readMask(std::vector<uint32_t>& mask) const;    // W*H, 0 or 1
+
+  const gpu::Buffer& foveaBuffer() const { return m_fovea; }
+  const gpu::Buffer& grayBuffer() const { return m_gray; }
+  const gpu::Buffer& maskBuffer() const { return m_mask; }
+  int width() const { return m_width; }
+  int height() const { return m_height; }
+  int levels() const { return m_levels; }
+  // Pixel count of all pyramid levels together (level l is max(1, W>>l) x max(1, H>>l)).
+  static size_t pyramidPixels(int width, int height, int levels);
+
+ private:
+  const gpu::GpuContext* m_ctx = nullptr;
+  int m_width = 0, m_height = 0, m_levels = 0;
+  gpu::Kernel m_resizeKernel, m_downsampleKernel, m_blendKernel, m_grayKernel, m_sobelKernel;
+  gpu::Buffer m_input;    // Host: the frame's RGBA8 pixels, grown as needed
+  gpu::Buffer m_pyramid;  // all levels, vec4 per pixel; level 0 is the resized frame
+  gpu::Buffer m_fovea;    // foveated image, vec4
+  gpu::Buffer m_gray;     // float per pixel
+  gpu::Buffer m_magnitude;
+  gpu::Buffer m_mask;
+  gpu::Buffer m_counter;  // Host: uint edge count
+};
+
+}  // namespace saccade::vision

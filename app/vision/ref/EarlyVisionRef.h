@@ -1,0 +1,40 @@
+// CPU reference of the early-vision stages (EarlyVision.h) with OpenCV: the oracle the GPU kernels
+// are tested against, and the first part of the cpu backend. Images are cv::Mat, CV_32FC4 RGBA in
+// [0,1] for colour and CV_32FC1 for gray, in working-image pixels.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "core/Frame.h"
+#include "vision/VisionParams.h"
+
+namespace saccade::vision::ref {
+
+// The frame resized to width x height (cv::resize INTER_LINEAR on floats).
+cv::Mat resizeFrame(const core::Frame& frame, int width, int height);
+// Levels 0..levels-1; level l+1 is level l resized to max(1, W>>(l+1)) x max(1, H>>(l+1)).
+std::vector<cv::Mat> buildPyramid(const cv::Mat& level0, int levels);
+// Foveated image: per pixel, lod = clamp(log2(dist/r), 0, levels-1) blends the two nearest levels,
+// each upsampled to full size with cv::resize INTER_LINEAR.
+cv::Mat foveate(const std::vector<cv::Mat>& pyramid, core::Point2f gaze, float radiusPx);
+cv::Mat toGray(const cv::Mat& rgba);
+
+struct EdgesRef {
+  cv::Mat magnitude;  // CV_32FC1
+  cv::Mat mask;       // CV_8UC1, 0 or 1
+  uint32_t count = 0;
+};
+EdgesRef sobelEdges(const cv::Mat& gray, float threshold);
+
+struct EarlyVisionRef {
+  cv::Mat working;
+  std::vector<cv::Mat> pyramid;
+  cv::Mat fovea, gray;
+  EdgesRef edges;
+};
+EarlyVisionRef runEarlyVision(const core::Frame& frame, core::Point2f gaze, const EarlyVisionSettings& settings);
+
+}  // namespace saccade::vision::ref

@@ -1,0 +1,8 @@
+# shaders/: one .comp per kernel (<stage>_<step>.comp), common/*.glsl includes. Compiled to SPIR-V
+# at build time and embedded in saccade_shaders; look kernels up with saccade::shaders::spirv(name).
+saccade_add_shader_library(saccade_shaders ${CMAKE_CURRENT_SOURCE_DIR}
+  frame_resize
+  foveate_downsample
+  foveate_blend
+  edges_gray
+  edges_sobel)
