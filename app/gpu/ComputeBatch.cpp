@@ -123,34 +123,51 @@ void ComputeBatch::copy(const Buffer& src, const Buffer& dst, VkDeviceSize bytes
   vkCmdCopyBuffer(m_cmd, src.handle(), dst.handle(), 1, &region);
 }
 
-void ComputeBatch::initImage(const Image& image) {
+namespace {
+
+// A full-image layout transition that also orders all compute and transfer work around it.
+void transition(VkCommandBuffer cmd, const Image& image, VkImageLayout from, VkImageLayout to) {
   VkImageMemoryBarrier ib{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER};
-  ib.srcAccessMask = 0;
+  ib.srcAccessMask = from == VK_IMAGE_LAYOUT_UNDEFINED ? 0 : VK_ACCESS_SHADER_WRITE_BIT | VK_ACCESS_TRANSFER_WRITE_BIT;
   ib.dstAccessMask = VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT | VK_ACCESS_TRANSFER_READ_BIT |
                      VK_ACCESS_TRANSFER_WRITE_BIT;
-  ib.oldLayout = VK_IMAGE_LAYOUT_UNDEFINED;
-  ib.newLayout = VK_IMAGE_LAYOUT_GENERAL;
+  ib.oldLayout = from;
+  ib.newLayout = to;
   ib.srcQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
   ib.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
   ib.image = image.handle();
   ib.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
-  vkCmdPipelineBarrier(m_cmd, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT,
-                       VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT, 0, 0, nullptr, 0,
-                       nullptr, 1, &ib);
+  const VkPipelineStageFlags stages = VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT;
+  vkCmdPipelineBarrier(cmd, from == VK_IMAGE_LAYOUT_UNDEFINED ? VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT : stages, stages,
+                       0, 0, nullptr, 0, nullptr, 1, &ib);
 }
 
-void ComputeBatch::copyToImage(const Buffer& src, const Image& dst) {
+VkBufferImageCopy wholeImage(const Image& image) {
   VkBufferImageCopy r{};
   r.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
-  r.imageExtent = {dst.width(), dst.height(), 1};
-  vkCmdCopyBufferToImage(m_cmd, src.handle(), dst.handle(), VK_IMAGE_LAYOUT_GENERAL, 1, &r);
+  r.imageExtent = {image.width(), image.height(), 1};
+  return r;
+}
+
+}  // namespace
+
+void ComputeBatch::initImage(const Image& image) {
+  transition(m_cmd, image, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_GENERAL);
+}
+
+// Copies run in the transfer-optimal layouts; the image is back in GENERAL afterwards.
+void ComputeBatch::copyToImage(const Buffer& src, const Image& dst) {
+  transition(m_cmd, dst, VK_IMAGE_LAYOUT_GENERAL, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL);
+  const VkBufferImageCopy r = wholeImage(dst);
+  vkCmdCopyBufferToImage(m_cmd, src.handle(), dst.handle(), VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &r);
+  transition(m_cmd, dst, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_IMAGE_LAYOUT_GENERAL);
 }
 
 void ComputeBatch::copyFromImage(const Image& src, const Buffer& dst) {
-  VkBufferImageCopy r{};
-  r.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
-  r.imageExtent = {src.width(), src.height(), 1};
-  vkCmdCopyImageToBuffer(m_cmd, src.handle(), VK_IMAGE_LAYOUT_GENERAL, dst.handle(), 1, &r);
+  transition(m_cmd, src, VK_IMAGE_LAYOUT_GENERAL, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL);
+  const VkBufferImageCopy r = wholeImage(src);
+  vkCmdCopyImageToBuffer(m_cmd, src.handle(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, dst.handle(), 1, &r);
+  transition(m_cmd, src, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_IMAGE_LAYOUT_GENERAL);
 }
 
 void ComputeBatch::mark(std::string stageName) {

@@ -7,7 +7,7 @@
 
 using saccade::core::Rng;
 
-TEST_CASE("same seed gives the same stream; different seeds and forks differ") {
+TEST_CASE("same seed gives the same stream, different seeds and forks differ") {
   Rng a(42), b(42), c(43);
   for (int i = 0; i < 100; ++i) {
     const uint64_t x = a.next();

@@ -1,0 +1,105 @@
+// Tests of app/gpu on the real Vulkan device (lavapipe in CI) with validation layers on: device
+// selection, buffer and image transfers, kernels from embedded SPIR-V, timestamps.
+#include <doctest/doctest.h>
+
+#include <cstdlib>
+#include <numeric>
+
+#include "gpu/ComputeBatch.h"
+#include "gpu/Image.h"
+#include "gpu/Kernel.h"
+#include "GpuTestContext.h"
+
+using namespace saccade;
+using saccade::test::gpuContext;
+using saccade::test::ValidationGuard;
+
+TEST_SUITE("gpu") {
+
+TEST_CASE("the context reports a device with the features the pipeline relies on") {
+  ValidationGuard guard;
+  const auto& info = gpuContext().info();
+  MESSAGE("device: " << info.name << " (" << info.type << "), " << info.driver);
+  CHECK(!info.name.empty());
+  CHECK(info.limits.maxPushConstantsSize >= 128);
+  CHECK(info.limits.maxComputeWorkGroupInvocations >= 256);
+  CHECK(gpuContext().validationEnabled());
+}
+
+TEST_CASE("a device filter that matches nothing is a NoDevice error naming the filter") {
+  gpu::GpuOptions o;
+  o.deviceFilter = "no-such-gpu-xyz";
+  auto r = gpu::GpuContext::create(o);
+  REQUIRE_FALSE(r.ok());
+  CHECK(r.error().code == core::ErrorCode::NoDevice);
+  CHECK(core::exitCode(r.error()) == 2);
+  CHECK(r.error().message.find("SACCADE_DEVICE='no-such-gpu-xyz' matches no Vulkan device") != std::string::npos);
+}
+
+TEST_CASE("SACCADE_DEVICE=lavapipe selects the software device when it is installed") {
+  gpu::GpuOptions o;
+  o.deviceFilter = "lavapipe";
+  auto r = gpu::GpuContext::create(o);
+  REQUIRE(r.ok());
+  CHECK(r.value()->info().isSoftware);
+}
+
+TEST_CASE("buffers round-trip through both memory kinds") {
+  ValidationGuard guard;
+  std::vector<uint32_t> data(4097);
+  std::iota(data.begin(), data.end(), 7u);
+  for (auto kind : {gpu::MemoryKind::Host, gpu::MemoryKind::Device}) {
+    auto b = gpu::Buffer::create(gpuContext(), data.size() * 4, kind);
+    REQUIRE(b.ok());
+    REQUIRE(gpu::uploadSpan(gpuContext(), *b, std::span<const uint32_t>(data)).ok());
+    std::vector<uint32_t> back(data.size());
+    REQUIRE(gpu::downloadSpan(gpuContext(), *b, std::span<uint32_t>(back)).ok());
+    CHECK(back == data);
+  }
+  auto small = gpu::Buffer::create(gpuContext(), 16, gpu::MemoryKind::Host);
+  REQUIRE(small.ok());
+  CHECK_FALSE(gpu::uploadSpan(gpuContext(), *small, std::span<const uint32_t>(data)).ok());
+}
+
+TEST_CASE("fill, copy and storage images in one batch, with stage timestamps") {
+  ValidationGuard guard;
+  auto& ctx = gpuContext();
+  const uint32_t w = 33, h = 17;
+  auto a = gpu::Buffer::create(ctx, w * h * 4, gpu::MemoryKind::Device);
+  auto b = gpu::Buffer::create(ctx, w * h * 4, gpu::MemoryKind::Host);
+  auto img = gpu::Image::create(ctx, w, h, VK_FORMAT_R32_SFLOAT);
+  REQUIRE(a.ok());
+  REQUIRE(b.ok());
+  REQUIRE(img.ok());
+  auto batch = gpu::ComputeBatch::create(ctx);
+  REQUIRE(batch.ok());
+  REQUIRE(batch->begin().ok());
+  batch->initImage(*img);
+  batch->fill(*a, 0x3f800000u);  // 1.0f
+  batch->barrier();
+  batch->mark("fill");
+  batch->copyToImage(*a, *img);
+  batch->barrier();
+  batch->copyFromImage(*img, *b);
+  batch->barrier();
+  batch->mark("image");
+  REQUIRE(batch->submitAndWait().ok());
+  for (float v : b->as<float>()) REQUIRE(v == 1.0f);
+  REQUIRE(batch->stageTimes().size() == 2);
+  CHECK(batch->stageTimes()[0].name == "fill");
+  CHECK(batch->stageTimes()[1].name == "image");
+  for (const auto& s : batch->stageTimes()) CHECK(s.ms >= 0.0);
+}
+
+TEST_CASE("kernels are built from embedded SPIR-V, unknown names and bad push sizes are errors") {
+  ValidationGuard guard;
+  auto ok = gpu::Kernel::create(gpuContext(), {"edges_gray", 2, 0, 4, {}});
+  CHECK(ok.ok());
+  auto missing = gpu::Kernel::create(gpuContext(), {"no_such_kernel", 1, 0, 0, {}});
+  REQUIRE_FALSE(missing.ok());
+  CHECK(missing.error().message == "no embedded kernel named 'no_such_kernel'");
+  auto badPush = gpu::Kernel::create(gpuContext(), {"edges_gray", 2, 0, 6, {}});
+  CHECK_FALSE(badPush.ok());
+}
+
+}  // TEST_SUITE
