@@ -42,8 +42,9 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);  // prints help or the usage error
-    return code == 0 ? 0 : 2;
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
+    saccade::core::logError(e.what(), " (see --help)");  // one line, exit 2
+    return 2;
   }
   for (const auto& c : commands)
     if (c.app->parsed()) return c.run();

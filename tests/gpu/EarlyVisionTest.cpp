@@ -137,7 +137,7 @@ TEST_CASE("GPU matches the OpenCV reference on random frames of several sizes") 
     CAPTURE(c.w);
     CAPTURE(c.h);
     const auto frame = test::randomFrame(c.srcW, c.srcH, ++seed);
-    const auto s = settings(c.w, c.h, c.levels, c.radius, 1.2f);
+    const auto s = settings(c.w, c.h, c.levels, c.radius, 0.5f);
     const auto g = runGpu(frame, c.gaze, s);
     const auto r = vision::ref::runEarlyVision(frame, c.gaze, s);
     const size_t px = static_cast<size_t>(c.w) * static_cast<size_t>(c.h);
