@@ -53,7 +53,7 @@ core::Result<EarlyVision> EarlyVision::create(const gpu::GpuContext& ctx, const 
   SACCADE_TRY(alloc(ev.m_fovea, px * 16, MemoryKind::Device));
   SACCADE_TRY(alloc(ev.m_gray, px * 4, MemoryKind::Device));
   SACCADE_TRY(alloc(ev.m_magnitude, px * 4, MemoryKind::Device));
-  SACCADE_TRY(alloc(ev.m_mask, px * 4, MemoryKind::Device));
+  SACCADE_TRY(alloc(ev.m_mask, px * 4, MemoryKind::Host));  // read on the host by the Hough segment walk
   SACCADE_TRY(alloc(ev.m_counter, 4, MemoryKind::Host));
   return ev;
 }

@@ -42,6 +42,8 @@ class EarlyVision {
   const gpu::Buffer& foveaBuffer() const { return m_fovea; }
   const gpu::Buffer& grayBuffer() const { return m_gray; }
   const gpu::Buffer& maskBuffer() const { return m_mask; }
+  // The edge mask in host memory (W*H, 0 or 1), valid after the batch completed.
+  std::span<const uint32_t> mask() const { return m_mask.as<const uint32_t>().first(static_cast<size_t>(m_width) * static_cast<size_t>(m_height)); }
   int width() const { return m_width; }
   int height() const { return m_height; }
   int levels() const { return m_levels; }

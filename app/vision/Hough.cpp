@@ -1,0 +1,83 @@
+// Implementation of the GPU Hough stage (Hough.h).
+#include "vision/Hough.h"
+
+#include <cstring>
+
+namespace saccade::vision {
+
+using gpu::Buffer;
+using gpu::MemoryKind;
+
+core::Result<Hough> Hough::create(const gpu::GpuContext& ctx, int width, int height, const HoughSettings& s) {
+  Hough h;
+  h.m_ctx = &ctx;
+  h.m_width = width;
+  h.m_height = height;
+  h.m_shape = s;
+  h.m_geometry = HoughGeometry::make(width, height, s);
+  auto make = [&](gpu::Kernel& k, const char* name, uint32_t buffers, uint32_t pushBytes) -> core::Status {
+    auto r = gpu::Kernel::create(ctx, {name, buffers, 0, pushBytes, {}});
+    if (!r) return r.error();
+    k = std::move(r.value());
+    return {};
+  };
+  SACCADE_TRY(make(h.m_compactKernel, "hough_compact", 3, 12));
+  SACCADE_TRY(make(h.m_voteKernel, "hough_vote", 4, 16));
+  SACCADE_TRY(make(h.m_peaksKernel, "hough_peaks", 3, 20));
+  auto alloc = [&](Buffer& b, VkDeviceSize bytes, MemoryKind kind) -> core::Status {
+    auto r = Buffer::create(ctx, bytes, kind);
+    if (!r) return r.error();
+    b = std::move(r.value());
+    return {};
+  };
+  const auto& g = h.m_geometry;
+  SACCADE_TRY(alloc(h.m_points, static_cast<VkDeviceSize>(s.maxPoints) * 4, MemoryKind::Device));
+  SACCADE_TRY(alloc(h.m_pointCount, 4, MemoryKind::Host));
+  SACCADE_TRY(alloc(h.m_angles, g.cosSin.size() * sizeof(float), MemoryKind::Host));
+  SACCADE_TRY(alloc(h.m_accumulator, static_cast<VkDeviceSize>(g.nAngles) * static_cast<VkDeviceSize>(g.nRho) * 4, MemoryKind::Device));
+  SACCADE_TRY(alloc(h.m_candidates, static_cast<VkDeviceSize>(s.maxCandidates) * 8, MemoryKind::Host));
+  SACCADE_TRY(alloc(h.m_candidateCount, 4, MemoryKind::Host));
+  std::memcpy(h.m_angles.mapped(), g.cosSin.data(), g.cosSin.size() * sizeof(float));
+  return h;
+}
+
+void Hough::record(gpu::ComputeBatch& batch, const gpu::Buffer& mask) {
+  const auto& g = m_geometry;
+  const uint32_t W = static_cast<uint32_t>(m_width), H = static_cast<uint32_t>(m_height);
+  const uint32_t maxPoints = static_cast<uint32_t>(m_shape.maxPoints);
+  *static_cast<uint32_t*>(m_pointCount.mapped()) = 0;
+  *static_cast<uint32_t*>(m_candidateCount.mapped()) = 0;
+  batch.fill(m_accumulator, 0);
+  struct { uint32_t W, H, maxPoints; } compactPush{W, H, maxPoints};
+  batch.dispatch(m_compactKernel, {mask, m_points, m_pointCount}, compactPush, gpu::groupsFor(W * H, 256));
+  batch.barrier();
+  struct { uint32_t maxPoints, nAngles, nRho; int32_t rhoOffset; } votePush{
+      maxPoints, static_cast<uint32_t>(g.nAngles), static_cast<uint32_t>(g.nRho), g.rhoOffset};
+  // A fixed grid whose threads stride over (point, angle) pairs: the count is only known on the GPU.
+  batch.dispatch(m_voteKernel, {m_points, m_pointCount, m_angles, m_accumulator}, votePush, 256);
+  batch.barrier();
+  const uint32_t cells = static_cast<uint32_t>(g.nAngles * g.nRho);
+  struct { uint32_t nAngles, nRho, anglesPerWindow, minVotes, maxCandidates; } peaksPush{
+      static_cast<uint32_t>(g.nAngles), static_cast<uint32_t>(g.nRho), static_cast<uint32_t>(g.anglesPerWindow),
+      g.minVotes, static_cast<uint32_t>(m_shape.maxCandidates)};
+  batch.dispatch(m_peaksKernel, {m_accumulator, m_candidates, m_candidateCount}, peaksPush, gpu::groupsFor(cells, 256));
+  batch.barrier();
+  batch.mark("hough");
+}
+
+std::vector<HoughPeak> Hough::peaks() const {
+  const uint32_t found = std::min(*static_cast<const uint32_t*>(m_candidateCount.mapped()),
+                                  static_cast<uint32_t>(m_shape.maxCandidates));
+  return orderPeaks(m_candidates.as<const uint32_t>(), found);
+}
+
+std::vector<core::LineSegment> Hough::segments(std::span<const uint32_t> mask, const HoughSettings& settings) const {
+  return extractSegments(peaks(), m_geometry, mask, m_width, m_height, settings);
+}
+
+core::Status Hough::readAccumulator(std::vector<uint32_t>& acc) const {
+  acc.resize(static_cast<size_t>(m_geometry.nAngles) * static_cast<size_t>(m_geometry.nRho));
+  return gpu::downloadSpan(*m_ctx, m_accumulator, std::span<uint32_t>(acc));
+}
+
+}  // namespace saccade::vision
