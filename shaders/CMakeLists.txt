@@ -8,4 +8,6 @@ saccade_add_shader_library(saccade_shaders ${CMAKE_CURRENT_SOURCE_DIR}
   edges_sobel
   hough_compact
   hough_vote
-  hough_peaks)
+  hough_peaks
+  salient_max
+  salient_peaks)

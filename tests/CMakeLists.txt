@@ -27,3 +27,8 @@ if(NOT SACCADE_GAMES_ONLY)
   add_subdirectory(gpu)
   add_subdirectory(cli)
 endif()
+
+if(NOT SACCADE_GAMES_ONLY)
+  saccade_add_test_suite(saccade_tests_vision cpu vision/SalientSamplingTest.cpp vision/MeanShiftTest.cpp)
+  target_link_libraries(saccade_tests_vision PRIVATE saccade_vision)
+endif()

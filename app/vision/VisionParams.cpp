@@ -4,6 +4,8 @@
 #include <cmath>
 
 #include "vision/HoughLines.h"
+#include "vision/MeanShift.h"
+#include "vision/SalientPoints.h"
 
 namespace saccade::vision {
 
@@ -19,6 +21,8 @@ core::Status declareVisionParams(core::ParamRegistry& r) {
   SACCADE_TRY(r.declareInt("fovea.monitor_width_px", 1920, 320, 16384, "px", "Monitor horizontal resolution."));
   SACCADE_TRY(r.declareInt("fovea.monitor_height_px", 1080, 200, 16384, "px", "Monitor vertical resolution."));
   SACCADE_TRY(declareHoughParams(r));
+  SACCADE_TRY(declareSalientParams(r));
+  SACCADE_TRY(declareMeanShiftParams(r));
   SACCADE_TRY(r.declareFloat("edges.sobel_threshold", 0.25, 0.0, 8.0, "", "Sobel magnitude (gray in [0,1]) above which a pixel is an edge."));
   return {};
 }

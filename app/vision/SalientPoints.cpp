@@ -1,0 +1,140 @@
+// Implementation of salient-point selection and sampling (SalientPoints.h).
+#include "vision/SalientPoints.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+namespace saccade::vision {
+
+core::Status declareSalientParams(core::ParamRegistry& r) {
+  SACCADE_TRY(r.declareFloat("salient.fraction", 0.5, 0.0, 1.0, "", "Local maxima need saliency of at least this fraction of the maximum."));
+  SACCADE_TRY(r.declareInt("salient.inhibit_px", 20, 1, 256, "px", "Side of the square inhibited around each accepted salient point."));
+  SACCADE_TRY(r.declareInt("salient.max_points", 100, 1, 100, "", "Most salient points per frame."));
+  SACCADE_TRY(r.declareInt("salient.samples_per_point", 50, 1, 50, "", "CNN sample points drawn around each salient point."));
+  SACCADE_TRY(r.declareFloat("salient.sample_sigma_px", 6.0, 0.5, 64.0, "px", "Standard deviation of the sample points around a salient point."));
+  return {};
+}
+
+SalientSettings SalientSettings::from(const core::ParamRegistry& r) {
+  SalientSettings s;
+  s.fraction = r.real("salient.fraction");
+  s.inhibitPx = r.integer32("salient.inhibit_px");
+  s.maxPoints = r.integer32("salient.max_points");
+  s.samplesPerPoint = r.integer32("salient.samples_per_point");
+  s.sampleSigmaPx = r.real("salient.sample_sigma_px");
+  return s;
+}
+
+std::vector<core::SalientPoint> selectSalientPoints(std::vector<SalientCandidate> c, float maxValue,
+                                                    const SalientSettings& s) {
+  std::sort(c.begin(), c.end(), [](const SalientCandidate& a, const SalientCandidate& b) {
+    if (a.value != b.value) return a.value > b.value;
+    if (a.y != b.y) return a.y < b.y;
+    return a.x < b.x;
+  });
+  std::vector<core::SalientPoint> out;
+  const int half = s.inhibitPx / 2;
+  for (const auto& k : c) {
+    if (static_cast<int>(out.size()) >= s.maxPoints) break;
+    const bool inhibited = std::any_of(out.begin(), out.end(), [&](const core::SalientPoint& p) {
+      return std::abs(static_cast<int>(k.x) - static_cast<int>(p.x)) < half &&
+             std::abs(static_cast<int>(k.y) - static_cast<int>(p.y)) < half;
+    });
+    if (!inhibited)
+      out.push_back({static_cast<float>(k.x), static_cast<float>(k.y), maxValue > 0 ? k.value / maxValue : 0.0f});
+  }
+  return out;
+}
+
+std::vector<core::SamplePoint> drawSamples(const std::vector<core::SalientPoint>& points, int W, int H,
+                                           const SalientSettings& s, core::Rng& rng) {
+  std::vector<core::SamplePoint> out;
+  out.reserve(points.size() * static_cast<size_t>(s.samplesPerPoint));
+  for (const auto& p : points)
+    for (int i = 0; i < s.samplesPerPoint; ++i) {
+      const double x = rng.normal(p.x, s.sampleSigmaPx), y = rng.normal(p.y, s.sampleSigmaPx);
+      core::SamplePoint sp;
+      sp.x = std::clamp(std::round(static_cast<float>(x)), 0.0f, static_cast<float>(W - 1));
+      sp.y = std::clamp(std::round(static_cast<float>(y)), 0.0f, static_cast<float>(H - 1));
+      out.push_back(sp);
+    }
+  return out;
+}
+
+std::vector<SalientCandidate> ref::salientCandidatesRef(std::span<const float> sal, int W, int H, float fraction,
+                                                   float& maxValue) {
+  maxValue = 0;
+  for (float v : sal) maxValue = std::max(maxValue, v);
+  std::vector<SalientCandidate> out;
+  for (int y = 0; y < H; ++y)
+    for (int x = 0; x < W; ++x) {
+      const size_t i = static_cast<size_t>(y) * static_cast<size_t>(W) + static_cast<size_t>(x);
+      const float v = sal[i];
+      if (v <= 0.0f || v < fraction * maxValue) continue;
+      bool peak = true;
+      for (int dy = -1; dy <= 1 && peak; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int nx = x + dx, ny = y + dy;
+          if ((dx == 0 && dy == 0) || nx < 0 || ny < 0 || nx >= W || ny >= H) continue;
+          const size_t j = static_cast<size_t>(ny) * static_cast<size_t>(W) + static_cast<size_t>(nx);
+          if (sal[j] > v || (sal[j] == v && j < i)) { peak = false; break; }
+        }
+      if (peak) out.push_back({static_cast<uint32_t>(x), static_cast<uint32_t>(y), v});
+    }
+  return out;
+}
+
+core::Result<SalientPeaks> SalientPeaks::create(const gpu::GpuContext& ctx, int width, int height,
+                                                const SalientSettings& s) {
+  SalientPeaks p;
+  p.m_width = width;
+  p.m_height = height;
+  p.m_capacity = s.maxCandidates;
+  auto mk = gpu::Kernel::create(ctx, {"salient_max", 2, 0, 4, {}});
+  if (!mk) return mk.error();
+  p.m_maxKernel = std::move(mk.value());
+  auto pk = gpu::Kernel::create(ctx, {"salient_peaks", 4, 0, 16, {}});
+  if (!pk) return pk.error();
+  p.m_peaksKernel = std::move(pk.value());
+  for (auto [buf, bytes] : {std::pair{&p.m_max, VkDeviceSize{4}},
+                            std::pair{&p.m_candidates, static_cast<VkDeviceSize>(s.maxCandidates) * 8},
+                            std::pair{&p.m_count, VkDeviceSize{4}}}) {
+    auto b = gpu::Buffer::create(ctx, bytes, gpu::MemoryKind::Host);
+    if (!b) return b.error();
+    *buf = std::move(b.value());
+  }
+  return p;
+}
+
+void SalientPeaks::record(gpu::ComputeBatch& batch, const gpu::Buffer& saliency, const SalientSettings& s) {
+  *static_cast<uint32_t*>(m_max.mapped()) = 0;
+  *static_cast<uint32_t*>(m_count.mapped()) = 0;
+  const uint32_t W = static_cast<uint32_t>(m_width), H = static_cast<uint32_t>(m_height), n = W * H;
+  batch.dispatch(m_maxKernel, {saliency, m_max}, n, gpu::groupsFor(n, 1024));
+  batch.barrier();
+  struct { uint32_t W, H; float fraction; uint32_t maxCandidates; } push{W, H, s.fraction, static_cast<uint32_t>(m_capacity)};
+  batch.dispatch(m_peaksKernel, {saliency, m_max, m_candidates, m_count}, push, gpu::groupsFor(W, 16), gpu::groupsFor(H, 16));
+  batch.barrier();
+  batch.mark("salient");
+}
+
+std::vector<SalientCandidate> SalientPeaks::candidates() const {
+  const uint32_t n = std::min(*static_cast<const uint32_t*>(m_count.mapped()), static_cast<uint32_t>(m_capacity));
+  const auto words = m_candidates.as<const uint32_t>();
+  std::vector<SalientCandidate> out(n);
+  for (uint32_t i = 0; i < n; ++i) {
+    out[i].x = words[2 * i] & 0xffffu;
+    out[i].y = words[2 * i] >> 16;
+    std::memcpy(&out[i].value, &words[2 * i + 1], 4);
+  }
+  return out;
+}
+
+float SalientPeaks::maxValue() const {
+  float v;
+  std::memcpy(&v, m_max.mapped(), 4);
+  return v;
+}
+
+}  // namespace saccade::vision

@@ -1,0 +1,66 @@
+// Salient points (thesis 3.3.3): local maxima of the AIM saliency map above a fraction of its
+// maximum, thinned by greedy 20x20 inhibition to at most 100, and 50 normally distributed sample
+// points around each — the centres of the 30x30 patches the CNN classifies. Candidates come from
+// the GPU (SalientPeaks) or the CPU reference; selection and sampling are shared host code.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "core/Blackboard.h"
+#include "core/Params.h"
+#include "core/Rng.h"
+#include "gpu/Buffer.h"
+#include "gpu/ComputeBatch.h"
+#include "gpu/Context.h"
+#include "gpu/Kernel.h"
+
+namespace saccade::vision {
+
+core::Status declareSalientParams(core::ParamRegistry& registry);
+
+struct SalientSettings {
+  float fraction = 0.5f;      // candidates need saliency >= fraction * max
+  int inhibitPx = 20;         // side of the square suppressed around an accepted point
+  int maxPoints = 100;        // salient points kept
+  int samplesPerPoint = 50;   // CNN samples drawn around each
+  float sampleSigmaPx = 6.0f; // standard deviation of the samples, working px
+  int maxCandidates = 8192;   // candidate list capacity (rebuild)
+  static SalientSettings from(const core::ParamRegistry& registry);
+};
+
+struct SalientCandidate {
+  uint32_t x = 0, y = 0;
+  float value = 0;
+};
+
+// Orders candidates by value (ties: row-major position) and applies greedy inhibition.
+std::vector<core::SalientPoint> selectSalientPoints(std::vector<SalientCandidate> candidates, float maxValue,
+                                                    const SalientSettings& settings);
+// samplesPerPoint points from N(point, sigma^2) per salient point, clamped to the image.
+std::vector<core::SamplePoint> drawSamples(const std::vector<core::SalientPoint>& points, int width, int height,
+                                           const SalientSettings& settings, core::Rng& rng);
+
+// CPU reference of the candidate search (same rule as salient_peaks.comp).
+namespace ref {
+std::vector<SalientCandidate> salientCandidatesRef(std::span<const float> saliency, int width, int height,
+                                                   float fraction, float& maxValue);
+}  // namespace ref
+
+// GPU candidate search over a saliency buffer (float, W*H).
+class SalientPeaks {
+ public:
+  static core::Result<SalientPeaks> create(const gpu::GpuContext& ctx, int width, int height, const SalientSettings& settings);
+  void record(gpu::ComputeBatch& batch, const gpu::Buffer& saliency, const SalientSettings& settings);
+  // After the batch completed.
+  std::vector<SalientCandidate> candidates() const;
+  float maxValue() const;
+
+ private:
+  int m_width = 0, m_height = 0, m_capacity = 0;
+  gpu::Kernel m_maxKernel, m_peaksKernel;
+  gpu::Buffer m_max, m_candidates, m_count;
+};
+
+}  // namespace saccade::vision

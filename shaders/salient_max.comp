@@ -1,0 +1,28 @@
+// salient_max: the global maximum of the saliency map (values >= 0, so their float bits order as
+// uints). A shared-memory reduction per workgroup, then one atomicMax.
+// Bindings: 0 saliency float[] (n), 1 result uint[1] (float bits; zeroed by the host). Push: n.
+// Dispatch: ceil(n / 1024) (each thread reads 4 values).
+#version 450
+
+layout(local_size_x = 256) in;
+layout(std430, binding = 0) readonly buffer Saliency { float saliency[]; };
+layout(std430, binding = 1) buffer Result { uint maxBits; };
+layout(push_constant) uniform Push { uint n; } pc;
+
+shared float partial[256];
+
+void main() {
+  uint base = gl_WorkGroupID.x * 1024u + gl_LocalInvocationID.x;
+  float m = 0.0;
+  for (uint k = 0u; k < 4u; ++k) {
+    uint i = base + k * 256u;
+    if (i < pc.n) m = max(m, saliency[i]);
+  }
+  partial[gl_LocalInvocationID.x] = m;
+  barrier();
+  for (uint s = 128u; s > 0u; s >>= 1) {
+    if (gl_LocalInvocationID.x < s) partial[gl_LocalInvocationID.x] = max(partial[gl_LocalInvocationID.x], partial[gl_LocalInvocationID.x + s]);
+    barrier();
+  }
+  if (gl_LocalInvocationID.x == 0u) atomicMax(maxBits, floatBitsToUint(max(partial[0], 0.0)));
+}

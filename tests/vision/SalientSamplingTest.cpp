@@ -1,0 +1,46 @@
+// CPU tests of salient-point thinning and sample drawing.
+#include <doctest/doctest.h>
+
+#include <cmath>
+
+#include "vision/SalientPoints.h"
+
+using namespace saccade;
+
+TEST_CASE("greedy inhibition caps the count and suppresses a 20x20 box") {
+  std::vector<vision::SalientCandidate> c;
+  for (uint32_t y = 0; y < 200; y += 5)
+    for (uint32_t x = 0; x < 1000; x += 5) c.push_back({x, y, static_cast<float>((x * 7 + y * 13) % 101) / 100.0f});
+  vision::SalientSettings s;
+  const auto pts = vision::selectSalientPoints(c, 1.0f, s);
+  CHECK(pts.size() == 100);
+  for (size_t i = 0; i < pts.size(); ++i)
+    for (size_t j = i + 1; j < pts.size(); ++j)
+      CHECK_FALSE((std::abs(pts[i].x - pts[j].x) < 10 && std::abs(pts[i].y - pts[j].y) < 10));
+  for (size_t i = 1; i < pts.size(); ++i) CHECK(pts[i - 1].saliency >= pts[i].saliency);
+}
+
+TEST_CASE("samples are normal around each point, clamped, and the same for the same seed") {
+  vision::SalientSettings s;
+  s.sampleSigmaPx = 6.0f;
+  const std::vector<core::SalientPoint> pts = {{500, 128, 1.0f}, {2, 2, 0.9f}};
+  core::Rng a(3), b(3);
+  const auto sa = vision::drawSamples(pts, 1024, 256, s, a);
+  const auto sb = vision::drawSamples(pts, 1024, 256, s, b);
+  REQUIRE(sa.size() == 100);
+  double mx = 0, my = 0, vx = 0;
+  for (size_t i = 0; i < sa.size(); ++i) {
+    CHECK(sa[i].x == sb[i].x);
+    CHECK(sa[i].y == sb[i].y);
+    CHECK(sa[i].x >= 0);
+    CHECK(sa[i].y >= 0);
+  }
+  for (size_t i = 0; i < 50; ++i) {
+    mx += sa[i].x / 50.0;
+    my += sa[i].y / 50.0;
+  }
+  for (size_t i = 0; i < 50; ++i) vx += (sa[i].x - mx) * (sa[i].x - mx) / 49.0;
+  CHECK(std::abs(mx - 500) < 3.0);
+  CHECK(std::abs(my - 128) < 3.0);
+  CHECK(std::sqrt(vx) == doctest::Approx(6.0).epsilon(0.4));
+}
