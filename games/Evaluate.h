@@ -1,0 +1,54 @@
+// Headless evaluator core: runs N games of a reference game with a baseline policy (seeds S, S+1, ...),
+// collects per-game results and the summary, writes the JSON. `saccade eval` and `saccade-game eval`
+// only parse options (addEvalOptions) and call runEvalCli. Results do not depend on --jobs.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+#include "core/Result.h"
+
+namespace CLI { class App; }
+
+namespace saccade::games {
+
+struct EvalOptions {
+  std::string game = "rooftop";
+  std::string agent = "random";   // random | oracle
+  int games = 100;
+  uint64_t seed = 1;
+  double capM = 50000;            // a game reaching this distance ends, counted as capped
+  int jobs = 1;                   // worker threads
+  std::string jsonPath;           // empty = no JSON file
+};
+
+struct GameResult {
+  uint64_t seed = 0;
+  int distanceM = 0;
+  std::string cause;              // wall | fall | bomb | capped
+  double durationS = 0;           // game time, s
+};
+
+struct EvalSummary {
+  std::vector<GameResult> perGame;  // in seed order
+  double meanM = 0, medianM = 0;
+  int minM = 0, maxM = 0;
+  int wall = 0, fall = 0, bomb = 0, capped = 0;
+};
+
+// Plays one headless game (no rendering) and returns its result.
+core::Result<GameResult> playGame(const EvalOptions& options, uint64_t seed);
+// Plays all games; onResult is called (serialised, in seed order) as each result becomes final.
+core::Result<EvalSummary> evaluate(const EvalOptions& options,
+                                   const std::function<void(const GameResult&, int done)>& onResult);
+std::string summaryJson(const EvalSummary& summary);
+
+// CLI glue shared by `saccade eval` and `saccade-game eval`.
+void addEvalOptions(CLI::App& app, EvalOptions& options);
+// Validates, runs, prints one line per game + the summary to out, progress to err; returns the exit code.
+int runEvalCli(const EvalOptions& options, std::ostream& out, std::ostream& err);
+
+}  // namespace saccade::games
