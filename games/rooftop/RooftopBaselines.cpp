@@ -12,6 +12,7 @@ constexpr uint64_t kRandomPolicyStream = 101;
 constexpr int kHorizon = 150;       // frames of look-ahead for "is running on safe?"
 constexpr int kHolds[] = {21, 14, 10, 7, 5, 3, 1};  // candidate hold lengths, frames
 constexpr int kMaxAirFrames = 240;
+constexpr int kPlanDepth = 2;      // jumps searched beyond the next one
 }  // namespace
 
 void RandomPolicy::reset(uint64_t gameSeed) {
@@ -41,28 +42,41 @@ struct Outcome {
 Outcome bestJump(const std::vector<RooftopWorld>& path, int trouble, int depth, int* bestT,
                  int* bestHold);
 
-// Runs without pressing for up to `frames`; returns the frame of death (-1 if none) and counts crates.
-int runOn(RooftopWorld& sim, int frames, int& crates, std::vector<RooftopWorld>* path) {
+struct Run {
+  int death = -1;       // frame of death, -1 if none
+  int firstCrate = -1;  // frame of the first crate hit, -1 if none
+  int crates = 0;
+  int trouble() const { return firstCrate >= 0 && (death < 0 || firstCrate < death) ? firstCrate : death; }
+};
+
+// Runs without pressing for up to `frames` (path[k] = the state before step k, if asked).
+Run runOn(RooftopWorld& sim, int frames, std::vector<RooftopWorld>* path) {
+  Run run;
   for (int k = 0; k < frames; ++k) {
     if (path) path->push_back(sim);
     const StepEvents ev = sim.step(false);
-    crates += ev.crateHit ? 1 : 0;
-    if (sim.dead()) return k;
+    if (ev.crateHit) {
+      if (run.firstCrate < 0) run.firstCrate = k;
+      ++run.crates;
+    }
+    if (sim.dead()) { run.death = k; return run; }
   }
-  return -1;
+  return run;
 }
 
 // Is the state `s` (on the ground, button released) survivable with jumps searched `depth` deep?
+// Crates count against an outcome: a hit slows the runner below the speed the level was built for.
 Outcome viable(const RooftopWorld& s, int depth) {
   RooftopWorld sim = s;
-  int crates = 0;
   std::vector<RooftopWorld> path;
-  path.reserve(kHorizon);
-  const int death = runOn(sim, depth > 0 ? kHorizon : 20, crates, depth > 0 ? &path : nullptr);
-  if (death < 0) return Outcome{true, crates};
-  if (depth == 0) return Outcome{false, crates};
+  if (depth > 0) path.reserve(kHorizon);
+  const Run run = runOn(sim, depth > 0 ? kHorizon : 20, depth > 0 ? &path : nullptr);
+  if (run.death < 0 && run.crates == 0) return Outcome{true, 0};
+  if (depth == 0) return Outcome{run.death < 0, run.crates};
   int t = 0, h = 0;
-  return bestJump(path, death, depth - 1, &t, &h);
+  const Outcome o = bestJump(path, run.trouble(), depth - 1, &t, &h);
+  if (run.death < 0 && (!o.alive || o.crates >= run.crates)) return Outcome{true, run.crates};
+  return o;
 }
 
 // From state s on the ground: hold for `hold` frames, release, fly until landing, then judge.
@@ -97,7 +111,7 @@ Outcome bestJump(const std::vector<RooftopWorld>& path, int trouble, int depth, 
     if (last - t > 24 && (last - t) % 4 != 0) continue;
     const RooftopWorld& s = path[static_cast<size_t>(t)];
     if (!s.runner().onGround || s.dead()) continue;
-    if (++tried > (depth > 0 ? 30 : 14)) break;
+    if (++tried > (depth >= 2 ? 30 : depth == 1 ? 14 : 8)) break;
     const int limitFrames = static_cast<int>(std::ceil(s.jumpLimit() / kDt)) + 1;
     int prevHold = -1;
     for (int hold : kHolds) {
@@ -126,29 +140,23 @@ void OraclePolicy::reset(uint64_t /*gameSeed*/) {
 
 void OraclePolicy::plan(const RooftopWorld& world) {
   RooftopWorld sim = world;
-  int crates = 0;
   std::vector<RooftopWorld> path;
   path.reserve(kHorizon);
-  const int death = runOn(sim, kHorizon, crates, &path);
-  if (death < 0 && crates == 0) {
+  const Run run = runOn(sim, kHorizon, &path);
+  if (run.death < 0 && run.crates == 0) {
     m_idleUntil = world.frame() + kHorizon / 3;
     return;
   }
-  int trouble = death;
-  if (trouble < 0) {  // only crates ahead: find the first hit and try to hop over it
-    RooftopWorld probe = world;
-    for (int k = 0; k < kHorizon; ++k) {
-      if (probe.step(false).crateHit) { trouble = k; break; }
-    }
-  }
+  // The first trouble ahead: a crate (hop over it, then the rest) or the death.
+  const int trouble = run.trouble();
   int t = -1, hold = 0;
-  const Outcome o = bestJump(path, trouble, 1, &t, &hold);
+  const Outcome o = bestJump(path, trouble, kPlanDepth, &t, &hold);
   if (!o.alive || t < 0) {
-    if (death < 0) { m_idleUntil = world.frame() + 10; return; }  // accept the crate
+    if (run.death < 0) { m_idleUntil = world.frame() + 10; return; }  // accept the crate
     // Nothing survives the search: take the longest jump at the last moment as a best effort.
     t = std::max(0, trouble - 1);
     hold = kHolds[0];
-  } else if (death < 0 && o.crates >= crates) {
+  } else if (run.death < 0 && o.crates >= run.crates) {
     m_idleUntil = world.frame() + 10;  // jumping does not avoid any crate
     return;
   }
