@@ -215,6 +215,24 @@ const Building& RooftopWorld::generateNext(double vx) {
   return m_buildings[static_cast<size_t>(older)];
 }
 
+RooftopWorld RooftopWorld::flatArena(double vx) {
+  RooftopWorld w(1);
+  for (int s = 0; s < 2; ++s) {
+    Building& b = w.m_buildings[static_cast<size_t>(s)];
+    b = Building{};
+    b.index = s;
+    b.x = s == 0 ? -1000.0 : 1.0e8;
+    b.w = 1.0e8 - 2000.0;
+    b.y = b.baseY = 240;
+  }
+  w.m_runner = Runner{};
+  w.m_runner.y = 240 - kRunnerH;
+  w.m_runner.vx = vx;
+  w.m_runner.groundBuilding = 0;
+  w.updateCamera(true);
+  return w;
+}
+
 void RooftopWorld::updateBuildings(StepEvents& ev) {
   for (int s = 0; s < 2; ++s) {
     Building& b = m_buildings[static_cast<size_t>(s)];

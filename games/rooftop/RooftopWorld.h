@@ -134,6 +134,9 @@ class RooftopWorld {
 
   // Generator access for tests: replaces the older building by a new one generated at speed vx.
   const Building& generateNext(double vx);
+  // Test arena: one endless plain roof at y = 240 (no crates), the runner standing on it at x = 0
+  // with speed vx. For physics tests only; never produced by reset().
+  static RooftopWorld flatArena(double vx);
 
  private:
   Building makeBuilding(const Building& prev, int index, double vx);
