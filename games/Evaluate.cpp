@@ -128,6 +128,14 @@ void addEvalOptions(CLI::App& app, EvalOptions& o) {
 
 int runEvalCli(const EvalOptions& o, std::ostream& out, std::ostream& err) {
   const bool tty = isatty(STDERR_FILENO) != 0;
+  if (auto check = playGame(EvalOptions{o.game, o.agent, 1, 0, 1, 1, {}}, 0); !check.ok()) {
+    err << "saccade: eval: " << check.error().message << "\n";
+    return core::exitCode(check.error());
+  }
+  if (o.games <= 0 || o.jobs <= 0 || !(o.capM > 0)) {
+    err << "saccade: eval: --games, --jobs and --cap-m must be > 0\n";
+    return 2;
+  }
   out << "eval: game " << o.game << ", agent " << o.agent << ", " << o.games << " games from seed "
       << o.seed << ", cap " << o.capM << " m, jobs " << o.jobs << "\n";
   out << std::fixed << std::setprecision(1);
