@@ -38,6 +38,7 @@ int main(int argc, char** argv) {
   addGpuInfoCommand(app, commands);
   addFoveateCommand(app, commands);
   addDemoCommand(app, commands);
+  addEvalCommand(app, commands);
 
   try {
     app.parse(argc, argv);
