@@ -1,4 +1,5 @@
 # app/vision: the pipeline stages (GPU) and ref/, their CPU references with OpenCV (cpu backend).
-add_library(saccade_vision STATIC VisionParams.cpp EarlyVision.cpp ImageFile.cpp ref/EarlyVisionRef.cpp)
+add_library(saccade_vision STATIC VisionParams.cpp EarlyVision.cpp ImageFile.cpp ref/EarlyVisionRef.cpp
+  CnnWeights.cpp CnnParams.cpp CnnStage.cpp CnnTrainer.cpp ref/CnnRef.cpp)
 target_link_libraries(saccade_vision PUBLIC saccade_core saccade_gpu ${OpenCV_LIBS} PRIVATE saccade_warnings)
 target_include_directories(saccade_vision SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})

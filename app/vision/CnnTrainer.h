@@ -1,0 +1,75 @@
+// The in-tree CNN trainer (DeepLearnToolbox cnntrain semantics: MSE on sigmoid outputs, plain
+// mini-batch SGD, alpha 1.0, batch 50, a fresh permutation each epoch) and the labelled patch set
+// it learns from, with its file format (written by `saccade collect-patches`). CPU only.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <functional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "core/Result.h"
+#include "vision/CnnWeights.h"
+
+namespace saccade::vision {
+
+// Where a patch came from (for inspection; the trainer ignores it).
+struct PatchOrigin {
+  uint32_t game = 0;   // game seed
+  uint32_t frame = 0;  // frame index in that game
+  uint32_t x = 0, y = 0;  // centre, working px
+};
+
+struct PatchSet {
+  std::vector<float> pixels;     // size()*900, row-major patches back to back, gray in [0,1]
+  std::vector<uint32_t> labels;  // CnnClass per patch
+  std::vector<PatchOrigin> origins;
+  size_t size() const { return labels.size(); }
+  const float* patch(size_t i) const { return pixels.data() + i * kCnnPatchPixels; }
+  void add(const float* patch, uint32_t label, PatchOrigin origin = {});
+  std::array<size_t, kCnnClasses> classCounts() const;
+  // Deterministic split: `testFraction` of each class (shuffled by `seed`) goes to the test set.
+  void split(double testFraction, uint64_t seed, PatchSet& train, PatchSet& test) const;
+};
+
+// Patch file, version 1 (little-endian): char magic[4] "SPAT", u32 version, u32 patch side (30),
+// u32 classes (4), u32 count, then per patch: u32 label, u32 game, u32 frame, u32 x, u32 y,
+// f32 pixels[900]; then u32 checksum (FNV-1a 32 of every byte before it).
+core::Status savePatchSet(const std::string& path, const PatchSet& set);
+core::Result<PatchSet> loadPatchSet(const std::string& path);
+
+struct CnnTrainOptions {
+  int epochs = 400;       // thesis
+  int batch = 50;         // thesis
+  float alpha = 1.0f;     // thesis learning rate
+  uint64_t seed = 1;      // initialisation and per-epoch permutations
+  int threads = 2;        // a batch is split over this many threads; results depend on it, not on timing
+};
+
+struct EpochReport {
+  int epoch = 0;              // 1-based
+  double loss = 0;            // mean over the epoch's batches of L = 1/2 sum e^2 / m
+  double smoothedLoss = 0;    // DeepLearnToolbox rL: 0.99 rL + 0.01 L per batch
+  double seconds = 0;         // wall time of the epoch
+};
+
+// Trains from `init` (use CnnWeights::randomInit). Each epoch draws a permutation of the training
+// set and runs floor(m / batch) full batches (the remainder, different each epoch, is skipped:
+// DeepLearnToolbox errors instead). `onEpoch` may return false to stop early.
+core::Result<CnnWeights> trainCnn(const PatchSet& train, const CnnWeights& init, const CnnTrainOptions& options,
+                                  const std::function<bool(const EpochReport&)>& onEpoch = {});
+
+// Mean loss 1/2 sum e^2 over the set (one-hot targets).
+double cnnLoss(const CnnWeights& w, const PatchSet& set);
+
+struct CnnEvaluation {
+  std::array<std::array<uint32_t, kCnnClasses>, kCnnClasses> confusion{};  // [true][predicted]
+  size_t correct = 0, total = 0;
+  double accuracy() const { return total ? static_cast<double>(correct) / static_cast<double>(total) : 0.0; }
+  std::string table() const;  // printable confusion matrix
+};
+CnnEvaluation evaluateCnn(const CnnWeights& w, const PatchSet& set);
+
+}  // namespace saccade::vision
