@@ -24,6 +24,9 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/games/CMakeLists.txt)
 endif()
 
 if(NOT SACCADE_GAMES_ONLY)
+  # CPU tests of vision code that needs no Vulkan device (CNN weights, reference, trainer).
+  saccade_add_test_suite(saccade_tests_vision cpu vision/CnnTest.cpp)
+  target_link_libraries(saccade_tests_vision PRIVATE saccade_vision)
   add_subdirectory(gpu)
   add_subdirectory(cli)
 endif()

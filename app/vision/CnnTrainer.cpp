@@ -162,6 +162,12 @@ constexpr size_t kPatchRecord = 5 * 4 + kCnnPatchPixels * 4;
 
 }  // namespace
 
+float cnnGradient(const CnnWeights& w, const float* patch, uint32_t label, std::vector<float>& grad) {
+  grad.resize(CnnLayout::kCount);
+  auto A = std::make_unique<Activations>();
+  return backward(w, patch, label, *A, grad);
+}
+
 void PatchSet::add(const float* p, uint32_t label, PatchOrigin origin) {
   pixels.insert(pixels.end(), p, p + kCnnPatchPixels);
   labels.push_back(label);

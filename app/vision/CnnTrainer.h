@@ -61,6 +61,10 @@ struct EpochReport {
 core::Result<CnnWeights> trainCnn(const PatchSet& train, const CnnWeights& init, const CnnTrainOptions& options,
                                   const std::function<bool(const EpochReport&)>& onEpoch = {});
 
+// Gradient of one sample's loss 1/2 sum e^2 (added to `grad`, flat layout, size 858); returns the
+// loss. Exposed for the finite-difference test.
+float cnnGradient(const CnnWeights& w, const float* patch, uint32_t label, std::vector<float>& grad);
+
 // Mean loss 1/2 sum e^2 over the set (one-hot targets).
 double cnnLoss(const CnnWeights& w, const PatchSet& set);
 

@@ -1,0 +1,118 @@
+// Tests of the CNN kernels (cnn_patches, cnn_forward) against the CPU reference (ref/CnnRef.h) on
+// random weights, random gray images and sample points, image borders included; validation on.
+#include <doctest/doctest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/Rng.h"
+#include "gpu/ComputeBatch.h"
+#include "vision/CnnStage.h"
+#include "vision/ref/CnnRef.h"
+#include "GpuTestContext.h"
+
+using namespace saccade;
+using namespace saccade::vision;
+using saccade::test::gpuContext;
+using saccade::test::ValidationGuard;
+
+namespace {
+
+CnnWeights randomWeights(uint64_t seed) {
+  core::Rng rng(seed);
+  CnnWeights w = CnnWeights::randomInit(rng);
+  for (int i = 0; i < kCnnMaps1; ++i) w.params[static_cast<size_t>(CnnLayout::kB1 + i)] = static_cast<float>(rng.uniform(-1, 1));
+  for (int i = 0; i < 4; ++i) w.params[static_cast<size_t>(CnnLayout::kB2 + i)] = static_cast<float>(rng.uniform(-1, 1));
+  for (int i = 0; i < 4; ++i) w.params[static_cast<size_t>(CnnLayout::kBf + i)] = static_cast<float>(rng.uniform(-1, 1));
+  return w;
+}
+
+struct Case {
+  int W, H;
+  size_t samples;
+  uint32_t workgroup;
+};
+
+void checkAgainstReference(const Case& c, uint64_t seed) {
+  ValidationGuard guard;
+  const CnnWeights w = randomWeights(seed);
+  core::Rng rng(seed + 1);
+  std::vector<float> gray(static_cast<size_t>(c.W) * static_cast<size_t>(c.H));
+  for (auto& v : gray) v = static_cast<float>(rng.uniform());
+  std::vector<CnnSample> samples;
+  // Corners and edges first, one point outside the image (clamped), then random points.
+  samples.push_back({0, 0});
+  samples.push_back({static_cast<uint32_t>(c.W - 1), static_cast<uint32_t>(c.H - 1)});
+  samples.push_back({static_cast<uint32_t>(c.W - 1), 0});
+  samples.push_back({3, static_cast<uint32_t>(c.H - 2)});
+  samples.push_back({static_cast<uint32_t>(c.W + 40), 5});
+  while (samples.size() < c.samples)
+    samples.push_back({static_cast<uint32_t>(rng.uniformInt(0, c.W - 1)), static_cast<uint32_t>(rng.uniformInt(0, c.H - 1))});
+
+  auto grayBuf = gpu::Buffer::create(gpuContext(), gray.size() * 4, gpu::MemoryKind::Device);
+  REQUIRE(grayBuf.ok());
+  REQUIRE(gpu::uploadSpan(gpuContext(), *grayBuf, std::span<const float>(gray)).ok());
+  auto stage = CnnStage::create(gpuContext(), w, static_cast<uint32_t>(c.samples), c.workgroup);
+  REQUIRE(stage.ok());
+  auto batch = gpu::ComputeBatch::create(gpuContext());
+  REQUIRE(batch.ok());
+  REQUIRE(batch->begin().ok());
+  REQUIRE(stage->record(*batch, *grayBuf, c.W, c.H, samples).ok());
+  REQUIRE(batch->submitAndWait().ok());
+  REQUIRE(stage->count() == samples.size());
+
+  std::vector<float> patches;
+  REQUIRE(stage->readPatches(patches).ok());
+  float patchErr = 0, scoreErr = 0;
+  size_t classMismatch = 0;
+  float p[kCnnPatchPixels];
+  for (size_t i = 0; i < samples.size(); ++i) {
+    ref::extractPatch(gray.data(), c.W, c.H, samples[i], p);
+    for (int k = 0; k < kCnnPatchPixels; ++k)
+      patchErr = std::max(patchErr, std::abs(p[k] - patches[i * kCnnPatchPixels + static_cast<size_t>(k)]));
+    const auto o = ref::cnnForward(w, p);
+    for (size_t j = 0; j < 4; ++j) scoreErr = std::max(scoreErr, std::abs(o[j] - stage->scores()[i * 4 + j]));
+    // Classes agree unless two scores are within rounding of each other.
+    const uint32_t cls = ref::argmaxClass(o.data());
+    if (cls != stage->classes()[i] && std::abs(o[cls] - o[stage->classes()[i]]) > 1e-5f) ++classMismatch;
+  }
+  MESSAGE(c.W << "x" << c.H << ", " << c.samples << " samples, local " << c.workgroup << ": patch err " << patchErr
+              << ", score err " << scoreErr << ", GPU " << batch->totalMs() << " ms");
+  CHECK(patchErr == 0.0f);
+  CHECK(scoreErr <= 1e-5f);
+  CHECK(classMismatch == 0);
+}
+
+}  // namespace
+
+TEST_SUITE("gpu") {
+
+TEST_CASE("cnn kernels match the CPU forward pass within 1e-5 (random weights, borders included)") {
+  checkAgainstReference({97, 41, 64, 64}, 21);
+  checkAgainstReference({1024, 256, 300, 64}, 22);
+  checkAgainstReference({35, 31, 20, 32}, 23);   // workgroup size is a specialization constant
+  checkAgainstReference({20, 12, 9, 128}, 24);   // image smaller than a patch
+}
+
+TEST_CASE("cnn stage: zero samples, too many samples, bad arguments") {
+  ValidationGuard guard;
+  core::Rng rng(5);
+  const CnnWeights w = CnnWeights::randomInit(rng);
+  auto stage = CnnStage::create(gpuContext(), w, 4);
+  REQUIRE(stage.ok());
+  auto grayBuf = gpu::Buffer::create(gpuContext(), 64 * 64 * 4, gpu::MemoryKind::Device);
+  REQUIRE(grayBuf.ok());
+  auto batch = gpu::ComputeBatch::create(gpuContext());
+  REQUIRE(batch.ok());
+  REQUIRE(batch->begin().ok());
+  REQUIRE(stage->record(*batch, *grayBuf, 64, 64, std::span<const CnnSample>()).ok());
+  std::vector<CnnSample> five(5);
+  CHECK_FALSE(stage->record(*batch, *grayBuf, 64, 64, five).ok());
+  CHECK_FALSE(stage->record(*batch, *grayBuf, 128, 64, std::span<const CnnSample>(five).first(2)).ok());
+  REQUIRE(batch->submitAndWait().ok());
+  CHECK(stage->count() == 0);
+  CHECK(stage->scores().empty());
+  CHECK_FALSE(CnnStage::create(gpuContext(), w, 0).ok());
+}
+
+}  // TEST_SUITE

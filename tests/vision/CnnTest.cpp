@@ -1,0 +1,215 @@
+// CPU tests of the CNN stage: weights file (round trip, every corruption gives one clear error),
+// the fast dense classifier against the per-patch reference, the backward pass against finite
+// differences, and the trainer lowering the loss on a small separable synthetic set.
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <fstream>
+
+#include "core/Rng.h"
+#include "vision/CnnTrainer.h"
+#include "vision/CnnWeights.h"
+#include "vision/ref/CnnRef.h"
+
+using namespace saccade;
+using namespace saccade::vision;
+
+namespace {
+
+CnnWeights randomWeights(uint64_t seed, float biasRange = 0.5f) {
+  core::Rng rng(seed);
+  CnnWeights w = CnnWeights::randomInit(rng);
+  // Non-zero biases too, so the test exercises them.
+  for (int i : {CnnLayout::kB1, CnnLayout::kB2, CnnLayout::kBf})
+    for (int k = 0; k < (i == CnnLayout::kB1 ? kCnnMaps1 : 4); ++k)
+      w.params[static_cast<size_t>(i + k)] = static_cast<float>(rng.uniform(-biasRange, biasRange));
+  return w;
+}
+
+cv::Mat randomGray(int w, int h, uint64_t seed) {
+  cv::Mat g(h, w, CV_32FC1);
+  core::Rng rng(seed);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) g.at<float>(y, x) = static_cast<float>(rng.uniform());
+  return g;
+}
+
+std::string tempPath(const char* name) { return std::string(SACCADE_BINARY_DIR) + "/tests/" + name; }
+
+void writeBytes(const std::string& path, const std::string& bytes) {
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+}
+
+// Two classes that a conv net separates easily: horizontal vs vertical stripes with random phase
+// and contrast, plus noise.
+PatchSet stripes(size_t perClass, uint64_t seed) {
+  PatchSet set;
+  core::Rng rng(seed);
+  float p[kCnnPatchPixels];
+  for (size_t i = 0; i < 2 * perClass; ++i) {
+    const uint32_t cls = static_cast<uint32_t>(i % 2);
+    const double phase = rng.uniform(0, 6.283), contrast = rng.uniform(0.2, 0.5);
+    for (int y = 0; y < kCnnPatch; ++y)
+      for (int x = 0; x < kCnnPatch; ++x) {
+        const double t = (cls == 0 ? y : x) * 0.9 + phase;
+        p[y * kCnnPatch + x] = static_cast<float>(0.5 + contrast * std::sin(t) + rng.uniform(-0.1, 0.1));
+      }
+    set.add(p, cls == 0 ? 0u : 3u);
+  }
+  return set;
+}
+
+}  // namespace
+
+TEST_SUITE("cnn") {
+
+TEST_CASE("weights file round trip keeps every parameter") {
+  const CnnWeights w = randomWeights(3);
+  const std::string path = tempPath("cnn_roundtrip.bin");
+  REQUIRE(saveCnnWeights(path, w).ok());
+  auto r = loadCnnWeights(path);
+  REQUIRE(r.ok());
+  CHECK(r->params == w.params);
+  CHECK(serializeCnnWeights(w).size() == 4 + 4 + 32 + 8 + 858 * 4 + 4);
+}
+
+TEST_CASE("corrupt, truncated and mismatched weights files give one clear error") {
+  const std::string good = serializeCnnWeights(randomWeights(4));
+  auto err = [](const std::string& bytes) {
+    auto r = parseCnnWeights(bytes, "w.bin");
+    REQUIRE_FALSE(r.ok());
+    CHECK(r.error().code == core::ErrorCode::BadInput);
+    CHECK(r.error().message.find('\n') == std::string::npos);
+    CHECK(r.error().message.rfind("w.bin: ", 0) == 0);
+    return r.error().message;
+  };
+  CHECK(err("").find("truncated") != std::string::npos);
+  CHECK(err(good.substr(0, 100)).find("truncated") != std::string::npos);
+  CHECK(err(good + "x").find("trailing") != std::string::npos);
+  std::string magic = good;
+  magic[0] = 'X';
+  CHECK(err(magic).find("magic") != std::string::npos);
+  std::string version = good;
+  version[4] = 7;
+  CHECK(err(version).find("version 7") != std::string::npos);
+  std::string shape = good;
+  shape[8 + 4] = 6;  // conv1 maps 6
+  CHECK(err(shape).find("shape mismatch") != std::string::npos);
+  std::string flipped = good;
+  flipped[500] = static_cast<char>(flipped[500] ^ 0x10);
+  CHECK(err(flipped).find("checksum") != std::string::npos);
+  auto missing = loadCnnWeights("/nonexistent/cnn.bin");
+  REQUIRE_FALSE(missing.ok());
+  CHECK(missing.error().message == "/nonexistent/cnn.bin: cannot open CNN weights file");
+}
+
+TEST_CASE("patch extraction replicates the image edge") {
+  cv::Mat g(8, 10, CV_32FC1);
+  for (int y = 0; y < 8; ++y)
+    for (int x = 0; x < 10; ++x) g.at<float>(y, x) = static_cast<float>(y * 10 + x);
+  float p[kCnnPatchPixels];
+  ref::extractPatch(g, {2, 3}, p);
+  CHECK(p[0] == 0.0f);                              // (-13, -12) -> (0, 0)
+  CHECK(p[15 * 30 + 15] == 32.0f);                  // the centre
+  CHECK(p[29 * 30 + 29] == 79.0f);                  // (16, 17) -> (9, 7)
+  ref::extractPatch(g, {100, 100}, p);              // centre clamped to (9, 7)
+  CHECK(p[15 * 30 + 15] == 79.0f);
+  CHECK(p[0] == 0.0f);
+}
+
+TEST_CASE("dense classifyPoints matches the per-patch forward pass, borders included") {
+  const CnnWeights w = randomWeights(5);
+  const cv::Mat g = randomGray(120, 64, 6);
+  core::Rng rng(7);
+  std::vector<CnnSample> samples;
+  for (int i = 0; i < 300; ++i)
+    samples.push_back({static_cast<uint32_t>(rng.uniformInt(0, 119)), static_cast<uint32_t>(rng.uniformInt(0, 63))});
+  samples.push_back({0, 0});
+  samples.push_back({119, 63});
+  samples.push_back({500, 2});  // outside: clamped
+  const auto r = ref::classifyPoints(w, g, samples);
+  float maxErr = 0;
+  size_t classMismatch = 0;
+  float p[kCnnPatchPixels];
+  for (size_t i = 0; i < samples.size(); ++i) {
+    ref::extractPatch(g, samples[i], p);
+    const auto o = ref::cnnForward(w, p);
+    for (size_t j = 0; j < 4; ++j) maxErr = std::max(maxErr, std::abs(o[j] - r.scores[i * 4 + j]));
+    classMismatch += ref::argmaxClass(o.data()) != r.classes[i] ? 1u : 0u;
+  }
+  MESSAGE("max |dense - per-patch| = " << maxErr);
+  CHECK(maxErr < 1e-5f);
+  CHECK(classMismatch == 0);
+}
+
+TEST_CASE("backward pass matches finite differences") {
+  const CnnWeights w = randomWeights(8, 0.3f);
+  const cv::Mat g = randomGray(30, 30, 9);
+  std::vector<float> grad(CnnLayout::kCount, 0.0f);
+  cnnGradient(w, g.ptr<float>(0), 2, grad);
+  auto lossAt = [&](const CnnWeights& ww) {
+    const auto o = ref::cnnForward(ww, g.ptr<float>(0));
+    double L = 0;
+    for (uint32_t j = 0; j < 4; ++j) L += 0.5 * std::pow(o[j] - (j == 2 ? 1.0 : 0.0), 2);
+    return L;
+  };
+  int checked = 0;
+  double worst = 0;
+  for (int i = 0; i < CnnLayout::kCount; i += 7) {
+    CnnWeights a = w, b = w;
+    const float h = 1e-2f;
+    a.params[static_cast<size_t>(i)] += h;
+    b.params[static_cast<size_t>(i)] -= h;
+    const double fd = (lossAt(a) - lossAt(b)) / (2.0 * h);
+    const double an = grad[static_cast<size_t>(i)];
+    const double err = std::abs(fd - an) / std::max(1e-4, std::abs(fd) + std::abs(an));
+    if (std::abs(fd) > 1e-5) worst = std::max(worst, err), ++checked;
+  }
+  MESSAGE("checked " << checked << " parameters, worst relative error " << worst);
+  CHECK(checked > 50);
+  CHECK(worst < 0.05);
+}
+
+TEST_CASE("the trainer lowers the loss on a separable synthetic set, deterministically") {
+  const PatchSet train = stripes(100, 10), test = stripes(50, 11);
+  core::Rng rng(12);
+  const CnnWeights init = CnnWeights::randomInit(rng);
+  CnnTrainOptions o;
+  o.epochs = 30;
+  o.batch = 10;
+  o.seed = 13;
+  const double before = cnnLoss(init, train);
+  std::vector<double> losses;
+  auto r = trainCnn(train, init, o, [&](const EpochReport& e) { losses.push_back(e.loss); return true; });
+  REQUIRE(r.ok());
+  const double after = cnnLoss(r.value(), train);
+  MESSAGE("loss " << before << " -> " << after << ", test accuracy " << evaluateCnn(r.value(), test).accuracy());
+  CHECK(losses.size() == 30);
+  CHECK(after < 0.5 * before);
+  CHECK(evaluateCnn(r.value(), test).accuracy() > 0.95);
+  auto again = trainCnn(train, init, o);
+  REQUIRE(again.ok());
+  CHECK(again->params == r->params);
+}
+
+TEST_CASE("patch file round trip and corruption") {
+  PatchSet set = stripes(3, 14);
+  set.origins[1] = {7, 8, 9, 10};
+  const std::string path = tempPath("patches_roundtrip.bin");
+  REQUIRE(savePatchSet(path, set).ok());
+  auto r = loadPatchSet(path);
+  REQUIRE(r.ok());
+  CHECK(r->pixels == set.pixels);
+  CHECK(r->labels == set.labels);
+  CHECK(r->origins[1].frame == 8);
+  std::ifstream in(path, std::ios::binary);
+  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  bytes[100] = static_cast<char>(bytes[100] ^ 1);
+  writeBytes(path, bytes);
+  auto bad = loadPatchSet(path);
+  REQUIRE_FALSE(bad.ok());
+  CHECK(bad.error().message.find("checksum") != std::string::npos);
+}
+
+}  // TEST_SUITE
