@@ -38,6 +38,8 @@ int main(int argc, char** argv) {
   addGpuInfoCommand(app, commands);
   addFoveateCommand(app, commands);
   addDemoCommand(app, commands);
+  addCnnBenchCommand(app, commands);
+  addTrainCnnCommand(app, commands);
 
   try {
     app.parse(argc, argv);

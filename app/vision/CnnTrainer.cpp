@@ -329,6 +329,7 @@ core::Result<CnnWeights> trainCnn(const PatchSet& train, const CnnWeights& init,
     rep.epoch = epoch;
     rep.loss = lossSum / static_cast<double>(batches);
     rep.smoothedLoss = rL;
+    rep.weights = &w;
     rep.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     for (float p : w.params)
       if (!std::isfinite(p)) return core::makeError(core::ErrorCode::Runtime, "train-cnn: parameters diverged (non-finite)");

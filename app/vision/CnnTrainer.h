@@ -53,6 +53,7 @@ struct EpochReport {
   double loss = 0;            // mean over the epoch's batches of L = 1/2 sum e^2 / m
   double smoothedLoss = 0;    // DeepLearnToolbox rL: 0.99 rL + 0.01 L per batch
   double seconds = 0;         // wall time of the epoch
+  const CnnWeights* weights = nullptr;  // the weights after this epoch (valid during the callback)
 };
 
 // Trains from `init` (use CnnWeights::randomInit). Each epoch draws a permutation of the training
