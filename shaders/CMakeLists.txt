@@ -10,4 +10,6 @@ saccade_add_shader_library(saccade_shaders ${CMAKE_CURRENT_SOURCE_DIR}
   hough_vote
   hough_peaks
   salient_max
-  salient_peaks)
+  salient_peaks
+  cnn_patches
+  cnn_forward)

@@ -39,6 +39,8 @@ int main(int argc, char** argv) {
   addFoveateCommand(app, commands);
   addDemoCommand(app, commands);
   addEvalCommand(app, commands);
+  addCnnBenchCommand(app, commands);
+  addTrainCnnCommand(app, commands);
 
   try {
     app.parse(argc, argv);
