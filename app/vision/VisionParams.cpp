@@ -3,6 +3,8 @@
 
 #include <cmath>
 
+#include "vision/AimParams.h"
+
 namespace saccade::vision {
 
 using core::ParamApply;
@@ -16,6 +18,7 @@ core::Status declareVisionParams(core::ParamRegistry& r) {
   SACCADE_TRY(r.declareFloat("fovea.monitor_diagonal_in", 23.0, 5.0, 100.0, "in", "Monitor diagonal."));
   SACCADE_TRY(r.declareInt("fovea.monitor_width_px", 1920, 320, 16384, "px", "Monitor horizontal resolution."));
   SACCADE_TRY(r.declareInt("fovea.monitor_height_px", 1080, 200, 16384, "px", "Monitor vertical resolution."));
+  SACCADE_TRY(declareAimParams(r));
   SACCADE_TRY(r.declareFloat("edges.sobel_threshold", 0.25, 0.0, 8.0, "", "Sobel magnitude (gray in [0,1]) above which a pixel is an edge."));
   return {};
 }

@@ -1,0 +1,216 @@
+// Implementation of the AIM CPU reference (AimRef.h).
+#include "vision/ref/AimRef.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+
+#include <opencv2/core/utility.hpp>
+#include <opencv2/imgproc.hpp>
+
+namespace saccade::vision::ref {
+
+namespace {
+
+using RowMatrix = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+double msSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+void minMax(const cv::Mat& m, float& lo, float& hi) {
+  double a = 0, b = 0;
+  cv::minMaxLoc(m, &a, &b);
+  lo = static_cast<float>(a);
+  hi = static_cast<float>(b);
+}
+
+}  // namespace
+
+std::vector<std::vector<AreaTap>> areaTaps(int nSrc, int nDst) {
+  std::vector<std::vector<AreaTap>> taps(static_cast<size_t>(nDst));
+  const float s = static_cast<float>(nSrc) / static_cast<float>(nDst);
+  for (int d = 0; d < nDst; ++d) {
+    const float x0 = static_cast<float>(d) * s, x1 = static_cast<float>(d + 1) * s;
+    const int i0 = static_cast<int>(std::floor(x0));
+    const int i1 = std::min(nSrc, static_cast<int>(std::ceil(x1)));
+    for (int i = i0; i < i1; ++i) {
+      const float ov = std::min(x1, static_cast<float>(i + 1)) - std::max(x0, static_cast<float>(i));
+      if (ov > 0.0f) taps[static_cast<size_t>(d)].push_back({i, ov / s});
+    }
+  }
+  return taps;
+}
+
+std::vector<float> gaussianTaps(float sigma, int radius) {
+  std::vector<float> w(static_cast<size_t>(2 * radius + 1));
+  float sum = 0.0f;
+  for (int i = -radius; i <= radius; ++i) {
+    const float v = std::exp(-static_cast<float>(i * i) / (2.0f * sigma * sigma));
+    w[static_cast<size_t>(i + radius)] = v;
+    sum += v;
+  }
+  for (auto& v : w) v /= sum;
+  return w;
+}
+
+AimRef::AimRef(const AimBasis& basis, int width, int height, float scale)
+    : m_geometry(aimGeometry(width, height, scale, basis.patch)), m_features(basis.features) {
+  m_basis = Eigen::Map<const RowMatrix>(basis.rows.data(), basis.features, basis.dims());
+  m_tapsX = areaTaps(m_geometry.W, m_geometry.w);
+  m_tapsY = areaTaps(m_geometry.H, m_geometry.h);
+}
+
+const AimRefResult& AimRef::run(const cv::Mat& rgba, const AimSettings& s) {
+  CV_Assert(rgba.type() == CV_32FC4 && rgba.cols == m_geometry.W && rgba.rows == m_geometry.H);
+  CV_Assert(m_geometry.ok());
+  const AimGeometry& g = m_geometry;
+  const int K = m_features, p = g.p, N = g.validCount();
+  AimRefResult& r = m_result;
+  r.geometry = g;
+
+  // 1. Area downscale to w x h, planar RGB (identity when scale = 1).
+  auto t0 = std::chrono::steady_clock::now();
+  r.planes.resize(3);
+  for (auto& pl : r.planes) pl.create(g.h, g.w, CV_32FC1);
+  if (g.w == g.W && g.h == g.H) {
+    cv::Mat parts[4];
+    cv::split(rgba, parts);
+    for (int c = 0; c < 3; ++c) parts[c].copyTo(r.planes[static_cast<size_t>(c)]);
+  } else {
+    cv::parallel_for_(cv::Range(0, g.h), [&](const cv::Range& range) {
+      for (int y = range.start; y < range.end; ++y) {
+        const auto& ty = m_tapsY[static_cast<size_t>(y)];
+        for (int x = 0; x < g.w; ++x) {
+          const auto& tx = m_tapsX[static_cast<size_t>(x)];
+          float acc[3] = {0, 0, 0};
+          for (const auto& a : ty) {
+            const auto* row = rgba.ptr<cv::Vec4f>(a.index);
+            for (const auto& b : tx) {
+              const float wgt = a.weight * b.weight;
+              const cv::Vec4f& px = row[b.index];
+              for (int c = 0; c < 3; ++c) acc[c] += wgt * px[c];
+            }
+          }
+          for (int c = 0; c < 3; ++c) r.planes[static_cast<size_t>(c)].at<float>(y, x) = acc[c];
+        }
+      }
+    });
+  }
+  r.times.downscaleMs = msSince(t0);
+
+  // 2. Projection: for a block of output rows, im2col (one memcpy per patch element and row) and a
+  //    K x dims by dims x cols product.
+  t0 = std::chrono::steady_clock::now();
+  r.features.resize(static_cast<size_t>(K));
+  for (auto& f : r.features) f.create(g.vh, g.vw, CV_32FC1);
+  const int dims = 3 * p * p;
+  const int rowsPerBlock = std::max(1, std::min(g.vh, 2048 / std::max(1, g.vw) + 1));
+  const int blocks = (g.vh + rowsPerBlock - 1) / rowsPerBlock;
+  cv::parallel_for_(cv::Range(0, blocks), [&](const cv::Range& range) {
+    RowMatrix patches, out;
+    for (int blk = range.start; blk < range.end; ++blk) {
+      const int y0 = blk * rowsPerBlock, y1 = std::min(g.vh, y0 + rowsPerBlock);
+      const int cols = (y1 - y0) * g.vw;
+      patches.resize(dims, cols);
+      for (int c = 0; c < 3; ++c)
+        for (int dx = 0; dx < p; ++dx)
+          for (int dy = 0; dy < p; ++dy) {
+            float* dst = patches.data() + static_cast<ptrdiff_t>(dy + p * dx + p * p * c) * cols;
+            for (int y = y0; y < y1; ++y)
+              std::memcpy(dst + (y - y0) * g.vw, r.planes[static_cast<size_t>(c)].ptr<float>(y + dy) + dx,
+                          sizeof(float) * static_cast<size_t>(g.vw));
+          }
+      out.noalias() = m_basis * patches;
+      for (int n = 0; n < K; ++n)
+        for (int y = y0; y < y1; ++y)
+          std::memcpy(r.features[static_cast<size_t>(n)].ptr<float>(y), out.data() + static_cast<ptrdiff_t>(n) * cols + (y - y0) * g.vw,
+                      sizeof(float) * static_cast<size_t>(g.vw));
+    }
+  });
+  r.times.projectMs = msSince(t0);
+
+  // 3. Min/max scaling and histograms.
+  t0 = std::chrono::steady_clock::now();
+  r.minValue.assign(static_cast<size_t>(K), 0.0f);
+  r.maxValue.assign(static_cast<size_t>(K), 0.0f);
+  for (int n = 0; n < K; ++n) minMax(r.features[static_cast<size_t>(n)], r.minValue[static_cast<size_t>(n)], r.maxValue[static_cast<size_t>(n)]);
+  const float gLo = *std::min_element(r.minValue.begin(), r.minValue.end());
+  const float gHi = *std::max_element(r.maxValue.begin(), r.maxValue.end());
+  r.histograms.assign(static_cast<size_t>(K) * kAimBins, 0u);
+  std::vector<uint8_t> bins(static_cast<size_t>(K) * static_cast<size_t>(N));
+  cv::parallel_for_(cv::Range(0, K), [&](const cv::Range& range) {
+    for (int n = range.start; n < range.end; ++n) {
+      const float lo = s.scaling == AimScaling::Global ? gLo : r.minValue[static_cast<size_t>(n)];
+      const float hi = s.scaling == AimScaling::Global ? gHi : r.maxValue[static_cast<size_t>(n)];
+      const float range1 = hi - lo;
+      uint32_t* hist = &r.histograms[static_cast<size_t>(n) * kAimBins];
+      uint8_t* b = &bins[static_cast<size_t>(n) * static_cast<size_t>(N)];
+      const cv::Mat& f = r.features[static_cast<size_t>(n)];
+      for (int y = 0; y < g.vh; ++y) {
+        const float* row = f.ptr<float>(y);
+        for (int x = 0; x < g.vw; ++x) {
+          const float v = range1 > 0.0f ? (row[x] - lo) / range1 : 0.0f;
+          const int bin = aimBin(v);
+          hist[bin]++;
+          b[y * g.vw + x] = static_cast<uint8_t>(bin);
+        }
+      }
+    }
+  });
+  r.times.histogramMs = msSince(t0);
+
+  // 4. Self-information: -ln(p + 1e-6) tabulated per feature and bin, summed over features.
+  t0 = std::chrono::steady_clock::now();
+  std::vector<float> table(static_cast<size_t>(K) * kAimBins);
+  for (size_t i = 0; i < table.size(); ++i)
+    table[i] = -std::log(static_cast<float>(r.histograms[i]) / static_cast<float>(N) + 1e-6f);
+  r.info.create(g.vh, g.vw, CV_32FC1);
+  auto* info = r.info.ptr<float>(0);
+  for (int i = 0; i < N; ++i) {
+    float acc = 0.0f;
+    for (int n = 0; n < K; ++n)
+      acc += table[static_cast<size_t>(n) * kAimBins + bins[static_cast<size_t>(n) * static_cast<size_t>(N) + static_cast<size_t>(i)]];
+    info[i] = acc;
+  }
+  r.times.infoMs = msSince(t0);
+
+  // 5. Optional separable Gaussian blur on the valid region, BORDER_REFLECT_101.
+  t0 = std::chrono::steady_clock::now();
+  if (s.blur) {
+    const float sigma = s.blurSigmaPx * static_cast<float>(g.w) / static_cast<float>(g.W);
+    const int radius = aimBlurRadius(sigma);
+    const auto taps = gaussianTaps(sigma, radius);
+    cv::Mat k(1, static_cast<int>(taps.size()), CV_32FC1, const_cast<float*>(taps.data()));
+    cv::sepFilter2D(r.info, r.smoothed, CV_32F, k, k, cv::Point(-1, -1), 0.0, cv::BORDER_REFLECT_101);
+  } else {
+    r.info.copyTo(r.smoothed);
+  }
+  r.times.blurMs = msSince(t0);
+
+  // 6. Normalize to [0,1], pad to w x h with the minimum (0), resample to W x H.
+  t0 = std::chrono::steady_clock::now();
+  float lo = 0, hi = 0;
+  minMax(r.smoothed, lo, hi);
+  r.map = cv::Mat::zeros(g.h, g.w, CV_32FC1);
+  const int ph = p / 2;
+  for (int y = 0; y < g.vh; ++y) {
+    const float* src = r.smoothed.ptr<float>(y);
+    float* dst = r.map.ptr<float>(y + ph) + ph;
+    for (int x = 0; x < g.vw; ++x) dst[x] = hi > lo ? (src[x] - lo) / (hi - lo) : 0.0f;
+  }
+  if (g.w == g.W && g.h == g.H)
+    r.working = r.map.clone();
+  else
+    cv::resize(r.map, r.working, cv::Size(g.W, g.H), 0, 0, cv::INTER_LINEAR);
+  r.times.outputMs = msSince(t0);
+  return r;
+}
+
+AimRefResult runAim(const AimBasis& basis, const cv::Mat& rgba, const AimSettings& settings) {
+  AimRef ref(basis, rgba.cols, rgba.rows, settings.scale);
+  return ref.run(rgba, settings);
+}
+
+}  // namespace saccade::vision::ref
