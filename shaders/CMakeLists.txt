@@ -5,4 +5,13 @@ saccade_add_shader_library(saccade_shaders ${CMAKE_CURRENT_SOURCE_DIR}
   foveate_downsample
   foveate_blend
   edges_gray
-  edges_sobel)
+  edges_sobel
+  aim_downscale
+  aim_project
+  aim_minmax
+  aim_histogram
+  aim_hist_sum
+  aim_info
+  aim_blur
+  aim_normalize
+  aim_resample)

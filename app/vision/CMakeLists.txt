@@ -1,6 +1,6 @@
 # app/vision: the pipeline stages (GPU) and ref/, their CPU references with OpenCV (cpu backend).
 add_library(saccade_vision STATIC VisionParams.cpp EarlyVision.cpp ImageFile.cpp ref/EarlyVisionRef.cpp
-  AimParams.cpp AimBasis.cpp AimLearn.cpp ref/AimRef.cpp)
+  AimParams.cpp AimBasis.cpp AimLearn.cpp Aim.cpp ref/AimRef.cpp)
 target_link_libraries(saccade_vision PUBLIC saccade_core saccade_gpu ${OpenCV_LIBS} Eigen3::Eigen PRIVATE saccade_warnings)
 target_include_directories(saccade_vision SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 target_compile_definitions(saccade_vision PRIVATE SACCADE_ASSET_DIR="${PROJECT_SOURCE_DIR}/assets")

@@ -1,0 +1,179 @@
+// Implementation of the AIM saliency GPU stage (Aim.h).
+#include "vision/Aim.h"
+
+#include <algorithm>
+
+namespace saccade::vision {
+
+using gpu::Buffer;
+using gpu::MemoryKind;
+
+namespace {
+constexpr uint32_t kMaxFeaturesPerInvocation = 8;
+}
+
+core::Result<AimStage> AimStage::create(const gpu::GpuContext& ctx, const AimBasis& basis, int width, int height,
+                                        const AimSettings& s) {
+  SACCADE_TRY(basis.validate());
+  AimStage st;
+  st.m_ctx = &ctx;
+  st.m_geometry = aimGeometry(width, height, s.scale, basis.patch);
+  st.m_features = basis.features;
+  const AimGeometry& g = st.m_geometry;
+  if (!g.ok())
+    return core::makeError(core::ErrorCode::BadInput,
+                           "AIM: the " + std::to_string(g.w) + "x" + std::to_string(g.h) + " AIM image (scale " +
+                               std::to_string(s.scale) + ") is smaller than the " + std::to_string(g.p) + " px patch");
+  const uint32_t K = static_cast<uint32_t>(basis.features), P = static_cast<uint32_t>(basis.patch);
+  const uint32_t blocks = (K + kMaxFeaturesPerInvocation - 1) / kMaxFeaturesPerInvocation;
+  const uint32_t KB = (K + blocks - 1) / blocks, KPAD = KB * blocks;
+  const uint32_t N = static_cast<uint32_t>(g.validCount());
+  st.m_histGroups = std::clamp<uint32_t>(gpu::groupsFor(N, 256 * 8), 1, 32);
+  st.m_minmaxGroups = std::clamp<uint32_t>(gpu::groupsFor(N, 256 * 8), 1, 32);
+
+  auto make = [&](gpu::Kernel& k, const char* name, uint32_t buffers, uint32_t pushBytes,
+                  std::vector<gpu::SpecConstant> spec) -> core::Status {
+    auto r = gpu::Kernel::create(ctx, {name, buffers, 0, pushBytes, std::move(spec)});
+    if (!r) return r.error();
+    k = std::move(r.value());
+    return {};
+  };
+  SACCADE_TRY(make(st.m_downscale, "aim_downscale", 2, 16, {}));
+  SACCADE_TRY(make(st.m_project, "aim_project", 3, 16,
+                   {gpu::specUint(0, K), gpu::specUint(1, P), gpu::specUint(2, KB), gpu::specUint(3, KPAD)}));
+  SACCADE_TRY(make(st.m_minmax, "aim_minmax", 3, 4, {}));
+  SACCADE_TRY(make(st.m_histogram, "aim_histogram", 5, 12, {gpu::specUint(0, K)}));
+  SACCADE_TRY(make(st.m_histSum, "aim_hist_sum", 3, 8, {}));
+  SACCADE_TRY(make(st.m_info, "aim_info", 3, 4, {gpu::specUint(0, K)}));
+  SACCADE_TRY(make(st.m_blur, "aim_blur", 2, 20, {}));
+  SACCADE_TRY(make(st.m_normalize, "aim_normalize", 4, 20, {}));
+  SACCADE_TRY(make(st.m_resample, "aim_resample", 2, 16, {}));
+
+  auto alloc = [&](Buffer& b, size_t bytes) -> core::Status {
+    auto r = Buffer::create(ctx, std::max<size_t>(bytes, 4), MemoryKind::Device);
+    if (!r) return r.error();
+    b = std::move(r.value());
+    return {};
+  };
+  const size_t dims = static_cast<size_t>(basis.dims());
+  SACCADE_TRY(alloc(st.m_basisT, dims * KPAD * 4));
+  SACCADE_TRY(alloc(st.m_planes, 3u * static_cast<size_t>(g.w) * static_cast<size_t>(g.h) * 4));
+  SACCADE_TRY(alloc(st.m_featuresBuf, static_cast<size_t>(K) * N * 4));
+  SACCADE_TRY(alloc(st.m_featMin, K * 4));
+  SACCADE_TRY(alloc(st.m_featMax, K * 4));
+  SACCADE_TRY(alloc(st.m_bins, static_cast<size_t>(K) * N * 4));
+  SACCADE_TRY(alloc(st.m_partial, static_cast<size_t>(K) * st.m_histGroups * 256 * 4));
+  SACCADE_TRY(alloc(st.m_hist, K * 256 * 4));
+  SACCADE_TRY(alloc(st.m_table, K * 256 * 4));
+  SACCADE_TRY(alloc(st.m_infoBuf, static_cast<size_t>(N) * 4));
+  SACCADE_TRY(alloc(st.m_blurTmp, static_cast<size_t>(N) * 4));
+  SACCADE_TRY(alloc(st.m_smoothed, static_cast<size_t>(N) * 4));
+  SACCADE_TRY(alloc(st.m_infoMin, 4));
+  SACCADE_TRY(alloc(st.m_infoMax, 4));
+  SACCADE_TRY(alloc(st.m_map, static_cast<size_t>(g.w) * static_cast<size_t>(g.h) * 4));
+  SACCADE_TRY(alloc(st.m_saliency, static_cast<size_t>(g.W) * static_cast<size_t>(g.H) * 4));
+
+  std::vector<float> basisT(dims * KPAD, 0.0f);
+  for (size_t n = 0; n < K; ++n)
+    for (size_t i = 0; i < dims; ++i) basisT[i * KPAD + n] = basis.rows[n * dims + i];
+  SACCADE_TRY(gpu::uploadSpan(ctx, st.m_basisT, std::span<const float>(basisT)));
+  return st;
+}
+
+core::Status AimStage::record(gpu::ComputeBatch& batch, const gpu::Buffer& fovea, const AimSettings& s) {
+  const AimGeometry& g = m_geometry;
+  if (aimGeometry(g.W, g.H, s.scale, g.p).w != g.w || aimGeometry(g.W, g.H, s.scale, g.p).h != g.h)
+    return core::makeError(core::ErrorCode::Runtime, "AIM: aim.scale changed; recreate the stage");
+  if (fovea.size() < static_cast<VkDeviceSize>(g.W) * static_cast<VkDeviceSize>(g.H) * 16)
+    return core::makeError(core::ErrorCode::Runtime, "AIM: the input buffer is smaller than W x H vec4");
+  const uint32_t W = static_cast<uint32_t>(g.W), H = static_cast<uint32_t>(g.H);
+  const uint32_t w = static_cast<uint32_t>(g.w), h = static_cast<uint32_t>(g.h);
+  const uint32_t vw = static_cast<uint32_t>(g.vw), vh = static_cast<uint32_t>(g.vh);
+  const uint32_t K = static_cast<uint32_t>(m_features), N = vw * vh;
+
+  batch.fill(m_featMin, 0xFFFFFFFFu);
+  batch.fill(m_featMax, 0u);
+  batch.fill(m_infoMin, 0xFFFFFFFFu);
+  batch.fill(m_infoMax, 0u);
+  struct { uint32_t W, H, w, h; } downPush{W, H, w, h};
+  batch.dispatch(m_downscale, {fovea, m_planes}, downPush, gpu::groupsFor(w, 16), gpu::groupsFor(h, 16));
+  batch.barrier();
+  struct { uint32_t w, h, vw, vh; } projPush{w, h, vw, vh};
+  const uint32_t blocks = (K + kMaxFeaturesPerInvocation - 1) / kMaxFeaturesPerInvocation;
+  batch.dispatch(m_project, {m_planes, m_basisT, m_featuresBuf}, projPush, gpu::groupsFor(vw, 8), gpu::groupsFor(vh, 8),
+                 blocks);
+  batch.barrier();
+  batch.mark("aim_project");
+
+  batch.dispatch(m_minmax, {m_featuresBuf, m_featMin, m_featMax}, N, m_minmaxGroups, K);
+  batch.barrier();
+  struct { uint32_t count, G, global; } histPush{N, m_histGroups, s.scaling == AimScaling::Global ? 1u : 0u};
+  batch.dispatch(m_histogram, {m_featuresBuf, m_featMin, m_featMax, m_bins, m_partial}, histPush, m_histGroups, K);
+  batch.barrier();
+  struct { uint32_t count, G; } sumPush{N, m_histGroups};
+  batch.dispatch(m_histSum, {m_partial, m_hist, m_table}, sumPush, K);
+  batch.barrier();
+  batch.mark("aim_histogram");
+
+  batch.dispatch(m_info, {m_bins, m_table, m_infoBuf}, N, gpu::groupsFor(N, 256));
+  batch.barrier();
+  batch.mark("aim_info");
+
+  m_lastBlur = s.blur;
+  const Buffer* smoothed = &m_infoBuf;
+  if (s.blur) {
+    const float sigma = s.blurSigmaPx * static_cast<float>(g.w) / static_cast<float>(g.W);
+    struct { uint32_t vw, vh; int32_t radius; float sigma; uint32_t horizontal; } blurPush{
+        vw, vh, aimBlurRadius(sigma), sigma, 1u};
+    batch.dispatch(m_blur, {m_infoBuf, m_blurTmp}, blurPush, gpu::groupsFor(vw, 16), gpu::groupsFor(vh, 16));
+    batch.barrier();
+    blurPush.horizontal = 0u;
+    batch.dispatch(m_blur, {m_blurTmp, m_smoothed}, blurPush, gpu::groupsFor(vw, 16), gpu::groupsFor(vh, 16));
+    batch.barrier();
+    smoothed = &m_smoothed;
+  }
+  batch.dispatch(m_minmax, {*smoothed, m_infoMin, m_infoMax}, N, m_minmaxGroups, 1);
+  batch.barrier();
+  struct { uint32_t w, h, vw, vh, border; } normPush{w, h, vw, vh, static_cast<uint32_t>(g.p / 2)};
+  batch.dispatch(m_normalize, {*smoothed, m_infoMin, m_infoMax, m_map}, normPush, gpu::groupsFor(w, 16),
+                 gpu::groupsFor(h, 16));
+  batch.barrier();
+  struct { uint32_t w, h, W, H; } resPush{w, h, W, H};
+  batch.dispatch(m_resample, {m_map, m_saliency}, resPush, gpu::groupsFor(W, 16), gpu::groupsFor(H, 16));
+  batch.barrier();
+  batch.mark("aim_output");
+  return {};
+}
+
+namespace {
+template <class T>
+core::Status readInto(const gpu::GpuContext& ctx, const Buffer& b, std::vector<T>& out, size_t count) {
+  out.resize(count);
+  return gpu::downloadSpan(ctx, b, std::span<T>(out));
+}
+size_t sz(int v) { return static_cast<size_t>(v); }
+}  // namespace
+
+core::Status AimStage::readSaliency(std::vector<float>& v) const {
+  return readInto(*m_ctx, m_saliency, v, sz(m_geometry.W) * sz(m_geometry.H));
+}
+core::Status AimStage::readMap(std::vector<float>& v) const {
+  return readInto(*m_ctx, m_map, v, sz(m_geometry.w) * sz(m_geometry.h));
+}
+core::Status AimStage::readPlanes(std::vector<float>& v) const {
+  return readInto(*m_ctx, m_planes, v, 3 * sz(m_geometry.w) * sz(m_geometry.h));
+}
+core::Status AimStage::readFeatures(std::vector<float>& v) const {
+  return readInto(*m_ctx, m_featuresBuf, v, sz(m_features) * sz(m_geometry.validCount()));
+}
+core::Status AimStage::readHistograms(std::vector<uint32_t>& v) const {
+  return readInto(*m_ctx, m_hist, v, sz(m_features) * 256);
+}
+core::Status AimStage::readInfo(std::vector<float>& v) const {
+  return readInto(*m_ctx, m_infoBuf, v, sz(m_geometry.validCount()));
+}
+core::Status AimStage::readSmoothed(std::vector<float>& v) const {
+  return readInto(*m_ctx, m_lastBlur ? m_smoothed : m_infoBuf, v, sz(m_geometry.validCount()));
+}
+
+}  // namespace saccade::vision

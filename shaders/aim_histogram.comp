@@ -1,0 +1,45 @@
+// aim_histogram: first histogram stage. Scales feature n to v = (f - lo) / (hi - lo) (lo, hi of
+// feature n, or over all features when `global` is set; v = 0 if hi == lo), bins it with
+// bin = round(v*255), stores the bin for the lookup (aim_info) and counts it in a per-workgroup
+// 256-bin histogram in shared memory (integer atomics), written out as one partial histogram.
+// Bindings: 0 features float[] (K*count), 1 minKeys uint[K], 2 maxKeys uint[K], 3 bins uint[]
+// (K*count), 4 partial uint[] (K*G*256: partial[(n*G + g)*256 + bin]).
+// Push: count, G (= groups in x), global (0 per feature, 1 global). Spec: 0 K.
+// Dispatch: G x K.
+#version 450
+#include "aim.glsl"
+
+layout(local_size_x = 256) in;
+layout(constant_id = 0) const uint K = 8u;
+layout(std430, binding = 0) readonly buffer Features { float features[]; };
+layout(std430, binding = 1) readonly buffer MinKeys { uint minKeys[]; };
+layout(std430, binding = 2) readonly buffer MaxKeys { uint maxKeys[]; };
+layout(std430, binding = 3) writeonly buffer Bins { uint bins[]; };
+layout(std430, binding = 4) writeonly buffer Partial { uint partial[]; };
+layout(push_constant) uniform Push { uint count, G, global; } pc;
+
+shared uint sHist[256];
+
+void main() {
+  uint t = gl_LocalInvocationID.x, g = gl_WorkGroupID.x, n = gl_WorkGroupID.y;
+  sHist[t] = 0u;
+  uint loKey = minKeys[n], hiKey = maxKeys[n];
+  if (pc.global != 0u) {
+    for (uint m = 0u; m < K; ++m) {
+      loKey = min(loKey, minKeys[m]);
+      hiKey = max(hiKey, maxKeys[m]);
+    }
+  }
+  float lo = keyFloat(loKey), hi = keyFloat(hiKey);
+  float range = hi - lo;
+  barrier();
+  uint base = n * pc.count;
+  for (uint i = g * 256u + t; i < pc.count; i += pc.G * 256u) {
+    float v = range > 0.0 ? (features[base + i] - lo) / range : 0.0;
+    uint bin = aimBin(v);
+    bins[base + i] = bin;
+    atomicAdd(sHist[bin], 1u);
+  }
+  barrier();
+  partial[(n * pc.G + g) * 256u + t] = sHist[t];
+}
