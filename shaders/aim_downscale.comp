@@ -1,6 +1,6 @@
 // aim_downscale: the foveated working image (W x H, RGBA float) -> the AIM image (w x h) as three
 // float planes R, G, B, by area averaging (destination pixel d covers source [d*s, (d+1)*s),
-// s = W/w; weight = overlap / s per axis). Identity when w = W, h = H. First AIM step.
+// s = W/w; weight = overlap / s per axis, overlaps exact in integers). Identity when w = W, h = H.
 // Bindings: 0 src vec4[] (W*H), 1 planes float[] (3*w*h, plane c at c*w*h).
 // Push: W, H, w, h. Dispatch: ceil(w/16) x ceil(h/16).
 #version 450
@@ -13,18 +13,20 @@ layout(push_constant) uniform Push { uint W, H, w, h; } pc;
 void main() {
   uvec2 d = gl_GlobalInvocationID.xy;
   if (d.x >= pc.w || d.y >= pc.h) return;
-  float sx = float(pc.W) / float(pc.w), sy = float(pc.H) / float(pc.h);
-  float x0 = float(d.x) * sx, x1 = float(d.x + 1u) * sx;
-  float y0 = float(d.y) * sy, y1 = float(d.y + 1u) * sy;
-  int ix0 = int(floor(x0)), ix1 = min(int(pc.W), int(ceil(x1)));
-  int iy0 = int(floor(y0)), iy1 = min(int(pc.H), int(ceil(y1)));
+  // Exact integer overlaps in units of 1/w (x) and 1/h (y) source px, as ref::areaTaps.
+  int ax0 = int(d.x * pc.W), ax1 = int((d.x + 1u) * pc.W);
+  int ay0 = int(d.y * pc.H), ay1 = int((d.y + 1u) * pc.H);
+  int w = int(pc.w), h = int(pc.h);
+  int ix1 = min(int(pc.W), (ax1 + w - 1) / w), iy1 = min(int(pc.H), (ay1 + h - 1) / h);
   vec3 acc = vec3(0.0);
-  for (int iy = iy0; iy < iy1; ++iy) {
-    float wy = (min(y1, float(iy + 1)) - max(y0, float(iy))) / sy;
-    if (wy <= 0.0) continue;
-    for (int ix = ix0; ix < ix1; ++ix) {
-      float wx = (min(x1, float(ix + 1)) - max(x0, float(ix))) / sx;
-      if (wx <= 0.0) continue;
+  for (int iy = ay0 / h; iy < iy1; ++iy) {
+    int oy = min(ay1, (iy + 1) * h) - max(ay0, iy * h);
+    if (oy <= 0) continue;
+    float wy = float(oy) / float(pc.H);
+    for (int ix = ax0 / w; ix < ix1; ++ix) {
+      int ox = min(ax1, (ix + 1) * w) - max(ax0, ix * w);
+      if (ox <= 0) continue;
+      float wx = float(ox) / float(pc.W);
       acc += (wy * wx) * src[uint(iy) * pc.W + uint(ix)].rgb;
     }
   }

@@ -24,6 +24,7 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/games/CMakeLists.txt)
 endif()
 
 if(NOT SACCADE_GAMES_ONLY)
+  add_subdirectory(vision)
   add_subdirectory(gpu)
   add_subdirectory(cli)
 endif()

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <iterator>
 
+#include "core/Rng.h"
 #include "vision/AimParams.h"
 
 #ifndef SACCADE_ASSET_DIR
@@ -136,6 +137,20 @@ core::Status saveAimBasis(const std::string& path, const AimBasis& b) {
   }
   if (std::rename(tmp.c_str(), path.c_str()) != 0) return bad(path, "cannot write AIM basis file");
   return {};
+}
+
+AimBasis randomAimBasis(int features, int patch, uint64_t seed) {
+  AimBasis b;
+  b.features = features;
+  b.patch = patch;
+  b.rows.resize(static_cast<size_t>(features) * static_cast<size_t>(b.dims()));
+  core::Rng rng(seed);
+  const double sd = 1.0 / std::sqrt(static_cast<double>(b.dims()));
+  for (int n = 0; n < features; ++n)
+    for (int i = 0; i < b.dims(); ++i)
+      b.rows[static_cast<size_t>(n) * static_cast<size_t>(b.dims()) + static_cast<size_t>(i)] =
+          n == 0 ? static_cast<float>(1.0 / b.dims()) : static_cast<float>(rng.normal(0.0, sd));
+  return b;
 }
 
 std::string defaultAimBasisPath() { return std::string(SACCADE_ASSET_DIR) + "/rooftop/aim_basis.bin"; }

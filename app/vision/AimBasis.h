@@ -51,3 +51,9 @@ std::vector<uint8_t> serializeAimBasis(const AimBasis& basis);
 std::string defaultAimBasisPath();
 
 }  // namespace saccade::vision
+
+namespace saccade::vision {
+// A synthetic basis for tests and benchmarks of shapes without a learned file: row 0 a luminance
+// low-pass (DC), the others N(0, 1/dims) weights from core::Rng(seed).
+AimBasis randomAimBasis(int features, int patch, uint64_t seed);
+}  // namespace saccade::vision

@@ -29,15 +29,14 @@ void minMax(const cv::Mat& m, float& lo, float& hi) {
 }  // namespace
 
 std::vector<std::vector<AreaTap>> areaTaps(int nSrc, int nDst) {
+  // Exact integer overlaps in units of 1/nDst source px: d covers [d*nSrc, (d+1)*nSrc), source
+  // pixel i covers [i*nDst, (i+1)*nDst); weight = overlap / nSrc.
   std::vector<std::vector<AreaTap>> taps(static_cast<size_t>(nDst));
-  const float s = static_cast<float>(nSrc) / static_cast<float>(nDst);
   for (int d = 0; d < nDst; ++d) {
-    const float x0 = static_cast<float>(d) * s, x1 = static_cast<float>(d + 1) * s;
-    const int i0 = static_cast<int>(std::floor(x0));
-    const int i1 = std::min(nSrc, static_cast<int>(std::ceil(x1)));
-    for (int i = i0; i < i1; ++i) {
-      const float ov = std::min(x1, static_cast<float>(i + 1)) - std::max(x0, static_cast<float>(i));
-      if (ov > 0.0f) taps[static_cast<size_t>(d)].push_back({i, ov / s});
+    const int a0 = d * nSrc, a1 = (d + 1) * nSrc;
+    for (int i = a0 / nDst; i < std::min(nSrc, (a1 + nDst - 1) / nDst); ++i) {
+      const int ov = std::min(a1, (i + 1) * nDst) - std::max(a0, i * nDst);
+      if (ov > 0) taps[static_cast<size_t>(d)].push_back({i, static_cast<float>(ov) / static_cast<float>(nSrc)});
     }
   }
   return taps;

@@ -36,7 +36,8 @@ struct AimRefResult {
 };
 
 // Area-average resampling weights along one axis (n_src -> n_dst), as aim_downscale.comp computes
-// them: destination pixel d covers [d*s, (d+1)*s), s = n_src/n_dst; weight = overlap / s.
+// them: destination pixel d covers [d*s, (d+1)*s), s = n_src/n_dst; weight = overlap / s, with
+// the overlaps computed exactly in integers (units of 1/n_dst source px).
 struct AreaTap { int index; float weight; };
 std::vector<std::vector<AreaTap>> areaTaps(int nSrc, int nDst);
 
