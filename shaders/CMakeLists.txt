@@ -12,4 +12,14 @@ saccade_add_shader_library(saccade_shaders ${CMAKE_CURRENT_SOURCE_DIR}
   salient_max
   salient_peaks
   cnn_patches
-  cnn_forward)
+  cnn_forward
+
+  aim_downscale
+  aim_project
+  aim_minmax
+  aim_histogram
+  aim_hist_sum
+  aim_info
+  aim_blur
+  aim_normalize
+  aim_resample)
