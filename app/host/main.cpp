@@ -39,6 +39,7 @@ int main(int argc, char** argv) {
   addFoveateCommand(app, commands);
   addDemoCommand(app, commands);
   addEvalCommand(app, commands);
+  addBenchCommand(app, commands);
   addCnnBenchCommand(app, commands);
   addTrainCnnCommand(app, commands);
 

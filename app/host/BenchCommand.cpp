@@ -1,0 +1,146 @@
+// `saccade bench --game rooftop --frames N --backend vulkan|cpu [--json FILE]`: the whole vision
+// pipeline over N reference-game frames; median and p90 ms per stage (GPU timestamps and host wall
+// time) and in total, and the device. A benchmark command, never a test.
+#include <algorithm>
+#include <cstdio>
+#include <map>
+
+#include <nlohmann/json.hpp>
+
+#include "host/Command.h"
+#include "host/ParamOptions.h"
+#include "rooftop/RooftopBaselines.h"
+#include "rooftop/RooftopGame.h"
+#include "vision/VisionParams.h"
+#include "vision/VisionPipeline.h"
+
+namespace saccade::host {
+
+namespace {
+
+double percentile(std::vector<double> v, double q) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  const size_t i = std::min(v.size() - 1, static_cast<size_t>(q * static_cast<double>(v.size() - 1) + 0.5));
+  return v[i];
+}
+
+// Frames of a played game (the random baseline keeps it varied): every `stride`-th tick.
+std::vector<core::Frame> gameFrames(int count, uint64_t seed) {
+  std::vector<core::Frame> frames;
+  games::rooftop::RooftopGame game;
+  game.reset(seed);
+  games::rooftop::RandomPolicy policy;
+  policy.reset(seed);
+  for (int64_t tick = 0; static_cast<int>(frames.size()) < count; ++tick) {
+    game.step(policy.act(game.world()));
+    if (game.isOver()) {
+      game.reset(++seed);
+      policy.reset(seed);
+    }
+    if (tick % 5 != 0) continue;
+    core::Frame f;
+    f.width = games::kFrameWidth;
+    f.height = games::kFrameHeight;
+    f.rgba.resize(games::kFrameBytes);
+    game.render(f.rgba);
+    f.index = tick;
+    frames.push_back(std::move(f));
+  }
+  return frames;
+}
+
+}  // namespace
+
+void addBenchCommand(CLI::App& root, CommandList& out) {
+  auto* cmd = root.add_subcommand("bench", "Time the vision pipeline per stage over reference-game frames");
+  struct Opts {
+    std::string game = "rooftop", backend = "vulkan", json, aimBasis, cnnWeights;
+    int frames = 200;
+    uint64_t seed = 1;
+    bool syntheticModels = false;
+    ParamOptions params;
+  };
+  auto o = std::make_shared<Opts>();
+  cmd->add_option("--game", o->game, "Reference game (rooftop)")->check(CLI::IsMember({"rooftop"}));
+  cmd->add_option("--frames", o->frames, "Frames to process")->check(CLI::Range(1, 1000000));
+  cmd->add_option("--backend", o->backend, "vulkan or cpu")->check(CLI::IsMember({"vulkan", "cpu"}));
+  cmd->add_option("--seed", o->seed, "Game and sampling seed");
+  cmd->add_option("--aim-basis", o->aimBasis, "AIM basis file (default: the shipped rooftop basis)");
+  cmd->add_option("--cnn-weights", o->cnnWeights, "CNN weights file (default: the shipped rooftop weights)");
+  cmd->add_flag("--synthetic-models", o->syntheticModels,
+                "Random models of the default shapes instead of the shipped files (timing only)");
+  cmd->add_option("--json", o->json, "Write the results as JSON to FILE");
+  o->params.addTo(*cmd);
+  out.push_back({cmd, [o]() -> int {
+    core::ParamRegistry params;
+    if (auto st = vision::declareVisionParams(params); !st) return reportError(st.error());
+    if (auto st = o->params.apply(params); !st) return reportError(st.error());
+    auto backend = vision::parseBackend(o->backend);
+    if (!backend) return reportError(backend.error());
+    vision::PipelineModels models;
+    if (o->syntheticModels) {
+      core::Rng rng(o->seed);
+      models = {vision::randomAimBasis(25, 21, o->seed), vision::CnnWeights::randomInit(rng)};
+    } else {
+      auto m = vision::loadPipelineModels(o->aimBasis, o->cnnWeights);
+      if (!m) return reportError(m.error());
+      models = std::move(m.value());
+    }
+    std::unique_ptr<gpu::GpuContext> ctx;
+    if (*backend == vision::Backend::Vulkan) {
+      auto c = gpu::GpuContext::create(gpu::GpuOptions::fromEnvironment());
+      if (!c) return reportError(c.error());
+      ctx = std::move(c.value());
+    }
+    auto pipeline = vision::VisionPipeline::create(*backend, ctx.get(), std::move(models), params, o->seed);
+    if (!pipeline) return reportError(pipeline.error());
+    const auto frames = gameFrames(o->frames, o->seed);
+    std::map<std::string, std::vector<double>> gpuMs, wallMs;
+    std::vector<std::string> order;
+    std::vector<double> totalGpu, totalWall;
+    // One warm-up frame (pipeline caches, first-touch allocations) is not counted.
+    if (auto w = pipeline.value()->run(frames[0], {200, 150}, params); !w) return reportError(w.error());
+    for (const auto& f : frames) {
+      auto bb = pipeline.value()->run(f, {200, 150}, params);
+      if (!bb) return reportError(bb.error());
+      for (const auto& s : bb->stages) {
+        if (!gpuMs.count(s.name)) order.push_back(s.name);
+        gpuMs[s.name].push_back(s.gpuMs);
+        wallMs[s.name].push_back(s.wallMs);
+      }
+      totalGpu.push_back(bb->totalGpuMs);
+      totalWall.push_back(bb->totalWallMs);
+    }
+    const std::string device = pipeline.value()->deviceName();
+    std::printf("bench: %s backend on %s, %d frames of %s (%s models)\n", o->backend.c_str(), device.c_str(),
+                o->frames, o->game.c_str(), o->syntheticModels ? "synthetic" : "shipped");
+    std::printf("%-16s %12s %12s %12s %12s\n", "stage", "gpu median", "gpu p90", "wall median", "wall p90");
+    nlohmann::json stages = nlohmann::json::object(), stagesWall = nlohmann::json::object();
+    for (const auto& name : order) {
+      const double gm = percentile(gpuMs[name], 0.5), wm = percentile(wallMs[name], 0.5);
+      std::printf("%-16s %9.3f ms %9.3f ms %9.3f ms %9.3f ms\n", name.c_str(), gm, percentile(gpuMs[name], 0.9), wm,
+                  percentile(wallMs[name], 0.9));
+      stages[name] = *backend == vision::Backend::Vulkan ? gm : wm;
+      stagesWall[name] = wm;
+    }
+    const double tw = percentile(totalWall, 0.5);
+    std::printf("%-16s %9.3f ms %9.3f ms %9.3f ms %9.3f ms  (%.1f frames/s wall)\n", "total", percentile(totalGpu, 0.5),
+                percentile(totalGpu, 0.9), tw, percentile(totalWall, 0.9), tw > 0 ? 1000.0 / tw : 0.0);
+    if (!o->json.empty()) {
+      nlohmann::json j{{"device", device},
+                       {"backend", o->backend},
+                       {"frames", o->frames},
+                       {"models", o->syntheticModels ? "synthetic" : "shipped"},
+                       {"total_ms_median", tw},
+                       {"total_gpu_ms_median", percentile(totalGpu, 0.5)},
+                       {"total_ms_p90", percentile(totalWall, 0.9)},
+                       {"stages", stages},
+                       {"stages_wall", stagesWall}};
+      if (auto st = writeJsonFile(o->json, j.dump(2)); !st) return reportError(st.error());
+    }
+    return 0;
+  }});
+}
+
+}  // namespace saccade::host

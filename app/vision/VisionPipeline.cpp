@@ -1,0 +1,314 @@
+// Implementation of the vision pipeline (VisionPipeline.h): the Vulkan backend records the GPU
+// stages into two submissions per frame (everything up to the salient candidates; then the CNN on
+// the samples drawn on the host), the cpu backend runs the OpenCV/Eigen references.
+#include "vision/VisionPipeline.h"
+
+#include <algorithm>
+#include <chrono>
+
+#include "core/Clock.h"
+#include "gpu/ComputeBatch.h"
+#include "vision/Aim.h"
+#include "vision/AimParams.h"
+#include "vision/CnnParams.h"
+#include "vision/CnnStage.h"
+#include "vision/EarlyVision.h"
+#include "vision/Hough.h"
+#include "vision/MeanShift.h"
+#include "vision/SalientPoints.h"
+#include "vision/VisionParams.h"
+#include "vision/ref/AimRef.h"
+#include "vision/ref/CnnRef.h"
+#include "vision/ref/EarlyVisionRef.h"
+#include "vision/ref/HoughRef.h"
+
+#ifndef SACCADE_ASSET_DIR
+#define SACCADE_ASSET_DIR "assets"
+#endif
+
+namespace saccade::vision {
+
+core::Result<Backend> parseBackend(const std::string& name) {
+  if (name == "vulkan") return Backend::Vulkan;
+  if (name == "cpu") return Backend::Cpu;
+  return core::makeError(core::ErrorCode::Usage, "--backend: expected vulkan or cpu, got '" + name + "'");
+}
+
+const char* backendName(Backend b) { return b == Backend::Vulkan ? "vulkan" : "cpu"; }
+
+std::string defaultCnnWeightsPath() { return std::string(SACCADE_ASSET_DIR) + "/rooftop/cnn.bin"; }
+
+core::Result<PipelineModels> loadPipelineModels(const std::string& aimPath, const std::string& cnnPath) {
+  auto aim = loadAimBasis(aimPath.empty() ? defaultAimBasisPath() : aimPath);
+  if (!aim) return aim.error();
+  auto cnn = loadCnnWeights(cnnPath.empty() ? defaultCnnWeightsPath() : cnnPath);
+  if (!cnn) return cnn.error();
+  return PipelineModels{std::move(aim.value()), std::move(cnn.value())};
+}
+
+void VisionPipeline::workingSize(const core::ParamRegistry& p, int& w, int& h) {
+  w = p.integer32("vision.width");
+  h = p.integer32("vision.height");
+}
+
+namespace {
+
+double msSince(int64_t t0) { return static_cast<double>(core::monotonicNs() - t0) * 1e-6; }
+
+// Host-side steps shared by both backends: salient selection + sampling, and the blackboard's
+// object list from classified samples.
+struct HostSteps {
+  uint64_t seed;
+  std::vector<core::SamplePoint> sample(std::vector<SalientCandidate> candidates, float maxValue, int64_t frameIndex,
+                                        int W, int H, const SalientSettings& s, core::Blackboard& bb) const {
+    bb.salient = selectSalientPoints(std::move(candidates), maxValue, s);
+    core::Rng rng = core::Rng(seed).fork(static_cast<uint64_t>(frameIndex));
+    return drawSamples(bb.salient, W, H, s, rng);
+  }
+  static std::vector<CnnSample> cnnSamples(const std::vector<core::SamplePoint>& samples, uint32_t maxSamples) {
+    std::vector<CnnSample> out;
+    out.reserve(std::min<size_t>(samples.size(), maxSamples));
+    for (const auto& s : samples) {
+      if (out.size() >= maxSamples) break;
+      out.push_back({static_cast<uint32_t>(s.x), static_cast<uint32_t>(s.y)});
+    }
+    return out;
+  }
+  static void classify(std::vector<core::SamplePoint>& samples, std::span<const float> scores,
+                       std::span<const uint32_t> classes) {
+    samples.resize(classes.size());
+    for (size_t i = 0; i < classes.size(); ++i) {
+      samples[i].cls = static_cast<core::ObjectClass>(std::min<uint32_t>(classes[i], 3));
+      samples[i].score = scores[i * 4 + classes[i]];
+    }
+  }
+};
+
+void startBlackboard(core::Blackboard& bb, const core::Frame& frame, core::Point2f gaze, int W, int H) {
+  bb.frameIndex = frame.index;
+  bb.tCaptureNs = frame.tCaptureNs;
+  bb.workWidth = W;
+  bb.workHeight = H;
+  bb.frameWidth = frame.width;
+  bb.frameHeight = frame.height;
+  bb.gaze = gaze;
+}
+
+// ---------------------------------------------------------------------------------------------
+class GpuPipeline final : public VisionPipeline {
+ public:
+  GpuPipeline(const gpu::GpuContext& ctx, PipelineModels models, uint64_t seed)
+      : m_ctx(ctx), m_models(std::move(models)), m_host{seed} {}
+
+  core::Status build(const core::ParamRegistry& p) {
+    m_early = EarlyVisionSettings::from(p);
+    m_hough = HoughSettings::from(p);
+    m_aim = AimSettings::from(p);
+    m_salient = SalientSettings::from(p);
+    m_cnn = CnnSettings::from(p);
+    auto ev = EarlyVision::create(m_ctx, m_early);
+    if (!ev) return ev.error();
+    auto hough = Hough::create(m_ctx, m_early.width, m_early.height, m_hough);
+    if (!hough) return hough.error();
+    auto aim = AimStage::create(m_ctx, m_models.aim, m_early.width, m_early.height, m_aim);
+    if (!aim) return aim.error();
+    auto salient = SalientPeaks::create(m_ctx, m_early.width, m_early.height, m_salient);
+    if (!salient) return salient.error();
+    auto cnn = CnnStage::create(m_ctx, m_models.cnn, m_cnn.maxSamples, m_cnn.workgroupSize);
+    if (!cnn) return cnn.error();
+    auto batch = gpu::ComputeBatch::create(m_ctx);
+    if (!batch) return batch.error();
+    m_earlyStage = std::make_unique<EarlyVision>(std::move(ev.value()));
+    m_houghStage = std::make_unique<Hough>(std::move(hough.value()));
+    m_aimStage = std::make_unique<AimStage>(std::move(aim.value()));
+    m_salientStage = std::make_unique<SalientPeaks>(std::move(salient.value()));
+    m_cnnStage = std::make_unique<CnnStage>(std::move(cnn.value()));
+    m_batch = std::make_unique<gpu::ComputeBatch>(std::move(batch.value()));
+    m_builtRevision = p.rebuildRevision();
+    return {};
+  }
+
+  core::Result<core::Blackboard> run(const core::Frame& frame, core::Point2f gaze, const core::ParamRegistry& p,
+                                     DebugTaps* taps) override {
+    const int64_t t0 = core::monotonicNs();
+    if (!m_batch || p.rebuildRevision() != m_builtRevision) SACCADE_TRY(build(p));
+    // Live settings.
+    m_early = EarlyVisionSettings::from(p);
+    m_hough = HoughSettings::from(p);
+    m_aim = AimSettings::from(p);
+    m_salient = SalientSettings::from(p);
+    const MeanShiftSettings meanShift = MeanShiftSettings::from(p);
+    const int W = m_early.width, H = m_early.height;
+    core::Blackboard bb;
+    startBlackboard(bb, frame, gaze, W, H);
+
+    SACCADE_TRY(m_batch->begin());
+    SACCADE_TRY(m_earlyStage->record(*m_batch, frame, gaze, m_early));
+    m_houghStage->record(*m_batch, m_earlyStage->maskBuffer());
+    SACCADE_TRY(m_aimStage->record(*m_batch, m_earlyStage->foveaBuffer(), m_aim));
+    m_salientStage->record(*m_batch, m_aimStage->saliencyBuffer(), m_salient);
+    SACCADE_TRY(m_batch->submitAndWait());
+    for (const auto& s : m_batch->stageTimes()) bb.stages.push_back({s.name, s.ms, 0.0});
+
+    int64_t th = core::monotonicNs();
+    bb.edgeCount = m_earlyStage->edgeCount();
+    bb.lines = m_houghStage->segments(m_earlyStage->mask(), m_hough);
+    bb.stages.push_back({"hough_segments", 0.0, msSince(th)});
+    th = core::monotonicNs();
+    bb.samples = m_host.sample(m_salientStage->candidates(), m_salientStage->maxValue(), frame.index, W, H, m_salient, bb);
+    const auto cnnSamples = HostSteps::cnnSamples(bb.samples, m_cnnStage->maxSamples());
+    bb.stages.push_back({"sampling", 0.0, msSince(th)});
+
+    if (!cnnSamples.empty()) {
+      SACCADE_TRY(m_batch->begin());
+      SACCADE_TRY(m_cnnStage->record(*m_batch, m_earlyStage->grayBuffer(), W, H, cnnSamples));
+      SACCADE_TRY(m_batch->submitAndWait());
+      for (const auto& s : m_batch->stageTimes()) bb.stages.push_back({s.name, s.ms, 0.0});
+      HostSteps::classify(bb.samples, m_cnnStage->scores(), m_cnnStage->classes());
+    } else {
+      bb.samples.clear();
+    }
+    th = core::monotonicNs();
+    bb.objects = localizeObjects(bb.samples, meanShift);
+    bb.stages.push_back({"meanshift", 0.0, msSince(th)});
+
+    if (taps) SACCADE_TRY(fillTaps(*taps));
+    for (const auto& s : bb.stages) bb.totalGpuMs += s.gpuMs;
+    bb.totalWallMs = msSince(t0);
+    return bb;
+  }
+
+  Backend backend() const override { return Backend::Vulkan; }
+  std::string deviceName() const override { return m_ctx.info().name; }
+
+ private:
+  core::Status fillTaps(DebugTaps& t) {
+    t.width = m_early.width;
+    t.height = m_early.height;
+    SACCADE_TRY(m_earlyStage->readFovea(t.fovea));
+    const auto mask = m_earlyStage->mask();
+    t.edges.assign(mask.begin(), mask.end());
+    SACCADE_TRY(m_aimStage->readSaliency(t.saliency));
+    SACCADE_TRY(m_houghStage->readAccumulator(t.hough));
+    t.houghAngles = m_houghStage->geometry().nAngles;
+    t.houghRho = m_houghStage->geometry().nRho;
+    if (m_cnnStage->count() > 0) {
+      SACCADE_TRY(m_cnnStage->readPatches(t.patches));
+      t.patches.resize(std::min(t.patches.size(), DebugTaps::kMaxTapPatches * kCnnPatchPixels));
+    } else {
+      t.patches.clear();
+    }
+    return {};
+  }
+
+  const gpu::GpuContext& m_ctx;
+  PipelineModels m_models;
+  HostSteps m_host;
+  EarlyVisionSettings m_early;
+  HoughSettings m_hough;
+  AimSettings m_aim;
+  SalientSettings m_salient;
+  CnnSettings m_cnn;
+  std::unique_ptr<EarlyVision> m_earlyStage;
+  std::unique_ptr<Hough> m_houghStage;
+  std::unique_ptr<AimStage> m_aimStage;
+  std::unique_ptr<SalientPeaks> m_salientStage;
+  std::unique_ptr<CnnStage> m_cnnStage;
+  std::unique_ptr<gpu::ComputeBatch> m_batch;
+  uint64_t m_builtRevision = ~0ull;
+};
+
+// ---------------------------------------------------------------------------------------------
+class CpuPipeline final : public VisionPipeline {
+ public:
+  CpuPipeline(PipelineModels models, uint64_t seed) : m_models(std::move(models)), m_host{seed} {}
+
+  core::Result<core::Blackboard> run(const core::Frame& frame, core::Point2f gaze, const core::ParamRegistry& p,
+                                     DebugTaps* taps) override {
+    if (!frame.valid()) return core::makeError(core::ErrorCode::BadInput, "vision: invalid frame");
+    const int64_t t0 = core::monotonicNs();
+    const auto early = EarlyVisionSettings::from(p);
+    const auto hough = HoughSettings::from(p);
+    const auto aimSettings = AimSettings::from(p);
+    const auto salient = SalientSettings::from(p);
+    const auto meanShift = MeanShiftSettings::from(p);
+    const auto cnn = CnnSettings::from(p);
+    const int W = early.width, H = early.height;
+    if (!m_aim || p.rebuildRevision() != m_builtRevision) {
+      m_aim = std::make_unique<ref::AimRef>(m_models.aim, W, H, aimSettings.scale);
+      if (!m_aim->geometry().ok())
+        return core::makeError(core::ErrorCode::BadInput, "aim: the valid region is empty at this scale");
+      m_builtRevision = p.rebuildRevision();
+    }
+    core::Blackboard bb;
+    startBlackboard(bb, frame, gaze, W, H);
+
+    int64_t ts = core::monotonicNs();
+    const auto ev = ref::runEarlyVision(frame, gaze, early);
+    bb.stages.push_back({"early", 0.0, msSince(ts)});
+    ts = core::monotonicNs();
+    std::vector<uint32_t> mask(static_cast<size_t>(W) * static_cast<size_t>(H));
+    std::copy(ev.edges.mask.datastart, ev.edges.mask.dataend, mask.begin());
+    bb.edgeCount = ev.edges.count;
+    const auto lines = ref::houghLines(mask, W, H, hough);
+    bb.lines = lines.segments;
+    bb.stages.push_back({"hough", 0.0, msSince(ts)});
+    ts = core::monotonicNs();
+    const auto& aim = m_aim->run(ev.fovea, aimSettings);
+    bb.stages.push_back({"aim", 0.0, msSince(ts)});
+    ts = core::monotonicNs();
+    float maxValue = 0;
+    const std::span<const float> sal(reinterpret_cast<const float*>(aim.working.data), aim.working.total());
+    auto candidates = ref::salientCandidatesRef(sal, W, H, salient.fraction, maxValue);
+    bb.samples = m_host.sample(std::move(candidates), maxValue, frame.index, W, H, salient, bb);
+    const auto cnnSamples = HostSteps::cnnSamples(bb.samples, cnn.maxSamples);
+    bb.stages.push_back({"salient", 0.0, msSince(ts)});
+    ts = core::monotonicNs();
+    const auto cls = ref::classifyPoints(m_models.cnn, ev.gray, cnnSamples);
+    HostSteps::classify(bb.samples, cls.scores, cls.classes);
+    bb.stages.push_back({"cnn", 0.0, msSince(ts)});
+    ts = core::monotonicNs();
+    bb.objects = localizeObjects(bb.samples, meanShift);
+    bb.stages.push_back({"meanshift", 0.0, msSince(ts)});
+
+    if (taps) {
+      taps->width = W;
+      taps->height = H;
+      taps->fovea.assign(reinterpret_cast<const float*>(ev.fovea.datastart), reinterpret_cast<const float*>(ev.fovea.dataend));
+      taps->edges.assign(ev.edges.mask.datastart, ev.edges.mask.dataend);
+      taps->saliency.assign(sal.begin(), sal.end());
+      taps->hough = lines.accumulator;
+      const auto g = HoughGeometry::make(W, H, hough);
+      taps->houghAngles = g.nAngles;
+      taps->houghRho = g.nRho;
+      taps->patches.clear();
+      const size_t n = std::min(cnnSamples.size(), DebugTaps::kMaxTapPatches);
+      taps->patches.resize(n * kCnnPatchPixels);
+      for (size_t i = 0; i < n; ++i) ref::extractPatch(ev.gray, cnnSamples[i], taps->patches.data() + i * kCnnPatchPixels);
+    }
+    bb.totalWallMs = msSince(t0);
+    return bb;
+  }
+  Backend backend() const override { return Backend::Cpu; }
+  std::string deviceName() const override { return "cpu (OpenCV reference)"; }
+
+ private:
+  PipelineModels m_models;
+  HostSteps m_host;
+  std::unique_ptr<ref::AimRef> m_aim;
+  uint64_t m_builtRevision = ~0ull;
+};
+
+}  // namespace
+
+core::Result<std::unique_ptr<VisionPipeline>> VisionPipeline::create(Backend backend, const gpu::GpuContext* ctx,
+                                                                     PipelineModels models,
+                                                                     const core::ParamRegistry& params, uint64_t seed) {
+  if (backend == Backend::Cpu) return std::unique_ptr<VisionPipeline>(new CpuPipeline(std::move(models), seed));
+  if (!ctx) return core::makeError(core::ErrorCode::Runtime, "vision: the vulkan backend needs a GPU context");
+  auto p = std::make_unique<GpuPipeline>(*ctx, std::move(models), seed);
+  SACCADE_TRY(p->build(params));
+  return std::unique_ptr<VisionPipeline>(std::move(p));
+}
+
+}  // namespace saccade::vision

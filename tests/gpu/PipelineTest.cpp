@@ -1,0 +1,107 @@
+// The whole vision pipeline on rendered reference-game frames: the vulkan and cpu backends give
+// the same Blackboard within tolerance (random but fixed models: this tests the plumbing and the
+// agreement of the backends, not recognition quality), with zero validation messages.
+#include <doctest/doctest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "rooftop/RooftopGame.h"
+#include "vision/VisionParams.h"
+#include "vision/VisionPipeline.h"
+#include "GpuTestContext.h"
+
+using namespace saccade;
+using saccade::test::gpuContext;
+using saccade::test::ValidationGuard;
+
+namespace {
+
+vision::PipelineModels randomModels() {
+  core::Rng rng(77);
+  return {vision::randomAimBasis(8, 7, 5), vision::CnnWeights::randomInit(rng)};
+}
+
+core::Frame gameFrame(int steps) {
+  games::rooftop::RooftopGame game;
+  game.reset(3);
+  for (int i = 0; i < steps; ++i) game.step({});
+  core::Frame f;
+  f.width = games::kFrameWidth;
+  f.height = games::kFrameHeight;
+  f.rgba.resize(games::kFrameBytes);
+  game.render(f.rgba);
+  f.index = steps;
+  return f;
+}
+
+}  // namespace
+
+TEST_SUITE("gpu") {
+
+TEST_CASE("vulkan and cpu backends agree on game frames") {
+  ValidationGuard guard;
+  core::ParamRegistry params;
+  REQUIRE(vision::declareVisionParams(params).ok());
+  auto gpuP = vision::VisionPipeline::create(vision::Backend::Vulkan, &gpuContext(), randomModels(), params, 9);
+  auto cpuP = vision::VisionPipeline::create(vision::Backend::Cpu, nullptr, randomModels(), params, 9);
+  REQUIRE(gpuP.ok());
+  REQUIRE(cpuP.ok());
+  for (int steps : {40, 200}) {
+    CAPTURE(steps);
+    const core::Frame f = gameFrame(steps);
+    const core::Point2f gaze{300, 150};
+    vision::DebugTaps tg, tc;
+    auto g = gpuP.value()->run(f, gaze, params, &tg);
+    auto c = cpuP.value()->run(f, gaze, params, &tc);
+    REQUIRE(g.ok());
+    REQUIRE(c.ok());
+    MESSAGE("frame " << steps << ": edges " << g->edgeCount << "/" << c->edgeCount << ", lines " << g->lines.size()
+                     << "/" << c->lines.size() << ", salient " << g->salient.size() << "/" << c->salient.size()
+                     << ", samples " << g->samples.size() << "/" << c->samples.size() << ", objects "
+                     << g->objects.size() << "/" << c->objects.size() << "; gpu total " << g->totalGpuMs << " ms");
+    CHECK(std::abs(static_cast<int64_t>(g->edgeCount) - static_cast<int64_t>(c->edgeCount)) <= 2);
+    REQUIRE(g->lines.size() == c->lines.size());
+    for (size_t i = 0; i < g->lines.size(); ++i) {
+      CHECK(std::abs(g->lines[i].x0 - c->lines[i].x0) <= 1.0f);
+      CHECK(std::abs(g->lines[i].y0 - c->lines[i].y0) <= 1.0f);
+    }
+    // Salient points: the same peaks within a pixel (near-ties may reorder a few).
+    size_t matched = 0;
+    for (const auto& p : g->salient)
+      matched += std::any_of(c->salient.begin(), c->salient.end(), [&](const core::SalientPoint& q) {
+        return std::abs(p.x - q.x) <= 1 && std::abs(p.y - q.y) <= 1;
+      });
+    CHECK(g->salient.size() > 0);
+    CHECK(matched >= g->salient.size() * 9 / 10);
+    CHECK(std::abs(static_cast<int>(g->salient.size()) - static_cast<int>(c->salient.size())) <= 2);
+    // Taps are filled and sized.
+    CHECK(tg.fovea.size() == static_cast<size_t>(tg.width * tg.height * 4));
+    CHECK(tg.saliency.size() == tc.saliency.size());
+    CHECK(tg.hough.size() == tc.hough.size());
+    float salErr = 0;
+    for (size_t i = 0; i < tg.saliency.size(); ++i) salErr = std::max(salErr, std::abs(tg.saliency[i] - tc.saliency[i]));
+    MESSAGE("saliency max |gpu-cpu| " << salErr);
+    CHECK(salErr < 0.05f);
+  }
+}
+
+TEST_CASE("a shape parameter change rebuilds the stages on the next frame") {
+  ValidationGuard guard;
+  core::ParamRegistry params;
+  REQUIRE(vision::declareVisionParams(params).ok());
+  auto p = vision::VisionPipeline::create(vision::Backend::Vulkan, &gpuContext(), randomModels(), params, 1);
+  REQUIRE(p.ok());
+  const core::Frame f = gameFrame(60);
+  auto a = p.value()->run(f, {100, 100}, params);
+  REQUIRE(a.ok());
+  CHECK(a->workWidth == 1024);
+  REQUIRE(params.applyOverride("vision.width=512").ok());
+  REQUIRE(params.applyOverride("vision.height=128").ok());
+  auto b = p.value()->run(f, {50, 50}, params);
+  REQUIRE(b.ok());
+  CHECK(b->workWidth == 512);
+  CHECK(b->workHeight == 128);
+}
+
+}  // TEST_SUITE
