@@ -30,6 +30,13 @@ extern "C" {
 #define SACCADE_AGENT_ABI_VERSION 1u
 #define SACCADE_AGENT_ENTRY_SYMBOL "saccade_agent_entry"
 
+/* Marks the entry point exported even when the plugin is built with -fvisibility=hidden. */
+#if defined(_WIN32)
+#define SACCADE_AGENT_EXPORT __declspec(dllexport)
+#else
+#define SACCADE_AGENT_EXPORT __attribute__((visibility("default")))
+#endif
+
 /* [SECTION] Plain-data percept */
 typedef enum saccade_object_class {
   SACCADE_CLASS_RUNNER = 0,     /* the player character */
@@ -136,7 +143,8 @@ typedef struct saccade_host {
    * Returns 0 on success, non-zero on a bad or conflicting declaration (logged by the host). */
   int (*declare_param)(void* host, const char* name, int32_t type, double default_value, double min_value,
                        double max_value, const char* unit, const char* help);
-  /* Current value of a declared parameter (applied between frames). */
+  /* Current value of a declared parameter (applied between frames); NaN when `name` (the short
+   * name, as declared) is unknown. */
   double (*get_param)(void* host, const char* name);
   /* level: 0 debug, 1 info, 2 warning, 3 error. */
   void (*log)(void* host, int32_t level, const char* message);
@@ -158,6 +166,8 @@ typedef struct saccade_agent_api {
   int (*tick)(void* agent, const saccade_percept* percept, saccade_action* out);
 } saccade_agent_api;
 
+/* The one exported symbol: `SACCADE_AGENT_EXPORT const saccade_agent_api* saccade_agent_entry(void);`
+ * It returns a pointer to static storage, valid until the library is unloaded. */
 typedef const saccade_agent_api* (*saccade_agent_entry_fn)(void);
 
 #ifdef __cplusplus

@@ -1,0 +1,72 @@
+// ScreenDetector (thesis 3.4.4): is this source frame PLAYING, GAME OVER or PAUSED, from pixel
+// counts over the whole frame (cheap: one pass, or the white count the host already computed).
+// Thresholds are fractions of the frame area, so they hold for any capture size (the thesis used
+// absolute counts, 30K / 12K white pixels, for its frame). Also GameStats: one record per game.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace saccade::agent::sdk {
+
+enum class ScreenState { Playing, GameOver, Paused };
+const char* toString(ScreenState s);
+
+struct ScreenCounts {
+  uint64_t area = 0;    // pixels counted
+  uint64_t white = 0;   // all of R, G, B >= whiteLevel (the text of GAME OVER, HUD digits)
+  uint64_t band = 0;    // within bandTolerance of bandRgb on every channel (the game-over band)
+  uint64_t pale = 0;    // all of R, G, B >= paleLevel (a white translucent overlay lifts every pixel)
+  double whiteFraction() const { return area ? static_cast<double>(white) / static_cast<double>(area) : 0; }
+  double bandFraction() const { return area ? static_cast<double>(band) / static_cast<double>(area) : 0; }
+  double paleFraction() const { return area ? static_cast<double>(pale) / static_cast<double>(area) : 0; }
+};
+
+struct ScreenDetectorParams {
+  int whiteLevel = 250;                 // same rule as saccade_percept::white_pixels
+  uint32_t bandRgb = 0x35353d;          // rooftop's game-over band colour (spec)
+  int bandTolerance = 6;
+  int paleLevel = 130;                  // rooftop's pause overlay (white at 55%) lifts black to 140
+  double gameOverWhiteFraction = 0.008; // GAME OVER text: ~2% of the frame; playing frames < 0.3%
+  double gameOverBandFraction = 0.25;   // the band covers 40% of the frame
+  double pausePaleFraction = 0.97;      // nearly every pixel pale under the overlay
+  int step = 1;                         // sample every step-th pixel in x and y (1: all)
+};
+
+// Counts over an RGBA8 row-major frame (stride = width*4).
+ScreenCounts countScreen(const uint8_t* rgba, int width, int height, const ScreenDetectorParams& params);
+// Game over wins over pause (a game-over frame cannot be paused).
+ScreenState classifyScreen(const ScreenCounts& counts, const ScreenDetectorParams& params);
+
+// Statistics of one game, filled by the agent frame by frame; finished on the first GAME OVER frame.
+struct GameStats {
+  int index = 0;                  // 0, 1, ... games played by this agent instance
+  int64_t startNs = 0, endNs = 0; // first processed frame, first game-over frame
+  int64_t frames = 0;             // processed frames while playing
+  int64_t pausedFrames = 0;
+  int jumps = 0;
+  std::vector<double> pressS;     // every press duration, s
+  bool finished = false;
+  double durationS() const { return static_cast<double>(endNs - startNs) * 1e-9; }
+  double meanPressS() const;
+  std::string summary() const;    // one line: "game 3: 1234 frames, 20.5 s, 14 jumps, mean press 0.18 s"
+};
+
+// Tracks GameStats across frames and games: call onFrame() every tick with the screen state.
+class GameStatsTracker {
+ public:
+  // Returns true on the first GAME OVER frame of a game (the agent then requests a restart).
+  bool onFrame(int64_t tNs, ScreenState state);
+  void onJump(double pressS);
+  const GameStats& current() const { return m_current; }
+  const std::vector<GameStats>& finished() const { return m_finished; }
+  void clear();
+
+ private:
+  GameStats m_current;
+  std::vector<GameStats> m_finished;
+  bool m_started = false;
+};
+
+}  // namespace saccade::agent::sdk

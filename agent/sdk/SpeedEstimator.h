@@ -1,0 +1,81 @@
+// SpeedEstimator (thesis 3.4.1): the scrolling speed of the world from landmark x positions in
+// consecutive processed frames (object centroids, rooftop-edge endpoints). Input of the jump planner.
+// Units: working px (horizontal), ns timestamps, px/s output. Not thread-safe (one agent thread).
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+namespace saccade::agent::sdk {
+
+enum class LandmarkKind : uint8_t {
+  Object = 0,    // an object centroid (crate, bomb)
+  EdgeStart = 1, // left endpoint of a rooftop edge
+  EdgeEnd = 2,   // right endpoint of a rooftop edge
+};
+
+struct Landmark {
+  float x = 0;                          // working px
+  LandmarkKind kind = LandmarkKind::Object;
+};
+
+struct SpeedSample {
+  int64_t tNs = 0;          // timestamp of the frame that produced it
+  double dtS = 0;           // s since the previous frame with landmarks
+  double dxPx = 0;          // chosen displacement (working px, <= 0 when the world scrolls left)
+  int support = 0;          // landmarks that agreed with dxPx
+  double instantPxPerS = 0; // -dx/dt
+  double meanPxPerS = 0;    // step 1: trimmed mean of the last meanWindow instant samples
+  double speedPxPerS = 0;   // step 2: moving average of the last smoothWindow means (the output)
+};
+
+struct SpeedEstimatorParams {
+  double matchTolerancePx = 1.5;    // displacements within this agree (rasterization: +-1 px)
+  double rightwardTolerancePx = 1.0;// the world scrolls left: dx must be <= this
+  double maxSpeedPxPerS = 4000.0;   // displacements faster than this are not candidates
+  double maxGapS = 0.25;            // frames further apart than this restart the matching
+  int meanWindow = 15;              // thesis: 15 previous displacements
+  int smoothWindow = 10;            // thesis: k = 10
+  int minSamples = 3;               // valid() once this many instant samples exist
+  double outlierSigmas = 1.0;       // thesis: samples beyond one standard deviation are removed
+  size_t historyCapacity = 1200;    // samples kept for plots (oldest dropped)
+};
+
+class SpeedEstimator {
+ public:
+  explicit SpeedEstimator(SpeedEstimatorParams params = {}) : m_params(params) {}
+  void setParams(const SpeedEstimatorParams& params) { m_params = params; }
+  const SpeedEstimatorParams& params() const { return m_params; }
+  // Forget everything (a new game).
+  void reset();
+  // One processed frame. An empty span (nothing visible, e.g. a bare rooftop) holds the speed.
+  void update(int64_t tNs, std::span<const Landmark> landmarks);
+  // The smoothed speed in working px/s (0 until valid()).
+  double speedPxPerS() const { return m_speed; }
+  bool valid() const { return m_instant.size() >= static_cast<size_t>(m_params.minSamples); }
+  // The last chosen displacement and its support (0 when the last frame could not be matched).
+  double lastDisplacementPx() const { return m_lastDx; }
+  int lastSupport() const { return m_lastSupport; }
+  std::span<const SpeedSample> history() const { return m_history; }
+
+  // The matching step on its own: the displacement most landmarks agree with (same kind only,
+  // dx in [-maxStepPx, rightwardTolerancePx]); ties go to the one closest to predictedDx, or to the
+  // smallest |dx| when there is no prediction. Returns the support (0: no candidate).
+  int matchDisplacement(std::span<const Landmark> previous, std::span<const Landmark> current,
+                        double maxStepPx, const double* predictedDx, double& dxOut) const;
+
+ private:
+  SpeedEstimatorParams m_params;
+  std::vector<Landmark> m_prev;
+  int64_t m_prevT = 0;
+  bool m_havePrev = false;
+  std::vector<double> m_instant;  // the last meanWindow instant samples
+  std::vector<double> m_means;    // the last smoothWindow means
+  std::vector<SpeedSample> m_history;
+  double m_speed = 0;
+  double m_lastDx = 0;
+  int m_lastSupport = 0;
+};
+
+}  // namespace saccade::agent::sdk
