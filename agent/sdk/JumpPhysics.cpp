@@ -30,21 +30,25 @@ double JumpPhysics::pressForHeight(double heightPx) const {
 }
 
 JumpPhysics defaultRooftopPhysics() {
-  // Spec, logical px: a press p >= 0.08 s rises 0.08*195 + (p-0.08)*300 px, then decelerates from
-  // 300 px/s at 1200 px/s^2 (+37.5 px): h = 300 p + 29.1 logical = 480 p + 46.6 working (x1.6).
+  // Spec, logical px: a press rises at 0.65*300 px/s for 0.08 s, then at 300 px/s, then decelerates
+  // from 300 px/s at 1200 px/s^2 (+37.5 px): h = 300 p + 29.1 logical = 480 p + 46.6 working (x1.6).
+  // The 60 Hz simulation quantizes presses to frames; jumps simulated in RooftopWorld (6..21 frames
+  // held) give h = 464 p + 38.3 working px, used here. Presses under 0.1 s rise at the slow speed
+  // only and fall below the line, so min_press_s is 0.1 (6 frames).
   // Hold limit vx/2000 s with vx in logical px/s = v/(2.1333*2000) with v in working px/s.
-  // Curvature: gravity 1200 logical = 1920 working px/s^2 gives a = -960 for a pure parabola; the
-  // linear rise and the capped fall make a fitted parabola flatter, more so for long (fast) jumps;
-  // a(v) below is a least-squares fit over simulated jumps (tests/agent/JumpPlannerTest.cpp prints it).
+  // Curvature: gravity 1200 logical = 1920 working px/s^2 would give a = -960 for a pure parabola;
+  // the constant-speed rise and the capped fall make a least-squares parabola flatter, more so for
+  // long (fast-runner) jumps: -929 for a tap, -820 for 0.2 s, -679 for 0.35 s; a(v) interpolates the
+  // longest press at each speed (simulated: v = 213 -> -912, 853 -> -804, 1493 -> -679 working px/s).
   JumpPhysics p;
   p.a1 = 0.0;
-  p.a2 = 0.30;
-  p.a3 = -1050.0;
-  p.heightPerPress = 480.0;
-  p.heightAtZeroPress = 46.6;
+  p.a2 = 0.18;
+  p.a3 = -950.0;
+  p.heightPerPress = 464.0;
+  p.heightAtZeroPress = 38.3;
   p.pressPerSpeed = 1.0 / (2000.0 * 2.0 * 1024.0 / 960.0);
   p.maxPressS = 0.35;
-  p.minPressS = 1.0 / 60.0;
+  p.minPressS = 0.1;
   return p;
 }
 

@@ -13,16 +13,16 @@ struct JumpPhysics {
   // Curvature of the parabola y(t) = a t^2 + b t fitted to a jump made at speed v (working px/s):
   // a(v) = a1 v^2 + a2 v + a3 (working px/s^2, negative). Thesis eq. (3).
   double a1 = 0.0;
-  double a2 = 0.0;
-  double a3 = -1000.0;
+  double a2 = 0.18;
+  double a3 = -950.0;
   // Apex height (working px) from the effective press time p (s): h = heightPerPress * p + heightAtZeroPress.
-  double heightPerPress = 480.0;
-  double heightAtZeroPress = 46.6;
+  double heightPerPress = 464.0;
+  double heightAtZeroPress = 38.3;
   // The press stops acting after min(maxPressS, pressPerSpeed * v): faster runners jump higher
   // (the thesis's speed <-> max height correlation). pressPerSpeed in s per (working px/s).
   double pressPerSpeed = 2.34375e-4;
   double maxPressS = 0.35;          // thesis: pressing longer than 350 ms has no effect
-  double minPressS = 1.0 / 60.0;    // one game frame
+  double minPressS = 0.1;           // shorter presses do not follow the height line (rooftop: 6 frames)
   // Fit provenance (0 / empty for the built-in defaults).
   int fittedJumps = 0;
   double corrPressHeight = 0.0;     // Pearson r, effective press vs apex height

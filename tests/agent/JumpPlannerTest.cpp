@@ -1,0 +1,163 @@
+// JumpPlanner against the game it models: plans from ground truth converted to working px (the
+// planner's input, without vision noise), executes the press with its exact duration in the
+// headless RooftopGame and checks where the runner lands. Ground truth is allowed here (a test).
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "rooftop/RooftopGame.h"
+#include "rooftop/RooftopWorld.h"
+#include "sdk/JumpPlanner.h"
+#include "sdk/Units.h"
+
+using namespace saccade::agent::sdk;
+namespace rt = saccade::games::rooftop;
+using saccade::games::GameKeys;
+
+TEST_CASE("decision logic: far -> not yet, reachable -> press, too close -> biggest jump") {
+  const JumpPlanner planner;
+  const double v = 800;  // working px/s
+  JumpTarget tg{100, 600, 760, 30};
+  CHECK(std::string(toString(planner.plan(v, tg).decision)) == toString(JumpDecision::NotYet));  // 0.6 s before the edge
+  tg.runnerFrontX = 450;  // 0.19 s before the edge
+  const JumpPlan p = planner.plan(v, tg);
+  CHECK(std::string(toString(p.decision)) == toString(JumpDecision::Press));
+  CHECK(p.pressS >= planner.physics().minPressS);
+  CHECK(p.pressS <= planner.physics().maxPress(v));
+  CHECK(p.apexT > 0);
+  CHECK(p.apexY <= p.reachableY);
+  // A very high target close to the edge: not reachable and no time left -> the biggest jump.
+  JumpTarget high{590, 600, 700, 500};
+  const JumpPlan m = planner.plan(v, high);
+  CHECK(std::string(toString(m.decision)) == toString(JumpDecision::MaxJump));
+  CHECK(m.pressS == doctest::Approx(planner.physics().maxPress(v)));
+  // The same high target far before the edge (but within the lead): wait.
+  JumpTarget highFar{420, 600, 1400, 20};
+  CHECK(std::string(toString(planner.plan(v, highFar).decision)) == toString(JumpDecision::NotYet));
+  CHECK(std::string(toString(planner.plan(0, tg).decision)) == toString(JumpDecision::NotYet));  // no speed: nothing to plan
+  // The overlay trajectory starts at the feet and rises.
+  const auto path = planner.trajectory(p, 450, 200, 0, 20);
+  REQUIRE(path.size() == 20);
+  CHECK(path[0].t == doctest::Approx(450));
+  CHECK(path[0].y == doctest::Approx(200));
+  CHECK(path[5].y < 200);
+}
+
+TEST_CASE("planned presses reproduce the apex heights of the game (flat roof, several speeds)") {
+  const JumpPlanner planner;
+  const JumpPhysics& ph = planner.physics();
+  double worst = 0;
+  for (double vLogical : {250.0, 350.0, 500.0, 650.0, 800.0}) {
+    const double v = vLogical * kWorkPerLogicalX;
+    for (double needed : {90.0, 110.0, 130.0, 160.0, 190.0}) {
+      if (needed > ph.maxHeight(v)) continue;
+      const double press = ph.pressForHeight(needed);
+      if (press < ph.minPressS) continue;
+      rt::RooftopWorld w = rt::RooftopWorld::flatArena(vLogical);
+      const double y0 = w.runner().y;
+      const int frames = static_cast<int>(std::lround(press * 60.0));
+      double apex = 0;
+      for (int i = 0; i < 200; ++i) {
+        w.step(i < frames);
+        apex = std::max(apex, (y0 - w.runner().y) * kWorkPerLogicalY);
+        if (i > 3 && w.runner().onGround) break;
+      }
+      worst = std::max(worst, std::abs(apex - needed));
+      CHECK(apex == doctest::Approx(needed).epsilon(0.12));
+    }
+  }
+  MESSAGE("largest apex error " << worst << " working px (frame quantization: 1/60 s of rise = 8 px)");
+}
+
+namespace {
+
+struct JumpOutcome {
+  int scored = 0, landed = 0, walls = 0, falls = 0;
+  double minSpeed = 1e9, maxSpeed = 0;
+  double worstLandingErr = 0, sumLandingErr = 0;
+};
+
+// Plays seeded games with the planner as the only brain; returns per-jump outcomes.
+JumpOutcome playWithPlanner(const JumpPlanner& planner, int seeds, int maxFrames) {
+  JumpOutcome o;
+  for (int seed = 1; seed <= seeds; ++seed) {
+    rt::RooftopGame g(rt::RenderOptions::none());
+    g.reset(static_cast<uint64_t>(seed));
+    int holdLeft = 0;
+    bool inJump = false;
+    bool scoreThis = false;
+    int targetIndex = -1;
+    double plannedLandX = 0;
+    for (int f = 0; f < maxFrames && !g.isOver(); ++f) {
+      const rt::RooftopWorld& w = g.world();
+      const rt::Runner& r = w.runner();
+      if (inJump && r.onGround && holdLeft == 0) {
+        const rt::Building& b = w.buildings()[static_cast<size_t>(r.groundBuilding)];
+        if (scoreThis) {
+          if (b.index == targetIndex) {
+            ++o.landed;
+            const double landX = (r.x + rt::kRunnerW - b.x) * kWorkPerLogicalX;  // from the roof start
+            const double err = std::abs(landX - plannedLandX);
+            o.worstLandingErr = std::max(o.worstLandingErr, err);
+            o.sumLandingErr += err;
+          }
+        }
+        inJump = false;
+      }
+      bool jump = holdLeft > 0;
+      if (holdLeft > 0) --holdLeft;
+      if (!inJump && r.onGround && r.groundBuilding >= 0) {
+        const int cur = r.groundBuilding;
+        const rt::Building& b = w.buildings()[static_cast<size_t>(cur)];
+        const rt::Building& n = w.buildings()[static_cast<size_t>(1 - cur)];
+        if (n.index == b.index + 1) {
+          // Working px, in the world frame (the planner only uses differences).
+          const double v = r.vx * kWorkPerLogicalX;
+          JumpTarget tg;
+          tg.runnerFrontX = (r.x + rt::kRunnerW) * kWorkPerLogicalX;
+          tg.takeoffEndX = b.right() * kWorkPerLogicalX;  // the art's end (the 8 px ledge is invisible)
+          tg.landingX = n.x * kWorkPerLogicalX;
+          tg.heightPx = (b.y - n.y) * kWorkPerLogicalY;
+          const JumpPlan p = planner.plan(v, tg);
+          if (p.decision != JumpDecision::NotYet) {
+            holdLeft = std::max(1, static_cast<int>(std::lround(p.pressS * 60.0)));
+            jump = true;
+            --holdLeft;
+            inJump = true;
+            targetIndex = n.index;
+            plannedLandX = planner.params().landingMarginPx;
+            scoreThis = b.kind != rt::BuildingKind::Hallway && n.kind != rt::BuildingKind::Hallway &&
+                        n.kind != rt::BuildingKind::Bomb;
+            if (scoreThis) {
+              ++o.scored;
+              o.minSpeed = std::min(o.minSpeed, v);
+              o.maxSpeed = std::max(o.maxSpeed, v);
+            }
+          }
+        }
+      }
+      g.step(GameKeys{jump, false});
+      if (g.isOver() && inJump && scoreThis) {
+        if (g.world().runner().cause == rt::DeathCause::Wall) ++o.walls;
+        if (g.world().runner().cause == rt::DeathCause::Fall) ++o.falls;
+      }
+    }
+  }
+  return o;
+}
+
+}  // namespace
+
+TEST_CASE("the planner clears the gaps of real rooftop levels and lands near the next roof's start") {
+  const JumpPlanner planner;
+  const JumpOutcome o = playWithPlanner(planner, 12, 60 * 120);
+  MESSAGE("scored jumps " << o.scored << ", landed on target " << o.landed << ", wall deaths " << o.walls << ", falls "
+                          << o.falls << "; speeds " << o.minSpeed << ".." << o.maxSpeed
+                          << " working px/s; landing error vs plan mean "
+                          << (o.landed ? o.sumLandingErr / o.landed : 0) << " max " << o.worstLandingErr << " px");
+  CHECK(o.scored >= 60);
+  CHECK(o.landed >= 0.9 * o.scored);
+  CHECK(o.maxSpeed > 3.0 * o.minSpeed);  // several speeds were exercised
+}

@@ -1,0 +1,111 @@
+// ScreenDetector on real rendered rooftop frames (RooftopGame renders the game-over band and the
+// pause overlay): playing, game-over and pause frames are classified; GameStats per game.
+// Ground truth is used here only to drive and label the game.
+#include <doctest/doctest.h>
+
+#include <string>
+#include <vector>
+
+#include "rooftop/RooftopGame.h"
+#include "sdk/ScreenDetector.h"
+
+using namespace saccade::agent::sdk;
+using saccade::games::GameKeys;
+using saccade::games::kFrameBytes;
+using saccade::games::kFrameHeight;
+using saccade::games::kFrameWidth;
+using saccade::games::rooftop::RooftopGame;
+
+namespace {
+ScreenState classify(RooftopGame& g, std::vector<uint8_t>& px, const ScreenDetectorParams& p, ScreenCounts* out = nullptr) {
+  g.render(px);
+  const ScreenCounts c = countScreen(px.data(), kFrameWidth, kFrameHeight, p);
+  if (out) *out = c;
+  return classifyScreen(c, p);
+}
+}  // namespace
+
+TEST_CASE("playing, game-over and pause frames of the rooftop game are told apart") {
+  const ScreenDetectorParams p;
+  std::vector<uint8_t> px(kFrameBytes);
+  int playing = 0, over = 0, paused = 0, wrong = 0;
+  double maxPlayWhite = 0, minOverWhite = 1, minPausePale = 1, maxPlayPale = 0;
+  for (uint64_t seed = 1; seed <= 6; ++seed) {
+    RooftopGame g;
+    g.reset(seed);
+    // Run without jumping until the game-over band shows (every run dies at the first gap/wall).
+    for (int i = 0; i < 60 * 60 && !g.gameOverShown(); ++i) {
+      g.step(GameKeys{});
+      if (i % 7 == 0) {
+        ScreenCounts c;
+        const ScreenState s = classify(g, px, p, &c);
+        ++playing;
+        wrong += s != ScreenState::Playing;
+        maxPlayWhite = std::max(maxPlayWhite, c.whiteFraction());
+        maxPlayPale = std::max(maxPlayPale, c.paleFraction());
+      }
+      if (i == 100 + static_cast<int>(seed) * 10) {  // pause for a few frames mid-run
+        g.step(GameKeys{false, true});
+        g.step(GameKeys{});
+        REQUIRE(g.paused());
+        ScreenCounts c;
+        const ScreenState s = classify(g, px, p, &c);
+        ++paused;
+        wrong += s != ScreenState::Paused;
+        minPausePale = std::min(minPausePale, c.paleFraction());
+        g.step(GameKeys{false, true});
+        g.step(GameKeys{});
+        REQUIRE_FALSE(g.paused());
+      }
+    }
+    REQUIRE(g.gameOverShown());
+    for (int i = 0; i < 10; ++i) {
+      ScreenCounts c;
+      const ScreenState s = classify(g, px, p, &c);
+      ++over;
+      wrong += s != ScreenState::GameOver;
+      minOverWhite = std::min(minOverWhite, c.whiteFraction());
+      g.step(GameKeys{});
+    }
+  }
+  MESSAGE("frames: " << playing << " playing, " << over << " game over, " << paused << " paused; white fraction: playing max "
+                     << maxPlayWhite << ", game over min " << minOverWhite << "; pale fraction: playing max " << maxPlayPale
+                     << ", paused min " << minPausePale);
+  CHECK(playing > 100);
+  CHECK(wrong == 0);
+}
+
+TEST_CASE("thresholds are fractions: a 2x-subsampled count classifies the same") {
+  ScreenDetectorParams p;
+  std::vector<uint8_t> px(kFrameBytes);
+  RooftopGame g;
+  g.reset(5);
+  for (int i = 0; i < 60 * 60 && !g.gameOverShown(); ++i) g.step(GameKeys{});
+  p.step = 2;
+  CHECK(std::string(toString(classify(g, px, p))) == "game-over");
+}
+
+TEST_CASE("GameStatsTracker: one record per game, opened on play and closed on the first game-over frame") {
+  GameStatsTracker t;
+  int64_t now = 0;
+  auto frame = [&](ScreenState s) { now += 12'000'000; return t.onFrame(now, s); };
+  CHECK_FALSE(frame(ScreenState::GameOver));  // no game yet
+  for (int i = 0; i < 100; ++i) CHECK_FALSE(frame(ScreenState::Playing));
+  t.onJump(0.2);
+  t.onJump(0.3);
+  CHECK_FALSE(frame(ScreenState::Paused));
+  CHECK(frame(ScreenState::GameOver));
+  CHECK_FALSE(frame(ScreenState::GameOver));  // still on the screen: no second record
+  for (int i = 0; i < 10; ++i) frame(ScreenState::Playing);
+  CHECK(frame(ScreenState::GameOver));
+  REQUIRE(t.finished().size() == 2);
+  const GameStats& g0 = t.finished()[0];
+  CHECK(g0.frames == 100);
+  CHECK(g0.pausedFrames == 1);
+  CHECK(g0.jumps == 2);
+  CHECK(g0.meanPressS() == doctest::Approx(0.25));
+  CHECK(g0.durationS() == doctest::Approx(1.212));
+  CHECK(t.finished()[1].index == 1);
+  CHECK(t.finished()[1].frames == 10);
+  CHECK(g0.summary().find("2 jumps") != std::string::npos);
+}

@@ -1,0 +1,158 @@
+// SpeedEstimator on synthetic landmark sequences: integer-rounded positions sampled at jittered
+// 10-15 ms intervals while the true speed ramps like the game; outliers; repeated-crate ambiguity.
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "core/Rng.h"
+#include "sdk/SpeedEstimator.h"
+
+using namespace saccade::agent::sdk;
+
+namespace {
+
+// A scrolling scene: world x positions of landmarks; screen x = world x - camera.
+struct Scene {
+  std::vector<std::pair<double, LandmarkKind>> world;
+  std::vector<Landmark> visible(double camera, double width = 1024.0) const {
+    std::vector<Landmark> out;
+    for (const auto& [x, k] : world) {
+      const double sx = std::round(x - camera);  // rasterization: whole pixels
+      if (sx >= 0 && sx < width) out.push_back(Landmark{static_cast<float>(sx), k});
+    }
+    return out;
+  }
+};
+
+// True speed (working px/s): 100 px/s + 30 px/s^2, capped at 800 (the game's ramp, in the
+// units the brief gives).
+double trueSpeed(double t) { return std::min(800.0, 100.0 + 30.0 * t); }
+double trueCamera(double t) {
+  const double tCap = 700.0 / 30.0;
+  if (t <= tCap) return 100.0 * t + 15.0 * t * t;
+  return trueCamera(tCap) + 800.0 * (t - tCap);
+}
+
+Scene makeScene(saccade::core::Rng& rng, double length) {
+  Scene s;
+  double x = 300;
+  while (x < length) {
+    const double w = rng.uniform(300, 900);
+    s.world.push_back({x, LandmarkKind::EdgeStart});
+    s.world.push_back({x + w, LandmarkKind::EdgeEnd});
+    if (rng.chance(0.6)) s.world.push_back({x + rng.uniform(40, w - 40), LandmarkKind::Object});
+    x += w + rng.uniform(60, 250);
+  }
+  return s;
+}
+
+}  // namespace
+
+TEST_CASE("speed estimate converges within 2% under rounding and jittered sampling") {
+  saccade::core::Rng rng(42);
+  const Scene scene = makeScene(rng, 30000);
+  SpeedEstimator est;
+  double t = 0, worst = 0;
+  int checked = 0;
+  while (t < 24.0) {
+    est.update(static_cast<int64_t>(std::llround(t * 1e9)), scene.visible(trueCamera(t)));
+    if (t > 3.0 && est.lastSupport() > 0) {
+      const double err = std::abs(est.speedPxPerS() - trueSpeed(t)) / trueSpeed(t);
+      worst = std::max(worst, err);
+      ++checked;
+    }
+    t += rng.uniform(0.010, 0.015);
+  }
+  MESSAGE("frames checked " << checked << ", worst relative error after 3 s " << worst);
+  CHECK(est.valid());
+  CHECK(checked > 1000);
+  CHECK(worst < 0.02);
+}
+
+TEST_CASE("an empty frame holds the speed; reset forgets it") {
+  saccade::core::Rng rng(3);
+  const Scene scene = makeScene(rng, 20000);
+  SpeedEstimator est;
+  double t = 0;
+  for (int i = 0; i < 200; ++i, t += 0.0125) est.update(static_cast<int64_t>(t * 1e9), scene.visible(trueCamera(t)));
+  const double held = est.speedPxPerS();
+  CHECK(held > 100);
+  for (int i = 0; i < 50; ++i, t += 0.0125) est.update(static_cast<int64_t>(t * 1e9), {});
+  CHECK(est.speedPxPerS() == held);
+  est.reset();
+  CHECK_FALSE(est.valid());
+  CHECK(est.speedPxPerS() == 0);
+}
+
+TEST_CASE("a single outlier displacement barely moves the estimate") {
+  // Constant 400 px/s at exactly 12.5 ms: 5 px per frame.
+  std::vector<Landmark> lm{{900, LandmarkKind::EdgeStart}, {600, LandmarkKind::Object}, {950, LandmarkKind::EdgeEnd}};
+  SpeedEstimator est;
+  int64_t t = 0;
+  auto step = [&](double dx) {
+    for (auto& l : lm) l.x += static_cast<float>(dx);
+    t += 12'500'000;
+    est.update(t, lm);
+  };
+  for (int i = 0; i < 60; ++i) step(-5);
+  const double before = est.speedPxPerS();
+  CHECK(before == doctest::Approx(400).epsilon(0.001));
+  step(-15);  // one frame jumps 3x (a mis-detection of every landmark the same way)
+  double worstAfter = 0;
+  worstAfter = std::max(worstAfter, std::abs(est.speedPxPerS() - 400));
+  for (int i = 0; i < 30; ++i) {
+    step(-5);
+    worstAfter = std::max(worstAfter, std::abs(est.speedPxPerS() - 400));
+  }
+  MESSAGE("largest deviation after the outlier: " << worstAfter << " px/s");
+  CHECK(worstAfter < 0.02 * 400);
+}
+
+TEST_CASE("repeated identical crates: consistency with edges picks the true displacement") {
+  // Five crates spaced 40 px and one rooftop end; the scene moves 12 px. Matching crate i to crate
+  // i+1 (dx = -52 or +28) is wrong; only dx = -12 is supported by every landmark.
+  std::vector<Landmark> prev, cur;
+  for (int i = 0; i < 5; ++i) prev.push_back({static_cast<float>(500 + 40 * i), LandmarkKind::Object});
+  prev.push_back({800, LandmarkKind::EdgeEnd});
+  for (const auto& l : prev) cur.push_back({l.x - 12.0f, l.kind});
+  // One crate left the view on the left, a new one entered on the right.
+  cur.erase(cur.begin());
+  cur.push_back({700, LandmarkKind::Object});
+  SpeedEstimator est;
+  double dx = 0;
+  const int support = est.matchDisplacement(prev, cur, 200.0, nullptr, dx);
+  CHECK(support == 5);
+  CHECK(dx == doctest::Approx(-12));
+  // Crates alone (no edge) and spacing equal to... the vote still prefers the full overlap.
+  std::vector<Landmark> p2(prev.begin(), prev.begin() + 5), c2;
+  for (const auto& l : p2) c2.push_back({l.x - 40.0f, l.kind});  // moved exactly one spacing
+  const int s2 = est.matchDisplacement(p2, c2, 200.0, nullptr, dx);
+  CHECK(s2 == 5);
+  CHECK(dx == doctest::Approx(-40));
+  // A rightward displacement is never chosen (the world scrolls left).
+  std::vector<Landmark> c3;
+  for (const auto& l : prev) c3.push_back({l.x + 6.0f, l.kind});
+  est.matchDisplacement(prev, c3, 200.0, nullptr, dx);
+  CHECK(dx <= 1.0);
+}
+
+TEST_CASE("ambiguous sequences follow the prediction once the estimate is valid") {
+  // Two crates 30 px apart, moving 10 px per 12.5 ms frame (800 px/s); candidates -10 and -40 both
+  // have support 1 when one crate enters/leaves... the tie goes to the predicted displacement.
+  SpeedEstimator est;
+  std::vector<Landmark> lm{{600, LandmarkKind::Object}, {630, LandmarkKind::Object}};
+  int64_t t = 0;
+  for (int i = 0; i < 40; ++i) {
+    for (auto& l : lm) l.x -= 10;
+    t += 12'500'000;
+    est.update(t, lm);
+  }
+  CHECK(est.speedPxPerS() == doctest::Approx(800).epsilon(0.01));
+  // Now only one crate visible, prev had two: candidates -10 (true) and -40 have support 1 each.
+  std::vector<Landmark> prev = lm, cur{{lm[1].x - 10.0f, LandmarkKind::Object}};
+  double dx = 0;
+  const double predicted = -10;
+  est.matchDisplacement(prev, cur, 200, &predicted, dx);
+  CHECK(dx == doctest::Approx(-10));
+}
