@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numeric>
 
 namespace saccade::agent::sdk {
 namespace {
@@ -14,21 +15,30 @@ void pushBounded(std::vector<T>& v, T x, size_t cap) {
   if (v.size() > cap) v.erase(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() - cap));
 }
 
-double trimmedMean(const std::vector<double>& xs, double sigmas) {
-  if (xs.empty()) return 0;
+}  // namespace
+
+// Step 1: samples beyond outlierSigmas standard deviations from the mean are dropped, the rest
+// averaged (plain, or weighted by their dt). Returns the value and the centroid time of the kept.
+static void trimmedMean(const std::vector<SpeedEstimatorInstant>& xs, double sigmas, double floorPx, bool weightByDt,
+                        double& v, double& t) {
+  v = t = 0;
+  if (xs.empty()) return;
   double mean = 0;
-  for (double x : xs) mean += x;
+  for (const auto& x : xs) mean += x.v;
   mean /= static_cast<double>(xs.size());
   double var = 0;
-  for (double x : xs) var += (x - mean) * (x - mean);
+  for (const auto& x : xs) var += (x.v - mean) * (x.v - mean);
   const double sd = std::sqrt(var / static_cast<double>(xs.size()));
-  double sum = 0;
+  double sumV = 0, sumDx = 0, sumDt = 0, sumT = 0;
   int n = 0;
-  for (double x : xs)
-    if (std::abs(x - mean) <= sigmas * sd + 1e-9) { sum += x; ++n; }
-  return n > 0 ? sum / n : mean;
+  for (const auto& x : xs)
+    if (std::abs(x.v - mean) <= std::max(sigmas * sd, floorPx / x.dt) + 1e-9) { sumV += x.v; sumDx += x.dx; sumDt += x.dt; sumT += x.t; ++n; }
+  if (n == 0) { v = mean; t = xs.back().t; return; }
+  v = weightByDt && sumDt > 0 ? -sumDx / sumDt : sumV / n;
+  t = sumT / n;
 }
 
+namespace {
 }  // namespace
 
 void SpeedEstimator::reset() {
@@ -36,7 +46,9 @@ void SpeedEstimator::reset() {
   m_havePrev = false;
   m_instant.clear();
   m_means.clear();
+  m_smoothed.clear();
   m_history.clear();
+  m_accel = 0;
   m_speed = 0;
   m_lastDx = 0;
   m_lastSupport = 0;
@@ -97,14 +109,36 @@ void SpeedEstimator::update(int64_t tNs, std::span<const Landmark> landmarks) {
     m_lastSupport = support;
     if (support > 0) {
       m_lastDx = dx;
+      const double now = static_cast<double>(tNs) * 1e-9;
       const double instant = -dx / dt;
-      pushBounded(m_instant, instant, static_cast<size_t>(std::max(1, m_params.meanWindow)));
-      const double mean = trimmedMean(m_instant, m_params.outlierSigmas);
-      pushBounded(m_means, mean, static_cast<size_t>(std::max(1, m_params.smoothWindow)));
-      double s = 0;
-      for (double m : m_means) s += m;
-      m_speed = s / static_cast<double>(m_means.size());
-      pushBounded(m_history, SpeedSample{tNs, dt, dx, support, instant, mean, m_speed},
+      pushBounded(m_instant, SpeedEstimatorInstant{instant, dx, dt, now - 0.5 * dt},
+                  static_cast<size_t>(std::max(1, m_params.meanWindow)));
+      double mean = 0, meanT = 0;
+      trimmedMean(m_instant, m_params.outlierSigmas, m_params.outlierFloorPx, m_params.weightByDt, mean, meanT);
+      pushBounded(m_means, SpeedEstimatorMean{mean, meanT}, static_cast<size_t>(std::max(1, m_params.smoothWindow)));
+      double s = 0, st = 0;
+      for (const auto& m : m_means) { s += m.v; st += m.t; }
+      const double smooth = s / static_cast<double>(m_means.size());
+      const double smoothT = st / static_cast<double>(m_means.size());
+      m_speed = smooth;
+      m_accel = 0;
+      if (m_params.compensateLag) {
+        m_smoothed.push_back(SpeedEstimatorMean{smooth, smoothT});
+        while (!m_smoothed.empty() && m_smoothed.front().t < smoothT - m_params.accelWindowS)
+          m_smoothed.erase(m_smoothed.begin());
+        if (m_smoothed.size() >= 8) {
+          // Least-squares slope of the step-2 values over time.
+          double mt = 0, mv = 0;
+          for (const auto& m : m_smoothed) { mt += m.t; mv += m.v; }
+          mt /= static_cast<double>(m_smoothed.size());
+          mv /= static_cast<double>(m_smoothed.size());
+          double sxy = 0, sxx = 0;
+          for (const auto& m : m_smoothed) { sxy += (m.t - mt) * (m.v - mv); sxx += (m.t - mt) * (m.t - mt); }
+          if (sxx > 1e-6) m_accel = sxy / sxx;
+          m_speed = smooth + m_accel * (now - smoothT);
+        }
+      }
+      pushBounded(m_history, SpeedSample{tNs, dt, dx, support, instant, mean, smooth, m_speed},
                   std::max<size_t>(1, m_params.historyCapacity));
     }
   }

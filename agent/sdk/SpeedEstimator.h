@@ -27,7 +27,8 @@ struct SpeedSample {
   int support = 0;          // landmarks that agreed with dxPx
   double instantPxPerS = 0; // -dx/dt
   double meanPxPerS = 0;    // step 1: trimmed mean of the last meanWindow instant samples
-  double speedPxPerS = 0;   // step 2: moving average of the last smoothWindow means (the output)
+  double smoothPxPerS = 0;  // step 2: moving average of the last smoothWindow means
+  double speedPxPerS = 0;   // the output: step 2 plus the lag term (see compensateLag)
 };
 
 struct SpeedEstimatorParams {
@@ -39,8 +40,22 @@ struct SpeedEstimatorParams {
   int smoothWindow = 10;            // thesis: k = 10
   int minSamples = 3;               // valid() once this many instant samples exist
   double outlierSigmas = 1.0;       // thesis: samples beyond one standard deviation are removed
+  // Rasterization makes +-1 px per displacement normal: a sample is only an outlier if it is also
+  // this far (in px of displacement) from the mean. Without it the 1-sigma rule quantizes the
+  // estimate to whole px per frame (a bias of up to 1/dt px/s).
+  double outlierFloorPx = 1.5;
+  bool weightByDt = true;           // step 1 as sum(dx)/sum(dt) over the kept samples (false: plain mean)
+  // The two averages lag the true speed by about (meanWindow + smoothWindow)/2 frames (~0.15 s at
+  // 80 fps: 10 working px/s while the game accelerates). With compensation on, the output adds the
+  // acceleration (a line fitted to the last accelWindowS of step-2 values) times that lag.
+  bool compensateLag = true;
+  double accelWindowS = 1.0;
   size_t historyCapacity = 1200;    // samples kept for plots (oldest dropped)
 };
+
+// Internal sample records (value, displacement, dt, time in s).
+struct SpeedEstimatorInstant { double v, dx, dt, t; };
+struct SpeedEstimatorMean { double v, t; };  // value and the centroid time of its samples (s)
 
 class SpeedEstimator {
  public:
@@ -53,6 +68,8 @@ class SpeedEstimator {
   void update(int64_t tNs, std::span<const Landmark> landmarks);
   // The smoothed speed in working px/s (0 until valid()).
   double speedPxPerS() const { return m_speed; }
+  // The acceleration used for the lag term (working px/s^2; 0 when compensation is off).
+  double accelerationPxPerS2() const { return m_accel; }
   bool valid() const { return m_instant.size() >= static_cast<size_t>(m_params.minSamples); }
   // The last chosen displacement and its support (0 when the last frame could not be matched).
   double lastDisplacementPx() const { return m_lastDx; }
@@ -70,10 +87,12 @@ class SpeedEstimator {
   std::vector<Landmark> m_prev;
   int64_t m_prevT = 0;
   bool m_havePrev = false;
-  std::vector<double> m_instant;  // the last meanWindow instant samples
-  std::vector<double> m_means;    // the last smoothWindow means
+  std::vector<SpeedEstimatorInstant> m_instant; // the last meanWindow instant samples
+  std::vector<SpeedEstimatorMean> m_means;      // the last smoothWindow means
+  std::vector<SpeedEstimatorMean> m_smoothed;   // step-2 values over the last accelWindowS (for the lag term)
   std::vector<SpeedSample> m_history;
   double m_speed = 0;
+  double m_accel = 0;
   double m_lastDx = 0;
   int m_lastSupport = 0;
 };

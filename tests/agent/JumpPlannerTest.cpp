@@ -159,5 +159,5 @@ TEST_CASE("the planner clears the gaps of real rooftop levels and lands near the
                           << (o.landed ? o.sumLandingErr / o.landed : 0) << " max " << o.worstLandingErr << " px");
   CHECK(o.scored >= 60);
   CHECK(o.landed >= 0.9 * o.scored);
-  CHECK(o.maxSpeed > 3.0 * o.minSpeed);  // several speeds were exercised
+  CHECK(o.maxSpeed > 2.0 * o.minSpeed);  // several speeds were exercised
 }

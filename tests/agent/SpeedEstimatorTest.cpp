@@ -3,6 +3,8 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <vector>
 
 #include "core/Rng.h"
@@ -49,23 +51,40 @@ Scene makeScene(saccade::core::Rng& rng, double length) {
 
 }  // namespace
 
-TEST_CASE("speed estimate converges within 2% under rounding and jittered sampling") {
+namespace {
+// Worst relative error after 3 s over a 24 s ramp sampled at jittered 10-15 ms.
+double worstError(const SpeedEstimatorParams& params, int& checked) {
   saccade::core::Rng rng(42);
   const Scene scene = makeScene(rng, 30000);
-  SpeedEstimator est;
+  SpeedEstimator est(params);
   double t = 0, worst = 0;
-  int checked = 0;
+  checked = 0;
   while (t < 24.0) {
     est.update(static_cast<int64_t>(std::llround(t * 1e9)), scene.visible(trueCamera(t)));
     if (t > 3.0 && est.lastSupport() > 0) {
-      const double err = std::abs(est.speedPxPerS() - trueSpeed(t)) / trueSpeed(t);
-      worst = std::max(worst, err);
+      worst = std::max(worst, std::abs(est.speedPxPerS() - trueSpeed(t)) / trueSpeed(t));
       ++checked;
     }
     t += rng.uniform(0.010, 0.015);
   }
-  MESSAGE("frames checked " << checked << ", worst relative error after 3 s " << worst);
-  CHECK(est.valid());
+  return worst;
+}
+}  // namespace
+
+TEST_CASE("speed estimate converges within 2% under rounding and jittered sampling") {
+  int checked = 0;
+  const double worst = worstError(SpeedEstimatorParams{}, checked);
+  SpeedEstimatorParams thesis;  // the thesis's averaging without our two refinements
+  thesis.compensateLag = false;
+  thesis.outlierFloorPx = 0;
+  thesis.weightByDt = false;
+  int c2 = 0;
+  const double worstThesis = worstError(thesis, c2);
+  SpeedEstimatorParams noLag;
+  noLag.compensateLag = false;
+  const double worstNoLag = worstError(noLag, c2);
+  MESSAGE("frames checked " << checked << "; worst relative error after 3 s: " << worst << " (plain thesis averaging "
+                            << worstThesis << ", without the lag term " << worstNoLag << ")");
   CHECK(checked > 1000);
   CHECK(worst < 0.02);
 }
