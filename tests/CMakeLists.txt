@@ -28,3 +28,7 @@ if(NOT SACCADE_GAMES_ONLY)
   add_subdirectory(gpu)
   add_subdirectory(cli)
 endif()
+
+if(NOT SACCADE_GAMES_ONLY)
+  add_subdirectory(agent)
+endif()
