@@ -239,19 +239,22 @@ struct Trampolines {
   }
 };
 
+// The API table for T, by value: the macro stores it in a namespace-scope static of the plugin's
+// own translation unit (no function-local or template static, which GCC would emit as a
+// STB_GNU_UNIQUE symbol that keeps the library from ever unloading and so defeats reload()).
 template <class T>
-const saccade_agent_api* agentApi(const char* name, const char* game) noexcept {
-  static const saccade_agent_api api{SACCADE_AGENT_ABI_VERSION, static_cast<uint32_t>(sizeof(saccade_agent_api)),
-                                     name, game, &Trampolines<T>::create, &Trampolines<T>::destroy,
-                                     &Trampolines<T>::reset, &Trampolines<T>::tick};
-  return &api;
+constexpr saccade_agent_api makeAgentApi(const char* name, const char* game) noexcept {
+  return saccade_agent_api{SACCADE_AGENT_ABI_VERSION, static_cast<uint32_t>(sizeof(saccade_agent_api)), name, game,
+                           &Trampolines<T>::create, &Trampolines<T>::destroy, &Trampolines<T>::reset,
+                           &Trampolines<T>::tick};
 }
 
 }  // namespace detail
 }  // namespace saccade::agent::sdk
 
 // Defines the plugin's entry point for ClassName (default-constructible, derived from sdk::Agent).
-#define SACCADE_DEFINE_AGENT(ClassName, NameLiteral, GameLiteral)                            \
-  extern "C" SACCADE_AGENT_EXPORT const saccade_agent_api* saccade_agent_entry(void) {       \
-    return ::saccade::agent::sdk::detail::agentApi<ClassName>(NameLiteral, GameLiteral);     \
-  }
+// Use it once, at namespace scope, in one .cpp of the plugin.
+#define SACCADE_DEFINE_AGENT(ClassName, NameLiteral, GameLiteral)                                       \
+  static const saccade_agent_api saccadeAgentApiTable_ =                                                \
+      ::saccade::agent::sdk::detail::makeAgentApi<ClassName>(NameLiteral, GameLiteral);                 \
+  extern "C" SACCADE_AGENT_EXPORT const saccade_agent_api* saccade_agent_entry(void) { return &saccadeAgentApiTable_; }

@@ -16,3 +16,17 @@ set_target_properties(saccade_agent_sdk PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(saccade_agent_sdk PUBLIC
   ${PROJECT_SOURCE_DIR}/agent/include ${PROJECT_SOURCE_DIR}/agent ${PROJECT_SOURCE_DIR}/app)
 target_link_libraries(saccade_agent_sdk PUBLIC Eigen3::Eigen PRIVATE PkgConfig::TOMLPP saccade_warnings)
+
+# saccade_add_agent_plugin(NAME src...): a MODULE library libsaccade_agent_<NAME>.so in build/lib
+# (where `saccade --agent NAME` looks), linked with the SDK. Hidden visibility (only
+# saccade_agent_entry is exported) and -fno-gnu-unique so that dlclose really unloads it and a
+# rebuilt plugin can be reloaded while the host runs.
+function(saccade_add_agent_plugin name)
+  add_library(saccade_agent_${name} MODULE ${ARGN})
+  target_link_libraries(saccade_agent_${name} PRIVATE saccade_agent_sdk saccade_warnings)
+  set_target_properties(saccade_agent_${name} PROPERTIES PREFIX "lib" CXX_VISIBILITY_PRESET hidden
+    C_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    target_compile_options(saccade_agent_${name} PRIVATE $<$<COMPILE_LANGUAGE:CXX>:-fno-gnu-unique>)
+  endif()
+endfunction()

@@ -69,4 +69,11 @@ uint32_t NotePad::exportTo(saccade_note* notes, uint32_t maxNotes) const {
   return n;
 }
 
+uint32_t NotePad::appendTo(saccade_action& action) const {
+  if (action.note_count >= SACCADE_MAX_NOTES) return 0;
+  const uint32_t n = exportTo(action.notes + action.note_count, SACCADE_MAX_NOTES - action.note_count);
+  action.note_count += n;
+  return n;
+}
+
 }  // namespace saccade::agent::sdk

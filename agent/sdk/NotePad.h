@@ -26,6 +26,8 @@ class NotePad {
   // Copies up to maxNotes entries (keys/values truncated to the fixed C arrays, NUL-terminated)
   // into notes; returns how many were written.
   uint32_t exportTo(saccade_note* notes, uint32_t maxNotes) const;
+  // Appends to the action's notes after any already there (up to SACCADE_MAX_NOTES); returns the count added.
+  uint32_t appendTo(saccade_action& action) const;
 
  private:
   struct Entry {

@@ -1,4 +1,10 @@
 # app/host: the `saccade` program (CLI subcommands, frame loop, evaluator). Links everything.
-add_executable(saccade main.cpp GpuInfoCommand.cpp FoveateCommand.cpp DemoCommand.cpp EvalCommand.cpp)
-target_link_libraries(saccade PRIVATE saccade_core saccade_gpu saccade_vision saccade_games_eval CLI11::CLI11
-  nlohmann_json::nlohmann_json saccade_warnings)
+# saccade_agent_host: the plugin loader, a library of its own so tests can load test plugins.
+add_library(saccade_agent_host STATIC AgentPlugin.cpp)
+target_include_directories(saccade_agent_host PUBLIC ${PROJECT_SOURCE_DIR}/app ${PROJECT_SOURCE_DIR}/agent/include)
+target_link_libraries(saccade_agent_host PUBLIC saccade_core ${CMAKE_DL_LIBS} PRIVATE saccade_warnings)
+
+add_executable(saccade main.cpp GpuInfoCommand.cpp FoveateCommand.cpp DemoCommand.cpp EvalCommand.cpp
+  FitJumpsCommand.cpp)
+target_link_libraries(saccade PRIVATE saccade_core saccade_gpu saccade_vision saccade_games_eval saccade_agent_host
+  saccade_agent_sdk CLI11::CLI11 nlohmann_json::nlohmann_json saccade_warnings)

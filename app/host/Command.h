@@ -27,5 +27,6 @@ void addGpuInfoCommand(CLI::App& root, CommandList& out);
 void addFoveateCommand(CLI::App& root, CommandList& out);
 void addDemoCommand(CLI::App& root, CommandList& out);
 void addEvalCommand(CLI::App& root, CommandList& out);
+void addFitJumpsCommand(CLI::App& root, CommandList& out);
 
 }  // namespace saccade::host

@@ -39,6 +39,7 @@ int main(int argc, char** argv) {
   addFoveateCommand(app, commands);
   addDemoCommand(app, commands);
   addEvalCommand(app, commands);
+  addFitJumpsCommand(app, commands);
 
   try {
     app.parse(argc, argv);

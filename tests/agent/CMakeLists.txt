@@ -3,3 +3,38 @@
 saccade_add_test_suite(saccade_tests_agent cpu
   SpeedEstimatorTest.cpp RansacParabolaTest.cpp MemoryTest.cpp ScreenDetectorTest.cpp JumpPlannerTest.cpp)
 target_link_libraries(saccade_tests_agent PRIVATE saccade_agent_sdk saccade_game_rooftop)
+
+# Tiny test plugins (MODULE libraries, built only for tests) and the loader tests.
+set(TEST_PLUGIN_DIR ${PROJECT_BINARY_DIR}/tests/plugins)
+function(saccade_test_plugin target)
+  add_library(${target} MODULE ${ARGN})
+  target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR}/agent/include)
+  set_target_properties(${target} PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${TEST_PLUGIN_DIR} C_VISIBILITY_PRESET hidden
+    CXX_VISIBILITY_PRESET hidden)
+  if(ARGN MATCHES "\\.c(;|$)")  # C plugins: saccade_warnings carries C++-only flags
+    target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic $<$<BOOL:${SACCADE_WERROR}>:-Werror>)
+  else()
+    target_link_libraries(${target} PRIVATE saccade_warnings)
+  endif()
+endfunction()
+foreach(v 1 2)
+  saccade_test_plugin(saccade_test_plugin_good_v${v} plugins/GoodPlugin.cpp)
+  target_link_libraries(saccade_test_plugin_good_v${v} PRIVATE saccade_agent_sdk)
+  target_compile_definitions(saccade_test_plugin_good_v${v} PRIVATE TEST_PLUGIN_VERSION=${v})
+  target_compile_options(saccade_test_plugin_good_v${v} PRIVATE -fno-gnu-unique)
+endforeach()
+saccade_test_plugin(saccade_test_plugin_abi999 plugins/AbiMismatchPlugin.c)
+saccade_test_plugin(saccade_test_plugin_noentry plugins/NoEntryPlugin.c)
+saccade_test_plugin(saccade_test_plugin_smalltable plugins/SmallTablePlugin.c)
+
+saccade_add_test_suite(saccade_tests_agent_host cpu AgentPluginTest.cpp)
+target_link_libraries(saccade_tests_agent_host PRIVATE saccade_agent_host saccade_agent_sdk)
+add_dependencies(saccade_tests_agent_host saccade_test_plugin_good_v1 saccade_test_plugin_good_v2
+  saccade_test_plugin_abi999 saccade_test_plugin_noentry saccade_test_plugin_smalltable)
+target_compile_definitions(saccade_tests_agent_host PRIVATE
+  PLUGIN_GOOD_V1="$<TARGET_FILE:saccade_test_plugin_good_v1>"
+  PLUGIN_GOOD_V2="$<TARGET_FILE:saccade_test_plugin_good_v2>"
+  PLUGIN_ABI999="$<TARGET_FILE:saccade_test_plugin_abi999>"
+  PLUGIN_NOENTRY="$<TARGET_FILE:saccade_test_plugin_noentry>"
+  PLUGIN_SMALLTABLE="$<TARGET_FILE:saccade_test_plugin_smalltable>"
+  TEST_PLUGIN_DIR="${TEST_PLUGIN_DIR}")
