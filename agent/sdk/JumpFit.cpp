@@ -35,7 +35,13 @@ std::vector<JumpSequence> findJumps(std::span<const PerceptionRecord> log, const
     if (!pressStart || !log[i].runnerFound) { ++i; continue; }
     const size_t first = i;
     const double t0 = static_cast<double>(log[first].tNs) * 1e-9;
-    const double world0 = log[first].runnerY + log[first].scrollY;
+    // Take-off height: the last frame before the key went down (the runner was still on the roof).
+    const PerceptionRecord& before = log[first - 1].runnerFound ? log[first - 1] : log[first];
+    const double world0 = before.runnerY + before.scrollY;
+    // press_ns sits on the frame that issued the HOLD, at most a few frames before it shows as held.
+    int64_t pressNs = 0;
+    for (size_t k = first >= 3 ? first - 3 : 0; k <= first; ++k)
+      if (log[k].pressNs > 0) pressNs = log[k].pressNs;
     std::vector<Point2> pts;
     double releaseS = -1, lastY = std::numeric_limits<double>::quiet_NaN(), peak = 0;
     int still = 0;
@@ -70,7 +76,7 @@ std::vector<JumpSequence> findJumps(std::span<const PerceptionRecord> log, const
     s.last = last;
     s.frames = static_cast<int>(pts.size());
     s.speedPxPerS = log[first].speedPxPerS;
-    s.pressS = log[first].pressNs > 0 ? static_cast<double>(log[first].pressNs) * 1e-9
+    s.pressS = pressNs > 0 ? static_cast<double>(pressNs) * 1e-9
                                       : (releaseS > 0 ? releaseS : 0.0);
     s.landingS = pts.back().t;
     s.fit = fitParabolaRansac(pts, p.ransac, rng);

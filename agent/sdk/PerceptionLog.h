@@ -6,8 +6,9 @@
 // t_ns: capture time (ns); runner_x/y: runner centroid as perceived (working px, y down);
 // scroll_y: the scene's cumulative vertical scroll as perceived (working px; world y = runner_y +
 // scroll_y up to a constant; 0 if the agent does not track it); speed_px_s: the SpeedEstimator's
-// output (working px/s); jump_held: 1 while the jump key is down; press_ns: duration of a HOLD the
-// agent issued on this frame (0 otherwise).
+// output (working px/s); jump_held: 1 while the jump key is down at capture time; press_ns: duration
+// of a HOLD the agent issued on this frame (0 otherwise; fit-jumps looks up to 3 frames before the
+// first held frame for it, else it measures the held frames).
 #pragma once
 
 #include <cstdint>

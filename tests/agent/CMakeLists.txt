@@ -1,7 +1,8 @@
 # tests/agent: the agent SDK (CPU algorithms, some against the headless rooftop game, which only
 # tests may use), the plugin loader with tiny test plugins, and fit-jumps.
 saccade_add_test_suite(saccade_tests_agent cpu
-  SpeedEstimatorTest.cpp RansacParabolaTest.cpp MemoryTest.cpp ScreenDetectorTest.cpp JumpPlannerTest.cpp)
+  SpeedEstimatorTest.cpp RansacParabolaTest.cpp MemoryTest.cpp ScreenDetectorTest.cpp JumpPlannerTest.cpp
+  JumpFitTest.cpp)
 target_link_libraries(saccade_tests_agent PRIVATE saccade_agent_sdk saccade_game_rooftop)
 
 # Tiny test plugins (MODULE libraries, built only for tests) and the loader tests.
@@ -38,3 +39,8 @@ target_compile_definitions(saccade_tests_agent_host PRIVATE
   PLUGIN_NOENTRY="$<TARGET_FILE:saccade_test_plugin_noentry>"
   PLUGIN_SMALLTABLE="$<TARGET_FILE:saccade_test_plugin_smalltable>"
   TEST_PLUGIN_DIR="${TEST_PLUGIN_DIR}")
+
+# The perception-log fixture for the fit-jumps CLI tests (tests/cli).
+add_executable(saccade_make_jump_log MakeJumpLog.cpp)
+target_link_libraries(saccade_make_jump_log PRIVATE saccade_agent_sdk saccade_game_rooftop saccade_warnings)
+set_target_properties(saccade_make_jump_log PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
