@@ -44,3 +44,8 @@ target_compile_definitions(saccade_tests_agent_host PRIVATE
 add_executable(saccade_make_jump_log MakeJumpLog.cpp)
 target_link_libraries(saccade_make_jump_log PRIVATE saccade_agent_sdk saccade_game_rooftop saccade_warnings)
 set_target_properties(saccade_make_jump_log PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
+
+# The agent sees pixels only: nothing under agent/ may include a reference-game header.
+add_test(NAME cpu/agent_includes_no_game_headers
+  COMMAND sh -c "! grep -rnE '#include [<\"](rooftop|unicorn|Game\\.h|games/)' ${PROJECT_SOURCE_DIR}/agent")
+set_tests_properties(cpu/agent_includes_no_game_headers PROPERTIES LABELS cpu)

@@ -139,3 +139,10 @@ TEST_CASE("physics.toml: defaults without a file, parse errors name file and lin
   REQUIRE(intValue.ok());
   CHECK(intValue->maxPressS == 1.0);
 }
+
+TEST_CASE("the shipped assets/rooftop/physics.toml loads") {
+  auto p = loadJumpPhysics(std::string(SACCADE_SOURCE_DIR) + "/assets/rooftop/physics.toml");
+  REQUIRE_MESSAGE(p.ok(), (p.ok() ? "" : p.error().message));
+  CHECK(p->maxPressS == doctest::Approx(0.35));
+  CHECK(p->curvature(800) < 0);
+}

@@ -37,3 +37,18 @@ set_tests_properties(cli/foveate cli/foveate_cpu cli/foveate_not_an_image cli/fo
 set_tests_properties(cli/foveate cli/foveate_cpu cli/foveate_bad_gaze cli/foveate_bad_set cli/foveate_unknown_param
   cli/foveate_bad_preset cli/foveate_unwritable_output PROPERTIES FIXTURES_REQUIRED demo_png)
 set_tests_properties(cli/demo PROPERTIES FIXTURES_SETUP demo_png)
+
+# fit-jumps on a perception log generated from the headless game (tests/agent/JumpLogSim.h).
+set(MAKE_JUMP_LOG $<TARGET_FILE:saccade_make_jump_log>)
+add_test(NAME cli/make_jump_log COMMAND ${MAKE_JUMP_LOG} ${WORK}/jumps.log)
+add_test(NAME cli/make_jump_log_nojumps COMMAND ${MAKE_JUMP_LOG} ${WORK}/nojumps.log --no-jumps)
+set_tests_properties(cli/make_jump_log cli/make_jump_log_nojumps PROPERTIES LABELS cli FIXTURES_SETUP jump_log)
+file(WRITE ${WORK}/not_a_log.csv "t,x,y\n1,2,3\n")
+saccade_cli_test(fit_jumps 0 "correlation press-height 9[0-9]" ${WORK}/physics.toml
+  ${SACCADE} fit-jumps ${WORK}/jumps.log --out ${WORK}/physics.toml)
+saccade_cli_test(fit_jumps_missing_log 2 "cannot open perception log" - ${SACCADE} fit-jumps /nonexistent/run.log --out ${WORK}/x.toml)
+saccade_cli_test(fit_jumps_not_a_log 2 "not a saccade perception log" - ${SACCADE} fit-jumps ${WORK}/not_a_log.csv --out ${WORK}/x.toml)
+saccade_cli_test(fit_jumps_no_jumps 2 "only 0 usable jumps" - ${SACCADE} fit-jumps ${WORK}/nojumps.log --out ${WORK}/x.toml)
+saccade_cli_test(fit_jumps_unwritable_out 2 "cannot write physics file" - ${SACCADE} fit-jumps ${WORK}/jumps.log --out /nonexistent/dir/p.toml)
+saccade_cli_test(fit_jumps_no_args 2 "log is required" - ${SACCADE} fit-jumps)
+set_tests_properties(cli/fit_jumps cli/fit_jumps_no_jumps cli/fit_jumps_unwritable_out PROPERTIES FIXTURES_REQUIRED jump_log)
