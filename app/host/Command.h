@@ -30,5 +30,6 @@ void addEvalCommand(CLI::App& root, CommandList& out);
 void addBenchCommand(CLI::App& root, CommandList& out);
 void addCnnBenchCommand(CLI::App& root, CommandList& out);
 void addTrainCnnCommand(CLI::App& root, CommandList& out);
+void addFitJumpsCommand(CLI::App& root, CommandList& out);
 
 }  // namespace saccade::host

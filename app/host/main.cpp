@@ -42,6 +42,7 @@ int main(int argc, char** argv) {
   addBenchCommand(app, commands);
   addCnnBenchCommand(app, commands);
   addTrainCnnCommand(app, commands);
+  addFitJumpsCommand(app, commands);
 
   try {
     app.parse(argc, argv);
