@@ -41,6 +41,7 @@ if(NOT SACCADE_GAMES_ONLY)
   add_subdirectory(app/gpu)
   add_subdirectory(app/vision)
   add_subdirectory(agent/sdk)
+  add_subdirectory(agent/rooftop)
   add_subdirectory(app/host)
 endif()
 
