@@ -10,6 +10,7 @@
 #include <iostream>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <nlohmann/json.hpp>
 #include <thread>
 #include <unistd.h>
@@ -45,12 +46,16 @@ core::Result<GameResult> playGame(const EvalOptions& options, uint64_t seed) {
   return r;
 }
 
-core::Result<EvalSummary> evaluate(const EvalOptions& options,
+core::Result<PlayFn> baselinePlayer(const EvalOptions& options) {
+  SACCADE_TRY(playGame(EvalOptions{options.game, options.agent, 1, 0, 1, 1, {}}, 0));  // validates names
+  return PlayFn([options](uint64_t seed, int) { return playGame(options, seed); });
+}
+
+core::Result<EvalSummary> evaluate(const EvalOptions& options, const PlayFn& play,
                                    const std::function<void(const GameResult&, int done)>& onResult) {
   if (options.games <= 0) return core::makeError(core::ErrorCode::Usage, "--games must be > 0");
   if (options.jobs <= 0) return core::makeError(core::ErrorCode::Usage, "--jobs must be > 0");
   if (!(options.capM > 0)) return core::makeError(core::ErrorCode::Usage, "--cap-m must be > 0");
-  SACCADE_TRY(playGame(EvalOptions{options.game, options.agent, 1, 0, 1, 1, {}}, 0));  // validates names
 
   const size_t n = static_cast<size_t>(options.games);
   std::vector<GameResult> results(n);
@@ -59,13 +64,19 @@ core::Result<EvalSummary> evaluate(const EvalOptions& options,
   std::mutex mutex;
   size_t nextToReport = 0;
   int done = 0;
-  auto worker = [&] {
+  std::optional<core::Error> failure;
+  auto worker = [&](int workerIndex) {
     for (;;) {
       const size_t i = nextGame.fetch_add(1);
       if (i >= n) return;
-      auto r = playGame(options, options.seed + i);
+      auto r = play(options.seed + i, workerIndex);
       std::lock_guard lock(mutex);
-      results[i] = r.ok() ? r.value() : GameResult{};
+      if (!r.ok()) {
+        if (!failure) failure = r.error();
+        nextGame.store(n);  // stop handing out games
+        return;
+      }
+      results[i] = r.value();
       ready[i] = true;
       ++done;
       while (nextToReport < n && ready[nextToReport]) {
@@ -76,9 +87,10 @@ core::Result<EvalSummary> evaluate(const EvalOptions& options,
   };
   const int threads = std::min<int>(options.jobs, options.games);
   std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
-  worker();
+  for (int t = 1; t < threads; ++t) pool.emplace_back(worker, t);
+  worker(0);
   for (auto& t : pool) t.join();
+  if (failure) return *failure;
 
   EvalSummary s;
   s.perGame = results;
@@ -110,9 +122,11 @@ std::string summaryJson(const EvalSummary& s) {
   j["deaths"] = {{"wall", s.wall}, {"fall", s.fall}, {"bomb", s.bomb}};
   j["capped"] = s.capped;
   j["per_game"] = nlohmann::json::array();
-  for (const auto& r : s.perGame)
-    j["per_game"].push_back({{"seed", r.seed}, {"distance_m", r.distanceM}, {"cause", r.cause},
-                             {"duration_s", r.durationS}});
+  for (const auto& r : s.perGame) {
+    nlohmann::json g{{"seed", r.seed}, {"distance_m", r.distanceM}, {"cause", r.cause}, {"duration_s", r.durationS}};
+    for (const auto& [k, v] : r.metrics) g[k] = v;
+    j["per_game"].push_back(g);
+  }
   return j.dump(2);
 }
 
@@ -126,11 +140,16 @@ void addEvalOptions(CLI::App& app, EvalOptions& o) {
   app.add_option("--json", o.jsonPath, "write the JSON summary to this file");
 }
 
-int runEvalCli(const EvalOptions& o, std::ostream& out, std::ostream& err) {
+int runEvalCli(const EvalOptions& o, std::ostream& out, std::ostream& err, PlayFn play,
+               const std::function<std::string(const EvalSummary&, const std::string& json)>& extendJson) {
   const bool tty = isatty(STDERR_FILENO) != 0;
-  if (auto check = playGame(EvalOptions{o.game, o.agent, 1, 0, 1, 1, {}}, 0); !check.ok()) {
-    err << "saccade: eval: " << check.error().message << "\n";
-    return core::exitCode(check.error());
+  if (!play) {
+    auto baseline = baselinePlayer(o);
+    if (!baseline.ok()) {
+      err << "saccade: eval: " << baseline.error().message << "\n";
+      return core::exitCode(baseline.error());
+    }
+    play = baseline.value();
   }
   if (o.games <= 0 || o.jobs <= 0 || !(o.capM > 0)) {
     err << "saccade: eval: --games, --jobs and --cap-m must be > 0\n";
@@ -139,10 +158,12 @@ int runEvalCli(const EvalOptions& o, std::ostream& out, std::ostream& err) {
   out << "eval: game " << o.game << ", agent " << o.agent << ", " << o.games << " games from seed "
       << o.seed << ", cap " << o.capM << " m, jobs " << o.jobs << "\n";
   out << std::fixed << std::setprecision(1);
-  auto summary = evaluate(o, [&](const GameResult& r, int done) {
+  auto summary = evaluate(o, play, [&](const GameResult& r, int done) {
     if (tty) err << "\r" << std::string(40, ' ') << "\r";
     out << "seed " << r.seed << "  distance " << r.distanceM << " m  cause " << r.cause
-        << "  duration " << r.durationS << " s\n" << std::flush;
+        << "  duration " << r.durationS << " s";
+    for (const auto& [k, v] : r.metrics) out << "  " << k << " " << v;
+    out << "\n" << std::flush;
     if (tty) err << "[" << done << "/" << o.games << " games done]" << std::flush;
   });
   if (tty) err << "\r" << std::string(40, ' ') << "\r" << std::flush;
@@ -161,7 +182,8 @@ int runEvalCli(const EvalOptions& o, std::ostream& out, std::ostream& err) {
       err << "saccade: eval: cannot write " << o.jsonPath << "\n";
       return 2;
     }
-    f << summaryJson(s) << "\n";
+    const std::string json = summaryJson(s);
+    f << (extendJson ? extendJson(s, json) : json) << "\n";
   }
   return 0;
 }

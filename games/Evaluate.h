@@ -30,7 +30,12 @@ struct GameResult {
   int distanceM = 0;
   std::string cause;              // wall | fall | bomb | capped
   double durationS = 0;           // game time, s
+  // Extra per-game figures a player reports (vision agent: jumps, press times, detection rates).
+  std::vector<std::pair<std::string, double>> metrics;
 };
+
+// Plays the game of `seed` on worker thread `worker` (0..jobs-1) and returns its result.
+using PlayFn = std::function<core::Result<GameResult>(uint64_t seed, int worker)>;
 
 struct EvalSummary {
   std::vector<GameResult> perGame;  // in seed order
@@ -41,14 +46,19 @@ struct EvalSummary {
 
 // Plays one headless game (no rendering) and returns its result.
 core::Result<GameResult> playGame(const EvalOptions& options, uint64_t seed);
-// Plays all games; onResult is called (serialised, in seed order) as each result becomes final.
-core::Result<EvalSummary> evaluate(const EvalOptions& options,
+// The baselines' player (options.agent: random | oracle); Usage error for unknown names.
+core::Result<PlayFn> baselinePlayer(const EvalOptions& options);
+// Plays all games with `play`; onResult is called (serialised, in seed order) as each result
+// becomes final. The first failing game's error is returned.
+core::Result<EvalSummary> evaluate(const EvalOptions& options, const PlayFn& play,
                                    const std::function<void(const GameResult&, int done)>& onResult);
 std::string summaryJson(const EvalSummary& summary);
 
 // CLI glue shared by `saccade eval` and `saccade-game eval`.
 void addEvalOptions(CLI::App& app, EvalOptions& options);
-// Validates, runs, prints one line per game + the summary to out, progress to err; returns the exit code.
-int runEvalCli(const EvalOptions& options, std::ostream& out, std::ostream& err);
+// Validates, runs, prints one line per game + the summary to out, progress to err; returns the exit
+// code. `play` defaults to the baselines; `extendJson` may add fields to the JSON summary text.
+int runEvalCli(const EvalOptions& options, std::ostream& out, std::ostream& err, PlayFn play = {},
+               const std::function<std::string(const EvalSummary&, const std::string& json)>& extendJson = {});
 
 }  // namespace saccade::games

@@ -1,17 +1,131 @@
-// `saccade eval --game rooftop --agent random|oracle ...`: headless evaluation over seeded games,
-// one line per game and a summary (games/Evaluate.h does the work; the vision agent joins here).
+// `saccade eval --game rooftop --agent random|oracle|rooftop|PATH.so ...`: headless evaluation over
+// seeded games, one line per game and a summary (games/Evaluate.h). The baselines play from game
+// state; any other agent is a plugin that plays from pixels through the vision pipeline under the
+// headless timing model (HeadlessAgent.h).
 #include <iostream>
+#include <mutex>
+
+#include <nlohmann/json.hpp>
 
 #include "Evaluate.h"
+#include "core/Log.h"
 #include "host/Command.h"
+#include "host/HeadlessAgent.h"
+#include "host/ParamOptions.h"
+#include "vision/VisionParams.h"
 
 namespace saccade::host {
+
+namespace {
+
+struct VisionEvalOptions {
+  std::string backend = "cpu";
+  std::string frameMs = "12";
+  std::string aimBasis, cnnWeights;
+  ParamOptions params;
+};
+
+struct Worker {
+  std::unique_ptr<gpu::GpuContext> ctx;
+  core::ParamRegistry params;
+  std::unique_ptr<HeadlessAgent> agent;
+};
+
+core::Status makeWorker(Worker& w, const games::EvalOptions& eo, const VisionEvalOptions& vo, int index,
+                        const vision::PipelineModels& models) {
+  SACCADE_TRY(vision::declareVisionParams(w.params));
+  auto plugin = AgentPlugin::load(eo.agent, w.params, eo.seed);
+  if (!plugin) return plugin.error();
+  SACCADE_TRY(vo.params.apply(w.params));
+  auto backend = vision::parseBackend(vo.backend);
+  if (!backend) return backend.error();
+  if (*backend == vision::Backend::Vulkan) {
+    auto c = gpu::GpuContext::create(gpu::GpuOptions::fromEnvironment());
+    if (!c) return c.error();
+    w.ctx = std::move(c.value());
+  }
+  auto pipeline = vision::VisionPipeline::create(*backend, w.ctx.get(), models, w.params,
+                                                 eo.seed * 7919u + static_cast<uint64_t>(index));
+  if (!pipeline) return pipeline.error();
+  HeadlessOptions ho;
+  ho.capM = eo.capM;
+  ho.frameMs = vo.frameMs == "measured" ? 0.0 : std::stod(vo.frameMs);
+  w.agent = std::make_unique<HeadlessAgent>(std::move(pipeline.value()), std::move(plugin.value()), w.params, ho);
+  return {};
+}
+
+}  // namespace
 
 void addEvalCommand(CLI::App& root, CommandList& out) {
   auto* cmd = root.add_subcommand("eval", "Play N seeded games headless and print distances and death causes");
   auto o = std::make_shared<games::EvalOptions>();
+  auto v = std::make_shared<VisionEvalOptions>();
   games::addEvalOptions(*cmd, *o);
-  out.push_back({cmd, [o]() -> int { return games::runEvalCli(*o, std::cout, std::cerr); }});
+  cmd->get_option("--agent")->description("random | oracle (baselines) | rooftop | PATH.so (vision agent plugin)");
+  cmd->add_option("--backend", v->backend, "Vision backend for a plugin agent: cpu (default) or vulkan")
+      ->check(CLI::IsMember({"vulkan", "cpu"}));
+  cmd->add_option("--frame-ms", v->frameMs, "Modelled processing time per agent frame in ms, or 'measured'")
+      ->check([](const std::string& s) -> std::string {
+        if (s == "measured") return "";
+        try {
+          size_t used = 0;
+          const double ms = std::stod(s, &used);
+          return used == s.size() && ms > 0 && ms < 1000 ? "" : "must be a number of ms in (0, 1000) or 'measured'";
+        } catch (...) {
+          return "must be a number of ms in (0, 1000) or 'measured'";
+        }
+      });
+  cmd->add_option("--aim-basis", v->aimBasis, "AIM basis file (default: the shipped rooftop basis)");
+  cmd->add_option("--cnn-weights", v->cnnWeights, "CNN weights file (default: the shipped rooftop weights)");
+  v->params.addTo(*cmd);
+  out.push_back({cmd, [o, v]() -> int {
+    if (o->agent == "random" || o->agent == "oracle") return games::runEvalCli(*o, std::cout, std::cerr);
+    if (o->games <= 0 || o->jobs <= 0 || !(o->capM > 0))
+      return reportError(core::makeError(core::ErrorCode::Usage, "eval: --games, --jobs and --cap-m must be > 0"));
+    auto models = vision::loadPipelineModels(v->aimBasis, v->cnnWeights);
+    if (!models) return reportError(models.error());
+    // One pipeline, plugin instance and registry per worker thread; built before any game runs so
+    // that bad input is reported once, up front.
+    const int workers = std::min(o->jobs, o->games);
+    std::vector<Worker> pool(static_cast<size_t>(workers));
+    for (int i = 0; i < workers; ++i)
+      if (auto st = makeWorker(pool[static_cast<size_t>(i)], *o, *v, i, models.value()); !st)
+        return reportError(st.error());
+    std::mutex pressMutex;
+    std::vector<double> pressMs;
+    auto play = [&](uint64_t seed, int worker) -> core::Result<games::GameResult> {
+      Worker& w = pool[static_cast<size_t>(worker)];
+      const size_t before = w.agent->pressMs().size();
+      auto r = w.agent->play(seed);
+      std::lock_guard lock(pressMutex);
+      pressMs.insert(pressMs.end(), w.agent->pressMs().begin() + static_cast<std::ptrdiff_t>(before), w.agent->pressMs().end());
+      return r;
+    };
+    auto extend = [&](const games::EvalSummary& s, const std::string& json) {
+      auto j = nlohmann::json::parse(json);
+      double press = 0, rate = 0;
+      for (double p : pressMs) press += p;
+      for (const auto& g : s.perGame)
+        for (const auto& [k, val] : g.metrics)
+          if (k == "runner_rate") rate += val;
+      j["press_ms_mean"] = pressMs.empty() ? 0.0 : press / static_cast<double>(pressMs.size());
+      j["runner_rate_mean"] = s.perGame.empty() ? 0.0 : rate / static_cast<double>(s.perGame.size());
+      // Press-duration histogram (thesis Fig. 24): 20 ms bins up to 400 ms.
+      std::vector<int> hist(20, 0);
+      for (double p : pressMs) hist[static_cast<size_t>(std::clamp(p / 20.0, 0.0, 19.0))]++;
+      j["press_histogram_20ms"] = hist;
+      j["backend"] = v->backend;
+      j["frame_ms"] = v->frameMs;
+      return j.dump(2);
+    };
+    const int rc = games::runEvalCli(*o, std::cout, std::cerr, play, extend);
+    if (rc == 0 && !pressMs.empty()) {
+      double sum = 0;
+      for (double p : pressMs) sum += p;
+      std::cout << "presses " << pressMs.size() << "  mean " << sum / static_cast<double>(pressMs.size()) << " ms\n";
+    }
+    return rc;
+  }});
 }
 
 }  // namespace saccade::host

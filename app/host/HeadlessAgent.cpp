@@ -1,0 +1,148 @@
+// Implementation of the headless vision-agent player (HeadlessAgent.h).
+#include "host/HeadlessAgent.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "rooftop/RooftopGame.h"
+
+namespace saccade::host {
+
+namespace {
+int64_t tickTimeNs(int64_t k) { return k * 1'000'000'000LL / 60; }
+}  // namespace
+
+uint32_t countWhitePixels(const core::Frame& f) {
+  uint32_t n = 0;
+  const uint8_t* p = f.rgba.data();
+  const size_t px = f.rgba.size() / 4;
+  for (size_t i = 0; i < px; ++i, p += 4) n += (p[0] >= 250) & (p[1] >= 250) & (p[2] >= 250);
+  return n;
+}
+
+const saccade_percept& PerceptBuilder::build(const core::Blackboard& bb, const core::Frame& frame, int64_t nowNs,
+                                             int32_t keysHeld) {
+  m_lines.clear();
+  for (const auto& l : bb.lines)
+    m_lines.push_back({l.x0, l.y0, l.x1, l.y1, l.horizontal ? 1 : 0, l.lengthPx, l.gapPx, l.votes});
+  m_objects.clear();
+  for (const auto& o : bb.objects) m_objects.push_back({static_cast<int32_t>(o.cls), o.x, o.y, o.support, o.clusterSize});
+  m_percept = saccade_percept{};
+  m_percept.struct_size = sizeof(saccade_percept);
+  m_percept.frame_index = bb.frameIndex;
+  m_percept.t_capture_ns = bb.tCaptureNs;
+  m_percept.t_now_ns = nowNs;
+  m_percept.work_width = bb.workWidth;
+  m_percept.work_height = bb.workHeight;
+  m_percept.gaze_x = bb.gaze.x;
+  m_percept.gaze_y = bb.gaze.y;
+  m_percept.lines = m_lines.data();
+  m_percept.line_count = m_lines.size();
+  m_percept.objects = m_objects.data();
+  m_percept.object_count = m_objects.size();
+  m_percept.edge_count = bb.edgeCount;
+  m_percept.white_pixels = countWhitePixels(frame);
+  m_percept.frame_width = frame.width;
+  m_percept.frame_height = frame.height;
+  m_percept.frame_rgba = frame.rgba.data();
+  m_percept.keys_held = keysHeld;
+  return m_percept;
+}
+
+HeadlessAgent::HeadlessAgent(std::unique_ptr<vision::VisionPipeline> pipeline, std::unique_ptr<AgentPlugin> plugin,
+                             core::ParamRegistry& params, HeadlessOptions options)
+    : m_pipeline(std::move(pipeline)), m_plugin(std::move(plugin)), m_params(params), m_options(options) {}
+
+core::Result<games::GameResult> HeadlessAgent::play(uint64_t seed) {
+  using games::rooftop::RooftopGame;
+  RooftopGame game;
+  game.reset(seed);
+  SACCADE_TRY(m_plugin->reset());
+  core::Frame frame;
+  frame.width = games::kFrameWidth;
+  frame.height = games::kFrameHeight;
+  frame.rgba.resize(games::kFrameBytes);
+
+  constexpr int64_t kNever = std::numeric_limits<int64_t>::max();
+  int64_t pressAt = kNever, releaseAt = kNever;  // the jump key's current press interval
+  int64_t ticks = 0;                             // game steps done; the state is at time tickTimeNs(ticks)
+  int64_t t = 0;                                 // virtual clock, ns
+  core::Point2f gaze{120, 150};
+  int frames = 0, runnerSeen = 0, jumps = 0, gameOverSeen = 0;
+  double pressSum = 0;
+  const int capM = static_cast<int>(m_options.capM);
+  saccade_action action{};
+  auto held = [&](int64_t at) { return at >= pressAt && at < releaseAt; };
+
+  for (;;) {
+    // Advance the game to the capture time: every tick due by t, with the keys as they are then.
+    while (tickTimeNs(ticks + 1) <= t) {
+      ++ticks;
+      games::GameKeys keys;
+      keys.jump = held(tickTimeNs(ticks));
+      game.step(keys);
+      if (game.world().dead() && game.gameOverShown()) break;
+    }
+    const auto& world = game.world();
+    const bool over = world.dead() && game.gameOverShown();
+    if (world.distanceM() >= capM || world.time() >= m_options.maxGameS) break;
+    if (over && (gameOverSeen > 0 || world.runner().deadTime > 2.0)) break;
+
+    game.render(frame.rgba);
+    frame.index = ticks;
+    frame.tCaptureNs = t;
+    auto bb = m_pipeline->run(frame, gaze, m_params);
+    if (!bb) return bb.error();
+    const double costMs = m_options.frameMs > 0 ? m_options.frameMs : bb->totalWallMs;
+    const int64_t now = t + static_cast<int64_t>(std::llround(costMs * 1e6));
+    ++frames;
+
+    // Perception figure (thesis 4.1): a runner centroid within 5 px of the runner's middle.
+    if (!world.dead()) {
+      const auto truth = game.truth();
+      const float mx = (truth.runner.x + truth.runner.w * 0.5f) * 2.0f, my = (truth.runner.y + truth.runner.h * 0.5f) * 2.0f;
+      for (const auto& o : bb->objects) {
+        if (o.cls != core::ObjectClass::Runner) continue;
+        const core::Point2f f = bb->toFrame({o.x, o.y});
+        if (std::hypot(f.x - mx, f.y - my) <= 5.0f) { ++runnerSeen; break; }
+      }
+    }
+
+    const saccade_percept& percept = m_percept.build(*bb, frame, now, held(now) ? 1 : 0);
+    if (auto st = m_plugin->tick(percept, action); !st) return st.error();
+    for (uint32_t i = 0; i < action.key_count && i < SACCADE_MAX_KEY_EVENTS; ++i) {
+      const auto& k = action.keys[i];
+      if (k.action != SACCADE_ACTION_JUMP) continue;
+      if (k.op == SACCADE_KEY_PRESS) { pressAt = now; releaseAt = kNever; }
+      if (k.op == SACCADE_KEY_RELEASE) releaseAt = now;
+      if (k.op == SACCADE_KEY_HOLD && k.duration_ns > 0) {
+        pressAt = now;
+        releaseAt = now + k.duration_ns;
+        ++jumps;
+        pressSum += static_cast<double>(k.duration_ns) * 1e-6;
+        m_pressMs.push_back(static_cast<double>(k.duration_ns) * 1e-6);
+      }
+    }
+    if (action.game_over) ++gameOverSeen;
+    gaze = {action.next_gaze_x, action.next_gaze_y};
+    t = std::max(now, t + 1);
+  }
+
+  const auto& world = game.world();
+  games::GameResult r;
+  r.seed = seed;
+  r.distanceM = std::min(world.distanceM(), capM);
+  r.cause = world.dead() ? games::rooftop::toString(world.runner().cause) : "capped";
+  r.durationS = world.time();
+  const double alive = std::max(1.0, static_cast<double>(frames));
+  r.metrics = {{"jumps", jumps},
+               {"press_ms_mean", jumps ? pressSum / jumps : 0.0},
+               {"runner_rate", static_cast<double>(runnerSeen) / alive},
+               {"frames", frames},
+               {"agent_fps", world.time() > 0 ? frames / world.time() : 0.0},
+               {"game_over_seen", gameOverSeen > 0 ? 1.0 : 0.0}};
+  return r;
+}
+
+}  // namespace saccade::host

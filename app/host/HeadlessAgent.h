@@ -1,0 +1,62 @@
+// HeadlessAgent: plays a reference game with the vision agent under the headless timing model of
+// the design (virtual clock): the game steps at exactly 60 Hz; each agent frame costs a modelled
+// processing time (--frame-ms, default 12 ms = the thesis's 84 fps, or the measured pipeline
+// time); the agent sees the last frame rendered before its capture time; key events take effect
+// at their timestamps (a HOLD is released exactly duration later, between game ticks if need be).
+// The evaluator side: it reads ground truth for the score and the perception figures only.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "Evaluate.h"
+#include "core/Blackboard.h"
+#include "core/Params.h"
+#include "host/AgentPlugin.h"
+#include "saccade/agent.h"
+#include "vision/VisionPipeline.h"
+
+namespace saccade::host {
+
+struct HeadlessOptions {
+  double frameMs = 12.0;     // modelled processing time per agent frame; <= 0: the measured time
+  double capM = 50000;       // a game reaching this distance ends, counted as capped
+  double maxGameS = 3600;    // guard: a game longer than this ends as capped
+};
+
+// Builds a percept for the plugin from the pipeline output (arrays owned by the builder).
+class PerceptBuilder {
+ public:
+  const saccade_percept& build(const core::Blackboard& bb, const core::Frame& frame, int64_t nowNs, int32_t keysHeld);
+
+ private:
+  std::vector<saccade_line> m_lines;
+  std::vector<saccade_object> m_objects;
+  saccade_percept m_percept{};
+};
+
+// Pixels with all of R, G, B >= 250 (saccade_percept::white_pixels).
+uint32_t countWhitePixels(const core::Frame& frame);
+
+class HeadlessAgent {
+ public:
+  HeadlessAgent(std::unique_ptr<vision::VisionPipeline> pipeline, std::unique_ptr<AgentPlugin> plugin,
+                core::ParamRegistry& params, HeadlessOptions options);
+  // One whole game from `seed`: distance and cause from ground truth, plus metrics (jumps, mean
+  // press ms, runner detection rate, frames, agent fps in game time, game-over seen by the agent).
+  core::Result<games::GameResult> play(uint64_t seed);
+  // Every press duration (ms) of the games played so far.
+  const std::vector<double>& pressMs() const { return m_pressMs; }
+
+ private:
+  std::unique_ptr<vision::VisionPipeline> m_pipeline;
+  std::unique_ptr<AgentPlugin> m_plugin;
+  core::ParamRegistry& m_params;
+  HeadlessOptions m_options;
+  PerceptBuilder m_percept;
+  std::vector<double> m_pressMs;
+};
+
+}  // namespace saccade::host
