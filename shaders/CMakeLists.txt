@@ -7,4 +7,8 @@ saccade_add_shader_library(saccade_shaders ${CMAKE_CURRENT_SOURCE_DIR}
   edges_gray
   edges_sobel
   cnn_patches
-  cnn_forward)
+  cnn_forward
+  cnn_conv1
+  cnn_pool1
+  cnn_conv2
+  cnn_classify)

@@ -82,7 +82,7 @@ void addCnnBenchCommand(CLI::App& root, CommandList& out) {
     if (o->backend != "cpu") {
       auto ctx = gpu::GpuContext::create(gpu::GpuOptions::fromEnvironment());
       if (!ctx) return reportError(ctx.error());
-      auto stage = vision::CnnStage::create(*ctx.value(), weights, cs.maxSamples, cs.workgroupSize);
+      auto stage = vision::CnnStage::create(*ctx.value(), weights, cs.maxSamples, static_cast<vision::CnnMode>(cs.mode), cs.workgroupSize);
       if (!stage) return reportError(stage.error());
       auto grayBuf = gpu::Buffer::create(*ctx.value(), static_cast<VkDeviceSize>(W) * static_cast<VkDeviceSize>(H) * 4,
                                          gpu::MemoryKind::Device);
@@ -106,8 +106,8 @@ void addCnnBenchCommand(CLI::App& root, CommandList& out) {
       const auto res = vision::ref::classifyPoints(weights, gray, samples);
       float maxErr = 0;
       for (size_t i = 0; i < res.scores.size(); ++i) maxErr = std::max(maxErr, std::abs(res.scores[i] - stage->scores()[i]));
-      std::printf("vulkan %s (workgroup %u): GPU %.2f ms, submit-to-result %.2f ms, max |gpu - cpu| %.2g\n",
-                  ctx.value()->info().name.c_str(), cs.workgroupSize, median(gpuMs), median(wallMs),
+      std::printf("vulkan %s (%s, workgroup %u): GPU %.2f ms, submit-to-result %.2f ms, max |gpu - cpu| %.2g\n",
+                  ctx.value()->info().name.c_str(), cs.mode ? "per_patch" : "dense", cs.workgroupSize, median(gpuMs), median(wallMs),
                   static_cast<double>(maxErr));
     }
     return 0;

@@ -12,6 +12,7 @@ core::Status declareCnnParams(core::ParamRegistry& registry);
 
 struct CnnSettings {
   uint32_t maxSamples = 5000;    // thesis: 100 salient peaks x 50 samples
+  uint32_t mode = 0;             // CnnMode: 0 dense, 1 per_patch
   uint32_t workgroupSize = 64;   // cnn_forward local size
   static CnnSettings from(const core::ParamRegistry& registry);
 };

@@ -7,13 +7,32 @@ namespace saccade::vision {
 
 using gpu::Buffer;
 using gpu::MemoryKind;
+using gpu::specUint;
 
 namespace {
 constexpr uint32_t kPatchLocal = 256;
+constexpr uint32_t kTile = 16;        // dense kernels: 16x16 workgroups
+constexpr uint32_t kClassifyLocal = 64;
+
+core::Status alloc(const gpu::GpuContext& ctx, Buffer& b, VkDeviceSize bytes, MemoryKind kind) {
+  auto r = Buffer::create(ctx, bytes, kind);
+  if (!r) return r.error();
+  b = std::move(r.value());
+  return {};
 }
+core::Status makeKernel(const gpu::GpuContext& ctx, gpu::Kernel& k, gpu::KernelDesc desc) {
+  auto r = gpu::Kernel::create(ctx, desc);
+  if (!r) return r.error();
+  k = std::move(r.value());
+  return {};
+}
+// Dense map geometry for a W x H image: every map has row stride SW and plane height SH.
+uint32_t denseW(uint32_t W) { return W + kCnnPatch - kCnnK1; }
+uint32_t denseH(uint32_t H) { return H + kCnnPatch - kCnnK1; }
+}  // namespace
 
 core::Result<CnnStage> CnnStage::create(const gpu::GpuContext& ctx, const CnnWeights& weights,
-                                        uint32_t maxSamples, uint32_t workgroupSize) {
+                                        uint32_t maxSamples, CnnMode mode, uint32_t workgroupSize) {
   if (maxSamples == 0 || maxSamples > 65535)
     return core::makeError(core::ErrorCode::BadInput, "cnn: max samples must be 1..65535");
   if (workgroupSize == 0 || workgroupSize > 256)
@@ -21,33 +40,31 @@ core::Result<CnnStage> CnnStage::create(const gpu::GpuContext& ctx, const CnnWei
   CnnStage st;
   st.m_ctx = &ctx;
   st.m_maxSamples = maxSamples;
-  {
-    auto k = gpu::Kernel::create(ctx, {"cnn_patches", 3, 0, 12,
-                                       {gpu::specUint(0, kPatchLocal), gpu::specUint(1, kCnnPatch)}});
-    if (!k) return k.error();
-    st.m_patchKernel = std::move(k.value());
-  }
-  {
-    auto k = gpu::Kernel::create(
-        ctx, {"cnn_forward", 4, 0, 4,
-              {gpu::specUint(0, workgroupSize), gpu::specUint(1, kCnnPatch), gpu::specUint(2, kCnnMaps1),
-               gpu::specUint(3, kCnnK1), gpu::specUint(4, kCnnMaps2), gpu::specUint(5, kCnnK2),
-               gpu::specUint(6, kCnnClasses)}});
-    if (!k) return k.error();
-    st.m_forwardKernel = std::move(k.value());
-  }
-  auto alloc = [&](Buffer& b, VkDeviceSize bytes, MemoryKind kind) -> core::Status {
-    auto r = Buffer::create(ctx, bytes, kind);
-    if (!r) return r.error();
-    b = std::move(r.value());
-    return {};
-  };
+  st.m_mode = mode;
+  SACCADE_TRY(makeKernel(ctx, st.m_patchKernel, {"cnn_patches", 3, 0, 12, {specUint(0, kPatchLocal), specUint(1, kCnnPatch)}}));
+  SACCADE_TRY(makeKernel(ctx, st.m_forwardKernel,
+                         {"cnn_forward", 4, 0, 4,
+                          {specUint(0, workgroupSize), specUint(1, kCnnPatch), specUint(2, kCnnMaps1), specUint(3, kCnnK1),
+                           specUint(4, kCnnMaps2), specUint(5, kCnnK2), specUint(6, kCnnClasses)}}));
+  SACCADE_TRY(makeKernel(ctx, st.m_conv1Kernel,
+                         {"cnn_conv1", 3, 0, 16,
+                          {specUint(0, kTile), specUint(1, kTile), specUint(2, kCnnPatch), specUint(3, kCnnMaps1),
+                           specUint(4, kCnnK1)}}));
+  SACCADE_TRY(makeKernel(ctx, st.m_pool1Kernel, {"cnn_pool1", 2, 0, 8, {specUint(0, kTile), specUint(1, kTile), specUint(2, kCnnMaps1)}}));
+  SACCADE_TRY(makeKernel(ctx, st.m_conv2Kernel,
+                         {"cnn_conv2", 3, 0, 8,
+                          {specUint(0, kTile), specUint(1, kTile), specUint(2, kCnnMaps1), specUint(3, kCnnK1),
+                           specUint(4, kCnnMaps2), specUint(5, kCnnK2)}}));
+  SACCADE_TRY(makeKernel(ctx, st.m_classifyKernel,
+                         {"cnn_classify", 5, 0, 20,
+                          {specUint(0, kClassifyLocal), specUint(1, kCnnMaps1), specUint(2, kCnnK1), specUint(3, kCnnMaps2),
+                           specUint(4, kCnnK2), specUint(5, kCnnClasses), specUint(6, kCnnPool2)}}));
   const VkDeviceSize n = maxSamples;
-  SACCADE_TRY(alloc(st.m_samples, n * sizeof(CnnSample), MemoryKind::Host));
-  SACCADE_TRY(alloc(st.m_patches, n * kCnnPatchPixels * 4, MemoryKind::Device));
-  SACCADE_TRY(alloc(st.m_weights, CnnLayout::kCount * 4, MemoryKind::Device));
-  SACCADE_TRY(alloc(st.m_scores, n * kCnnClasses * 4, MemoryKind::Host));
-  SACCADE_TRY(alloc(st.m_classes, n * 4, MemoryKind::Host));
+  SACCADE_TRY(alloc(ctx, st.m_samples, n * sizeof(CnnSample), MemoryKind::Host));
+  if (mode == CnnMode::PerPatch) SACCADE_TRY(alloc(ctx, st.m_patches, n * kCnnPatchPixels * 4, MemoryKind::Device));
+  SACCADE_TRY(alloc(ctx, st.m_weights, CnnLayout::kCount * 4, MemoryKind::Device));
+  SACCADE_TRY(alloc(ctx, st.m_scores, n * kCnnClasses * 4, MemoryKind::Host));
+  SACCADE_TRY(alloc(ctx, st.m_classes, n * 4, MemoryKind::Host));
   SACCADE_TRY(st.setWeights(weights));
   return st;
 }
@@ -75,15 +92,47 @@ core::Status CnnStage::record(gpu::ComputeBatch& batch, const Buffer& gray, int 
   if (count > m_maxSamples || samples.size() < static_cast<VkDeviceSize>(count) * sizeof(CnnSample))
     return core::makeError(core::ErrorCode::BadInput, "cnn: too many samples for the stage or the sample buffer");
   m_count = count;
+  m_lastGray = &gray;
+  m_lastSamples = &samples;
+  m_lastW = width;
+  m_lastH = height;
   if (count == 0) {
     batch.mark("cnn");
     return {};
   }
-  struct { uint32_t W, H, N; } patchPush{static_cast<uint32_t>(width), static_cast<uint32_t>(height), count};
-  batch.dispatch(m_patchKernel, {gray, samples, m_patches}, patchPush,
-                 gpu::groupsFor(count * static_cast<uint32_t>(kCnnPatchPixels), kPatchLocal));
+  const uint32_t W = static_cast<uint32_t>(width), H = static_cast<uint32_t>(height);
+  if (m_mode == CnnMode::PerPatch) {
+    struct { uint32_t W, H, N; } patchPush{W, H, count};
+    batch.dispatch(m_patchKernel, {gray, samples, m_patches}, patchPush,
+                   gpu::groupsFor(count * static_cast<uint32_t>(kCnnPatchPixels), kPatchLocal));
+    batch.barrier();
+    batch.dispatch(m_forwardKernel, {m_patches, m_weights, m_scores, m_classes}, count, count);
+    batch.barrier();
+    batch.mark("cnn");
+    return {};
+  }
+  const uint32_t SW = denseW(W), SH = denseH(H);
+  if (W != m_denseW || H != m_denseH) {
+    const VkDeviceSize plane = static_cast<VkDeviceSize>(SW) * SH * 4;
+    SACCADE_TRY(alloc(*m_ctx, m_s, plane * kCnnMaps1, MemoryKind::Device));
+    SACCADE_TRY(alloc(*m_ctx, m_q, plane * kCnnMaps1, MemoryKind::Device));
+    SACCADE_TRY(alloc(*m_ctx, m_t, plane * kCnnMaps2, MemoryKind::Device));
+    m_denseW = W;
+    m_denseH = H;
+  }
+  struct { uint32_t W, H, SW, SH; } conv1Push{W, H, SW, SH};
+  batch.dispatch(m_conv1Kernel, {gray, m_weights, m_s}, conv1Push, gpu::groupsFor(SW, kTile), gpu::groupsFor(SH, kTile));
   batch.barrier();
-  batch.dispatch(m_forwardKernel, {m_patches, m_weights, m_scores, m_classes}, count, count);
+  struct { uint32_t SW, SH; } densePush{SW, SH};
+  batch.dispatch(m_pool1Kernel, {m_s, m_q}, densePush, gpu::groupsFor(SW - 1, kTile), gpu::groupsFor(SH - 1, kTile));
+  batch.barrier();
+  const uint32_t reach = 1 + 2 * (kCnnK2 - 1);
+  batch.dispatch(m_conv2Kernel, {m_q, m_weights, m_t}, densePush, gpu::groupsFor(SW - reach, kTile),
+                 gpu::groupsFor(SH - reach, kTile));
+  batch.barrier();
+  struct { uint32_t W, H, SW, SH, N; } classifyPush{W, H, SW, SH, count};
+  batch.dispatch(m_classifyKernel, {m_t, samples, m_weights, m_scores, m_classes}, classifyPush,
+                 gpu::groupsFor(count, kClassifyLocal));
   batch.barrier();
   batch.mark("cnn");
   return {};
@@ -97,9 +146,19 @@ std::span<const uint32_t> CnnStage::classes() const {
   return {static_cast<const uint32_t*>(m_classes.mapped()), m_count};
 }
 
-core::Status CnnStage::readPatches(std::vector<float>& patches) const {
+core::Status CnnStage::readPatches(std::vector<float>& patches) {
   patches.resize(static_cast<size_t>(m_count) * kCnnPatchPixels);
   if (m_count == 0) return {};
+  if (m_mode == CnnMode::Dense) {
+    if (!m_patches.valid())
+      SACCADE_TRY(alloc(*m_ctx, m_patches, static_cast<VkDeviceSize>(m_maxSamples) * kCnnPatchPixels * 4, MemoryKind::Device));
+    struct { uint32_t W, H, N; } push{static_cast<uint32_t>(m_lastW), static_cast<uint32_t>(m_lastH), m_count};
+    SACCADE_TRY(gpu::submitOnce(*m_ctx, [&](gpu::ComputeBatch& b) {
+      b.dispatch(m_patchKernel, {*m_lastGray, *m_lastSamples, m_patches}, push,
+                 gpu::groupsFor(m_count * static_cast<uint32_t>(kCnnPatchPixels), kPatchLocal));
+      b.barrier();
+    }));
+  }
   return gpu::downloadSpan(*m_ctx, m_patches, std::span<float>(patches));
 }
 

@@ -17,12 +17,21 @@
 
 namespace saccade::vision {
 
+// How the stage computes the network (cnn.mode):
+// - Dense: conv1, pool1 (stride 1) and conv2 (dilated 2) once over the whole padded gray image,
+//   then pool2 + FC per sample (cnn_conv1, cnn_pool1, cnn_conv2, cnn_classify). Cost independent
+//   of N (~0.5 G MAC at 1024x256); the fast path on lavapipe.
+// - PerPatch: cut each patch (cnn_patches), then the whole network per patch, one workgroup each
+//   with weights in shared memory (cnn_forward). 117 k MAC per sample; better for small N.
+enum class CnnMode : uint32_t { Dense = 0, PerPatch = 1 };
+
 class CnnStage {
  public:
-  // `maxSamples` sizes the sample, patch and score buffers (thesis: 100 peaks x 50 = 5000).
-  // `workgroupSize` is cnn_forward's local size (cnn.workgroup_size).
+  // `maxSamples` sizes the sample and score buffers (thesis: 100 peaks x 50 = 5000).
+  // `workgroupSize` is cnn_forward's local size (cnn.workgroup_size; PerPatch only).
   static core::Result<CnnStage> create(const gpu::GpuContext& ctx, const CnnWeights& weights,
-                                       uint32_t maxSamples, uint32_t workgroupSize = 64);
+                                       uint32_t maxSamples, CnnMode mode = CnnMode::Dense,
+                                       uint32_t workgroupSize = 64);
   // Replaces the weights (between frames; uploads immediately).
   core::Status setWeights(const CnnWeights& weights);
 
@@ -38,10 +47,13 @@ class CnnStage {
   std::span<const float> scores() const;      // count()*4: runner, non-lethal, lethal, other
   std::span<const uint32_t> classes() const;  // count(): argmax of the scores (CnnClass)
   uint32_t count() const { return m_count; }
-  core::Status readPatches(std::vector<float>& patches) const;  // debug tap: count()*900
+  // Debug tap: count()*900 patch pixels, as cnn_patches cuts them. Runs cnn_patches in its own
+  // submission in Dense mode (which never materialises patches).
+  core::Status readPatches(std::vector<float>& patches);
+  CnnMode mode() const { return m_mode; }
 
   const gpu::Buffer& samplesBuffer() const { return m_samples; }  // Host, uvec2[maxSamples]
-  const gpu::Buffer& patchesBuffer() const { return m_patches; }  // Device, float[maxSamples*900]
+  const gpu::Buffer& patchesBuffer() const { return m_patches; }  // Device, float[maxSamples*900] (PerPatch)
   const gpu::Buffer& scoresBuffer() const { return m_scores; }    // Host, float[maxSamples*4]
   const gpu::Buffer& classesBuffer() const { return m_classes; }  // Host, uint[maxSamples]
   uint32_t maxSamples() const { return m_maxSamples; }
@@ -50,9 +62,15 @@ class CnnStage {
   const gpu::GpuContext* m_ctx = nullptr;
   uint32_t m_maxSamples = 0;
   uint32_t m_count = 0;
-  gpu::Kernel m_patchKernel, m_forwardKernel;
+  CnnMode m_mode = CnnMode::Dense;
+  const gpu::Buffer* m_lastGray = nullptr;  // for readPatches
+  const gpu::Buffer* m_lastSamples = nullptr;
+  int m_lastW = 0, m_lastH = 0;
+  gpu::Kernel m_patchKernel, m_forwardKernel, m_conv1Kernel, m_pool1Kernel, m_conv2Kernel, m_classifyKernel;
+  uint32_t m_denseW = 0, m_denseH = 0;  // image size the dense maps are allocated for
+  gpu::Buffer m_s, m_q, m_t;  // Device: dense conv1, pool1 and conv2 maps (Dense)
   gpu::Buffer m_samples;  // Host: uvec2 per sample
-  gpu::Buffer m_patches;  // Device: 900 floats per sample
+  gpu::Buffer m_patches;  // Device: 900 floats per sample (PerPatch, or on readPatches)
   gpu::Buffer m_weights;  // Device: 858 floats
   gpu::Buffer m_scores;   // Host: 4 floats per sample
   gpu::Buffer m_classes;  // Host: uint per sample

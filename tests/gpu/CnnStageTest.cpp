@@ -31,6 +31,7 @@ struct Case {
   int W, H;
   size_t samples;
   uint32_t workgroup;
+  CnnMode mode;
 };
 
 void checkAgainstReference(const Case& c, uint64_t seed) {
@@ -52,7 +53,7 @@ void checkAgainstReference(const Case& c, uint64_t seed) {
   auto grayBuf = gpu::Buffer::create(gpuContext(), gray.size() * 4, gpu::MemoryKind::Device);
   REQUIRE(grayBuf.ok());
   REQUIRE(gpu::uploadSpan(gpuContext(), *grayBuf, std::span<const float>(gray)).ok());
-  auto stage = CnnStage::create(gpuContext(), w, static_cast<uint32_t>(c.samples), c.workgroup);
+  auto stage = CnnStage::create(gpuContext(), w, static_cast<uint32_t>(c.samples), c.mode, c.workgroup);
   REQUIRE(stage.ok());
   auto batch = gpu::ComputeBatch::create(gpuContext());
   REQUIRE(batch.ok());
@@ -76,7 +77,7 @@ void checkAgainstReference(const Case& c, uint64_t seed) {
     const uint32_t cls = ref::argmaxClass(o.data());
     if (cls != stage->classes()[i] && std::abs(o[cls] - o[stage->classes()[i]]) > 1e-5f) ++classMismatch;
   }
-  MESSAGE(c.W << "x" << c.H << ", " << c.samples << " samples, local " << c.workgroup << ": patch err " << patchErr
+  MESSAGE((c.mode == CnnMode::Dense ? "dense " : "per-patch ") << c.W << "x" << c.H << ", " << c.samples << " samples, local " << c.workgroup << ": patch err " << patchErr
               << ", score err " << scoreErr << ", GPU " << batch->totalMs() << " ms");
   CHECK(patchErr == 0.0f);
   CHECK(scoreErr <= 1e-5f);
@@ -88,10 +89,12 @@ void checkAgainstReference(const Case& c, uint64_t seed) {
 TEST_SUITE("gpu") {
 
 TEST_CASE("cnn kernels match the CPU forward pass within 1e-5 (random weights, borders included)") {
-  checkAgainstReference({97, 41, 64, 64}, 21);
-  checkAgainstReference({1024, 256, 300, 64}, 22);
-  checkAgainstReference({35, 31, 20, 32}, 23);   // workgroup size is a specialization constant
-  checkAgainstReference({20, 12, 9, 128}, 24);   // image smaller than a patch
+  for (CnnMode mode : {CnnMode::Dense, CnnMode::PerPatch}) {
+    checkAgainstReference({97, 41, 64, 64, mode}, 21);
+    checkAgainstReference({1024, 256, 300, 64, mode}, 22);
+    checkAgainstReference({35, 31, 20, 32, mode}, 23);   // workgroup size is a specialization constant
+    checkAgainstReference({20, 12, 9, 128, mode}, 24);   // image smaller than a patch
+  }
 }
 
 TEST_CASE("cnn stage: zero samples, too many samples, bad arguments") {
