@@ -11,4 +11,9 @@ saccade_add_shader_library(saccade_shaders ${CMAKE_CURRENT_SOURCE_DIR}
   cnn_conv1
   cnn_pool1
   cnn_conv2
-  cnn_classify)
+  cnn_classify
+  hough_compact
+  hough_vote
+  hough_peaks
+  salient_max
+  salient_peaks)

@@ -38,8 +38,10 @@ int main(int argc, char** argv) {
   addGpuInfoCommand(app, commands);
   addFoveateCommand(app, commands);
   addDemoCommand(app, commands);
+  addEvalCommand(app, commands);
   addCnnBenchCommand(app, commands);
   addTrainCnnCommand(app, commands);
+  addCollectPatchesCommand(app, commands);
 
   try {
     app.parse(argc, argv);
