@@ -10,8 +10,9 @@
 //   non-lethal  inside a crate box (standing or flying off), not inside a runner or bomb box;
 //   other       at least --margin px (default 8) outside every runner/crate/bomb box.
 // Centres in the ring between a box and its margin are never sampled (ambiguous patches).
-// Sampling per kept frame: 4 points uniform in the runner box, 3 per crate, 4 per bomb (centres
-// inside the image), and 8 "other" candidates uniform over the image plus 8 on Sobel edges (the
+// Frames: every K-th, and every frame while a bomb is on screen (bombs are rare). Sampling per kept
+// frame: 4 points uniform in the runner box, 4 per crate, 12 per bomb (centres inside the image),
+// and 8 "other" candidates uniform over the image plus 8 on Sobel edges (the
 // salient-ish places the pipeline samples). Gaze: the runner (p 0.5), an object (0.25) or a
 // uniform point (0.25), so the patches span the blur levels of the foveated image. Classes are
 // balanced at the end by keeping a seeded random min(count of the rarest class, max-per-class)
@@ -58,6 +59,7 @@ void addCollectPatchesCommand(CLI::App& root, CommandList& out) {
     std::string game = "rooftop", agent = "oracle", output;
     int games = 20, maxFrames = 3600, every = 6, maxPerClass = 100000;
     float margin = 8.0f;
+    double sharpFraction = 0.25;
     uint64_t seed = 1;
     ParamOptions params;
   };
@@ -72,6 +74,8 @@ void addCollectPatchesCommand(CLI::App& root, CommandList& out) {
   cmd->add_option("--max-per-class", o->maxPerClass, "Patches kept per class at most (default 100000)")->check(CLI::Range(1, 10000000));
   cmd->add_option("--margin", o->margin, "Other-class centres keep this distance from every object box, working px (default 8)")
       ->check(CLI::Range(0.0, 100.0));
+  cmd->add_option("--sharp-fraction", o->sharpFraction, "Fraction of frames taken without foveation blur (default 0.25)")
+      ->check(CLI::Range(0.0, 1.0));
   o->params.addTo(*cmd);
   out.push_back({cmd, [o]() -> int {
     core::ParamRegistry registry;
@@ -103,9 +107,14 @@ void addCollectPatchesCommand(CLI::App& root, CommandList& out) {
       policy->reset(seed);
       for (int f = 0; f < o->maxFrames && !game.isOver(); ++f) {
         game.step(policy->act(game.world()));
-        if (f % o->every != 0 || game.isOver()) continue;
-        game.render(frame.rgba);
+        if (game.isOver()) break;
         const rt::RooftopTruth truth = game.truth();
+        bool bombVisible = false;
+        for (const auto& obj : truth.objects)
+          if (obj.cls == rt::ObjectClass::Bomb && obj.box.y + obj.box.h > 0) bombVisible = true;
+        // Bombs are on screen in ~1% of frames: sample every one of those frames.
+        if (!bombVisible && f % o->every != 0) continue;
+        game.render(frame.rgba);
         const WBox runner = toWorkingBox(truth.runner, sx, sy);
         std::vector<WBox> crates, bombs;
         for (const auto& obj : truth.objects)
@@ -120,7 +129,11 @@ void addCollectPatchesCommand(CLI::App& root, CommandList& out) {
         } else if (pick >= 0.75) {
           gaze = {static_cast<float>(rng.uniform(0, W)), static_cast<float>(rng.uniform(0, H))};
         }
-        const auto ev = vision::ref::runEarlyVision(frame, gaze, settings);
+        // A fraction of the frames unblurred (fovea radius beyond the image), as the thesis's
+        // screenshot patches were; the rest foveated like the pipeline's gray image.
+        vision::EarlyVisionSettings frameSettings = settings;
+        if (rng.uniform() < o->sharpFraction) frameSettings.radiusPx = 1e6f;
+        const auto ev = vision::ref::runEarlyVision(frame, gaze, frameSettings);
         ++framesUsed;
         auto labelOf = [&](float x, float y) -> int {
           if (runner.contains(x, y)) return 0;
@@ -150,8 +163,8 @@ void addCollectPatchesCommand(CLI::App& root, CommandList& out) {
             take(static_cast<float>(rng.uniform(b.x0, b.x1)), static_cast<float>(rng.uniform(b.y0, b.y1)), label);
         };
         inBox(runner, 4, 0);
-        for (const auto& b : crates) inBox(b, 3, 1);
-        for (const auto& b : bombs) inBox(b, 4, 2);
+        for (const auto& b : crates) inBox(b, 4, 1);
+        for (const auto& b : bombs) inBox(b, 12, 2);
         for (int i = 0; i < 8; ++i)
           take(static_cast<float>(rng.uniformInt(0, W - 1)), static_cast<float>(rng.uniformInt(0, H - 1)), 3);
         for (int i = 0, tries = 0; i < 8 && tries < 400; ++tries) {

@@ -18,6 +18,7 @@ void addTrainCnnCommand(CLI::App& root, CommandList& out) {
     vision::CnnTrainOptions train;
     double testFraction = 0.2;
     int reportEvery = 10;
+    std::string splitBy = "game";
   };
   auto o = std::make_shared<Opts>();
   cmd->add_option("patches", o->patches, "Patch file written by `saccade collect-patches`")->required();
@@ -28,6 +29,8 @@ void addTrainCnnCommand(CLI::App& root, CommandList& out) {
   cmd->add_option("--seed", o->train.seed, "Seed of the split, the initialisation and the permutations (default 1)");
   cmd->add_option("--threads", o->train.threads, "Threads per batch (default 2; results depend on it)")->check(CLI::Range(1, 64));
   cmd->add_option("--test-fraction", o->testFraction, "Held-out fraction of each class (default 0.2)")->check(CLI::Range(0.0, 0.9));
+  cmd->add_option("--split", o->splitBy, "Hold out whole games (game, default) or random patches per class (patch)")
+      ->check(CLI::IsMember({"game", "patch"}));
   cmd->add_option("--init", o->init, "Start from these weights instead of a random initialisation");
   cmd->add_option("--report-every", o->reportEvery, "Print test accuracy every N epochs (default 10)")->check(CLI::Range(1, 100000));
   out.push_back({cmd, [o]() -> int {
@@ -40,10 +43,16 @@ void addTrainCnnCommand(CLI::App& root, CommandList& out) {
     std::remove((o->output + ".tmp").c_str());
     core::Rng seedRng(o->train.seed);
     vision::PatchSet train, test;
-    set->split(o->testFraction, seedRng.fork(1).next(), train, test);
+    if (o->splitBy == "game")
+      set->splitByGame(o->testFraction, seedRng.fork(1).next(), train, test);
+    else
+      set->split(o->testFraction, seedRng.fork(1).next(), train, test);
     const auto counts = set->classCounts();
-    std::printf("train-cnn: %zu patches (runner %zu, non-lethal %zu, lethal %zu, other %zu): %zu train, %zu test\n",
-                set->size(), counts[0], counts[1], counts[2], counts[3], train.size(), test.size());
+    const auto testCounts = test.classCounts();
+    std::printf("train-cnn: %zu patches (runner %zu, non-lethal %zu, lethal %zu, other %zu): %zu train, %zu test "
+                "(split by %s; test runner %zu, non-lethal %zu, lethal %zu, other %zu)\n",
+                set->size(), counts[0], counts[1], counts[2], counts[3], train.size(), test.size(), o->splitBy.c_str(),
+                testCounts[0], testCounts[1], testCounts[2], testCounts[3]);
     std::printf("train-cnn: epochs %d, batch %d, alpha %g, seed %llu, threads %d\n", o->train.epochs,
                 o->train.batch, static_cast<double>(o->train.alpha),
                 static_cast<unsigned long long>(o->train.seed), o->train.threads);

@@ -2,6 +2,7 @@
 // follow DeepLearnToolbox cnnff/cnnbp (algorithms.md section 2) in correlation form.
 #include "vision/CnnTrainer.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <memory>
@@ -193,6 +194,30 @@ void PatchSet::split(double testFraction, uint64_t seed, PatchSet& train, PatchS
       std::swap(idx[i - 1], idx[static_cast<size_t>(rng.uniformInt(0, static_cast<int64_t>(i - 1)))]);
     const size_t nTest = static_cast<size_t>(std::llround(testFraction * static_cast<double>(idx.size())));
     for (size_t k = 0; k < idx.size(); ++k) (k < nTest ? test : train).add(patch(idx[k]), cls, origins[idx[k]]);
+  }
+}
+
+void PatchSet::splitByGame(double testFraction, uint64_t seed, PatchSet& train, PatchSet& test) const {
+  std::vector<uint32_t> games;
+  for (const auto& o : origins) games.push_back(o.game);
+  std::sort(games.begin(), games.end());
+  games.erase(std::unique(games.begin(), games.end()), games.end());
+  if (games.size() < 2) return split(testFraction, seed, train, test);
+  core::Rng rng(seed);
+  for (size_t i = games.size(); i > 1; --i)
+    std::swap(games[i - 1], games[static_cast<size_t>(rng.uniformInt(0, static_cast<int64_t>(i - 1)))]);
+  std::vector<uint32_t> testGames;
+  size_t nTest = 0;
+  for (uint32_t g : games) {
+    if (static_cast<double>(nTest) >= testFraction * static_cast<double>(size()) || testGames.size() + 1 == games.size()) break;
+    testGames.push_back(g);
+    for (const auto& o : origins) nTest += o.game == g ? 1u : 0u;
+  }
+  train = {};
+  test = {};
+  for (size_t i = 0; i < size(); ++i) {
+    const bool isTest = std::find(testGames.begin(), testGames.end(), origins[i].game) != testGames.end();
+    (isTest ? test : train).add(patch(i), labels[i], origins[i]);
   }
 }
 

@@ -32,6 +32,10 @@ struct PatchSet {
   std::array<size_t, kCnnClasses> classCounts() const;
   // Deterministic split: `testFraction` of each class (shuffled by `seed`) goes to the test set.
   void split(double testFraction, uint64_t seed, PatchSet& train, PatchSet& test) const;
+  // Split by source game (origins[i].game): whole games, drawn in a seeded order, go to the test
+  // set until it holds >= testFraction of the patches. Near-duplicate patches of consecutive
+  // frames then never straddle the split. Falls back to split() if there is only one game.
+  void splitByGame(double testFraction, uint64_t seed, PatchSet& train, PatchSet& test) const;
 };
 
 // Patch file, version 1 (little-endian): char magic[4] "SPAT", u32 version, u32 patch side (30),
