@@ -37,3 +37,34 @@ set_tests_properties(cli/foveate cli/foveate_cpu cli/foveate_not_an_image cli/fo
 set_tests_properties(cli/foveate cli/foveate_cpu cli/foveate_bad_gaze cli/foveate_bad_set cli/foveate_unknown_param
   cli/foveate_bad_preset cli/foveate_unwritable_output PROPERTIES FIXTURES_REQUIRED demo_png)
 set_tests_properties(cli/demo PROPERTIES FIXTURES_SETUP demo_png)
+
+# CNN: train-cnn, collect-patches and cnn-bench bad inputs (one line, exit 2), and a short training
+# run on the shipped check patches.
+set(CNN_FX ${WORK}/cnn_fixtures)
+add_test(NAME cli/cnn_fixtures COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/make_cnn_fixtures.sh ${CNN_FX})
+set_tests_properties(cli/cnn_fixtures PROPERTIES LABELS cli FIXTURES_SETUP cnn_fx)
+saccade_cli_test(train_cnn_missing_patches 2 "cannot open patch file" - ${SACCADE} train-cnn /nonexistent/p.bin -o ${WORK}/w.bin)
+saccade_cli_test(train_cnn_not_a_patch_file 2 "not a usable patch file: bad magic" - ${SACCADE} train-cnn ${CNN_FX}/garbage.bin -o ${WORK}/w.bin)
+saccade_cli_test(train_cnn_bad_epochs 2 "epochs" - ${SACCADE} train-cnn ${CNN_FX}/garbage.bin -o ${WORK}/w.bin --epochs 0)
+saccade_cli_test(train_cnn_bad_split 2 "split" - ${SACCADE} train-cnn ${CNN_FX}/garbage.bin -o ${WORK}/w.bin --split frames)
+saccade_cli_test(train_cnn_missing_init 2 "cannot open patch file" - ${SACCADE} train-cnn /nonexistent/p.bin -o ${WORK}/w.bin --init /nonexistent/w.bin)
+saccade_cli_test(collect_patches_bad_game 2 "game" - ${SACCADE} collect-patches --game pong -o ${WORK}/p.bin)
+saccade_cli_test(collect_patches_unwritable 2 "cannot write patch file" - ${SACCADE} collect-patches --games 1 -o /nonexistent/dir/p.bin)
+saccade_cli_test(collect_patches_no_output 2 "output" - ${SACCADE} collect-patches --games 1)
+saccade_cli_test(cnn_bench_garbage_weights 2 "not a usable CNN weights file: bad magic" - ${SACCADE} cnn-bench --weights ${CNN_FX}/garbage.bin)
+saccade_cli_test(cnn_bench_wrong_shape 2 "shape mismatch: file has patch 30, conv1 6x5x5" - ${SACCADE} cnn-bench --weights ${CNN_FX}/wrong_shape.bin)
+saccade_cli_test(cnn_bench_truncated 2 "truncated" - ${SACCADE} cnn-bench --weights ${CNN_FX}/truncated.bin)
+saccade_cli_test(cnn_bench_missing 2 "cannot open CNN weights file" - ${SACCADE} cnn-bench --weights /nonexistent/cnn.bin)
+saccade_cli_test(cnn_bench 0 "max \\|gpu - cpu\\|" - ${SACCADE} cnn-bench --samples 200 --reps 1 --set vision.width=256 --set vision.height=64)
+set_tests_properties(cli/train_cnn_not_a_patch_file cli/train_cnn_bad_epochs cli/train_cnn_bad_split
+  cli/cnn_bench_garbage_weights cli/cnn_bench_wrong_shape cli/cnn_bench_truncated PROPERTIES FIXTURES_REQUIRED cnn_fx)
+set(CNN_CHECK ${PROJECT_SOURCE_DIR}/tests/data/rooftop_cnn_check.bin)
+set(CNN_SHIPPED ${PROJECT_SOURCE_DIR}/assets/rooftop/cnn.bin)
+if(EXISTS ${CNN_CHECK})
+  saccade_cli_test(train_cnn_short 0 "test accuracy" ${WORK}/cnn_short.bin
+    ${SACCADE} train-cnn ${CNN_CHECK} -o ${WORK}/cnn_short.bin --epochs 2 --batch 10 --seed 3)
+  saccade_cli_test(train_cnn_unwritable 2 "cannot write CNN weights file" - ${SACCADE} train-cnn ${CNN_CHECK} -o /nonexistent/dir/w.bin)
+endif()
+if(EXISTS ${CNN_SHIPPED})
+  saccade_cli_test(cnn_bench_shipped_weights 0 "cpu classifyPoints" - ${SACCADE} cnn-bench --weights ${CNN_SHIPPED} --samples 100 --reps 1 --backend cpu)
+endif()
