@@ -31,6 +31,8 @@ void addTrainCnnCommand(CLI::App& root, CommandList& out) {
   cmd->add_option("--test-fraction", o->testFraction, "Held-out fraction of each class (default 0.2)")->check(CLI::Range(0.0, 0.9));
   cmd->add_option("--split", o->splitBy, "Hold out whole games (game, default) or random patches per class (patch)")
       ->check(CLI::IsMember({"game", "patch"}));
+  cmd->add_option("--momentum", o->train.momentum, "SGD momentum (default 0: plain SGD, the thesis)")->check(CLI::Range(0.0, 0.999));
+  cmd->add_flag("!--no-normalize", o->train.normalize, "Train on raw gray (the thesis) instead of standardised input folded into conv1");
   cmd->add_option("--init", o->init, "Start from these weights instead of a random initialisation");
   cmd->add_option("--report-every", o->reportEvery, "Print test accuracy every N epochs (default 10)")->check(CLI::Range(1, 100000));
   out.push_back({cmd, [o]() -> int {
@@ -53,8 +55,9 @@ void addTrainCnnCommand(CLI::App& root, CommandList& out) {
                 "(split by %s; test runner %zu, non-lethal %zu, lethal %zu, other %zu)\n",
                 set->size(), counts[0], counts[1], counts[2], counts[3], train.size(), test.size(), o->splitBy.c_str(),
                 testCounts[0], testCounts[1], testCounts[2], testCounts[3]);
-    std::printf("train-cnn: epochs %d, batch %d, alpha %g, seed %llu, threads %d\n", o->train.epochs,
-                o->train.batch, static_cast<double>(o->train.alpha),
+    std::printf("train-cnn: epochs %d, batch %d, alpha %g, momentum %g, normalize %s, seed %llu, threads %d\n",
+                o->train.epochs, o->train.batch, static_cast<double>(o->train.alpha),
+                static_cast<double>(o->train.momentum), o->train.normalize ? "on" : "off",
                 static_cast<unsigned long long>(o->train.seed), o->train.threads);
     vision::CnnWeights init;
     if (o->init.empty()) {

@@ -306,7 +306,37 @@ core::Result<CnnWeights> trainCnn(const PatchSet& train, const CnnWeights& init,
     return core::makeError(core::ErrorCode::BadInput, "train-cnn: " + std::to_string(m) +
                                                           " training patches, fewer than one batch of " +
                                                           std::to_string(batch));
-  CnnWeights w = init;
+  // Input standardisation, folded into conv1: k' = k / s, b' = b - (m / s) sum k.
+  double mean = 0.0, stddev = 1.0;
+  PatchSet normalized;
+  const PatchSet* data = &train;
+  if (opt.normalize) {
+    double s1 = 0.0, s2 = 0.0;
+    for (float v : train.pixels) s1 += v, s2 += static_cast<double>(v) * v;
+    const double n = static_cast<double>(train.pixels.size());
+    mean = s1 / n;
+    stddev = std::sqrt(std::max(s2 / n - mean * mean, 1e-12));
+    normalized = train;
+    for (float& v : normalized.pixels) v = static_cast<float>((v - mean) / stddev);
+    data = &normalized;
+  }
+  auto fold = [&](const CnnWeights& in, bool toRaw) {
+    CnnWeights out = in;
+    for (int m2 = 0; m2 < kCnnMaps1; ++m2) {
+      double sumK = 0.0;
+      for (int i = 0; i < kCnnK1 * kCnnK1; ++i) sumK += in.params[static_cast<size_t>(CnnLayout::kW1 + m2 * kCnnK1 * kCnnK1 + i)];
+      float& b = out.params[static_cast<size_t>(CnnLayout::kB1 + m2)];
+      for (int i = 0; i < kCnnK1 * kCnnK1; ++i) {
+        float& k = out.params[static_cast<size_t>(CnnLayout::kW1 + m2 * kCnnK1 * kCnnK1 + i)];
+        k = static_cast<float>(toRaw ? k / stddev : k * stddev);
+      }
+      // toRaw: b - (mean/std) sum k_norm; from raw: b + mean sum k_raw.
+      b = static_cast<float>(toRaw ? b - mean / stddev * sumK : b + mean * sumK);
+    }
+    return out;
+  };
+  CnnWeights w = opt.normalize ? fold(init, false) : init;
+  std::vector<float> velocity(CnnLayout::kCount, 0.0f);
   core::Rng rng = core::Rng(opt.seed).fork(0x7261696eull);  // "rain": the permutation stream
   const size_t nThreads = static_cast<size_t>(opt.threads);
   std::vector<std::vector<float>> grads(nThreads, std::vector<float>(CnnLayout::kCount));
@@ -326,7 +356,7 @@ core::Result<CnnWeights> trainCnn(const PatchSet& train, const CnnWeights& init,
         auto A = std::make_unique<Activations>();
         float l = 0.0f;
         const size_t lo = b * batch + t * batch / nThreads, hi = b * batch + (t + 1) * batch / nThreads;
-        for (size_t k = lo; k < hi; ++k) l += backward(w, train.patch(perm[k]), train.labels[perm[k]], *A, grads[t]);
+        for (size_t k = lo; k < hi; ++k) l += backward(w, data->patch(perm[k]), data->labels[perm[k]], *A, grads[t]);
         losses[t] = l;
       };
       if (nThreads == 1) {
@@ -344,7 +374,8 @@ core::Result<CnnWeights> trainCnn(const PatchSet& train, const CnnWeights& init,
       for (size_t i = 0; i < static_cast<size_t>(CnnLayout::kCount); ++i) {
         float gsum = 0.0f;
         for (size_t t = 0; t < nThreads; ++t) gsum += grads[t][i];
-        w.params[i] -= scale * gsum;
+        velocity[i] = opt.momentum * velocity[i] - scale * gsum;
+        w.params[i] += velocity[i];
       }
       lossSum += L;
       rL = rL < 0.0 ? L : 0.99 * rL + 0.01 * L;
@@ -354,13 +385,16 @@ core::Result<CnnWeights> trainCnn(const PatchSet& train, const CnnWeights& init,
     rep.epoch = epoch;
     rep.loss = lossSum / static_cast<double>(batches);
     rep.smoothedLoss = rL;
-    rep.weights = &w;
+    const CnnWeights raw = opt.normalize ? fold(w, true) : w;
+    rep.weights = &raw;
     rep.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     for (float p : w.params)
       if (!std::isfinite(p)) return core::makeError(core::ErrorCode::Runtime, "train-cnn: parameters diverged (non-finite)");
     if (onEpoch && !onEpoch(rep)) break;
   }
-  return w;
+  CnnWeights result = opt.normalize ? fold(w, true) : w;
+  result.epochs = w.epochs;
+  return result;
 }
 
 double cnnLoss(const CnnWeights& w, const PatchSet& set) {

@@ -50,6 +50,10 @@ struct CnnTrainOptions {
   float alpha = 1.0f;     // thesis learning rate
   uint64_t seed = 1;      // initialisation and per-epoch permutations
   int threads = 2;        // a batch is split over this many threads; results depend on it, not on timing
+  // Improvements over the thesis recipe (measured in app/vision/CNN.md):
+  bool normalize = true;  // train on (x - mean) / std of the training pixels; folded into conv1 at the
+                          // end, so the shipped weights still take raw gray in [0,1]
+  float momentum = 0.0f;  // classical momentum on the SGD step (0 = plain SGD as the thesis)
 };
 
 struct EpochReport {
