@@ -34,13 +34,18 @@ struct Activations {
 void forward(const CnnWeights& w, const float* x, Activations& A) {
   for (int m = 0; m < kCnnMaps1; ++m) {
     const float* k = w.w1() + m * kCnnK1 * kCnnK1;
-    for (int y = 0; y < kCnnConv1; ++y)
-      for (int xx = 0; xx < kCnnConv1; ++xx) {
-        float z = 0.0f;
-        for (int u = 0; u < kCnnK1; ++u)
-          for (int v = 0; v < kCnnK1; ++v) z += x[(y + u) * kCnnPatch + xx + v] * k[u * kCnnK1 + v];
-        A.a1[m][y][xx] = sigm(z + w.b1()[m]);
-      }
+    for (int y = 0; y < kCnnConv1; ++y) {
+      // Row-wise accumulation: the inner loop runs along x and vectorises.
+      float z[kCnnConv1];
+      for (float& v : z) v = w.b1()[m];
+      for (int u = 0; u < kCnnK1; ++u)
+        for (int v = 0; v < kCnnK1; ++v) {
+          const float kv = k[u * kCnnK1 + v];
+          const float* xr = x + (y + u) * kCnnPatch + v;
+          for (int xx = 0; xx < kCnnConv1; ++xx) z[xx] += xr[xx] * kv;
+        }
+      for (int xx = 0; xx < kCnnConv1; ++xx) A.a1[m][y][xx] = sigm(z[xx]);
+    }
     for (int y = 0; y < kCnnPool1; ++y)
       for (int xx = 0; xx < kCnnPool1; ++xx)
         A.p1[m][y][xx] = 0.25f * (A.a1[m][2 * y][2 * xx] + A.a1[m][2 * y][2 * xx + 1] + A.a1[m][2 * y + 1][2 * xx] +
@@ -113,13 +118,15 @@ float backward(const CnnWeights& w, const float* x, uint32_t label, Activations&
       for (int u = 0; u < kCnnK2; ++u)
         for (int v = 0; v < kCnnK2; ++v) {
           const float kv = k[u * kCnnK2 + v];
-          float acc = 0.0f;
+          float acc[kCnnConv2] = {};
           for (int y = 0; y < kCnnConv2; ++y)
             for (int xx = 0; xx < kCnnConv2; ++xx) {
-              acc += d2[n][y][xx] * A.p1[m][y + u][xx + v];
+              acc[xx] += d2[n][y][xx] * A.p1[m][y + u][xx + v];
               dp1[m][y + u][xx + v] += d2[n][y][xx] * kv;
             }
-          gk[u * kCnnK2 + v] += acc;
+          float sum = 0.0f;
+          for (float a : acc) sum += a;
+          gk[u * kCnnK2 + v] += sum;
         }
     }
   for (int m = 0; m < kCnnMaps1; ++m) {
@@ -135,12 +142,14 @@ float backward(const CnnWeights& w, const float* x, uint32_t label, Activations&
     float* gk = g.data() + CnnLayout::kW1 + m * kCnnK1 * kCnnK1;
     for (int u = 0; u < kCnnK1; ++u)
       for (int v = 0; v < kCnnK1; ++v) {
-        float acc = 0.0f;
+        float acc[kCnnConv1] = {};  // one partial sum per column: vectorises without reassociation
         for (int y = 0; y < kCnnConv1; ++y) {
           const float* xr = x + (y + u) * kCnnPatch + v;
-          for (int xx = 0; xx < kCnnConv1; ++xx) acc += d1[y][xx] * xr[xx];
+          for (int xx = 0; xx < kCnnConv1; ++xx) acc[xx] += d1[y][xx] * xr[xx];
         }
-        gk[u * kCnnK1 + v] += acc;
+        float sum = 0.0f;
+        for (float a : acc) sum += a;
+        gk[u * kCnnK1 + v] += sum;
       }
   }
   return loss;
