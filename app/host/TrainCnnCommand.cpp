@@ -2,6 +2,8 @@
 // [--test-fraction 0.2] [--threads 2] [--init W]`: the in-tree CNN trainer (vision/CnnTrainer.h).
 // Holds out a stratified test split, prints the loss per epoch, the final test accuracy and the
 // confusion matrix, and writes the weights with their test accuracy recorded in the file.
+#include <algorithm>
+#include <array>
 #include <cstdio>
 #include <fstream>
 
@@ -19,6 +21,9 @@ void addTrainCnnCommand(CLI::App& root, CommandList& out) {
     double testFraction = 0.2;
     int reportEvery = 10;
     std::string splitBy = "game";
+    std::string checkOut;
+    int limitPerClass = 0;
+    bool checkpoint = false;
   };
   auto o = std::make_shared<Opts>();
   cmd->add_option("patches", o->patches, "Patch file written by `saccade collect-patches`")->required();
@@ -33,6 +38,9 @@ void addTrainCnnCommand(CLI::App& root, CommandList& out) {
       ->check(CLI::IsMember({"game", "patch"}));
   cmd->add_option("--momentum", o->train.momentum, "SGD momentum (default 0: plain SGD, the thesis)")->check(CLI::Range(0.0, 0.999));
   cmd->add_flag("!--no-normalize", o->train.normalize, "Train on raw gray (the thesis) instead of standardised input folded into conv1");
+  cmd->add_option("--check-out", o->checkOut, "Also write 10 held-out test patches per class here (the shipped-weights test data)");
+  cmd->add_option("--limit-per-class", o->limitPerClass, "Use at most N patches per class (seeded choice; 0 = all)")->check(CLI::Range(0, 10000000));
+  cmd->add_flag("--checkpoint", o->checkpoint, "Write the weights to the output at every report (a stopped run keeps them)");
   cmd->add_option("--init", o->init, "Start from these weights instead of a random initialisation");
   cmd->add_option("--report-every", o->reportEvery, "Print test accuracy every N epochs (default 10)")->check(CLI::Range(1, 100000));
   out.push_back({cmd, [o]() -> int {
@@ -44,6 +52,22 @@ void addTrainCnnCommand(CLI::App& root, CommandList& out) {
     }
     std::remove((o->output + ".tmp").c_str());
     core::Rng seedRng(o->train.seed);
+    if (o->limitPerClass > 0) {
+      vision::PatchSet limited;
+      core::Rng pick = seedRng.fork(3);
+      std::array<std::vector<size_t>, vision::kCnnClasses> idx;
+      for (size_t i = 0; i < set->size(); ++i) idx[set->labels[i]].push_back(i);
+      std::vector<size_t> chosen;
+      for (auto& v : idx) {
+        for (size_t i = v.size(); i > 1; --i)
+          std::swap(v[i - 1], v[static_cast<size_t>(pick.uniformInt(0, static_cast<int64_t>(i - 1)))]);
+        if (v.size() > static_cast<size_t>(o->limitPerClass)) v.resize(static_cast<size_t>(o->limitPerClass));
+        chosen.insert(chosen.end(), v.begin(), v.end());
+      }
+      std::sort(chosen.begin(), chosen.end());
+      for (size_t i : chosen) limited.add(set->patch(i), set->labels[i], set->origins[i]);
+      set = std::move(limited);
+    }
     vision::PatchSet train, test;
     if (o->splitBy == "game")
       set->splitByGame(o->testFraction, seedRng.fork(1).next(), train, test);
@@ -70,8 +94,15 @@ void addTrainCnnCommand(CLI::App& root, CommandList& out) {
     }
     auto result = vision::trainCnn(train, init, o->train, [&](const vision::EpochReport& e) {
       std::printf("epoch %4d  loss %.6f  smoothed %.6f  %.2f s", e.epoch, e.loss, e.smoothedLoss, e.seconds);
-      if (e.weights && test.size() && (e.epoch % o->reportEvery == 0 || e.epoch == o->train.epochs))
-        std::printf("  test accuracy %.4f", vision::evaluateCnn(*e.weights, test).accuracy());
+      if (e.weights && (e.epoch % o->reportEvery == 0 || e.epoch == o->train.epochs)) {
+        // Checkpoint: a stopped run keeps its last report's weights (with their test accuracy).
+        vision::CnnWeights snapshot = *e.weights;
+        if (test.size()) {
+          snapshot.testAccuracy = static_cast<float>(vision::evaluateCnn(snapshot, test).accuracy());
+          std::printf("  test accuracy %.4f", static_cast<double>(snapshot.testAccuracy));
+        }
+        if (o->checkpoint) (void)vision::saveCnnWeights(o->output, snapshot);
+      }
       std::printf("\n");
       std::fflush(stdout);
       return true;
@@ -86,6 +117,19 @@ void addTrainCnnCommand(CLI::App& root, CommandList& out) {
                 testEval.total, vision::cnnLoss(w, test));
     std::printf("test confusion matrix:\n%s", testEval.table().c_str());
     if (auto st = vision::saveCnnWeights(o->output, w); !st) return reportError(st.error());
+    if (!o->checkOut.empty()) {
+      vision::PatchSet check;
+      std::array<int, vision::kCnnClasses> taken{};
+      core::Rng pick = seedRng.fork(4);
+      std::vector<size_t> order(test.size());
+      for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+      for (size_t i = order.size(); i > 1; --i)
+        std::swap(order[i - 1], order[static_cast<size_t>(pick.uniformInt(0, static_cast<int64_t>(i - 1)))]);
+      for (size_t i : order)
+        if (taken[test.labels[i]]++ < 10) check.add(test.patch(i), test.labels[i], test.origins[i]);
+      if (auto st = vision::savePatchSet(o->checkOut, check); !st) return reportError(st.error());
+      std::printf("wrote %s (%zu held-out patches)\n", o->checkOut.c_str(), check.size());
+    }
     std::printf("wrote %s\n", o->output.c_str());
     return 0;
   }});
