@@ -4,10 +4,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 
 #include "core/Rng.h"
 #include "gpu/ComputeBatch.h"
 #include "vision/CnnStage.h"
+#include "vision/CnnTrainer.h"
 #include "vision/ref/CnnRef.h"
 #include "GpuTestContext.h"
 
@@ -116,6 +118,51 @@ TEST_CASE("cnn stage: zero samples, too many samples, bad arguments") {
   CHECK(stage->count() == 0);
   CHECK(stage->scores().empty());
   CHECK_FALSE(CnnStage::create(gpuContext(), w, 0).ok());
+}
+
+// Real weights on real patches: the held-out check patches laid side by side in one gray strip,
+// sampled at their centres, give the CPU reference's classes on the GPU (both modes).
+TEST_CASE("cnn stage with the shipped rooftop weights agrees with the CPU on held-out patches") {
+  const std::string weightsPath = std::string(SACCADE_SOURCE_DIR) + "/assets/rooftop/cnn.bin";
+  const std::string checkPath = std::string(SACCADE_SOURCE_DIR) + "/tests/data/rooftop_cnn_check.bin";
+  if (!std::ifstream(weightsPath) || !std::ifstream(checkPath)) {
+    MESSAGE("no shipped weights or check patches; skipped");
+    return;
+  }
+  ValidationGuard guard;
+  auto w = loadCnnWeights(weightsPath);
+  REQUIRE(w.ok());
+  auto check = loadPatchSet(checkPath);
+  REQUIRE(check.ok());
+  const int n = static_cast<int>(check->size()), W = kCnnPatch * n, H = kCnnPatch;
+  std::vector<float> gray(static_cast<size_t>(W) * H);
+  std::vector<CnnSample> samples;
+  for (int i = 0; i < n; ++i) {
+    for (int y = 0; y < H; ++y)
+      for (int x = 0; x < kCnnPatch; ++x)
+        gray[static_cast<size_t>(y * W + i * kCnnPatch + x)] = check->patch(static_cast<size_t>(i))[y * kCnnPatch + x];
+    samples.push_back({static_cast<uint32_t>(i * kCnnPatch + kCnnPatch / 2), static_cast<uint32_t>(kCnnPatch / 2)});
+  }
+  auto grayBuf = gpu::Buffer::create(gpuContext(), gray.size() * 4, gpu::MemoryKind::Device);
+  REQUIRE(grayBuf.ok());
+  REQUIRE(gpu::uploadSpan(gpuContext(), *grayBuf, std::span<const float>(gray)).ok());
+  for (CnnMode mode : {CnnMode::Dense, CnnMode::PerPatch}) {
+    auto stage = CnnStage::create(gpuContext(), w.value(), static_cast<uint32_t>(n), mode);
+    REQUIRE(stage.ok());
+    REQUIRE(gpu::submitOnce(gpuContext(), [&](gpu::ComputeBatch& b) {
+              REQUIRE(stage->record(b, *grayBuf, W, H, samples).ok());
+            }).ok());
+    size_t correct = 0;
+    float err = 0;
+    for (int i = 0; i < n; ++i) {
+      const auto o = ref::cnnForward(w.value(), check->patch(static_cast<size_t>(i)));
+      for (size_t j = 0; j < 4; ++j) err = std::max(err, std::abs(o[j] - stage->scores()[static_cast<size_t>(i) * 4 + j]));
+      CHECK(stage->classes()[static_cast<size_t>(i)] == ref::argmaxClass(o.data()));
+      correct += stage->classes()[static_cast<size_t>(i)] == check->labels[static_cast<size_t>(i)] ? 1u : 0u;
+    }
+    MESSAGE((mode == CnnMode::Dense ? "dense" : "per-patch") << ": " << correct << "/" << n << " correct, max err " << err);
+    CHECK(err <= 1e-5f);
+  }
 }
 
 }  // TEST_SUITE

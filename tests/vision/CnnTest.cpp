@@ -213,3 +213,31 @@ TEST_CASE("patch file round trip and corruption") {
 }
 
 }  // TEST_SUITE
+
+TEST_SUITE("cnn") {
+
+// The shipped rooftop weights (assets/rooftop/cnn.bin) on held-out patches that train-cnn wrote
+// (--check-out, 10 per class from test games): they load and classify these as well as their
+// recorded test accuracy says.
+TEST_CASE("shipped rooftop weights load and classify held-out patches") {
+  const std::string weightsPath = std::string(SACCADE_SOURCE_DIR) + "/assets/rooftop/cnn.bin";
+  const std::string checkPath = std::string(SACCADE_SOURCE_DIR) + "/tests/data/rooftop_cnn_check.bin";
+  std::ifstream probeW(weightsPath), probeC(checkPath);
+  if (!probeW || !probeC) {
+    MESSAGE("no shipped weights or check patches; skipped");
+    return;
+  }
+  auto w = loadCnnWeights(weightsPath);
+  REQUIRE(w.ok());
+  auto check = loadPatchSet(checkPath);
+  REQUIRE(check.ok());
+  REQUIRE(check->size() == 40);
+  const auto ev = evaluateCnn(w.value(), check.value());
+  MESSAGE("check patches: " << ev.correct << "/" << ev.total << ", recorded test accuracy " << w->testAccuracy << "\n"
+                            << ev.table());
+  CHECK(w->testAccuracy > 0.5f);
+  CHECK(ev.accuracy() >= static_cast<double>(w->testAccuracy) - 0.15);
+  for (uint32_t c = 0; c < kCnnClasses; ++c) CHECK(ev.confusion[c][c] >= 5);  // every class recognised
+}
+
+}  // TEST_SUITE
