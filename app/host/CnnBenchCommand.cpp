@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <ctime>
 
 #include "core/Rng.h"
 #include "gpu/ComputeBatch.h"
@@ -17,6 +18,12 @@
 namespace saccade::host {
 
 namespace {
+// CPU time of this thread, ms: on a shared machine it is the honest cost of the CPU classifier.
+double threadCpuMs() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) * 1e3 + static_cast<double>(ts.tv_nsec) * 1e-6;
+}
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   return v.empty() ? 0.0 : v[v.size() / 2];
@@ -70,14 +77,16 @@ void addCnnBenchCommand(CLI::App& root, CommandList& out) {
     }
     std::printf("cnn-bench: %dx%d gray, %d samples, %d reps (median)\n", W, H, o->samples, o->reps);
     if (o->backend != "vulkan") {
-      std::vector<double> ms;
+      std::vector<double> ms, cpuMs;
       for (int r = 0; r < o->reps; ++r) {
         const auto t0 = std::chrono::steady_clock::now();
+        const double c0 = threadCpuMs();
         const auto res = vision::ref::classifyPoints(weights, gray, samples);
+        cpuMs.push_back(threadCpuMs() - c0);
         ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
         if (res.classes.size() != samples.size()) return 1;
       }
-      std::printf("cpu classifyPoints (1 thread): %.2f ms\n", median(ms));
+      std::printf("cpu classifyPoints (1 thread): %.2f ms wall, %.2f ms thread CPU time\n", median(ms), median(cpuMs));
     }
     if (o->backend != "cpu") {
       auto ctx = gpu::GpuContext::create(gpu::GpuOptions::fromEnvironment());

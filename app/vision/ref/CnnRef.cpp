@@ -4,11 +4,38 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <cstring>
 
 namespace saccade::vision::ref {
 
 namespace {
 inline float sigm(float x) { return 1.0f / (1.0f + std::exp(-x)); }
+// Sigmoid over a row, vectorisable: exp(-z) by Cephes-style range reduction (2^n * e^r, |r| <= ln2/2)
+// and a degree-6 polynomial, ~2 ulp; the per-patch oracle above keeps std::exp. Differences
+// against it stay near 1e-7 (test: dense vs per-patch < 1e-5).
+void sigmoidRow(const float* z, float bias, float* out, int n) {
+  for (int i = 0; i < n; ++i) {
+    float x = -(z[i] + bias);
+    x = x < -87.0f ? -87.0f : (x > 87.0f ? 87.0f : x);
+    const float t = x * 1.44269504088896341f + 0.5f;
+    int k = static_cast<int>(t);
+    k -= (static_cast<float>(k) > t) ? 1 : 0;  // floor
+    const float fk = static_cast<float>(k);
+    float r = x - fk * 0.693359375f;
+    r -= fk * -2.12194440e-4f;
+    float p = 1.9875691500e-4f;
+    p = p * r + 1.3981999507e-3f;
+    p = p * r + 8.3334519073e-3f;
+    p = p * r + 4.1665795894e-2f;
+    p = p * r + 1.6666665459e-1f;
+    p = p * r + 5.0000001201e-1f;
+    const float e = p * r * r + r + 1.0f;
+    uint32_t bits = static_cast<uint32_t>(k + 127) << 23;
+    float scale;
+    std::memcpy(&scale, &bits, 4);
+    out[i] = 1.0f / (1.0f + e * scale);
+  }
+}
 inline int clampi(int v, int lo, int hi) { return v < lo ? lo : (v > hi ? hi : v); }
 constexpr int kHalf = kCnnPatch / 2;  // 15: the patch spans [c-15, c+14]
 }  // namespace
@@ -138,8 +165,7 @@ CnnClassification classifyPoints(const CnnWeights& w, const cv::Mat& gray, std::
           for (int x = 0; x < Sw; ++x) acc[static_cast<size_t>(x)] += sv[x] * kv;
         }
       }
-      float* dst = s1.data() + static_cast<size_t>(y * Rw);
-      for (int x = 0; x < Sw; ++x) dst[x] = sigm(acc[static_cast<size_t>(x)] + b);
+      sigmoidRow(acc.data(), b, s1.data() + static_cast<size_t>(y * Rw), Sw);
     }
     float* pm = p1.data() + plane * static_cast<size_t>(m);
     for (int y = 0; y < Ph; ++y) {
@@ -166,8 +192,7 @@ CnnClassification classifyPoints(const CnnWeights& w, const cv::Mat& gray, std::
           }
         }
       }
-      float* dst = tn + static_cast<size_t>(y * Rw);
-      for (int x = 0; x < Cw; ++x) dst[x] = sigm(acc[static_cast<size_t>(x)] + b);
+      sigmoidRow(acc.data(), b, tn + static_cast<size_t>(y * Rw), Cw);
     }
   }
   // Per sample: pool2 at stride 4 (taps 2 apart) into the features, then the FC layer.
