@@ -6,13 +6,17 @@ saccade_add_shader_library(saccade_shaders ${CMAKE_CURRENT_SOURCE_DIR}
   foveate_blend
   edges_gray
   edges_sobel
+  cnn_patches
+  cnn_forward
+  cnn_conv1
+  cnn_pool1
+  cnn_conv2
+  cnn_classify
   hough_compact
   hough_vote
   hough_peaks
   salient_max
   salient_peaks
-  cnn_patches
-  cnn_forward
 
   aim_downscale
   aim_project

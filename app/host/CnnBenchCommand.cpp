@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <ctime>
 
 #include "core/Rng.h"
 #include "gpu/ComputeBatch.h"
@@ -17,6 +18,12 @@
 namespace saccade::host {
 
 namespace {
+// CPU time of this thread, ms: on a shared machine it is the honest cost of the CPU classifier.
+double threadCpuMs() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) * 1e3 + static_cast<double>(ts.tv_nsec) * 1e-6;
+}
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   return v.empty() ? 0.0 : v[v.size() / 2];
@@ -70,19 +77,21 @@ void addCnnBenchCommand(CLI::App& root, CommandList& out) {
     }
     std::printf("cnn-bench: %dx%d gray, %d samples, %d reps (median)\n", W, H, o->samples, o->reps);
     if (o->backend != "vulkan") {
-      std::vector<double> ms;
+      std::vector<double> ms, cpuMs;
       for (int r = 0; r < o->reps; ++r) {
         const auto t0 = std::chrono::steady_clock::now();
+        const double c0 = threadCpuMs();
         const auto res = vision::ref::classifyPoints(weights, gray, samples);
+        cpuMs.push_back(threadCpuMs() - c0);
         ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
         if (res.classes.size() != samples.size()) return 1;
       }
-      std::printf("cpu classifyPoints (1 thread): %.2f ms\n", median(ms));
+      std::printf("cpu classifyPoints (1 thread): %.2f ms wall, %.2f ms thread CPU time\n", median(ms), median(cpuMs));
     }
     if (o->backend != "cpu") {
       auto ctx = gpu::GpuContext::create(gpu::GpuOptions::fromEnvironment());
       if (!ctx) return reportError(ctx.error());
-      auto stage = vision::CnnStage::create(*ctx.value(), weights, cs.maxSamples, cs.workgroupSize);
+      auto stage = vision::CnnStage::create(*ctx.value(), weights, cs.maxSamples, static_cast<vision::CnnMode>(cs.mode), cs.workgroupSize);
       if (!stage) return reportError(stage.error());
       auto grayBuf = gpu::Buffer::create(*ctx.value(), static_cast<VkDeviceSize>(W) * static_cast<VkDeviceSize>(H) * 4,
                                          gpu::MemoryKind::Device);
@@ -106,8 +115,8 @@ void addCnnBenchCommand(CLI::App& root, CommandList& out) {
       const auto res = vision::ref::classifyPoints(weights, gray, samples);
       float maxErr = 0;
       for (size_t i = 0; i < res.scores.size(); ++i) maxErr = std::max(maxErr, std::abs(res.scores[i] - stage->scores()[i]));
-      std::printf("vulkan %s (workgroup %u): GPU %.2f ms, submit-to-result %.2f ms, max |gpu - cpu| %.2g\n",
-                  ctx.value()->info().name.c_str(), cs.workgroupSize, median(gpuMs), median(wallMs),
+      std::printf("vulkan %s (%s, workgroup %u): GPU %.2f ms, submit-to-result %.2f ms, max |gpu - cpu| %.2g\n",
+                  ctx.value()->info().name.c_str(), cs.mode ? "per_patch" : "dense", cs.workgroupSize, median(gpuMs), median(wallMs),
                   static_cast<double>(maxErr));
     }
     return 0;

@@ -31,5 +31,6 @@ void addBenchCommand(CLI::App& root, CommandList& out);
 void addCnnBenchCommand(CLI::App& root, CommandList& out);
 void addTrainCnnCommand(CLI::App& root, CommandList& out);
 void addFitJumpsCommand(CLI::App& root, CommandList& out);
+void addCollectPatchesCommand(CLI::App& root, CommandList& out);
 
 }  // namespace saccade::host

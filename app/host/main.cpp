@@ -43,6 +43,7 @@ int main(int argc, char** argv) {
   addCnnBenchCommand(app, commands);
   addTrainCnnCommand(app, commands);
   addFitJumpsCommand(app, commands);
+  addCollectPatchesCommand(app, commands);
 
   try {
     app.parse(argc, argv);

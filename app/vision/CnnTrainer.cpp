@@ -2,6 +2,7 @@
 // follow DeepLearnToolbox cnnff/cnnbp (algorithms.md section 2) in correlation form.
 #include "vision/CnnTrainer.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <memory>
@@ -33,13 +34,18 @@ struct Activations {
 void forward(const CnnWeights& w, const float* x, Activations& A) {
   for (int m = 0; m < kCnnMaps1; ++m) {
     const float* k = w.w1() + m * kCnnK1 * kCnnK1;
-    for (int y = 0; y < kCnnConv1; ++y)
-      for (int xx = 0; xx < kCnnConv1; ++xx) {
-        float z = 0.0f;
-        for (int u = 0; u < kCnnK1; ++u)
-          for (int v = 0; v < kCnnK1; ++v) z += x[(y + u) * kCnnPatch + xx + v] * k[u * kCnnK1 + v];
-        A.a1[m][y][xx] = sigm(z + w.b1()[m]);
-      }
+    for (int y = 0; y < kCnnConv1; ++y) {
+      // Row-wise accumulation: the inner loop runs along x and vectorises.
+      float z[kCnnConv1];
+      for (float& v : z) v = w.b1()[m];
+      for (int u = 0; u < kCnnK1; ++u)
+        for (int v = 0; v < kCnnK1; ++v) {
+          const float kv = k[u * kCnnK1 + v];
+          const float* xr = x + (y + u) * kCnnPatch + v;
+          for (int xx = 0; xx < kCnnConv1; ++xx) z[xx] += xr[xx] * kv;
+        }
+      for (int xx = 0; xx < kCnnConv1; ++xx) A.a1[m][y][xx] = sigm(z[xx]);
+    }
     for (int y = 0; y < kCnnPool1; ++y)
       for (int xx = 0; xx < kCnnPool1; ++xx)
         A.p1[m][y][xx] = 0.25f * (A.a1[m][2 * y][2 * xx] + A.a1[m][2 * y][2 * xx + 1] + A.a1[m][2 * y + 1][2 * xx] +
@@ -112,13 +118,15 @@ float backward(const CnnWeights& w, const float* x, uint32_t label, Activations&
       for (int u = 0; u < kCnnK2; ++u)
         for (int v = 0; v < kCnnK2; ++v) {
           const float kv = k[u * kCnnK2 + v];
-          float acc = 0.0f;
+          float acc[kCnnConv2] = {};
           for (int y = 0; y < kCnnConv2; ++y)
             for (int xx = 0; xx < kCnnConv2; ++xx) {
-              acc += d2[n][y][xx] * A.p1[m][y + u][xx + v];
+              acc[xx] += d2[n][y][xx] * A.p1[m][y + u][xx + v];
               dp1[m][y + u][xx + v] += d2[n][y][xx] * kv;
             }
-          gk[u * kCnnK2 + v] += acc;
+          float sum = 0.0f;
+          for (float a : acc) sum += a;
+          gk[u * kCnnK2 + v] += sum;
         }
     }
   for (int m = 0; m < kCnnMaps1; ++m) {
@@ -134,12 +142,14 @@ float backward(const CnnWeights& w, const float* x, uint32_t label, Activations&
     float* gk = g.data() + CnnLayout::kW1 + m * kCnnK1 * kCnnK1;
     for (int u = 0; u < kCnnK1; ++u)
       for (int v = 0; v < kCnnK1; ++v) {
-        float acc = 0.0f;
+        float acc[kCnnConv1] = {};  // one partial sum per column: vectorises without reassociation
         for (int y = 0; y < kCnnConv1; ++y) {
           const float* xr = x + (y + u) * kCnnPatch + v;
-          for (int xx = 0; xx < kCnnConv1; ++xx) acc += d1[y][xx] * xr[xx];
+          for (int xx = 0; xx < kCnnConv1; ++xx) acc[xx] += d1[y][xx] * xr[xx];
         }
-        gk[u * kCnnK1 + v] += acc;
+        float sum = 0.0f;
+        for (float a : acc) sum += a;
+        gk[u * kCnnK1 + v] += sum;
       }
   }
   return loss;
@@ -193,6 +203,30 @@ void PatchSet::split(double testFraction, uint64_t seed, PatchSet& train, PatchS
       std::swap(idx[i - 1], idx[static_cast<size_t>(rng.uniformInt(0, static_cast<int64_t>(i - 1)))]);
     const size_t nTest = static_cast<size_t>(std::llround(testFraction * static_cast<double>(idx.size())));
     for (size_t k = 0; k < idx.size(); ++k) (k < nTest ? test : train).add(patch(idx[k]), cls, origins[idx[k]]);
+  }
+}
+
+void PatchSet::splitByGame(double testFraction, uint64_t seed, PatchSet& train, PatchSet& test) const {
+  std::vector<uint32_t> games;
+  for (const auto& o : origins) games.push_back(o.game);
+  std::sort(games.begin(), games.end());
+  games.erase(std::unique(games.begin(), games.end()), games.end());
+  if (games.size() < 2) return split(testFraction, seed, train, test);
+  core::Rng rng(seed);
+  for (size_t i = games.size(); i > 1; --i)
+    std::swap(games[i - 1], games[static_cast<size_t>(rng.uniformInt(0, static_cast<int64_t>(i - 1)))]);
+  std::vector<uint32_t> testGames;
+  size_t nTest = 0;
+  for (uint32_t g : games) {
+    if (static_cast<double>(nTest) >= testFraction * static_cast<double>(size()) || testGames.size() + 1 == games.size()) break;
+    testGames.push_back(g);
+    for (const auto& o : origins) nTest += o.game == g ? 1u : 0u;
+  }
+  train = {};
+  test = {};
+  for (size_t i = 0; i < size(); ++i) {
+    const bool isTest = std::find(testGames.begin(), testGames.end(), origins[i].game) != testGames.end();
+    (isTest ? test : train).add(patch(i), labels[i], origins[i]);
   }
 }
 
@@ -281,7 +315,37 @@ core::Result<CnnWeights> trainCnn(const PatchSet& train, const CnnWeights& init,
     return core::makeError(core::ErrorCode::BadInput, "train-cnn: " + std::to_string(m) +
                                                           " training patches, fewer than one batch of " +
                                                           std::to_string(batch));
-  CnnWeights w = init;
+  // Input standardisation, folded into conv1: k' = k / s, b' = b - (m / s) sum k.
+  double mean = 0.0, stddev = 1.0;
+  PatchSet normalized;
+  const PatchSet* data = &train;
+  if (opt.normalize) {
+    double s1 = 0.0, s2 = 0.0;
+    for (float v : train.pixels) s1 += v, s2 += static_cast<double>(v) * v;
+    const double n = static_cast<double>(train.pixels.size());
+    mean = s1 / n;
+    stddev = std::sqrt(std::max(s2 / n - mean * mean, 1e-12));
+    normalized = train;
+    for (float& v : normalized.pixels) v = static_cast<float>((v - mean) / stddev);
+    data = &normalized;
+  }
+  auto fold = [&](const CnnWeights& in, bool toRaw) {
+    CnnWeights out = in;
+    for (int m2 = 0; m2 < kCnnMaps1; ++m2) {
+      double sumK = 0.0;
+      for (int i = 0; i < kCnnK1 * kCnnK1; ++i) sumK += in.params[static_cast<size_t>(CnnLayout::kW1 + m2 * kCnnK1 * kCnnK1 + i)];
+      float& b = out.params[static_cast<size_t>(CnnLayout::kB1 + m2)];
+      for (int i = 0; i < kCnnK1 * kCnnK1; ++i) {
+        float& k = out.params[static_cast<size_t>(CnnLayout::kW1 + m2 * kCnnK1 * kCnnK1 + i)];
+        k = static_cast<float>(toRaw ? k / stddev : k * stddev);
+      }
+      // toRaw: b - (mean/std) sum k_norm; from raw: b + mean sum k_raw.
+      b = static_cast<float>(toRaw ? b - mean / stddev * sumK : b + mean * sumK);
+    }
+    return out;
+  };
+  CnnWeights w = opt.normalize ? fold(init, false) : init;
+  std::vector<float> velocity(CnnLayout::kCount, 0.0f);
   core::Rng rng = core::Rng(opt.seed).fork(0x7261696eull);  // "rain": the permutation stream
   const size_t nThreads = static_cast<size_t>(opt.threads);
   std::vector<std::vector<float>> grads(nThreads, std::vector<float>(CnnLayout::kCount));
@@ -301,7 +365,7 @@ core::Result<CnnWeights> trainCnn(const PatchSet& train, const CnnWeights& init,
         auto A = std::make_unique<Activations>();
         float l = 0.0f;
         const size_t lo = b * batch + t * batch / nThreads, hi = b * batch + (t + 1) * batch / nThreads;
-        for (size_t k = lo; k < hi; ++k) l += backward(w, train.patch(perm[k]), train.labels[perm[k]], *A, grads[t]);
+        for (size_t k = lo; k < hi; ++k) l += backward(w, data->patch(perm[k]), data->labels[perm[k]], *A, grads[t]);
         losses[t] = l;
       };
       if (nThreads == 1) {
@@ -319,7 +383,8 @@ core::Result<CnnWeights> trainCnn(const PatchSet& train, const CnnWeights& init,
       for (size_t i = 0; i < static_cast<size_t>(CnnLayout::kCount); ++i) {
         float gsum = 0.0f;
         for (size_t t = 0; t < nThreads; ++t) gsum += grads[t][i];
-        w.params[i] -= scale * gsum;
+        velocity[i] = opt.momentum * velocity[i] - scale * gsum;
+        w.params[i] += velocity[i];
       }
       lossSum += L;
       rL = rL < 0.0 ? L : 0.99 * rL + 0.01 * L;
@@ -329,13 +394,16 @@ core::Result<CnnWeights> trainCnn(const PatchSet& train, const CnnWeights& init,
     rep.epoch = epoch;
     rep.loss = lossSum / static_cast<double>(batches);
     rep.smoothedLoss = rL;
-    rep.weights = &w;
+    const CnnWeights raw = opt.normalize ? fold(w, true) : w;
+    rep.weights = &raw;
     rep.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     for (float p : w.params)
       if (!std::isfinite(p)) return core::makeError(core::ErrorCode::Runtime, "train-cnn: parameters diverged (non-finite)");
     if (onEpoch && !onEpoch(rep)) break;
   }
-  return w;
+  CnnWeights result = opt.normalize ? fold(w, true) : w;
+  result.epochs = w.epochs;
+  return result;
 }
 
 double cnnLoss(const CnnWeights& w, const PatchSet& set) {

@@ -114,7 +114,7 @@ class GpuPipeline final : public VisionPipeline {
     if (!aim) return aim.error();
     auto salient = SalientPeaks::create(m_ctx, m_early.width, m_early.height, m_salient);
     if (!salient) return salient.error();
-    auto cnn = CnnStage::create(m_ctx, m_models.cnn, m_cnn.maxSamples, m_cnn.workgroupSize);
+    auto cnn = CnnStage::create(m_ctx, m_models.cnn, m_cnn.maxSamples, static_cast<CnnMode>(m_cnn.mode), m_cnn.workgroupSize);
     if (!cnn) return cnn.error();
     auto batch = gpu::ComputeBatch::create(m_ctx);
     if (!batch) return batch.error();

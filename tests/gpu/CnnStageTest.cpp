@@ -4,10 +4,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 
 #include "core/Rng.h"
 #include "gpu/ComputeBatch.h"
 #include "vision/CnnStage.h"
+#include "vision/CnnTrainer.h"
 #include "vision/ref/CnnRef.h"
 #include "GpuTestContext.h"
 
@@ -31,6 +33,7 @@ struct Case {
   int W, H;
   size_t samples;
   uint32_t workgroup;
+  CnnMode mode;
 };
 
 void checkAgainstReference(const Case& c, uint64_t seed) {
@@ -52,7 +55,7 @@ void checkAgainstReference(const Case& c, uint64_t seed) {
   auto grayBuf = gpu::Buffer::create(gpuContext(), gray.size() * 4, gpu::MemoryKind::Device);
   REQUIRE(grayBuf.ok());
   REQUIRE(gpu::uploadSpan(gpuContext(), *grayBuf, std::span<const float>(gray)).ok());
-  auto stage = CnnStage::create(gpuContext(), w, static_cast<uint32_t>(c.samples), c.workgroup);
+  auto stage = CnnStage::create(gpuContext(), w, static_cast<uint32_t>(c.samples), c.mode, c.workgroup);
   REQUIRE(stage.ok());
   auto batch = gpu::ComputeBatch::create(gpuContext());
   REQUIRE(batch.ok());
@@ -76,7 +79,7 @@ void checkAgainstReference(const Case& c, uint64_t seed) {
     const uint32_t cls = ref::argmaxClass(o.data());
     if (cls != stage->classes()[i] && std::abs(o[cls] - o[stage->classes()[i]]) > 1e-5f) ++classMismatch;
   }
-  MESSAGE(c.W << "x" << c.H << ", " << c.samples << " samples, local " << c.workgroup << ": patch err " << patchErr
+  MESSAGE((c.mode == CnnMode::Dense ? "dense " : "per-patch ") << c.W << "x" << c.H << ", " << c.samples << " samples, local " << c.workgroup << ": patch err " << patchErr
               << ", score err " << scoreErr << ", GPU " << batch->totalMs() << " ms");
   CHECK(patchErr == 0.0f);
   CHECK(scoreErr <= 1e-5f);
@@ -88,10 +91,12 @@ void checkAgainstReference(const Case& c, uint64_t seed) {
 TEST_SUITE("gpu") {
 
 TEST_CASE("cnn kernels match the CPU forward pass within 1e-5 (random weights, borders included)") {
-  checkAgainstReference({97, 41, 64, 64}, 21);
-  checkAgainstReference({1024, 256, 300, 64}, 22);
-  checkAgainstReference({35, 31, 20, 32}, 23);   // workgroup size is a specialization constant
-  checkAgainstReference({20, 12, 9, 128}, 24);   // image smaller than a patch
+  for (CnnMode mode : {CnnMode::Dense, CnnMode::PerPatch}) {
+    checkAgainstReference({97, 41, 64, 64, mode}, 21);
+    checkAgainstReference({1024, 256, 300, 64, mode}, 22);
+    checkAgainstReference({35, 31, 20, 32, mode}, 23);   // workgroup size is a specialization constant
+    checkAgainstReference({20, 12, 9, 128, mode}, 24);   // image smaller than a patch
+  }
 }
 
 TEST_CASE("cnn stage: zero samples, too many samples, bad arguments") {
@@ -113,6 +118,51 @@ TEST_CASE("cnn stage: zero samples, too many samples, bad arguments") {
   CHECK(stage->count() == 0);
   CHECK(stage->scores().empty());
   CHECK_FALSE(CnnStage::create(gpuContext(), w, 0).ok());
+}
+
+// Real weights on real patches: the held-out check patches laid side by side in one gray strip,
+// sampled at their centres, give the CPU reference's classes on the GPU (both modes).
+TEST_CASE("cnn stage with the shipped rooftop weights agrees with the CPU on held-out patches") {
+  const std::string weightsPath = std::string(SACCADE_SOURCE_DIR) + "/assets/rooftop/cnn.bin";
+  const std::string checkPath = std::string(SACCADE_SOURCE_DIR) + "/tests/data/rooftop_cnn_check.bin";
+  if (!std::ifstream(weightsPath) || !std::ifstream(checkPath)) {
+    MESSAGE("no shipped weights or check patches; skipped");
+    return;
+  }
+  ValidationGuard guard;
+  auto w = loadCnnWeights(weightsPath);
+  REQUIRE(w.ok());
+  auto check = loadPatchSet(checkPath);
+  REQUIRE(check.ok());
+  const int n = static_cast<int>(check->size()), W = kCnnPatch * n, H = kCnnPatch;
+  std::vector<float> gray(static_cast<size_t>(W) * H);
+  std::vector<CnnSample> samples;
+  for (int i = 0; i < n; ++i) {
+    for (int y = 0; y < H; ++y)
+      for (int x = 0; x < kCnnPatch; ++x)
+        gray[static_cast<size_t>(y * W + i * kCnnPatch + x)] = check->patch(static_cast<size_t>(i))[y * kCnnPatch + x];
+    samples.push_back({static_cast<uint32_t>(i * kCnnPatch + kCnnPatch / 2), static_cast<uint32_t>(kCnnPatch / 2)});
+  }
+  auto grayBuf = gpu::Buffer::create(gpuContext(), gray.size() * 4, gpu::MemoryKind::Device);
+  REQUIRE(grayBuf.ok());
+  REQUIRE(gpu::uploadSpan(gpuContext(), *grayBuf, std::span<const float>(gray)).ok());
+  for (CnnMode mode : {CnnMode::Dense, CnnMode::PerPatch}) {
+    auto stage = CnnStage::create(gpuContext(), w.value(), static_cast<uint32_t>(n), mode);
+    REQUIRE(stage.ok());
+    REQUIRE(gpu::submitOnce(gpuContext(), [&](gpu::ComputeBatch& b) {
+              REQUIRE(stage->record(b, *grayBuf, W, H, samples).ok());
+            }).ok());
+    size_t correct = 0;
+    float err = 0;
+    for (int i = 0; i < n; ++i) {
+      const auto o = ref::cnnForward(w.value(), check->patch(static_cast<size_t>(i)));
+      for (size_t j = 0; j < 4; ++j) err = std::max(err, std::abs(o[j] - stage->scores()[static_cast<size_t>(i) * 4 + j]));
+      CHECK(stage->classes()[static_cast<size_t>(i)] == ref::argmaxClass(o.data()));
+      correct += stage->classes()[static_cast<size_t>(i)] == check->labels[static_cast<size_t>(i)] ? 1u : 0u;
+    }
+    MESSAGE((mode == CnnMode::Dense ? "dense" : "per-patch") << ": " << correct << "/" << n << " correct, max err " << err);
+    CHECK(err <= 1e-5f);
+  }
 }
 
 }  // TEST_SUITE
