@@ -32,6 +32,9 @@ class RandomPolicy final : public Policy {
   double m_releaseAt = 0;  // s of game time
 };
 
+// Plans at every landing (and every 10 frames while running on is best): a memoised depth-first
+// search over every (start frame, hold frames) jump on cloned worlds, 4 s ahead, preferring
+// surviving longest, then fewest crate hits (RooftopBaselines.cpp). Deterministic.
 class OraclePolicy final : public Policy {
  public:
   void reset(uint64_t gameSeed) override;
