@@ -1,5 +1,6 @@
 // Tests of the reference game rooftop: physics from the spec within 5%, generator invariants,
-// special buildings, determinism of frame hashes, each death cause reachable by scripted keys.
+// special buildings, determinism of frame hashes, each death cause reachable by scripted keys,
+// the oracle past a former crate trap.
 #include <doctest/doctest.h>
 
 #include <algorithm>
@@ -7,6 +8,7 @@
 #include <ostream>
 #include <string>
 #include <set>
+#include <utility>
 #include <vector>
 
 #include "rooftop/RooftopBaselines.h"
@@ -224,4 +226,17 @@ TEST_CASE("game over: the band shows after death and a jump press restarts with 
   game.step(GameKeys{true, false});
   CHECK(game.seed() == 2);
   CHECK(!game.isOver());
+}
+
+TEST_CASE("oracle: passes seed 19's crate trap (the former search died there at 4,763 m), deterministically") {
+  auto play = [] {
+    RooftopWorld w(19);
+    OraclePolicy oracle;
+    oracle.reset(19);
+    while (!w.dead() && w.distanceM() < 5500) w.step(oracle.act(w).jump);
+    return std::pair<int, int64_t>{w.distanceM(), w.frame()};
+  };
+  const auto a = play();
+  CHECK(a.first >= 5500);
+  CHECK(a == play());
 }
