@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 #include <array>
+#include <iterator>
+#include <memory>
 #include <unordered_map>
 #include <unordered_set>
 #include <vector>
@@ -57,32 +59,143 @@ bool better(const Value& a, const Value& b) {
 }
 
 struct Key {
-  int64_t frame, x, y, vx;
+  int64_t frame, x, y, vx, world;
   bool operator==(const Key&) const = default;
 };
 struct KeyHash {
   size_t operator()(const Key& k) const {
     uint64_t h = static_cast<uint64_t>(k.frame) * 0x9E3779B97F4A7C15ull;
-    h ^= static_cast<uint64_t>(k.x) + 0x9E3779B97F4A7C15ull + (h << 6) + (h >> 2);
-    h ^= static_cast<uint64_t>(k.y) + 0x9E3779B97F4A7C15ull + (h << 6) + (h >> 2);
-    h ^= static_cast<uint64_t>(k.vx) + 0x9E3779B97F4A7C15ull + (h << 6) + (h >> 2);
+    for (const int64_t v : {k.x, k.y, k.vx, k.world})
+      h ^= static_cast<uint64_t>(v) + 0x9E3779B97F4A7C15ull + (h << 6) + (h >> 2);
     return static_cast<size_t>(h);
   }
 };
 Key keyOf(const RooftopWorld& s) {
   const Runner& r = s.runner();
-  return Key{s.frame(), std::llround(r.x * 64.0), std::llround(r.y * 64.0), std::llround(r.vx * 64.0)};
+  int64_t world = s.buildingsGenerated();  // + which crates are gone
+  for (const Building& b : s.buildings())
+    for (int i = 0; i < b.crateCount; ++i) world = world * 2 + (b.crates[static_cast<size_t>(i)].hit ? 1 : 0);
+  return Key{s.frame(), std::llround(r.x * 64.0), std::llround(r.y * 64.0), std::llround(r.vx * 64.0), world};
 }
 
+}  // namespace
+
 // The option chosen at the root: press after `wait` frames for `hold` frames; hold 0 = no press.
-struct Choice {
+struct OraclePolicy::Choice {
   int wait = 0;
   int hold = 0;
 };
 
+// Every option of one decision state, simulated once and kept while it lies ahead (the options do
+// not depend on the horizon, so the next plans reuse them).
+struct OraclePolicy::Node {
+  struct Child {
+    RooftopWorld state;  // the landing: the next decision state
+    int crates = 0;      // crate hits on the way
+    Choice choice;
+    double room = 0;     // px of roof left ahead of the landing
+  };
+  struct Leaf {          // an option that dies (or never lands)
+    int64_t frame = 0;
+    int crates = 0;
+    Choice choice;
+  };
+  int64_t frame = 0;
+  std::vector<int> pathCrates;  // crate hits running on without pressing, before each step
+  bool runOnDies = false;       // running on ends in a death at runOnEnd (else it runs off the edge)
+  int64_t runOnEnd = 0;
+  int runOnCrates = 0;
+  std::vector<Leaf> leaves;
+  std::vector<Child> kids;      // landings, fewest crates then roomiest first
+};
+
+struct OraclePolicy::Cache {
+  std::unordered_map<Key, std::unique_ptr<Node>, KeyHash> nodes;
+};
+
+namespace {
+
+using Choice = OraclePolicy::Choice;
+using Node = OraclePolicy::Node;
+
+// Flies `sim` (airborne, button released) until it lands or dies; false if it did not land.
+bool fly(RooftopWorld& sim, int& crates) {
+  for (int i = 0; i < kMaxAirFrames && !sim.runner().onGround; ++i) {
+    crates += sim.step(false).crateHit ? 1 : 0;
+    if (sim.dead()) return false;
+  }
+  return sim.runner().onGround;
+}
+
+// Simulates every option of the decision state `s`.
+std::unique_ptr<Node> expandNode(const RooftopWorld& s) {
+  auto node = std::make_unique<Node>();
+  node->frame = s.frame();
+  std::unordered_set<Key, KeyHash> seen;
+  auto addChild = [&](RooftopWorld&& sim, int crates, Choice c) {
+    if (!seen.insert(keyOf(sim)).second) return;  // the same landing as an earlier option
+    const Runner& r = sim.runner();
+    const Building& b = sim.buildings()[static_cast<size_t>(std::max(0, r.groundBuilding))];
+    const double room = b.right() + kLedge - r.x;
+    node->kids.push_back(Node::Child{std::move(sim), crates, c, room});
+  };
+
+  // Run on without pressing; path[k] = the state before step k (all on the ground).
+  std::vector<RooftopWorld> path;
+  {
+    RooftopWorld sim = s;
+    int c = 0;
+    for (;;) {
+      if (static_cast<int>(path.size()) > kHorizonFrames) break;  // alive past any horizon
+      if (!sim.runner().onGround) {
+        const int64_t left = sim.frame();
+        if (fly(sim, c)) addChild(std::move(sim), c, Choice{});
+        else node->leaves.push_back(Node::Leaf{sim.dead() ? sim.frame() : left, c, Choice{}});
+        break;
+      }
+      path.push_back(sim);
+      node->pathCrates.push_back(c);
+      c += sim.step(false).crateHit ? 1 : 0;
+      if (sim.dead()) {
+        node->runOnDies = true;
+        node->runOnEnd = sim.frame();
+        node->runOnCrates = c;
+        break;
+      }
+    }
+  }
+
+  // Jumps from every frame on the ground, every distinct hold.
+  for (size_t k = 0; k < path.size(); ++k) {
+    RooftopWorld pressed = path[k];
+    int cp = node->pathCrates[k];
+    const int limitFrames = static_cast<int>(std::ceil(pressed.jumpLimit() / kDt)) + 1;
+    for (int h = 1; h <= limitFrames; ++h) {
+      const Choice choice{static_cast<int>(k), h};
+      cp += pressed.step(true).crateHit ? 1 : 0;
+      if (pressed.dead()) { node->leaves.push_back(Node::Leaf{pressed.frame(), cp, choice}); break; }
+      RooftopWorld sim = pressed;
+      int c = cp;
+      if (!fly(sim, c)) { node->leaves.push_back(Node::Leaf{sim.frame(), c, choice}); continue; }
+      // A landing back on the run-on path with no fewer crates changes nothing: skip it.
+      const int64_t idx = sim.frame() - s.frame();
+      if (idx >= 0 && idx < static_cast<int64_t>(path.size()) &&
+          node->pathCrates[static_cast<size_t>(idx)] <= c) {
+        const Runner& pr = path[static_cast<size_t>(idx)].runner();
+        if (std::abs(pr.x - sim.runner().x) < 1e-6 && std::abs(pr.y - sim.runner().y) < 1e-6) continue;
+      }
+      addChild(std::move(sim), c, choice);
+    }
+  }
+  std::stable_sort(node->kids.begin(), node->kids.end(), [](const Node::Child& a, const Node::Child& b) {
+    return a.crates != b.crates ? a.crates < b.crates : a.room > b.room;
+  });
+  return node;
+}
+
 class Planner {
  public:
-  explicit Planner(int64_t horizon) : m_horizon(horizon) {}
+  Planner(int64_t horizon, OraclePolicy::Cache& cache) : m_horizon(horizon), m_cache(cache) {}
 
   Value search(const RooftopWorld& s, int depth, Choice* choice) {
     if (s.frame() >= m_horizon) return Value{m_horizon, 0};
@@ -93,131 +206,63 @@ class Planner {
       if (it != m_memo.end()) return it->second;
     }
     if (++m_expanded > kNodeBudget) return Value{s.frame(), 0};
-    const Value v = expand(s, depth, choice);
+    std::unique_ptr<Node>& node = m_cache.nodes[key];
+    if (!node) node = expandNode(s);
+    const Value v = evaluate(*node, depth, choice);
     m_memo[key] = v;
     return v;
   }
 
  private:
-  struct Child {
-    RooftopWorld state;
-    int crates = 0;
-    Choice choice;
-    double room = 0;  // px of roof left ahead of the landing
-  };
-
   bool perfect(const Value& v) const { return v.survive >= m_horizon && v.crates == 0; }
 
-  // Flies `sim` (airborne, button released) until it lands, dies or reaches the horizon.
-  // Returns false when it died or stayed in the air (its value is then in *leaf).
-  bool fly(RooftopWorld& sim, int& crates, Value* leaf) const {
-    for (int i = 0; i < kMaxAirFrames && !sim.runner().onGround; ++i) {
-      if (sim.frame() >= m_horizon) { *leaf = Value{m_horizon, crates}; return false; }
-      crates += sim.step(false).crateHit ? 1 : 0;
-      if (sim.dead()) { *leaf = Value{sim.frame(), crates}; return false; }
-    }
-    if (!sim.runner().onGround) { *leaf = Value{sim.frame(), crates}; return false; }
-    return true;
-  }
-
-  void addChild(std::vector<Child>& kids, RooftopWorld&& sim, int crates, Choice c) {
-    const Runner& r = sim.runner();
-    const Building& b = sim.buildings()[static_cast<size_t>(std::max(0, r.groundBuilding))];
-    const double room = b.right() + kLedge - r.x;
-    if (!m_kidKeys.insert(keyOf(sim)).second) return;  // the same landing as an earlier option
-    kids.push_back(Child{std::move(sim), crates, c, room});
-  }
-
-  Value expand(const RooftopWorld& s, int depth, Choice* choice) {
+  Value evaluate(const Node& node, int depth, Choice* choice) {
     Value best;
     Choice bestChoice;
     auto consider = [&](const Value& v, Choice c) {
       if (better(v, best)) { best = v; bestChoice = c; }
     };
-
-    // Run on without pressing; path[k] = the state before step k (all on the ground).
-    std::vector<RooftopWorld>& path = m_pathPool[static_cast<size_t>(depth)];
-    std::vector<int>& pathCrates = m_cratePool[static_cast<size_t>(depth)];
-    path.clear();
-    pathCrates.clear();
-    std::vector<Child> kids;
-    m_kidKeys.clear();
-    {
-      RooftopWorld sim = s;
-      int c = 0;
-      for (;;) {
-        if (sim.frame() >= m_horizon) { consider(Value{m_horizon, c}, Choice{}); break; }
-        if (!sim.runner().onGround) {
-          Value leaf;
-          if (fly(sim, c, &leaf)) addChild(kids, std::move(sim), c, Choice{});
-          else consider(leaf, Choice{});
-          break;
-        }
-        path.push_back(sim);
-        pathCrates.push_back(c);
-        c += sim.step(false).crateHit ? 1 : 0;
-        if (sim.dead()) { consider(Value{sim.frame(), c}, Choice{}); break; }
+    const int64_t atHorizon = m_horizon - node.frame;  // path index of the horizon
+    if (atHorizon < static_cast<int64_t>(node.pathCrates.size()))
+      consider(Value{m_horizon, node.pathCrates[static_cast<size_t>(atHorizon)]}, Choice{});
+    else if (node.runOnDies)
+      consider(Value{std::min(node.runOnEnd, m_horizon), node.runOnCrates}, Choice{});
+    if (!perfect(best)) {
+      for (const Node::Leaf& l : node.leaves) consider(Value{std::min(l.frame, m_horizon), l.crates}, l.choice);
+      for (const Node::Child& kid : node.kids) {
+        if (perfect(best) || (best.survive >= m_horizon && kid.crates >= best.crates)) break;
+        Value v = search(kid.state, depth + 1, nullptr);
+        v.crates += kid.crates;
+        consider(v, kid.choice);
       }
-    }
-    if (perfect(best)) {
-      if (choice) *choice = bestChoice;
-      return best;
-    }
-
-    // Jumps from every frame on the ground, every distinct hold.
-    for (size_t k = 0; k < path.size(); ++k) {
-      RooftopWorld pressed = path[k];
-      int cp = pathCrates[k];
-      const int limitFrames = static_cast<int>(std::ceil(pressed.jumpLimit() / kDt)) + 1;
-      for (int h = 1; h <= limitFrames; ++h) {
-        cp += pressed.step(true).crateHit ? 1 : 0;
-        if (pressed.dead()) { consider(Value{pressed.frame(), cp}, Choice{static_cast<int>(k), h}); break; }
-        RooftopWorld sim = pressed;
-        int c = cp;
-        Value leaf;
-        if (!fly(sim, c, &leaf)) { consider(leaf, Choice{static_cast<int>(k), h}); continue; }
-        // A landing back on the run-on path with no fewer crates changes nothing: skip it.
-        const int64_t idx = sim.frame() - s.frame();
-        if (idx >= 0 && idx < static_cast<int64_t>(path.size()) && pathCrates[static_cast<size_t>(idx)] <= c) {
-          const Runner& pr = path[static_cast<size_t>(idx)].runner();
-          if (std::abs(pr.x - sim.runner().x) < 1e-6 && std::abs(pr.y - sim.runner().y) < 1e-6) continue;
-        }
-        addChild(kids, std::move(sim), c, Choice{static_cast<int>(k), h});
-      }
-    }
-
-    std::stable_sort(kids.begin(), kids.end(), [](const Child& a, const Child& b) {
-      return a.crates != b.crates ? a.crates < b.crates : a.room > b.room;
-    });
-    for (Child& kid : kids) {
-      if (best.survive >= m_horizon && kid.crates >= best.crates) break;  // cannot do better
-      Value v = search(kid.state, depth + 1, nullptr);
-      v.crates += kid.crates;
-      consider(v, kid.choice);
-      if (perfect(best)) break;
     }
     if (choice) *choice = bestChoice;
     return best;
   }
 
   int64_t m_horizon;
+  OraclePolicy::Cache& m_cache;
   int m_expanded = 0;
   std::unordered_map<Key, Value, KeyHash> m_memo;
-  std::unordered_set<Key, KeyHash> m_kidKeys;
-  std::array<std::vector<RooftopWorld>, kMaxDepth + 1> m_pathPool;
-  std::array<std::vector<int>, kMaxDepth + 1> m_cratePool;
 };
 
 }  // namespace
 
+OraclePolicy::OraclePolicy() : m_cache(std::make_unique<Cache>()) {}
+OraclePolicy::~OraclePolicy() = default;
+
 void OraclePolicy::reset(uint64_t /*gameSeed*/) {
+  m_cache->nodes.clear();
   m_waitFrames = -1;
   m_holdLeft = 0;
   m_idleUntil = 0;
 }
 
 void OraclePolicy::plan(const RooftopWorld& world) {
-  Planner planner(world.frame() + kHorizonFrames);
+  // Forget the states behind us (the runner cannot get back to them).
+  for (auto it = m_cache->nodes.begin(); it != m_cache->nodes.end();)
+    it = it->second && it->second->frame >= world.frame() ? std::next(it) : m_cache->nodes.erase(it);
+  Planner planner(world.frame() + kHorizonFrames, *m_cache);
   Choice c;
   planner.search(world, 0, &c);
   if (c.hold == 0) {  // running on is best for now

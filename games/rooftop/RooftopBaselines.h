@@ -37,10 +37,19 @@ class RandomPolicy final : public Policy {
 // surviving longest, then fewest crate hits (RooftopBaselines.cpp). Deterministic.
 class OraclePolicy final : public Policy {
  public:
+  OraclePolicy();
+  ~OraclePolicy() override;
+  OraclePolicy(const OraclePolicy&) = delete;
+  OraclePolicy& operator=(const OraclePolicy&) = delete;
   void reset(uint64_t gameSeed) override;
   GameKeys act(const RooftopWorld& world) override;
 
+  struct Choice;
+  struct Node;
+  struct Cache;  // simulated options of the decision states ahead, reused across plans
+
  private:
+  std::unique_ptr<Cache> m_cache;
   void plan(const RooftopWorld& world);
   int m_waitFrames = -1;    // frames until the planned press; -1 = no plan
   int m_holdFrames = 0;     // planned hold length
