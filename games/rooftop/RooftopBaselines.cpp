@@ -42,9 +42,13 @@ namespace {
 // at one of the frames it is still on the ground for 1..limit+1 frames. Each option is simulated on
 // a copy of the world until the next decision state (a landing) or a death. Without crate hits the
 // runner's x(t) and therefore the whole level are fixed, so landings at the same frame at the same
-// place are the same state: the search is memoised on (frame, x, y, vx) and explores each at most
-// once. A value is (frame survived to, capped at the horizon; crate hits), lexicographic: surviving
-// longer first, then fewer crates (a hit slows the runner below the speed the level was built for).
+// place are the same state: the search is memoised on (frame, x, y, vx, level) and evaluates each
+// at most once per plan; the simulated options of a state do not depend on the horizon and are kept
+// (OraclePolicy::Cache) until the runner has passed it, so a plan mostly simulates only the states
+// that the previous one did not reach. A value is (frame survived to, capped at the horizon; crate
+// hits), lexicographic: surviving longer first, then fewer crates (a hit slows the runner below the
+// speed the level was built for). The search stops at the first option that survives the horizon
+// crate-free, trying the landings with the most roof left ahead first.
 constexpr int kHorizonFrames = 240;  // look-ahead from the decision, frames (4 s)
 constexpr int kMaxDepth = 16;        // jumps (a guard; the horizon ends the search first)
 constexpr int kNodeBudget = 6000;    // expanded decision states per plan (a guard)

@@ -34,7 +34,8 @@ class RandomPolicy final : public Policy {
 
 // Plans at every landing (and every 10 frames while running on is best): a memoised depth-first
 // search over every (start frame, hold frames) jump on cloned worlds, 4 s ahead, preferring
-// surviving longest, then fewest crate hits (RooftopBaselines.cpp). Deterministic.
+// surviving longest, then fewest crate hits (RooftopBaselines.cpp). Deterministic; one instance
+// per game thread (it keeps a cache of simulated states).
 class OraclePolicy final : public Policy {
  public:
   OraclePolicy();
