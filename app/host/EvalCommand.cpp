@@ -21,7 +21,7 @@ namespace {
 struct VisionEvalOptions {
   std::string backend = "cpu";
   std::string frameMs = "12";
-  std::string aimBasis, cnnWeights;
+  std::string aimBasis, cnnWeights, trace;
   ParamOptions params;
 };
 
@@ -49,6 +49,7 @@ core::Status makeWorker(Worker& w, const games::EvalOptions& eo, const VisionEva
   if (!pipeline) return pipeline.error();
   HeadlessOptions ho;
   ho.capM = eo.capM;
+  ho.tracePath = vo.trace;
   ho.frameMs = vo.frameMs == "measured" ? 0.0 : std::stod(vo.frameMs);
   w.agent = std::make_unique<HeadlessAgent>(std::move(pipeline.value()), std::move(plugin.value()), w.params, ho);
   return {};
@@ -77,6 +78,7 @@ void addEvalCommand(CLI::App& root, CommandList& out) {
       });
   cmd->add_option("--aim-basis", v->aimBasis, "AIM basis file (default: the shipped rooftop basis)");
   cmd->add_option("--cnn-weights", v->cnnWeights, "CNN weights file (default: the shipped rooftop weights)");
+  cmd->add_option("--trace", v->trace, "Append one JSON line per agent frame (truth vs perception) to FILE");
   v->params.addTo(*cmd);
   out.push_back({cmd, [o, v]() -> int {
     if (o->agent == "random" || o->agent == "oracle") return games::runEvalCli(*o, std::cout, std::cerr);

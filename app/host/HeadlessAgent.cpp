@@ -3,7 +3,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <limits>
+
+#include <nlohmann/json.hpp>
 
 #include "rooftop/RooftopGame.h"
 
@@ -74,6 +77,11 @@ core::Result<games::GameResult> HeadlessAgent::play(uint64_t seed) {
   const int capM = static_cast<int>(m_options.capM);
   saccade_action action{};
   auto held = [&](int64_t at) { return at >= pressAt && at < releaseAt; };
+  std::ofstream trace;
+  if (!m_options.tracePath.empty()) {
+    trace.open(m_options.tracePath, std::ios::app);
+    if (!trace) return core::makeError(core::ErrorCode::BadInput, m_options.tracePath + ": cannot write trace file");
+  }
 
   for (;;) {
     // Advance the game to the capture time: every tick due by t, with the keys as they are then.
@@ -125,6 +133,22 @@ core::Result<games::GameResult> HeadlessAgent::play(uint64_t seed) {
       }
     }
     if (action.game_over) ++gameOverSeen;
+    if (trace) {
+      const auto truth = game.truth();
+      nlohmann::json j{{"seed", seed}, {"t_ms", static_cast<double>(t) * 1e-6}, {"tick", ticks},
+                       {"truth_runner_frame_px", {(truth.runner.x + truth.runner.w * 0.5f) * 2, (truth.runner.y + truth.runner.h * 0.5f) * 2}},
+                       {"truth_speed", truth.speed}, {"dead", world.dead()}, {"gaze", {gaze.x, gaze.y}},
+                       {"edges", bb->edgeCount}, {"salient", bb->salient.size()}};
+      nlohmann::json objs = nlohmann::json::array(), lines = nlohmann::json::array(), notes = nlohmann::json::object();
+      for (const auto& o : bb->objects) objs.push_back({core::objectClassName(o.cls), o.x, o.y, o.support});
+      for (const auto& l : bb->lines) lines.push_back({l.horizontal ? "h" : "v", l.x0, l.y0, l.x1, l.y1});
+      for (uint32_t i = 0; i < action.note_count; ++i) notes[action.notes[i].key] = action.notes[i].value;
+      j["objects"] = objs;
+      j["lines"] = lines;
+      j["notes"] = notes;
+      j["keys"] = action.key_count;
+      trace << j.dump() << "\n";
+    }
     gaze = {action.next_gaze_x, action.next_gaze_y};
     t = std::max(now, t + 1);
   }

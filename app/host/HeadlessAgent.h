@@ -24,6 +24,7 @@ struct HeadlessOptions {
   double frameMs = 12.0;     // modelled processing time per agent frame; <= 0: the measured time
   double capM = 50000;       // a game reaching this distance ends, counted as capped
   double maxGameS = 3600;    // guard: a game longer than this ends as capped
+  std::string tracePath;     // if set: one JSON line per agent frame (truth vs perception, notes)
 };
 
 // Builds a percept for the plugin from the pipeline output (arrays owned by the builder).
