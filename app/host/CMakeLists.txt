@@ -6,6 +6,6 @@ target_link_libraries(saccade_agent_host PUBLIC saccade_core ${CMAKE_DL_LIBS} PR
 
 add_executable(saccade main.cpp GpuInfoCommand.cpp FoveateCommand.cpp DemoCommand.cpp EvalCommand.cpp
   CnnBenchCommand.cpp TrainCnnCommand.cpp BenchCommand.cpp FitJumpsCommand.cpp HeadlessAgent.cpp
-  CollectPatchesCommand.cpp)
+  CollectPatchesCommand.cpp AccuracyCommand.cpp)
 target_link_libraries(saccade PRIVATE saccade_core saccade_gpu saccade_vision saccade_games_eval saccade_agent_host
   saccade_agent_sdk CLI11::CLI11 nlohmann_json::nlohmann_json saccade_warnings)

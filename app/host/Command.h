@@ -28,6 +28,7 @@ void addFoveateCommand(CLI::App& root, CommandList& out);
 void addDemoCommand(CLI::App& root, CommandList& out);
 void addEvalCommand(CLI::App& root, CommandList& out);
 void addBenchCommand(CLI::App& root, CommandList& out);
+void addAccuracyCommand(CLI::App& root, CommandList& out);
 void addCnnBenchCommand(CLI::App& root, CommandList& out);
 void addTrainCnnCommand(CLI::App& root, CommandList& out);
 void addFitJumpsCommand(CLI::App& root, CommandList& out);

@@ -40,6 +40,7 @@ int main(int argc, char** argv) {
   addDemoCommand(app, commands);
   addEvalCommand(app, commands);
   addBenchCommand(app, commands);
+  addAccuracyCommand(app, commands);
   addCnnBenchCommand(app, commands);
   addTrainCnnCommand(app, commands);
   addFitJumpsCommand(app, commands);
