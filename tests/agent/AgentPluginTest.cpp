@@ -55,8 +55,13 @@ TEST_CASE("a valid plugin loads, declares parameters, ticks and resets") {
   CHECK(reg.has("agent.testgood.press_ms"));
   CHECK(reg.has("agent.testgood.overlays"));
   CHECK(reg.has("agent.testgood.verbose"));
-  CHECK(p.declaredParams().size() == 3);
+  CHECK(reg.has("agent.testgood.speed.mean_window"));   // the SDK's tunables (SdkParams.h)
+  CHECK(reg.has("agent.testgood.jump.clearance_px"));
+  CHECK(reg.has("agent.testgood.screen.pause_pale_fraction"));
+  const size_t declared = p.declaredParams().size();
+  CHECK(declared == 3 + 7 + 5 + 5);
   REQUIRE(reg.setNumber("agent.testgood.press_ms", 200.0).ok());
+  REQUIRE(reg.applyOverride("agent.testgood.jump.clearance_px=9.5").ok());
 
   saccade_action a{};
   REQUIRE(p.tick(percept(5), a).ok());
@@ -68,6 +73,7 @@ TEST_CASE("a valid plugin loads, declares parameters, ticks and resets") {
   CHECK(a.overlay_count == SACCADE_MAX_OVERLAYS);  // 300 requested: the builder stopped at the array
   CHECK(note(a, "dropped") == std::to_string(300 - SACCADE_MAX_OVERLAYS));
   CHECK(note(a, "ticks") == "1");
+  CHECK(note(a, "clearance") == "9.5");  // --set reaches the plugin's planner between frames
   REQUIRE(p.tick(percept(6), a).ok());
   CHECK(note(a, "ticks") == "2");
   REQUIRE(p.reset().ok());
@@ -162,7 +168,7 @@ TEST_CASE("reload picks up a rebuilt plugin without restarting the host") {
   CHECK(note(a, "version") == "2");        // the new code runs
   CHECK(note(a, "ticks") == "1");          // a fresh instance
   CHECK(a.keys[0].duration_ns == 50'000'000);  // the registry value survived the reload
-  CHECK(p.declaredParams().size() == 3);   // declared again (identical specs are accepted)
+  CHECK(p.declaredParams().size() == 20);  // declared again (identical specs are accepted)
 
   // A reload that fails (the file became garbage) leaves the plugin unloaded, with one error line.
   std::ofstream(dir / "garbage.so") << "garbage\n";

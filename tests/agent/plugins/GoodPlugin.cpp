@@ -7,6 +7,7 @@
 
 #include "sdk/Agent.h"
 #include "sdk/NotePad.h"
+#include "sdk/SdkParams.h"
 
 namespace {
 
@@ -16,11 +17,15 @@ class TestAgent final : public saccade::agent::sdk::Agent {
     host.declareFloat("press_ms", 120.0, 10.0, 350.0, "ms", "hold duration echoed back by the test plugin");
     host.declareInt("overlays", 300, 0, 1000, "", "overlays to try to emit per tick");
     host.declareBool("verbose", false, "log every tick");
+    saccade::agent::sdk::declareSpeedParams(host);
+    saccade::agent::sdk::declarePlannerParams(host);
+    saccade::agent::sdk::declareScreenParams(host);
   }
   void reset() override { m_ticks = 0; ++m_resets; }
   void tick(const saccade::agent::sdk::Percept& p, saccade::agent::sdk::Action& a) override {
     if (p.frameIndex() == -1) throw std::runtime_error("asked to fail");
     ++m_ticks;
+    saccade::agent::sdk::readPlannerParams(host(), m_planner);
     if (host().flag("verbose")) host().info("tick");
     a.holdSeconds(host().number("press_ms", -1.0) / 1000.0);
     a.gaze(static_cast<float>(p.frameIndex()), static_cast<float>(p.lines().size() + p.objects().size()));
@@ -30,6 +35,7 @@ class TestAgent final : public saccade::agent::sdk::Agent {
     m_pad.set("resets", static_cast<double>(m_resets), 0);
     m_pad.set("version", static_cast<double>(TEST_PLUGIN_VERSION), 0);
     m_pad.set("dropped", static_cast<double>(a.dropped()), 0);
+    m_pad.set("clearance", m_planner.clearancePx, 1);
     m_pad.appendTo(a.raw());
   }
 
@@ -37,6 +43,7 @@ class TestAgent final : public saccade::agent::sdk::Agent {
   int m_ticks = 0;
   int m_resets = 0;
   saccade::agent::sdk::NotePad m_pad;
+  saccade::agent::sdk::JumpPlannerParams m_planner;
 };
 
 }  // namespace
