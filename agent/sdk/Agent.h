@@ -198,6 +198,7 @@ inline void logException(Agent* a, const char* where, const char* what) {
 template <class T>
 struct Trampolines {
   static void* create(const saccade_host* host, uint64_t seed) noexcept {
+    if (host && host->struct_size < sizeof(saccade_host)) return nullptr;  // an older, smaller host table
     T* agent = nullptr;
     try {
       agent = new T();
@@ -224,6 +225,8 @@ struct Trampolines {
   }
   static int tick(void* p, const saccade_percept* percept, saccade_action* out) noexcept {
     if (!p || !percept || !out) return 2;
+    // A host built against an older, shorter contract: fields this plugin reads would be missing.
+    if (percept->struct_size < sizeof(saccade_percept) || out->struct_size < sizeof(saccade_action)) return 3;
     T* a = static_cast<T*>(p);
     try {
       Percept view(*percept);

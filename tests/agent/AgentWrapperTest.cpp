@@ -75,11 +75,14 @@ TEST_CASE("trampolines: create declares, tick fills the action within bounds, ex
   saccade_line lines[2]{};
   saccade_object objs[3]{};
   saccade_percept p{};
+  p.struct_size = sizeof p;
   p.lines = lines;
   p.line_count = 2;
   p.objects = objs;
   p.object_count = 3;
   saccade_action a{};
+  CHECK(api.tick(inst, &p, &a) == 3);  // struct_size not set: refused, not misread
+  a.struct_size = sizeof a;
   CHECK(api.tick(inst, &p, &a) == 0);
   CHECK(probe->lines == 2);
   CHECK(probe->objects == 3);
@@ -110,4 +113,6 @@ TEST_CASE("a constructor that throws makes create() return NULL with a log line"
   REQUIRE(calls.logs.size() == 1);
   CHECK(calls.logs[0] == "create: no memory for you");
   CHECK(api.create(nullptr, 1) == nullptr);  // no host at all: still no crash
+  const saccade_host small{8, &calls, declareParam, getParam, logMessage};
+  CHECK(api.create(&small, 1) == nullptr);   // a host table shorter than this plugin needs
 }

@@ -24,8 +24,12 @@ extern "C" {
 #endif
 
 /* [SECTION] Versioning and breaking changes
- * The host refuses a plugin whose abi_version differs or whose vtable is smaller than it needs.
+ * The host refuses a plugin whose abi_version differs or whose vtable is smaller than it needs; a
+ * plugin should likewise refuse (create -> NULL, tick -> non-zero) host structs whose struct_size is
+ * smaller than the sizeof it was compiled with (the SDK's trampolines do).
  *   2026-12-14  version 1: first contract.
+ *   2026-12-14  (still 1, unreleased) SACCADE_AGENT_EXPORT; get_param returns NaN for unknown names;
+ *               struct_size rules for plugins spelled out. See agent/README.md.
  */
 #define SACCADE_AGENT_ABI_VERSION 1u
 #define SACCADE_AGENT_ENTRY_SYMBOL "saccade_agent_entry"
@@ -123,7 +127,7 @@ typedef struct saccade_note {  /* one Active Script NotePad (tWM) entry for the 
 #define SACCADE_MAX_NOTES 48
 
 typedef struct saccade_action {
-  uint32_t struct_size;
+  uint32_t struct_size;                  /* sizeof(saccade_action) of the host */
   saccade_key_event keys[SACCADE_MAX_KEY_EVENTS]; uint32_t key_count;
   float next_gaze_x, next_gaze_y;        /* where to foveate the next frame */
   int32_t request_restart;               /* 1: the agent saw GAME OVER and wants the game restarted */
@@ -137,7 +141,7 @@ typedef struct saccade_action {
 typedef enum saccade_param_type { SACCADE_PARAM_BOOL = 0, SACCADE_PARAM_INT = 1, SACCADE_PARAM_FLOAT = 2 } saccade_param_type;
 
 typedef struct saccade_host {
-  uint32_t struct_size;
+  uint32_t struct_size;  /* sizeof(saccade_host) of the host */
   void* host;  /* opaque, passed back to every call */
   /* Declares a parameter "agent.<plugin>.<name>" in the host registry (UI, presets, --set).
    * Returns 0 on success, non-zero on a bad or conflicting declaration (logged by the host). */
