@@ -8,6 +8,7 @@
 #include <fstream>
 
 #include "JumpLogSim.h"
+#include "PlannerPlay.h"
 #include "rooftop/RooftopWorld.h"
 #include "sdk/JumpFit.h"
 #include "sdk/JumpPlanner.h"
@@ -76,6 +77,11 @@ TEST_CASE("fit-jumps recovers the rooftop jump physics from a simulated percepti
       CHECK(apex == doctest::Approx(needed).epsilon(0.12));
     }
   }
+  // And it plays real levels of the game it was fitted to as well as with the defaults.
+  const saccade::tests::JumpOutcome o = saccade::tests::playWithPlanner(planner, 12, 60 * 120);
+  MESSAGE("with the fitted physics: " << o.landed << " of " << o.scored << " scored gap jumps landed on target");
+  CHECK(o.scored >= 60);
+  CHECK(o.landed >= 0.9 * o.scored);
 }
 
 TEST_CASE("a log without jumps, a malformed log and a missing log are errors with one line") {

@@ -11,6 +11,7 @@
 #include "rooftop/RooftopWorld.h"
 #include "sdk/JumpPlanner.h"
 #include "sdk/Units.h"
+#include "PlannerPlay.h"
 
 using namespace saccade::agent::sdk;
 namespace rt = saccade::games::rooftop;
@@ -71,88 +72,10 @@ TEST_CASE("planned presses reproduce the apex heights of the game (flat roof, se
   MESSAGE("largest apex error " << worst << " working px (frame quantization: 1/60 s of rise = 8 px)");
 }
 
-namespace {
-
-struct JumpOutcome {
-  int scored = 0, landed = 0, walls = 0, falls = 0;
-  double minSpeed = 1e9, maxSpeed = 0;
-  double worstLandingErr = 0, sumLandingErr = 0;
-};
-
-// Plays seeded games with the planner as the only brain; returns per-jump outcomes.
-JumpOutcome playWithPlanner(const JumpPlanner& planner, int seeds, int maxFrames) {
-  JumpOutcome o;
-  for (int seed = 1; seed <= seeds; ++seed) {
-    rt::RooftopGame g(rt::RenderOptions::none());
-    g.reset(static_cast<uint64_t>(seed));
-    int holdLeft = 0;
-    bool inJump = false;
-    bool scoreThis = false;
-    int targetIndex = -1;
-    double plannedLandX = 0;
-    for (int f = 0; f < maxFrames && !g.isOver(); ++f) {
-      const rt::RooftopWorld& w = g.world();
-      const rt::Runner& r = w.runner();
-      if (inJump && r.onGround && holdLeft == 0) {
-        const rt::Building& b = w.buildings()[static_cast<size_t>(r.groundBuilding)];
-        if (scoreThis) {
-          if (b.index == targetIndex) {
-            ++o.landed;
-            const double landX = (r.x + rt::kRunnerW - b.x) * kWorkPerLogicalX;  // from the roof start
-            const double err = std::abs(landX - plannedLandX);
-            o.worstLandingErr = std::max(o.worstLandingErr, err);
-            o.sumLandingErr += err;
-          }
-        }
-        inJump = false;
-      }
-      bool jump = holdLeft > 0;
-      if (holdLeft > 0) --holdLeft;
-      if (!inJump && r.onGround && r.groundBuilding >= 0) {
-        const int cur = r.groundBuilding;
-        const rt::Building& b = w.buildings()[static_cast<size_t>(cur)];
-        const rt::Building& n = w.buildings()[static_cast<size_t>(1 - cur)];
-        if (n.index == b.index + 1) {
-          // Working px, in the world frame (the planner only uses differences).
-          const double v = r.vx * kWorkPerLogicalX;
-          JumpTarget tg;
-          tg.runnerFrontX = (r.x + rt::kRunnerW) * kWorkPerLogicalX;
-          tg.takeoffEndX = b.right() * kWorkPerLogicalX;  // the art's end (the 8 px ledge is invisible)
-          tg.landingX = n.x * kWorkPerLogicalX;
-          tg.heightPx = (b.y - n.y) * kWorkPerLogicalY;
-          const JumpPlan p = planner.plan(v, tg);
-          if (p.decision != JumpDecision::NotYet) {
-            holdLeft = std::max(1, static_cast<int>(std::lround(p.pressS * 60.0)));
-            jump = true;
-            --holdLeft;
-            inJump = true;
-            targetIndex = n.index;
-            plannedLandX = planner.params().landingMarginPx;
-            scoreThis = b.kind != rt::BuildingKind::Hallway && n.kind != rt::BuildingKind::Hallway &&
-                        n.kind != rt::BuildingKind::Bomb;
-            if (scoreThis) {
-              ++o.scored;
-              o.minSpeed = std::min(o.minSpeed, v);
-              o.maxSpeed = std::max(o.maxSpeed, v);
-            }
-          }
-        }
-      }
-      g.step(GameKeys{jump, false});
-      if (g.isOver() && inJump && scoreThis) {
-        if (g.world().runner().cause == rt::DeathCause::Wall) ++o.walls;
-        if (g.world().runner().cause == rt::DeathCause::Fall) ++o.falls;
-      }
-    }
-  }
-  return o;
-}
-
-}  // namespace
 
 TEST_CASE("the planner clears the gaps of real rooftop levels and lands near the next roof's start") {
   const JumpPlanner planner;
-  const JumpOutcome o = playWithPlanner(planner, 12, 60 * 120);
+  const saccade::tests::JumpOutcome o = saccade::tests::playWithPlanner(planner, 12, 60 * 120);
   MESSAGE("scored jumps " << o.scored << ", landed on target " << o.landed << ", wall deaths " << o.walls << ", falls "
                           << o.falls << "; speeds " << o.minSpeed << ".." << o.maxSpeed
                           << " working px/s; landing error vs plan mean "
