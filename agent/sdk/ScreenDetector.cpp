@@ -39,11 +39,22 @@ ScreenCounts countScreen(const uint8_t* rgba, int width, int height, const Scree
   return c;
 }
 
+ScreenCounts countPercept(const saccade_percept& percept, const ScreenDetectorParams& p) {
+  if (percept.frame_rgba && percept.frame_width > 0 && percept.frame_height > 0)
+    return countScreen(percept.frame_rgba, percept.frame_width, percept.frame_height, p);
+  ScreenCounts c;
+  c.colour = false;
+  if (percept.frame_width > 0 && percept.frame_height > 0)
+    c.area = static_cast<uint64_t>(percept.frame_width) * static_cast<uint64_t>(percept.frame_height);
+  c.white = percept.white_pixels;
+  return c;
+}
+
 ScreenState classifyScreen(const ScreenCounts& c, const ScreenDetectorParams& p) {
   if (c.area == 0) return ScreenState::Playing;
-  if (c.whiteFraction() >= p.gameOverWhiteFraction && c.bandFraction() >= p.gameOverBandFraction)
+  if (c.whiteFraction() >= p.gameOverWhiteFraction && (!c.colour || c.bandFraction() >= p.gameOverBandFraction))
     return ScreenState::GameOver;
-  if (c.paleFraction() >= p.pausePaleFraction) return ScreenState::Paused;
+  if (c.colour && c.paleFraction() >= p.pausePaleFraction) return ScreenState::Paused;
   return ScreenState::Playing;
 }
 

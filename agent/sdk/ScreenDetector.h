@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "saccade/agent.h"
+
 namespace saccade::agent::sdk {
 
 enum class ScreenState { Playing, GameOver, Paused };
@@ -18,6 +20,7 @@ struct ScreenCounts {
   uint64_t white = 0;   // all of R, G, B >= whiteLevel (the text of GAME OVER, HUD digits)
   uint64_t band = 0;    // within bandTolerance of bandRgb on every channel (the game-over band)
   uint64_t pale = 0;    // all of R, G, B >= paleLevel (a white translucent overlay lifts every pixel)
+  bool colour = true;   // band and pale were counted (false: only the host's white count was known)
   double whiteFraction() const { return area ? static_cast<double>(white) / static_cast<double>(area) : 0; }
   double bandFraction() const { return area ? static_cast<double>(band) / static_cast<double>(area) : 0; }
   double paleFraction() const { return area ? static_cast<double>(pale) / static_cast<double>(area) : 0; }
@@ -36,6 +39,9 @@ struct ScreenDetectorParams {
 
 // Counts over an RGBA8 row-major frame (stride = width*4).
 ScreenCounts countScreen(const uint8_t* rgba, int width, int height, const ScreenDetectorParams& params);
+// From a percept: counts its frame_rgba when attached, else only its white_pixels (colour = false:
+// game over is then decided on the white fraction alone and a pause cannot be seen).
+ScreenCounts countPercept(const saccade_percept& percept, const ScreenDetectorParams& params);
 // Game over wins over pause (a game-over frame cannot be paused).
 ScreenState classifyScreen(const ScreenCounts& counts, const ScreenDetectorParams& params);
 

@@ -109,3 +109,26 @@ TEST_CASE("GameStatsTracker: one record per game, opened on play and closed on t
   CHECK(t.finished()[1].frames == 10);
   CHECK(g0.summary().find("2 jumps") != std::string::npos);
 }
+
+TEST_CASE("from a percept: the frame when attached, else the host's white count") {
+  const ScreenDetectorParams p;
+  std::vector<uint8_t> px(kFrameBytes);
+  RooftopGame g;
+  g.reset(2);
+  for (int i = 0; i < 60 * 60 && !g.gameOverShown(); ++i) g.step(GameKeys{});
+  g.render(px);
+  saccade_percept per{};
+  per.frame_width = kFrameWidth;
+  per.frame_height = kFrameHeight;
+  per.frame_rgba = px.data();
+  const ScreenCounts full = countPercept(per, p);
+  CHECK(full.colour);
+  CHECK(std::string(toString(classifyScreen(full, p))) == "game-over");
+  per.frame_rgba = nullptr;
+  per.white_pixels = static_cast<uint32_t>(full.white);
+  const ScreenCounts whiteOnly = countPercept(per, p);
+  CHECK_FALSE(whiteOnly.colour);
+  CHECK(std::string(toString(classifyScreen(whiteOnly, p))) == "game-over");
+  per.white_pixels = 10;
+  CHECK(std::string(toString(classifyScreen(countPercept(per, p), p))) == "playing");
+}
