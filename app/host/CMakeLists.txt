@@ -5,6 +5,6 @@ target_include_directories(saccade_agent_host PUBLIC ${PROJECT_SOURCE_DIR}/app $
 target_link_libraries(saccade_agent_host PUBLIC saccade_core ${CMAKE_DL_LIBS} PRIVATE saccade_warnings)
 
 add_executable(saccade main.cpp GpuInfoCommand.cpp FoveateCommand.cpp DemoCommand.cpp EvalCommand.cpp
-  FitJumpsCommand.cpp)
+  FitJumpsCommand.cpp AgentInfoCommand.cpp)
 target_link_libraries(saccade PRIVATE saccade_core saccade_gpu saccade_vision saccade_games_eval saccade_agent_host
   saccade_agent_sdk CLI11::CLI11 nlohmann_json::nlohmann_json saccade_warnings)

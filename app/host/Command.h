@@ -28,5 +28,6 @@ void addFoveateCommand(CLI::App& root, CommandList& out);
 void addDemoCommand(CLI::App& root, CommandList& out);
 void addEvalCommand(CLI::App& root, CommandList& out);
 void addFitJumpsCommand(CLI::App& root, CommandList& out);
+void addAgentInfoCommand(CLI::App& root, CommandList& out);
 
 }  // namespace saccade::host

@@ -40,6 +40,7 @@ int main(int argc, char** argv) {
   addDemoCommand(app, commands);
   addEvalCommand(app, commands);
   addFitJumpsCommand(app, commands);
+  addAgentInfoCommand(app, commands);
 
   try {
     app.parse(argc, argv);

@@ -52,3 +52,14 @@ saccade_cli_test(fit_jumps_no_jumps 2 "only 0 usable jumps" - ${SACCADE} fit-jum
 saccade_cli_test(fit_jumps_unwritable_out 2 "cannot write physics file" - ${SACCADE} fit-jumps ${WORK}/jumps.log --out /nonexistent/dir/p.toml)
 saccade_cli_test(fit_jumps_no_args 2 "log is required" - ${SACCADE} fit-jumps)
 set_tests_properties(cli/fit_jumps cli/fit_jumps_no_jumps cli/fit_jumps_unwritable_out PROPERTIES FIXTURES_REQUIRED jump_log)
+
+# agent-info: the plugin loader through the real binary (test plugins from tests/agent).
+saccade_cli_test(agent_info 0 "plugin testgood \\(game rooftop\\).*" -
+  ${SACCADE} agent-info $<TARGET_FILE:saccade_test_plugin_good_v1>)
+saccade_cli_test(agent_info_abi_mismatch 2 "ABI version 999, host speaks 1$" -
+  ${SACCADE} agent-info $<TARGET_FILE:saccade_test_plugin_abi999>)
+saccade_cli_test(agent_info_no_entry 2 "no saccade_agent_entry symbol" -
+  ${SACCADE} agent-info $<TARGET_FILE:saccade_test_plugin_noentry>)
+saccade_cli_test(agent_info_not_a_library 2 "cannot load" - ${SACCADE} agent-info ${WORK}/not_an_image.png.so)
+saccade_cli_test(agent_info_unknown_name 2 "libsaccade_agent_nosuch.so not found" - ${SACCADE} agent-info nosuch)
+file(WRITE ${WORK}/not_an_image.png.so "not an ELF file\n")
