@@ -52,10 +52,12 @@ void SpeedEstimator::reset() {
   m_speed = 0;
   m_lastDx = 0;
   m_lastSupport = 0;
+  m_misses = 0;
 }
 
 int SpeedEstimator::matchDisplacement(std::span<const Landmark> previous, std::span<const Landmark> current,
-                                      double maxStepPx, const double* predictedDx, double& dxOut) const {
+                                      double maxStepPx, const double* predictedDx, double& dxOut,
+                                      double gateHalfWidthPx) const {
   const double tol = m_params.matchTolerancePx;
   std::vector<double> candidates;
   for (const Landmark& c : current)
@@ -63,6 +65,7 @@ int SpeedEstimator::matchDisplacement(std::span<const Landmark> previous, std::s
       if (c.kind != p.kind) continue;  // rooftop ends match rooftop ends, objects match objects
       const double dx = static_cast<double>(c.x) - static_cast<double>(p.x);
       if (dx > m_params.rightwardTolerancePx || dx < -maxStepPx) continue;
+      if (predictedDx && gateHalfWidthPx >= 0 && std::abs(dx - *predictedDx) > gateHalfWidthPx) continue;
       candidates.push_back(dx);
     }
   if (candidates.empty()) return 0;
@@ -97,6 +100,7 @@ int SpeedEstimator::matchDisplacement(std::span<const Landmark> previous, std::s
 void SpeedEstimator::update(int64_t tNs, std::span<const Landmark> landmarks) {
   if (landmarks.empty()) {  // nothing to measure: hold the speed (thesis: an empty rooftop)
     m_lastSupport = 0;
+    m_smoothed.clear();      // the lag term's slope must not span a hold
     return;
   }
   const double dt = static_cast<double>(tNs - m_prevT) * 1e-9;
@@ -104,9 +108,13 @@ void SpeedEstimator::update(int64_t tNs, std::span<const Landmark> landmarks) {
   if (usable) {
     double dx = 0;
     double predicted = -m_speed * dt;
+    const bool gated = valid() && m_misses < m_params.gateMisses;
+    const double gate = m_params.gatePx + std::abs(m_speed) * m_params.gameFrameS;
     const int support = matchDisplacement(m_prev, landmarks, m_params.maxSpeedPxPerS * dt,
-                                          valid() ? &predicted : nullptr, dx);
+                                          valid() ? &predicted : nullptr, dx, gated ? gate : -1.0);
     m_lastSupport = support;
+    m_misses = support > 0 ? 0 : m_misses + 1;
+    if (support == 0) m_smoothed.clear();
     if (support > 0) {
       m_lastDx = dx;
       const double now = static_cast<double>(tNs) * 1e-9;
@@ -114,7 +122,8 @@ void SpeedEstimator::update(int64_t tNs, std::span<const Landmark> landmarks) {
       pushBounded(m_instant, SpeedEstimatorInstant{instant, dx, dt, now - 0.5 * dt},
                   static_cast<size_t>(std::max(1, m_params.meanWindow)));
       double mean = 0, meanT = 0;
-      trimmedMean(m_instant, m_params.outlierSigmas, m_params.outlierFloorPx, m_params.weightByDt, mean, meanT);
+      const double floorPx = m_params.outlierFloorPx + std::abs(m_speed) * m_params.gameFrameS;
+      trimmedMean(m_instant, m_params.outlierSigmas, floorPx, m_params.weightByDt, mean, meanT);
       pushBounded(m_means, SpeedEstimatorMean{mean, meanT}, static_cast<size_t>(std::max(1, m_params.smoothWindow)));
       double s = 0, st = 0;
       for (const auto& m : m_means) { s += m.v; st += m.t; }
@@ -126,7 +135,12 @@ void SpeedEstimator::update(int64_t tNs, std::span<const Landmark> landmarks) {
         m_smoothed.push_back(SpeedEstimatorMean{smooth, smoothT});
         while (!m_smoothed.empty() && m_smoothed.front().t < smoothT - m_params.accelWindowS)
           m_smoothed.erase(m_smoothed.begin());
-        if (m_smoothed.size() >= 8) {
+        // Only with full windows and a history spanning half the acceleration window: a slope
+        // through a few early values extrapolates wildly.
+        const bool full = m_instant.size() >= static_cast<size_t>(std::max(1, m_params.meanWindow)) &&
+                          m_means.size() >= static_cast<size_t>(std::max(1, m_params.smoothWindow));
+        const double span = m_smoothed.empty() ? 0.0 : m_smoothed.back().t - m_smoothed.front().t;
+        if (full && m_smoothed.size() >= 8 && span >= 0.5 * m_params.accelWindowS) {
           // Least-squares slope of the step-2 values over time.
           double mt = 0, mv = 0;
           for (const auto& m : m_smoothed) { mt += m.t; mv += m.v; }
@@ -134,8 +148,8 @@ void SpeedEstimator::update(int64_t tNs, std::span<const Landmark> landmarks) {
           mv /= static_cast<double>(m_smoothed.size());
           double sxy = 0, sxx = 0;
           for (const auto& m : m_smoothed) { sxy += (m.t - mt) * (m.v - mv); sxx += (m.t - mt) * (m.t - mt); }
-          if (sxx > 1e-6) m_accel = sxy / sxx;
-          m_speed = smooth + m_accel * (now - smoothT);
+          if (sxx > 1e-6) m_accel = std::clamp(sxy / sxx, -m_params.maxAccelPxPerS2, m_params.maxAccelPxPerS2);
+          m_speed = std::max(0.0, smooth + m_accel * (now - smoothT));
         }
       }
       pushBounded(m_history, SpeedSample{tNs, dt, dx, support, instant, mean, smooth, m_speed},

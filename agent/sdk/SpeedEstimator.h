@@ -36,6 +36,12 @@ struct SpeedEstimatorParams {
   double rightwardTolerancePx = 1.0;// the world scrolls left: dx must be <= this
   double maxSpeedPxPerS = 4000.0;   // displacements faster than this are not candidates
   double maxGapS = 0.25;            // frames further apart than this restart the matching
+  // Once valid, candidates must lie within the predicted displacement -speed*dt +- (gatePx + one
+  // game frame of motion): with one or two landmarks in view, a landmark leaving as another of the
+  // same kind enters is otherwise the only (wrong) candidate. After gateMisses frames in a row with
+  // nothing inside the gate it opens again (re-acquisition after a sudden change).
+  double gatePx = 3.0;
+  int gateMisses = 8;
   int meanWindow = 15;              // thesis: 15 previous displacements
   int smoothWindow = 10;            // thesis: k = 10
   int minSamples = 3;               // valid() once this many instant samples exist
@@ -44,12 +50,18 @@ struct SpeedEstimatorParams {
   // this far (in px of displacement) from the mean. Without it the 1-sigma rule quantizes the
   // estimate to whole px per frame (a bias of up to 1/dt px/s).
   double outlierFloorPx = 1.5;
+  // Asynchronous sampling (thesis fig. 15): captures at 70-90 fps of a 60 Hz game see 0, 1 or 2 game
+  // frames of motion, so displacements also vary by a whole game frame (speed * gameFrameS). Samples
+  // within that of the mean are never outliers, which keeps the dt-weighted sum telescoping.
+  // 0: continuous motion (a source that renders every capture).
+  double gameFrameS = 1.0 / 60.0;
   bool weightByDt = true;           // step 1 as sum(dx)/sum(dt) over the kept samples (false: plain mean)
   // The two averages lag the true speed by about (meanWindow + smoothWindow)/2 frames (~0.15 s at
   // 80 fps: 10 working px/s while the game accelerates). With compensation on, the output adds the
   // acceleration (a line fitted to the last accelWindowS of step-2 values) times that lag.
   bool compensateLag = true;
   double accelWindowS = 1.0;
+  double maxAccelPxPerS2 = 500.0;   // clamp of the lag term's acceleration (rooftop: 64 at most)
   size_t historyCapacity = 1200;    // samples kept for plots (oldest dropped)
 };
 
@@ -80,7 +92,7 @@ class SpeedEstimator {
   // dx in [-maxStepPx, rightwardTolerancePx]); ties go to the one closest to predictedDx, or to the
   // smallest |dx| when there is no prediction. Returns the support (0: no candidate).
   int matchDisplacement(std::span<const Landmark> previous, std::span<const Landmark> current,
-                        double maxStepPx, const double* predictedDx, double& dxOut) const;
+                        double maxStepPx, const double* predictedDx, double& dxOut, double gateHalfWidthPx = -1) const;
 
  private:
   SpeedEstimatorParams m_params;
@@ -95,6 +107,7 @@ class SpeedEstimator {
   double m_accel = 0;
   double m_lastDx = 0;
   int m_lastSupport = 0;
+  int m_misses = 0;
 };
 
 }  // namespace saccade::agent::sdk

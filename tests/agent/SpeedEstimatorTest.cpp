@@ -78,6 +78,8 @@ TEST_CASE("speed estimate converges within 2% under rounding and jittered sampli
   thesis.compensateLag = false;
   thesis.outlierFloorPx = 0;
   thesis.weightByDt = false;
+  thesis.gameFrameS = 0;
+  thesis.gatePx = 1e9;
   int c2 = 0;
   const double worstThesis = worstError(thesis, c2);
   SpeedEstimatorParams noLag;
