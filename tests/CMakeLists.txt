@@ -24,12 +24,11 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/games/CMakeLists.txt)
 endif()
 
 if(NOT SACCADE_GAMES_ONLY)
+  add_subdirectory(vision)
   add_subdirectory(gpu)
   add_subdirectory(cli)
 endif()
 
 if(NOT SACCADE_GAMES_ONLY)
-  saccade_add_test_suite(saccade_tests_vision cpu vision/SalientSamplingTest.cpp vision/MeanShiftTest.cpp)
-  target_link_libraries(saccade_tests_vision PRIVATE saccade_vision)
   add_subdirectory(agent)
 endif()

@@ -27,7 +27,11 @@ void addGpuInfoCommand(CLI::App& root, CommandList& out);
 void addFoveateCommand(CLI::App& root, CommandList& out);
 void addDemoCommand(CLI::App& root, CommandList& out);
 void addEvalCommand(CLI::App& root, CommandList& out);
+void addBenchCommand(CLI::App& root, CommandList& out);
+void addCnnBenchCommand(CLI::App& root, CommandList& out);
+void addTrainCnnCommand(CLI::App& root, CommandList& out);
 void addFitJumpsCommand(CLI::App& root, CommandList& out);
 void addAgentInfoCommand(CLI::App& root, CommandList& out);
+void addCollectPatchesCommand(CLI::App& root, CommandList& out);
 
 }  // namespace saccade::host

@@ -1,0 +1,4 @@
+# Vision CPU suite: code that needs no Vulkan device (AIM basis files and FastICA, CNN weights,
+# reference and trainer, salient-point thinning, mean-shift). Label: cpu.
+saccade_add_test_suite(saccade_tests_vision cpu AimCpuTest.cpp CnnTest.cpp SalientSamplingTest.cpp MeanShiftTest.cpp)
+target_link_libraries(saccade_tests_vision PRIVATE saccade_vision)
