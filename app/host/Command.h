@@ -32,6 +32,7 @@ void addAccuracyCommand(CLI::App& root, CommandList& out);
 void addCnnBenchCommand(CLI::App& root, CommandList& out);
 void addTrainCnnCommand(CLI::App& root, CommandList& out);
 void addFitJumpsCommand(CLI::App& root, CommandList& out);
+void addAgentInfoCommand(CLI::App& root, CommandList& out);
 void addCollectPatchesCommand(CLI::App& root, CommandList& out);
 
 }  // namespace saccade::host
