@@ -143,6 +143,9 @@ core::Result<games::GameResult> HeadlessAgent::play(uint64_t seed) {
       for (const auto& o : bb->objects) objs.push_back({core::objectClassName(o.cls), o.x, o.y, o.support});
       for (const auto& l : bb->lines) lines.push_back({l.horizontal ? "h" : "v", l.x0, l.y0, l.x1, l.y1});
       for (uint32_t i = 0; i < action.note_count; ++i) notes[action.notes[i].key] = action.notes[i].value;
+      nlohmann::json edges = nlohmann::json::array();
+      for (const auto& e : truth.edges) edges.push_back({e.x0 * 2, e.x1 * 2, e.y * 2});
+      j["truth_edges_frame_px"] = edges;
       j["objects"] = objs;
       j["lines"] = lines;
       j["notes"] = notes;

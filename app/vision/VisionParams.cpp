@@ -27,7 +27,7 @@ core::Status declareVisionParams(core::ParamRegistry& r) {
   SACCADE_TRY(declareMeanShiftParams(r));
   SACCADE_TRY(declareCnnParams(r));
   SACCADE_TRY(declareAimParams(r));
-  SACCADE_TRY(r.declareFloat("edges.sobel_threshold", 0.25, 0.0, 8.0, "", "Sobel magnitude (gray in [0,1]) above which a pixel is an edge."));
+  SACCADE_TRY(r.declareFloat("edges.sobel_threshold", 0.08, 0.0, 8.0, "", "Sobel magnitude (gray in [0,1]) above which a pixel is an edge."));
   return {};
 }
 

@@ -21,7 +21,7 @@ struct EarlyVisionSettings {
   int height = 256;
   int levels = 6;             // pyramid levels (level 0 = full resolution)
   float radiusPx = 37.5f;     // fovea radius, working px
-  float sobelThreshold = 0.25f;  // gradient magnitude (gray in [0,1]) above which a pixel is an edge
+  float sobelThreshold = 0.08f;  // gradient magnitude (gray in [0,1]) above which a pixel is an edge
   static EarlyVisionSettings from(const core::ParamRegistry& registry);
 };
 
