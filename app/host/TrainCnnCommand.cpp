@@ -24,10 +24,11 @@ void addTrainCnnCommand(CLI::App& root, CommandList& out) {
     std::string checkOut;
     int limitPerClass = 0;
     bool checkpoint = false;
+    bool evalOnly = false;
   };
   auto o = std::make_shared<Opts>();
   cmd->add_option("patches", o->patches, "Patch file written by `saccade collect-patches`")->required();
-  cmd->add_option("-o,--output", o->output, "Weights file to write (e.g. assets/rooftop/cnn.bin)")->required();
+  cmd->add_option("-o,--output", o->output, "Weights file to write (e.g. assets/rooftop/cnn.bin); required unless --eval-only");
   cmd->add_option("--epochs", o->train.epochs, "Epochs (default 400, the thesis)")->check(CLI::Range(1, 100000));
   cmd->add_option("--batch", o->train.batch, "Mini-batch size (default 50, the thesis)")->check(CLI::Range(1, 100000));
   cmd->add_option("--alpha", o->train.alpha, "SGD learning rate (default 1.0, the thesis)")->check(CLI::Range(1e-6, 100.0));
@@ -40,17 +41,20 @@ void addTrainCnnCommand(CLI::App& root, CommandList& out) {
   cmd->add_flag("!--no-normalize", o->train.normalize, "Train on raw gray (the thesis) instead of standardised input folded into conv1");
   cmd->add_option("--check-out", o->checkOut, "Also write 10 held-out test patches per class here (the shipped-weights test data)");
   cmd->add_option("--limit-per-class", o->limitPerClass, "Use at most N patches per class (seeded choice; 0 = all)")->check(CLI::Range(0, 10000000));
+  cmd->add_flag("--eval-only", o->evalOnly, "Only evaluate --init on the test split (confusion matrix); writes nothing");
   cmd->add_flag("--checkpoint", o->checkpoint, "Write the weights to the output at every report (a stopped run keeps them)");
   cmd->add_option("--init", o->init, "Start from these weights instead of a random initialisation");
   cmd->add_option("--report-every", o->reportEvery, "Print test accuracy every N epochs (default 10)")->check(CLI::Range(1, 100000));
   out.push_back({cmd, [o]() -> int {
     auto set = vision::loadPatchSet(o->patches);
     if (!set) return reportError(set.error());
-    {  // Fail on an unwritable output before hours of training.
+    if (o->output.empty() && !o->evalOnly)
+      return reportError(core::makeError(core::ErrorCode::Usage, "train-cnn: -o/--output is required"));
+    if (!o->evalOnly) {  // Fail on an unwritable output before hours of training.
       std::ofstream probe(o->output + ".tmp", std::ios::binary | std::ios::trunc);
       if (!probe) return reportError(core::makeError(core::ErrorCode::BadInput, o->output + ": cannot write CNN weights file"));
     }
-    std::remove((o->output + ".tmp").c_str());
+    if (!o->evalOnly) std::remove((o->output + ".tmp").c_str());
     core::Rng seedRng(o->train.seed);
     if (o->limitPerClass > 0) {
       vision::PatchSet limited;
@@ -91,6 +95,15 @@ void addTrainCnnCommand(CLI::App& root, CommandList& out) {
       auto w = vision::loadCnnWeights(o->init);
       if (!w) return reportError(w.error());
       init = std::move(w.value());
+    }
+    if (o->evalOnly) {
+      if (o->init.empty())
+        return reportError(core::makeError(core::ErrorCode::Usage, "train-cnn: --eval-only needs --init WEIGHTS"));
+      const auto ev = vision::evaluateCnn(init, test);
+      std::printf("test accuracy %.4f (%zu/%zu), test loss %.6f\n", ev.accuracy(), ev.correct, ev.total,
+                  vision::cnnLoss(init, test));
+      std::printf("test confusion matrix:\n%s", ev.table().c_str());
+      return 0;
     }
     auto result = vision::trainCnn(train, init, o->train, [&](const vision::EpochReport& e) {
       std::printf("epoch %4d  loss %.6f  smoothed %.6f  %.2f s", e.epoch, e.loss, e.smoothedLoss, e.seconds);
