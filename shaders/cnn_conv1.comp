@@ -6,7 +6,9 @@
 // Bindings: 0 gray float[W*H], 1 weights float[858] (CnnWeights.h layout), 2 S float[M1][SH][SW].
 // Push: W, H, SW = W+P-K1, SH = H+P-K1 (also the row stride and plane height of every dense map).
 // Specialization: 0 local X (16), 1 local Y (16), 2 P (30), 3 M1 (5), 4 K1 (5).
-// Dispatch: ceil(SW/16) x ceil(SH/16).
+// Each invocation computes R = 4 horizontally adjacent outputs (x0 = 4*gid.x), so the window loads
+// and the weight loads are shared 4 ways (lavapipe is load-bound here).
+// Dispatch: ceil(ceil(SW/4)/16) x ceil(SH/16).
 #version 450
 
 layout(local_size_x_id = 0, local_size_y_id = 1) in;
@@ -19,19 +21,29 @@ layout(std430, binding = 1) readonly buffer Weights { float weights[]; };
 layout(std430, binding = 2) writeonly buffer S { float s[]; };
 layout(push_constant) uniform Push { uint W, H, SW, SH; } pc;
 
+const uint R = 4u;
+
 void main() {
   uvec2 g = gl_GlobalInvocationID.xy;
-  if (g.x >= pc.SW || g.y >= pc.SH) return;
-  float win[K1 * K1];
+  uint x0 = g.x * R;
+  if (x0 >= pc.SW || g.y >= pc.SH) return;
+  float win[K1 * (K1 + R - 1u)];
   for (uint u = 0u; u < K1; ++u) {
     uint row = uint(clamp(int(g.y + u) - int(P / 2u), 0, int(pc.H) - 1)) * pc.W;
-    for (uint v = 0u; v < K1; ++v)
-      win[u * K1 + v] = gray[row + uint(clamp(int(g.x + v) - int(P / 2u), 0, int(pc.W) - 1))];
+    for (uint v = 0u; v < K1 + R - 1u; ++v)
+      win[u * (K1 + R - 1u) + v] = gray[row + uint(clamp(int(x0 + v) - int(P / 2u), 0, int(pc.W) - 1))];
   }
   uint plane = pc.SW * pc.SH;
   for (uint m = 0u; m < M1; ++m) {
-    float z = 0.0;
-    for (uint i = 0u; i < K1 * K1; ++i) z += win[i] * weights[m * K1 * K1 + i];
-    s[m * plane + g.y * pc.SW + g.x] = 1.0 / (1.0 + exp(-(z + weights[M1 * K1 * K1 + m])));
+    float z[R];
+    for (uint r = 0u; r < R; ++r) z[r] = 0.0;
+    for (uint u = 0u; u < K1; ++u)
+      for (uint v = 0u; v < K1; ++v) {
+        float k = weights[(m * K1 + u) * K1 + v];
+        for (uint r = 0u; r < R; ++r) z[r] += win[u * (K1 + R - 1u) + v + r] * k;
+      }
+    float b = weights[M1 * K1 * K1 + m];
+    for (uint r = 0u; r < R; ++r)
+      if (x0 + r < pc.SW) s[m * plane + g.y * pc.SW + x0 + r] = 1.0 / (1.0 + exp(-(z[r] + b)));
   }
 }

@@ -4,7 +4,9 @@
 // Bindings: 0 Q float[M1][SH][SW], 1 weights float[858], 2 T float[M2][SH][SW] (same stride; valid
 // (SW-1-2(K2-1)) x (SH-1-2(K2-1))).
 // Push: SW, SH. Specialization: 0 local X (16), 1 local Y (16), 2 M1 (5), 3 K1 (5), 4 M2 (4), 5 K2 (4).
-// Dispatch: ceil(TW/16) x ceil(TH/16) with TW = SW-1-2(K2-1), TH = SH-1-2(K2-1).
+// Each invocation computes R = 4 outputs of one parity, x0 + 2r (x0 = 8*(gid.x/2) + gid.x%2), which
+// share 7 of their 16 loads per kernel row and every weight load (lavapipe is load-bound here).
+// Dispatch: ceil(2*ceil(TW/8)/16) x ceil(TH/16) with TW = SW-1-2(K2-1), TH = SH-1-2(K2-1).
 #version 450
 
 layout(local_size_x_id = 0, local_size_y_id = 1) in;
@@ -21,19 +23,31 @@ layout(std430, binding = 1) readonly buffer Weights { float weights[]; };
 layout(std430, binding = 2) writeonly buffer T { float t[]; };
 layout(push_constant) uniform Push { uint SW, SH; } pc;
 
+const uint R = 4u;
+
 void main() {
   uvec2 g = gl_GlobalInvocationID.xy;
   uint reach = 1u + 2u * (K2 - 1u);
-  if (g.x + reach >= pc.SW || g.y + reach >= pc.SH) return;
+  uint TW = pc.SW - reach;
+  uint x0 = (g.x / 2u) * 2u * R + g.x % 2u;
+  if (x0 >= TW || g.y + reach >= pc.SH) return;
   uint plane = pc.SW * pc.SH;
-  float z[M2];
-  for (uint n = 0u; n < M2; ++n) z[n] = 0.0;
+  float z[M2 * R];
+  for (uint i = 0u; i < M2 * R; ++i) z[i] = 0.0;
   for (uint m = 0u; m < M1; ++m)
-    for (uint u = 0u; u < K2; ++u)
-      for (uint v = 0u; v < K2; ++v) {
-        float a = q[m * plane + (g.y + 2u * u) * pc.SW + g.x + 2u * v];
-        for (uint n = 0u; n < M2; ++n) z[n] += a * weights[OW2 + ((n * M1 + m) * K2 + u) * K2 + v];
-      }
-  for (uint n = 0u; n < M2; ++n)
-    t[n * plane + g.y * pc.SW + g.x] = 1.0 / (1.0 + exp(-(z[n] + weights[OB2 + n])));
+    for (uint u = 0u; u < K2; ++u) {
+      float a[K2 + R - 1u];
+      uint row = m * plane + (g.y + 2u * u) * pc.SW;
+      for (uint k = 0u; k < K2 + R - 1u; ++k) a[k] = q[row + min(x0 + 2u * k, pc.SW - 1u)];
+      for (uint v = 0u; v < K2; ++v)
+        for (uint n = 0u; n < M2; ++n) {
+          float w = weights[OW2 + ((n * M1 + m) * K2 + u) * K2 + v];
+          for (uint r = 0u; r < R; ++r) z[n * R + r] += a[v + r] * w;
+        }
+    }
+  for (uint n = 0u; n < M2; ++n) {
+    float b = weights[OB2 + n];
+    for (uint r = 0u; r < R; ++r)
+      if (x0 + 2u * r < TW) t[n * plane + g.y * pc.SW + x0 + 2u * r] = 1.0 / (1.0 + exp(-(z[n * R + r] + b)));
+  }
 }

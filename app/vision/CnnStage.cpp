@@ -106,6 +106,7 @@ core::Status CnnStage::record(gpu::ComputeBatch& batch, const Buffer& gray, int 
     batch.dispatch(m_patchKernel, {gray, samples, m_patches}, patchPush,
                    gpu::groupsFor(count * static_cast<uint32_t>(kCnnPatchPixels), kPatchLocal));
     batch.barrier();
+    if (m_detailedMarks) batch.mark("cnn.patches");
     batch.dispatch(m_forwardKernel, {m_patches, m_weights, m_scores, m_classes}, count, count);
     batch.barrier();
     batch.mark("cnn");
@@ -121,16 +122,21 @@ core::Status CnnStage::record(gpu::ComputeBatch& batch, const Buffer& gray, int 
     m_denseH = H;
   }
   struct { uint32_t W, H, SW, SH; } conv1Push{W, H, SW, SH};
-  batch.dispatch(m_conv1Kernel, {gray, m_weights, m_s}, conv1Push, gpu::groupsFor(SW, kTile), gpu::groupsFor(SH, kTile));
+  constexpr uint32_t kRun = 4;  // outputs per invocation in cnn_conv1 / cnn_conv2
+  batch.dispatch(m_conv1Kernel, {gray, m_weights, m_s}, conv1Push, gpu::groupsFor(gpu::groupsFor(SW, kRun), kTile),
+                 gpu::groupsFor(SH, kTile));
   batch.barrier();
   struct { uint32_t SW, SH; } densePush{SW, SH};
+  if (m_detailedMarks) batch.mark("cnn.conv1");
   batch.dispatch(m_pool1Kernel, {m_s, m_q}, densePush, gpu::groupsFor(SW - 1, kTile), gpu::groupsFor(SH - 1, kTile));
   batch.barrier();
   const uint32_t reach = 1 + 2 * (kCnnK2 - 1);
-  batch.dispatch(m_conv2Kernel, {m_q, m_weights, m_t}, densePush, gpu::groupsFor(SW - reach, kTile),
-                 gpu::groupsFor(SH - reach, kTile));
+  if (m_detailedMarks) batch.mark("cnn.pool1");
+  batch.dispatch(m_conv2Kernel, {m_q, m_weights, m_t}, densePush,
+                 gpu::groupsFor(2 * gpu::groupsFor(SW - reach, 2 * kRun), kTile), gpu::groupsFor(SH - reach, kTile));
   batch.barrier();
   struct { uint32_t W, H, SW, SH, N; } classifyPush{W, H, SW, SH, count};
+  if (m_detailedMarks) batch.mark("cnn.conv2");
   batch.dispatch(m_classifyKernel, {m_t, samples, m_weights, m_scores, m_classes}, classifyPush,
                  gpu::groupsFor(count, kClassifyLocal));
   batch.barrier();

@@ -51,6 +51,9 @@ class CnnStage {
   // submission in Dense mode (which never materialises patches).
   core::Status readPatches(std::vector<float>& patches);
   CnnMode mode() const { return m_mode; }
+  // Profiling: also mark after each kernel ("cnn.conv1", "cnn.pool1", "cnn.conv2"; the last stays
+  // "cnn"), so ComputeBatch::stageTimes() splits the stage. Off by default.
+  void setDetailedMarks(bool on) { m_detailedMarks = on; }
 
   const gpu::Buffer& samplesBuffer() const { return m_samples; }  // Host, uvec2[maxSamples]
   const gpu::Buffer& patchesBuffer() const { return m_patches; }  // Device, float[maxSamples*900] (PerPatch)
@@ -63,6 +66,7 @@ class CnnStage {
   uint32_t m_maxSamples = 0;
   uint32_t m_count = 0;
   CnnMode m_mode = CnnMode::Dense;
+  bool m_detailedMarks = false;
   const gpu::Buffer* m_lastGray = nullptr;  // for readPatches
   const gpu::Buffer* m_lastSamples = nullptr;
   int m_lastW = 0, m_lastH = 0;

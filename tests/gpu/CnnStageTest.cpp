@@ -79,7 +79,7 @@ void checkAgainstReference(const Case& c, uint64_t seed) {
     const uint32_t cls = ref::argmaxClass(o.data());
     if (cls != stage->classes()[i] && std::abs(o[cls] - o[stage->classes()[i]]) > 1e-5f) ++classMismatch;
   }
-  MESSAGE((c.mode == CnnMode::Dense ? "dense " : "per-patch ") << c.W << "x" << c.H << ", " << c.samples << " samples, local " << c.workgroup << ": patch err " << patchErr
+  MESSAGE(std::string(c.mode == CnnMode::Dense ? "dense " : "per-patch ") << c.W << "x" << c.H << ", " << c.samples << " samples, local " << c.workgroup << ": patch err " << patchErr
               << ", score err " << scoreErr << ", GPU " << batch->totalMs() << " ms");
   CHECK(patchErr == 0.0f);
   CHECK(scoreErr <= 1e-5f);
@@ -160,7 +160,7 @@ TEST_CASE("cnn stage with the shipped rooftop weights agrees with the CPU on hel
       CHECK(stage->classes()[static_cast<size_t>(i)] == ref::argmaxClass(o.data()));
       correct += stage->classes()[static_cast<size_t>(i)] == check->labels[static_cast<size_t>(i)] ? 1u : 0u;
     }
-    MESSAGE((mode == CnnMode::Dense ? "dense" : "per-patch") << ": " << correct << "/" << n << " correct, max err " << err);
+    MESSAGE(std::string(mode == CnnMode::Dense ? "dense" : "per-patch") << ": " << correct << "/" << n << " correct, max err " << err);
     CHECK(err <= 1e-5f);
   }
 }
