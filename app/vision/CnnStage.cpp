@@ -113,7 +113,9 @@ core::Status CnnStage::record(gpu::ComputeBatch& batch, const Buffer& gray, int 
     return {};
   }
   const uint32_t SW = denseW(W), SH = denseH(H);
-  if (W != m_denseW || H != m_denseH) {
+  if (m_denseW != 0 && (W != m_denseW || H != m_denseH))
+    return core::makeError(core::ErrorCode::Runtime, "cnn: image size changed; recreate the stage");
+  if (m_denseW == 0) {  // first record: the dense maps are sized for this image (fixed from now on)
     const VkDeviceSize plane = static_cast<VkDeviceSize>(SW) * SH * 4;
     SACCADE_TRY(alloc(*m_ctx, m_s, plane * kCnnMaps1, MemoryKind::Device));
     SACCADE_TRY(alloc(*m_ctx, m_q, plane * kCnnMaps1, MemoryKind::Device));

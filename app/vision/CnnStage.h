@@ -36,7 +36,9 @@ class CnnStage {
   core::Status setWeights(const CnnWeights& weights);
 
   // Copies `samples` (working px) into the stage's Host sample buffer and records patch extraction
-  // and the forward pass reading `gray` (float W*H). Marks "cnn". Call before the batch is submitted.
+  // and the forward pass reading `gray` (float W*H). Marks "cnn". Call before the batch is submitted
+  // and after the previous batch using this stage completed (the sample buffer is reused). Dense
+  // mode sizes its maps at the first record(); a later different W x H is an error.
   core::Status record(gpu::ComputeBatch& batch, const gpu::Buffer& gray, int width, int height,
                       std::span<const CnnSample> samples);
   // Same, reading `count` samples from a caller's buffer of uvec2 (e.g. written by a GPU sampler).
