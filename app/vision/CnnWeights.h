@@ -29,7 +29,8 @@ inline constexpr int kCnnFeatures = kCnnMaps2 * kCnnPool2 * kCnnPool2;  // 100
 inline constexpr int kCnnClasses = 4;
 inline constexpr int kCnnPatchPixels = kCnnPatch * kCnnPatch;  // 900
 
-enum class CnnClass : uint32_t { Runner = 0, Crate = 1, Lethal = 2, Other = 3 };
+// Same indices as core::ObjectClass.
+enum class CnnClass : uint32_t { Runner = 0, NonLethal = 1, Lethal = 2, Other = 3 };
 // "runner", "non-lethal", "lethal", "other".
 const char* cnnClassName(uint32_t cls);
 

@@ -241,3 +241,27 @@ TEST_CASE("shipped rooftop weights load and classify held-out patches") {
 }
 
 }  // TEST_SUITE
+
+#include "vision/CnnSamples.h"
+
+TEST_SUITE("cnn") {
+
+TEST_CASE("sample points convert to CNN samples and take back class and score") {
+  std::vector<core::SamplePoint> pts(2);
+  pts[0].x = 3.6f, pts[0].y = -2.0f;
+  pts[1].x = 10.2f, pts[1].y = 7.5f;
+  const auto s = toCnnSamples(pts);
+  CHECK(s[0].x == 4);
+  CHECK(s[0].y == 0);
+  CHECK(s[1].x == 10);
+  CHECK(s[1].y == 8);
+  const std::vector<float> scores = {0.1f, 0.2f, 0.9f, 0.3f, 0.7f, 0.1f, 0.1f, 0.2f};
+  const std::vector<uint32_t> classes = {2, 0};
+  applyCnnResults(pts, scores, classes);
+  CHECK(pts[0].cls == core::ObjectClass::Lethal);
+  CHECK(pts[0].score == 0.9f);
+  CHECK(pts[1].cls == core::ObjectClass::Runner);
+  static_assert(static_cast<int>(CnnClass::NonLethal) == static_cast<int>(core::ObjectClass::NonLethal));
+}
+
+}  // TEST_SUITE
