@@ -16,4 +16,14 @@ saccade_add_shader_library(saccade_shaders ${CMAKE_CURRENT_SOURCE_DIR}
   hough_vote
   hough_peaks
   salient_max
-  salient_peaks)
+  salient_peaks
+
+  aim_downscale
+  aim_project
+  aim_minmax
+  aim_histogram
+  aim_hist_sum
+  aim_info
+  aim_blur
+  aim_normalize
+  aim_resample)

@@ -39,8 +39,12 @@ int main(int argc, char** argv) {
   addFoveateCommand(app, commands);
   addDemoCommand(app, commands);
   addEvalCommand(app, commands);
+  addBenchCommand(app, commands);
+  addAccuracyCommand(app, commands);
   addCnnBenchCommand(app, commands);
   addTrainCnnCommand(app, commands);
+  addFitJumpsCommand(app, commands);
+  addAgentInfoCommand(app, commands);
   addCollectPatchesCommand(app, commands);
 
   try {

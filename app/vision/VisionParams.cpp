@@ -3,10 +3,11 @@
 
 #include <cmath>
 
-#include "vision/CnnParams.h"
 #include "vision/HoughLines.h"
 #include "vision/MeanShift.h"
 #include "vision/SalientPoints.h"
+#include "vision/CnnParams.h"
+#include "vision/AimParams.h"
 
 namespace saccade::vision {
 
@@ -25,6 +26,7 @@ core::Status declareVisionParams(core::ParamRegistry& r) {
   SACCADE_TRY(declareSalientParams(r));
   SACCADE_TRY(declareMeanShiftParams(r));
   SACCADE_TRY(declareCnnParams(r));
+  SACCADE_TRY(declareAimParams(r));
   SACCADE_TRY(r.declareFloat("edges.sobel_threshold", 0.25, 0.0, 8.0, "", "Sobel magnitude (gray in [0,1]) above which a pixel is an edge."));
   return {};
 }

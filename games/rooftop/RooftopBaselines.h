@@ -32,12 +32,25 @@ class RandomPolicy final : public Policy {
   double m_releaseAt = 0;  // s of game time
 };
 
+// Plans at every landing (and every 10 frames while running on is best): a memoised depth-first
+// search over every (start frame, hold frames) jump on cloned worlds, 4 s ahead, preferring
+// surviving longest, then fewest crate hits (RooftopBaselines.cpp). Deterministic; one instance
+// per game thread (it keeps a cache of simulated states).
 class OraclePolicy final : public Policy {
  public:
+  OraclePolicy();
+  ~OraclePolicy() override;
+  OraclePolicy(const OraclePolicy&) = delete;
+  OraclePolicy& operator=(const OraclePolicy&) = delete;
   void reset(uint64_t gameSeed) override;
   GameKeys act(const RooftopWorld& world) override;
 
+  struct Choice;
+  struct Node;
+  struct Cache;  // simulated options of the decision states ahead, reused across plans
+
  private:
+  std::unique_ptr<Cache> m_cache;
   void plan(const RooftopWorld& world);
   int m_waitFrames = -1;    // frames until the planned press; -1 = no plan
   int m_holdFrames = 0;     // planned hold length

@@ -38,6 +38,32 @@ set_tests_properties(cli/foveate cli/foveate_cpu cli/foveate_bad_gaze cli/foveat
   cli/foveate_bad_preset cli/foveate_unwritable_output PROPERTIES FIXTURES_REQUIRED demo_png)
 set_tests_properties(cli/demo PROPERTIES FIXTURES_SETUP demo_png)
 
+# fit-jumps on a perception log generated from the headless game (tests/agent/JumpLogSim.h).
+set(MAKE_JUMP_LOG $<TARGET_FILE:saccade_make_jump_log>)
+add_test(NAME cli/make_jump_log COMMAND ${MAKE_JUMP_LOG} ${WORK}/jumps.log)
+add_test(NAME cli/make_jump_log_nojumps COMMAND ${MAKE_JUMP_LOG} ${WORK}/nojumps.log --no-jumps)
+set_tests_properties(cli/make_jump_log cli/make_jump_log_nojumps PROPERTIES LABELS cli FIXTURES_SETUP jump_log)
+file(WRITE ${WORK}/not_a_log.csv "t,x,y\n1,2,3\n")
+saccade_cli_test(fit_jumps 0 "correlation press-height 9[0-9]" ${WORK}/physics.toml
+  ${SACCADE} fit-jumps ${WORK}/jumps.log --out ${WORK}/physics.toml)
+saccade_cli_test(fit_jumps_missing_log 2 "cannot open perception log" - ${SACCADE} fit-jumps /nonexistent/run.log --out ${WORK}/x.toml)
+saccade_cli_test(fit_jumps_not_a_log 2 "not a saccade perception log" - ${SACCADE} fit-jumps ${WORK}/not_a_log.csv --out ${WORK}/x.toml)
+saccade_cli_test(fit_jumps_no_jumps 2 "only 0 usable jumps" - ${SACCADE} fit-jumps ${WORK}/nojumps.log --out ${WORK}/x.toml)
+saccade_cli_test(fit_jumps_unwritable_out 2 "cannot write physics file" - ${SACCADE} fit-jumps ${WORK}/jumps.log --out /nonexistent/dir/p.toml)
+saccade_cli_test(fit_jumps_no_args 2 "log is required" - ${SACCADE} fit-jumps)
+set_tests_properties(cli/fit_jumps cli/fit_jumps_no_jumps cli/fit_jumps_unwritable_out PROPERTIES FIXTURES_REQUIRED jump_log)
+
+# agent-info: the plugin loader through the real binary (test plugins from tests/agent).
+saccade_cli_test(agent_info 0 "plugin testgood \\(game rooftop\\).*" -
+  ${SACCADE} agent-info $<TARGET_FILE:saccade_test_plugin_good_v1>)
+saccade_cli_test(agent_info_abi_mismatch 2 "ABI version 999, host speaks 1$" -
+  ${SACCADE} agent-info $<TARGET_FILE:saccade_test_plugin_abi999>)
+saccade_cli_test(agent_info_no_entry 2 "no saccade_agent_entry symbol" -
+  ${SACCADE} agent-info $<TARGET_FILE:saccade_test_plugin_noentry>)
+saccade_cli_test(agent_info_not_a_library 2 "cannot load" - ${SACCADE} agent-info ${WORK}/not_an_image.png.so)
+saccade_cli_test(agent_info_unknown_name 2 "libsaccade_agent_nosuch.so not found" - ${SACCADE} agent-info nosuch)
+file(WRITE ${WORK}/not_an_image.png.so "not an ELF file\n")
+
 # CNN: train-cnn, collect-patches and cnn-bench bad inputs (one line, exit 2), and a short training
 # run on the shipped check patches.
 set(CNN_FX ${WORK}/cnn_fixtures)

@@ -24,11 +24,22 @@ extern "C" {
 #endif
 
 /* [SECTION] Versioning and breaking changes
- * The host refuses a plugin whose abi_version differs or whose vtable is smaller than it needs.
+ * The host refuses a plugin whose abi_version differs or whose vtable is smaller than it needs; a
+ * plugin should likewise refuse (create -> NULL, tick -> non-zero) host structs whose struct_size is
+ * smaller than the sizeof it was compiled with (the SDK's trampolines do).
  *   2026-12-14  version 1: first contract.
+ *   2026-12-14  (still 1, unreleased) SACCADE_AGENT_EXPORT; get_param returns NaN for unknown names;
+ *               struct_size rules for plugins spelled out. See agent/README.md.
  */
 #define SACCADE_AGENT_ABI_VERSION 1u
 #define SACCADE_AGENT_ENTRY_SYMBOL "saccade_agent_entry"
+
+/* Marks the entry point exported even when the plugin is built with -fvisibility=hidden. */
+#if defined(_WIN32)
+#define SACCADE_AGENT_EXPORT __declspec(dllexport)
+#else
+#define SACCADE_AGENT_EXPORT __attribute__((visibility("default")))
+#endif
 
 /* [SECTION] Plain-data percept */
 typedef enum saccade_object_class {
@@ -116,7 +127,7 @@ typedef struct saccade_note {  /* one Active Script NotePad (tWM) entry for the 
 #define SACCADE_MAX_NOTES 48
 
 typedef struct saccade_action {
-  uint32_t struct_size;
+  uint32_t struct_size;                  /* sizeof(saccade_action) of the host */
   saccade_key_event keys[SACCADE_MAX_KEY_EVENTS]; uint32_t key_count;
   float next_gaze_x, next_gaze_y;        /* where to foveate the next frame */
   int32_t request_restart;               /* 1: the agent saw GAME OVER and wants the game restarted */
@@ -130,13 +141,14 @@ typedef struct saccade_action {
 typedef enum saccade_param_type { SACCADE_PARAM_BOOL = 0, SACCADE_PARAM_INT = 1, SACCADE_PARAM_FLOAT = 2 } saccade_param_type;
 
 typedef struct saccade_host {
-  uint32_t struct_size;
+  uint32_t struct_size;  /* sizeof(saccade_host) of the host */
   void* host;  /* opaque, passed back to every call */
   /* Declares a parameter "agent.<plugin>.<name>" in the host registry (UI, presets, --set).
    * Returns 0 on success, non-zero on a bad or conflicting declaration (logged by the host). */
   int (*declare_param)(void* host, const char* name, int32_t type, double default_value, double min_value,
                        double max_value, const char* unit, const char* help);
-  /* Current value of a declared parameter (applied between frames). */
+  /* Current value of a declared parameter (applied between frames); NaN when `name` (the short
+   * name, as declared) is unknown. */
   double (*get_param)(void* host, const char* name);
   /* level: 0 debug, 1 info, 2 warning, 3 error. */
   void (*log)(void* host, int32_t level, const char* message);
@@ -158,6 +170,8 @@ typedef struct saccade_agent_api {
   int (*tick)(void* agent, const saccade_percept* percept, saccade_action* out);
 } saccade_agent_api;
 
+/* The one exported symbol: `SACCADE_AGENT_EXPORT const saccade_agent_api* saccade_agent_entry(void);`
+ * It returns a pointer to static storage, valid until the library is unloaded. */
 typedef const saccade_agent_api* (*saccade_agent_entry_fn)(void);
 
 #ifdef __cplusplus
