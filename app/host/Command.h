@@ -26,5 +26,7 @@ core::Status writeJsonFile(const std::string& path, const std::string& jsonText)
 void addGpuInfoCommand(CLI::App& root, CommandList& out);
 void addFoveateCommand(CLI::App& root, CommandList& out);
 void addDemoCommand(CLI::App& root, CommandList& out);
+void addLearnAimCommand(CLI::App& root, CommandList& out);
+void addAimBenchCommand(CLI::App& root, CommandList& out);
 
 }  // namespace saccade::host

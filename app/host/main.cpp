@@ -38,6 +38,8 @@ int main(int argc, char** argv) {
   addGpuInfoCommand(app, commands);
   addFoveateCommand(app, commands);
   addDemoCommand(app, commands);
+  addLearnAimCommand(app, commands);
+  addAimBenchCommand(app, commands);
 
   try {
     app.parse(argc, argv);
