@@ -52,6 +52,7 @@ double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   return v.empty() ? 0.0 : v[v.size() / 2];
 }
+double minimum(const std::vector<double>& v) { return v.empty() ? 0.0 : *std::min_element(v.begin(), v.end()); }
 
 }  // namespace
 
@@ -144,10 +145,10 @@ void addAimBenchCommand(CLI::App& root, CommandList& out) {
         if (i > 0) cpuMs.push_back(wall);
       }
       std::printf("scale %.3g: AIM %dx%d, valid %dx%d\n", static_cast<double>(scale), g.w, g.h, g.vw, g.vh);
-      std::printf("  vulkan %8.2f ms GPU (wall %.2f):", median(gpuMs), median(wallMs));
+      std::printf("  vulkan %8.2f ms GPU (min %.2f, wall %.2f):", median(gpuMs), minimum(gpuMs), median(wallMs));
       for (const auto& t : steps) std::printf(" %s %.2f", t.name.c_str(), t.ms);
-      std::printf("\n  cpu    %8.2f ms      : downscale %.2f project %.2f histogram %.2f info %.2f blur %.2f output %.2f\n",
-                  median(cpuMs), last.downscaleMs, last.projectMs, last.histogramMs, last.infoMs, last.blurMs, last.outputMs);
+      std::printf("\n  cpu    %8.2f ms (min %.2f): downscale %.2f project %.2f histogram %.2f info %.2f blur %.2f output %.2f\n",
+                  median(cpuMs), minimum(cpuMs), last.downscaleMs, last.projectMs, last.histogramMs, last.infoMs, last.blurMs, last.outputMs);
       std::printf("  vulkan/cpu %.2fx\n", median(gpuMs) / std::max(1e-9, median(cpuMs)));
       std::fflush(stdout);
     }

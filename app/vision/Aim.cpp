@@ -9,7 +9,7 @@ using gpu::Buffer;
 using gpu::MemoryKind;
 
 namespace {
-constexpr uint32_t kMaxFeaturesPerInvocation = 8;
+constexpr uint32_t kMaxFeaturesPerInvocation = 8;  // aim_project.comp's block of features
 }
 
 core::Result<AimStage> AimStage::create(const gpu::GpuContext& ctx, const AimBasis& basis, int width, int height,
@@ -26,7 +26,7 @@ core::Result<AimStage> AimStage::create(const gpu::GpuContext& ctx, const AimBas
                                std::to_string(s.scale) + ") is smaller than the " + std::to_string(g.p) + " px patch");
   const uint32_t K = static_cast<uint32_t>(basis.features), P = static_cast<uint32_t>(basis.patch);
   const uint32_t blocks = (K + kMaxFeaturesPerInvocation - 1) / kMaxFeaturesPerInvocation;
-  const uint32_t KB = (K + blocks - 1) / blocks, KPAD = KB * blocks;
+  const uint32_t KPAD = kMaxFeaturesPerInvocation * blocks;
   const uint32_t N = static_cast<uint32_t>(g.validCount());
   st.m_histGroups = std::clamp<uint32_t>(gpu::groupsFor(N, 256 * 8), 1, 32);
   st.m_minmaxGroups = std::clamp<uint32_t>(gpu::groupsFor(N, 256 * 8), 1, 32);
@@ -40,7 +40,7 @@ core::Result<AimStage> AimStage::create(const gpu::GpuContext& ctx, const AimBas
   };
   SACCADE_TRY(make(st.m_downscale, "aim_downscale", 2, 16, {}));
   SACCADE_TRY(make(st.m_project, "aim_project", 3, 16,
-                   {gpu::specUint(0, K), gpu::specUint(1, P), gpu::specUint(2, KB), gpu::specUint(3, KPAD)}));
+                   {gpu::specUint(0, K), gpu::specUint(1, P), gpu::specUint(2, KPAD)}));
   SACCADE_TRY(make(st.m_minmax, "aim_minmax", 3, 4, {}));
   SACCADE_TRY(make(st.m_histogram, "aim_histogram", 5, 12, {gpu::specUint(0, K)}));
   SACCADE_TRY(make(st.m_histSum, "aim_hist_sum", 3, 8, {}));
