@@ -6,6 +6,14 @@ saccade_add_shader_library(saccade_shaders ${CMAKE_CURRENT_SOURCE_DIR}
   foveate_blend
   edges_gray
   edges_sobel
+  hough_compact
+  hough_vote
+  hough_peaks
+  salient_max
+  salient_peaks
+  cnn_patches
+  cnn_forward
+
   aim_downscale
   aim_project
   aim_minmax

@@ -38,6 +38,9 @@ int main(int argc, char** argv) {
   addGpuInfoCommand(app, commands);
   addFoveateCommand(app, commands);
   addDemoCommand(app, commands);
+  addEvalCommand(app, commands);
+  addCnnBenchCommand(app, commands);
+  addTrainCnnCommand(app, commands);
   addLearnAimCommand(app, commands);
   addAimBenchCommand(app, commands);
 
