@@ -31,5 +31,6 @@ void addCnnBenchCommand(CLI::App& root, CommandList& out);
 void addTrainCnnCommand(CLI::App& root, CommandList& out);
 void addLearnAimCommand(CLI::App& root, CommandList& out);
 void addAimBenchCommand(CLI::App& root, CommandList& out);
+void addAimCommand(CLI::App& root, CommandList& out);
 
 }  // namespace saccade::host

@@ -43,6 +43,7 @@ int main(int argc, char** argv) {
   addTrainCnnCommand(app, commands);
   addLearnAimCommand(app, commands);
   addAimBenchCommand(app, commands);
+  addAimCommand(app, commands);
 
   try {
     app.parse(argc, argv);
