@@ -84,9 +84,9 @@ std::vector<uint8_t> serializeAimBasis(const AimBasis& b) {
 }
 
 core::Result<AimBasis> parseAimBasis(const std::vector<uint8_t>& bytes, const std::string& name) {
+  if (bytes.size() >= 8 && std::memcmp(bytes.data(), kMagic, 8) != 0) return bad(name, "not an AIM basis file (bad magic)");
   if (bytes.size() < kHeaderBytes)
     return bad(name, "truncated AIM basis file (" + std::to_string(bytes.size()) + " bytes, header needs 32)");
-  if (std::memcmp(bytes.data(), kMagic, 8) != 0) return bad(name, "not an AIM basis file (bad magic)");
   const uint32_t version = readU32(&bytes[8]);
   if (version != kAimBasisVersion)
     return bad(name, "AIM basis file version " + std::to_string(version) + ", expected " + std::to_string(kAimBasisVersion));
