@@ -191,7 +191,7 @@ TEST_CASE("AIM: kernels match the reference on random images of several sizes an
       const double range = std::max(1e-6, static_cast<double>(r.maxValue[static_cast<size_t>(n)] - r.minValue[static_cast<size_t>(n)]));
       featErr = std::max(featErr, diff(one, r.features[static_cast<size_t>(n)].clone()).maxAbs / range);
     }
-    CHECK(featErr < 1e-5);
+    CHECK(featErr < 5e-5);  // 3p^2-term float sums in another order: ~1e-6 typical, 1e-5 seen
     // Histograms: a value within ~1e-5 of a bin boundary may land in the neighbour bin. Count the
     // moved values: each flip changes two bins by one, so half the L1 distance is the flip count.
     size_t l1 = 0, total = 0;
@@ -201,12 +201,24 @@ TEST_CASE("AIM: kernels match the reference on random images of several sizes an
     }
     CHECK(total == N * static_cast<size_t>(c.K));
     CHECK(l1 / 2 <= std::max<size_t>(2, total / 1000));
-    // Maps: mostly identical; a flipped bin changes -ln p of one feature at a few pixels.
+    // Information: a flip changes the count, hence -ln p, of two bins, and so the information of
+    // every pixel with a value in one of them. Pixels none of whose K bins changed count must
+    // agree to float rounding; the others are bounded by the map checks below.
     const Diff dInfo = diff(g.info, r.info, 1e-3);
+    size_t unaffectedOver = 0, affected = 0;
+    for (size_t i = 0; i < N; ++i) {
+      bool hit = false;
+      for (size_t n = 0; n < static_cast<size_t>(c.K); ++n) {
+        const size_t bin = n * 256 + r.bins[n * N + i];
+        hit = hit || g.histograms[bin] != r.histograms[bin];
+      }
+      affected += hit;
+      if (!hit && std::abs(g.info[i] - r.info.ptr<float>(0)[i]) > 1e-3f) ++unaffectedOver;
+    }
+    CHECK(unaffectedOver == 0);
     const Diff dMap = diff(g.saliency, r.working, 1e-3);
-    MESSAGE("flips " << l1 / 2 << " of " << total << ", info mean " << dInfo.meanAbs << " max " << dInfo.maxAbs
+    MESSAGE("flips " << l1 / 2 << " of " << total << " (pixels affected " << affected << "), info mean " << dInfo.meanAbs << " max " << dInfo.maxAbs
                      << ", saliency mean " << dMap.meanAbs << " max " << dMap.maxAbs << " over1e-3 " << dMap.over);
-    CHECK(dInfo.over <= std::max<size_t>(3, N / 100));
     CHECK(dMap.meanAbs < 2e-3);
     CHECK(dMap.maxAbs < 0.1);
     CHECK(*std::max_element(g.saliency.begin(), g.saliency.end()) <= 1.0f + 1e-6f);

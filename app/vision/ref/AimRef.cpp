@@ -138,7 +138,8 @@ const AimRefResult& AimRef::run(const cv::Mat& rgba, const AimSettings& s) {
   const float gLo = *std::min_element(r.minValue.begin(), r.minValue.end());
   const float gHi = *std::max_element(r.maxValue.begin(), r.maxValue.end());
   r.histograms.assign(static_cast<size_t>(K) * kAimBins, 0u);
-  std::vector<uint8_t> bins(static_cast<size_t>(K) * static_cast<size_t>(N));
+  std::vector<uint8_t>& bins = r.bins;
+  bins.resize(static_cast<size_t>(K) * static_cast<size_t>(N));
   cv::parallel_for_(cv::Range(0, K), [&](const cv::Range& range) {
     for (int n = range.start; n < range.end; ++n) {
       const float lo = s.scaling == AimScaling::Global ? gLo : r.minValue[static_cast<size_t>(n)];

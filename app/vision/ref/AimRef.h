@@ -28,6 +28,7 @@ struct AimRefResult {
   std::vector<cv::Mat> features;    // K x CV_32FC1 vh x vw: raw projections
   std::vector<float> minValue, maxValue;  // per feature (raw)
   std::vector<uint32_t> histograms; // K * 256 counts
+  std::vector<uint8_t> bins;        // K * vw*vh: the bin of every feature value
   cv::Mat info;                     // vh x vw self-information
   cv::Mat smoothed;                 // vh x vw after the optional blur (a copy of info without it)
   cv::Mat map;                      // h x w saliency in [0,1], border padded with 0
