@@ -1,9 +1,12 @@
 // `saccade aim-bench [--basis FILE | --synthetic K,P] [--image PNG] [--scales 1,0.5,0.25]`: times
 // the AIM stage on the Vulkan device (GPU timestamps) against the CPU reference (wall clock) at
-// the working size (1024x256 by default) for each scale. A benchmark printout, not a test.
+// the working size (1024x256 by default) for each scale. A benchmark printout, not a test. Also
+// prints the process CPU time per run (lavapipe's worker threads are threads of this process): on
+// a shared, loaded machine that is the more honest cost of either backend.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <ctime>
 #include <sstream>
 
 #include "core/Rng.h"
@@ -51,6 +54,11 @@ core::Frame benchFrame(int width, int height, uint64_t seed) {
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   return v.empty() ? 0.0 : v[v.size() / 2];
+}
+double processCpuMs() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) * 1e3 + static_cast<double>(ts.tv_nsec) * 1e-6;
 }
 double minimum(const std::vector<double>& v) { return v.empty() ? 0.0 : *std::min_element(v.begin(), v.end()); }
 
@@ -123,15 +131,17 @@ void addAimBenchCommand(CLI::App& root, CommandList& out) {
       }
       auto stage = vision::AimStage::create(*ctx.value(), basis, W, H, s);
       if (!stage) return reportError(stage.error());
-      std::vector<double> gpuMs, wallMs, cpuMs;
+      std::vector<double> gpuMs, wallMs, cpuMs, gpuProcMs, cpuProcMs;
       std::vector<gpu::StageTime> steps;
       for (int i = 0; i <= o->repeat; ++i) {
         if (auto st = batch->begin(); !st) return reportError(st.error());
         if (auto st = stage->record(*batch, *input, s); !st) return reportError(st.error());
         const auto t0 = std::chrono::steady_clock::now();
+        const double c0 = processCpuMs();
         if (auto st = batch->submitAndWait(); !st) return reportError(st.error());
         const double wall = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
         if (i == 0) continue;  // warm-up
+        gpuProcMs.push_back(processCpuMs() - c0);
         gpuMs.push_back(batch->totalMs());
         wallMs.push_back(wall);
         steps = batch->stageTimes();
@@ -140,16 +150,22 @@ void addAimBenchCommand(CLI::App& root, CommandList& out) {
       vision::ref::AimRefTimes last;
       for (int i = 0; i <= o->repeat; ++i) {
         const auto t0 = std::chrono::steady_clock::now();
+        const double c0 = processCpuMs();
         last = ref.run(working, s).times;
         const double wall = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-        if (i > 0) cpuMs.push_back(wall);
+        if (i > 0) {
+          cpuMs.push_back(wall);
+          cpuProcMs.push_back(processCpuMs() - c0);
+        }
       }
       std::printf("scale %.3g: AIM %dx%d, valid %dx%d\n", static_cast<double>(scale), g.w, g.h, g.vw, g.vh);
       std::printf("  vulkan %8.2f ms GPU (min %.2f, wall %.2f):", median(gpuMs), minimum(gpuMs), median(wallMs));
       for (const auto& t : steps) std::printf(" %s %.2f", t.name.c_str(), t.ms);
       std::printf("\n  cpu    %8.2f ms (min %.2f): downscale %.2f project %.2f histogram %.2f info %.2f blur %.2f output %.2f\n",
                   median(cpuMs), minimum(cpuMs), last.downscaleMs, last.projectMs, last.histogramMs, last.infoMs, last.blurMs, last.outputMs);
-      std::printf("  vulkan/cpu %.2fx\n", median(gpuMs) / std::max(1e-9, median(cpuMs)));
+      std::printf("  process CPU time per run: vulkan %.2f ms, cpu %.2f ms\n", median(gpuProcMs), median(cpuProcMs));
+      std::printf("  vulkan/cpu %.2fx (wall clock), %.2fx (CPU time)\n", median(gpuMs) / std::max(1e-9, median(cpuMs)),
+                  median(gpuProcMs) / std::max(1e-9, median(cpuProcMs)));
       std::fflush(stdout);
     }
     return 0;
