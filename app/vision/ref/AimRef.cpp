@@ -9,11 +9,11 @@
 #include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "vision/ref/AimGemm.h"
+
 namespace saccade::vision::ref {
 
 namespace {
-
-using RowMatrix = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
 double msSince(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
@@ -56,7 +56,9 @@ std::vector<float> gaussianTaps(float sigma, int radius) {
 
 AimRef::AimRef(const AimBasis& basis, int width, int height, float scale)
     : m_geometry(aimGeometry(width, height, scale, basis.patch)), m_features(basis.features) {
-  m_basis = Eigen::Map<const RowMatrix>(basis.rows.data(), basis.features, basis.dims());
+  m_featuresPad = (basis.features + kAimGemmRows - 1) / kAimGemmRows * kAimGemmRows;
+  m_basis.assign(static_cast<size_t>(m_featuresPad) * static_cast<size_t>(basis.dims()), 0.0f);
+  std::copy(basis.rows.begin(), basis.rows.end(), m_basis.begin());
   m_tapsX = areaTaps(m_geometry.W, m_geometry.w);
   m_tapsY = areaTaps(m_geometry.H, m_geometry.h);
 }
@@ -108,23 +110,25 @@ const AimRefResult& AimRef::run(const cv::Mat& rgba, const AimSettings& s) {
   const int rowsPerBlock = std::max(1, std::min(g.vh, 2048 / std::max(1, g.vw) + 1));
   const int blocks = (g.vh + rowsPerBlock - 1) / rowsPerBlock;
   cv::parallel_for_(cv::Range(0, blocks), [&](const cv::Range& range) {
-    RowMatrix patches, out;
+    std::vector<float> patches, out;
     for (int blk = range.start; blk < range.end; ++blk) {
       const int y0 = blk * rowsPerBlock, y1 = std::min(g.vh, y0 + rowsPerBlock);
       const int cols = (y1 - y0) * g.vw;
-      patches.resize(dims, cols);
+      const int colsPad = (cols + kAimGemmCols - 1) / kAimGemmCols * kAimGemmCols;  // tail: finite filler
+      patches.resize(static_cast<size_t>(dims) * static_cast<size_t>(colsPad));
+      out.resize(static_cast<size_t>(m_featuresPad) * static_cast<size_t>(colsPad));
       for (int c = 0; c < 3; ++c)
         for (int dx = 0; dx < p; ++dx)
           for (int dy = 0; dy < p; ++dy) {
-            float* dst = patches.data() + static_cast<ptrdiff_t>(dy + p * dx + p * p * c) * cols;
+            float* dst = patches.data() + static_cast<ptrdiff_t>(dy + p * dx + p * p * c) * colsPad;
             for (int y = y0; y < y1; ++y)
               std::memcpy(dst + (y - y0) * g.vw, r.planes[static_cast<size_t>(c)].ptr<float>(y + dy) + dx,
                           sizeof(float) * static_cast<size_t>(g.vw));
           }
-      out.noalias() = m_basis * patches;
+      aimGemm(m_basis.data(), m_featuresPad, dims, patches.data(), colsPad, out.data());
       for (int n = 0; n < K; ++n)
         for (int y = y0; y < y1; ++y)
-          std::memcpy(r.features[static_cast<size_t>(n)].ptr<float>(y), out.data() + static_cast<ptrdiff_t>(n) * cols + (y - y0) * g.vw,
+          std::memcpy(r.features[static_cast<size_t>(n)].ptr<float>(y), out.data() + static_cast<ptrdiff_t>(n) * colsPad + (y - y0) * g.vw,
                       sizeof(float) * static_cast<size_t>(g.vw));
     }
   });
