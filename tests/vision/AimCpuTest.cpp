@@ -13,6 +13,7 @@
 #include "core/Rng.h"
 #include "vision/AimBasis.h"
 #include "vision/AimLearn.h"
+#include "vision/ref/AimGemm.h"
 #include "vision/ref/AimRef.h"
 
 using namespace saccade;
@@ -142,6 +143,24 @@ TEST_CASE("AIM basis files round-trip and reject missing, truncated, corrupt or 
   even[16] = 4;  // p = 4: even
   expectError(even, "not supported");
   expectError(std::vector<uint8_t>(100, 0), "bad magic");
+}
+
+TEST_CASE("the projection product matches a naive loop on both kernels") {
+  const int K = 8, dims = 27, cols = 48;
+  core::Rng rng(12);
+  std::vector<float> B(K * dims), P(dims * cols), a(K * cols), b(K * cols);
+  for (auto& v : B) v = static_cast<float>(rng.normal());
+  for (auto& v : P) v = static_cast<float>(rng.uniform());
+  vision::ref::aimGemm(B.data(), K, dims, P.data(), cols, a.data());
+  vision::ref::aimGemmPortable(B.data(), K, dims, P.data(), cols, b.data());
+  MESSAGE("dispatched kernel: " << vision::ref::aimGemmKernel());
+  for (int n = 0; n < K; ++n)
+    for (int c = 0; c < cols; ++c) {
+      double want = 0;
+      for (int d = 0; d < dims; ++d) want += static_cast<double>(B[static_cast<size_t>(n * dims + d)]) * P[static_cast<size_t>(d * cols + c)];
+      CHECK(a[static_cast<size_t>(n * cols + c)] == doctest::Approx(want).epsilon(1e-4).scale(10));
+      CHECK(b[static_cast<size_t>(n * cols + c)] == doctest::Approx(want).epsilon(1e-4).scale(10));
+    }
 }
 
 TEST_CASE("area taps partition each source pixel and the bin rule rounds half up") {

@@ -80,6 +80,10 @@ void aimGemm(const float* B, int K, int dims, const float* P, int cols, float* o
     gemmPortable(B, K, dims, P, cols, out);
 }
 
+void aimGemmPortable(const float* B, int K, int dims, const float* P, int cols, float* out) {
+  gemmPortable(B, K, dims, P, cols, out);
+}
+
 const char* aimGemmKernel() { return hasAvx2Fma() ? "avx2+fma" : "portable"; }
 
 }  // namespace saccade::vision::ref

@@ -11,6 +11,8 @@ inline constexpr int kAimGemmCols = 16;  // P columns per tile: pad cols to a mu
 
 // out[K][cols] = B[K][dims] * P[dims][cols]; K % kAimGemmRows == 0, cols % kAimGemmCols == 0.
 void aimGemm(const float* B, int K, int dims, const float* P, int cols, float* out);
+// The portable kernel alone (tests compare it with the dispatched one).
+void aimGemmPortable(const float* B, int K, int dims, const float* P, int cols, float* out);
 // Which kernel aimGemm uses on this CPU: "avx2+fma" or "portable".
 const char* aimGemmKernel();
 
