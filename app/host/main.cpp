@@ -39,8 +39,11 @@ int main(int argc, char** argv) {
   addFoveateCommand(app, commands);
   addDemoCommand(app, commands);
   addEvalCommand(app, commands);
+  addBenchCommand(app, commands);
   addCnnBenchCommand(app, commands);
   addTrainCnnCommand(app, commands);
+  addFitJumpsCommand(app, commands);
+  addCollectPatchesCommand(app, commands);
   addLearnAimCommand(app, commands);
   addAimBenchCommand(app, commands);
   addAimCommand(app, commands);

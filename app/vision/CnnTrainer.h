@@ -32,6 +32,10 @@ struct PatchSet {
   std::array<size_t, kCnnClasses> classCounts() const;
   // Deterministic split: `testFraction` of each class (shuffled by `seed`) goes to the test set.
   void split(double testFraction, uint64_t seed, PatchSet& train, PatchSet& test) const;
+  // Split by source game (origins[i].game): whole games, drawn in a seeded order, go to the test
+  // set until it holds >= testFraction of the patches. Near-duplicate patches of consecutive
+  // frames then never straddle the split. Falls back to split() if there is only one game.
+  void splitByGame(double testFraction, uint64_t seed, PatchSet& train, PatchSet& test) const;
 };
 
 // Patch file, version 1 (little-endian): char magic[4] "SPAT", u32 version, u32 patch side (30),
@@ -46,6 +50,10 @@ struct CnnTrainOptions {
   float alpha = 1.0f;     // thesis learning rate
   uint64_t seed = 1;      // initialisation and per-epoch permutations
   int threads = 2;        // a batch is split over this many threads; results depend on it, not on timing
+  // Improvements over the thesis recipe (measured in app/vision/CNN.md):
+  bool normalize = true;  // train on (x - mean) / std of the training pixels; folded into conv1 at the
+                          // end, so the shipped weights still take raw gray in [0,1]
+  float momentum = 0.0f;  // classical momentum on the SGD step (0 = plain SGD as the thesis)
 };
 
 struct EpochReport {

@@ -38,6 +38,50 @@ set_tests_properties(cli/foveate cli/foveate_cpu cli/foveate_bad_gaze cli/foveat
   cli/foveate_bad_preset cli/foveate_unwritable_output PROPERTIES FIXTURES_REQUIRED demo_png)
 set_tests_properties(cli/demo PROPERTIES FIXTURES_SETUP demo_png)
 
+# fit-jumps on a perception log generated from the headless game (tests/agent/JumpLogSim.h).
+set(MAKE_JUMP_LOG $<TARGET_FILE:saccade_make_jump_log>)
+add_test(NAME cli/make_jump_log COMMAND ${MAKE_JUMP_LOG} ${WORK}/jumps.log)
+add_test(NAME cli/make_jump_log_nojumps COMMAND ${MAKE_JUMP_LOG} ${WORK}/nojumps.log --no-jumps)
+set_tests_properties(cli/make_jump_log cli/make_jump_log_nojumps PROPERTIES LABELS cli FIXTURES_SETUP jump_log)
+file(WRITE ${WORK}/not_a_log.csv "t,x,y\n1,2,3\n")
+saccade_cli_test(fit_jumps 0 "correlation press-height 9[0-9]" ${WORK}/physics.toml
+  ${SACCADE} fit-jumps ${WORK}/jumps.log --out ${WORK}/physics.toml)
+saccade_cli_test(fit_jumps_missing_log 2 "cannot open perception log" - ${SACCADE} fit-jumps /nonexistent/run.log --out ${WORK}/x.toml)
+saccade_cli_test(fit_jumps_not_a_log 2 "not a saccade perception log" - ${SACCADE} fit-jumps ${WORK}/not_a_log.csv --out ${WORK}/x.toml)
+saccade_cli_test(fit_jumps_no_jumps 2 "only 0 usable jumps" - ${SACCADE} fit-jumps ${WORK}/nojumps.log --out ${WORK}/x.toml)
+saccade_cli_test(fit_jumps_unwritable_out 2 "cannot write physics file" - ${SACCADE} fit-jumps ${WORK}/jumps.log --out /nonexistent/dir/p.toml)
+saccade_cli_test(fit_jumps_no_args 2 "log is required" - ${SACCADE} fit-jumps)
+set_tests_properties(cli/fit_jumps cli/fit_jumps_no_jumps cli/fit_jumps_unwritable_out PROPERTIES FIXTURES_REQUIRED jump_log)
+# CNN: train-cnn, collect-patches and cnn-bench bad inputs (one line, exit 2), and a short training
+# run on the shipped check patches.
+set(CNN_FX ${WORK}/cnn_fixtures)
+add_test(NAME cli/cnn_fixtures COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/make_cnn_fixtures.sh ${CNN_FX})
+set_tests_properties(cli/cnn_fixtures PROPERTIES LABELS cli FIXTURES_SETUP cnn_fx)
+saccade_cli_test(train_cnn_missing_patches 2 "cannot open patch file" - ${SACCADE} train-cnn /nonexistent/p.bin -o ${WORK}/w.bin)
+saccade_cli_test(train_cnn_not_a_patch_file 2 "not a usable patch file: bad magic" - ${SACCADE} train-cnn ${CNN_FX}/garbage.bin -o ${WORK}/w.bin)
+saccade_cli_test(train_cnn_bad_epochs 2 "epochs" - ${SACCADE} train-cnn ${CNN_FX}/garbage.bin -o ${WORK}/w.bin --epochs 0)
+saccade_cli_test(train_cnn_bad_split 2 "split" - ${SACCADE} train-cnn ${CNN_FX}/garbage.bin -o ${WORK}/w.bin --split frames)
+saccade_cli_test(train_cnn_missing_init 2 "cannot open patch file" - ${SACCADE} train-cnn /nonexistent/p.bin -o ${WORK}/w.bin --init /nonexistent/w.bin)
+saccade_cli_test(collect_patches_bad_game 2 "game" - ${SACCADE} collect-patches --game pong -o ${WORK}/p.bin)
+saccade_cli_test(collect_patches_unwritable 2 "cannot write patch file" - ${SACCADE} collect-patches --games 1 -o /nonexistent/dir/p.bin)
+saccade_cli_test(collect_patches_no_output 2 "output" - ${SACCADE} collect-patches --games 1)
+saccade_cli_test(cnn_bench_garbage_weights 2 "not a usable CNN weights file: bad magic" - ${SACCADE} cnn-bench --weights ${CNN_FX}/garbage.bin)
+saccade_cli_test(cnn_bench_wrong_shape 2 "shape mismatch: file has patch 30, conv1 6x5x5" - ${SACCADE} cnn-bench --weights ${CNN_FX}/wrong_shape.bin)
+saccade_cli_test(cnn_bench_truncated 2 "truncated" - ${SACCADE} cnn-bench --weights ${CNN_FX}/truncated.bin)
+saccade_cli_test(cnn_bench_missing 2 "cannot open CNN weights file" - ${SACCADE} cnn-bench --weights /nonexistent/cnn.bin)
+saccade_cli_test(cnn_bench 0 "max \\|gpu - cpu\\|" - ${SACCADE} cnn-bench --samples 200 --reps 1 --set vision.width=256 --set vision.height=64)
+set_tests_properties(cli/train_cnn_not_a_patch_file cli/train_cnn_bad_epochs cli/train_cnn_bad_split
+  cli/cnn_bench_garbage_weights cli/cnn_bench_wrong_shape cli/cnn_bench_truncated PROPERTIES FIXTURES_REQUIRED cnn_fx)
+set(CNN_CHECK ${PROJECT_SOURCE_DIR}/tests/data/rooftop_cnn_check.bin)
+set(CNN_SHIPPED ${PROJECT_SOURCE_DIR}/assets/rooftop/cnn.bin)
+if(EXISTS ${CNN_CHECK})
+  saccade_cli_test(train_cnn_short 0 "test accuracy" ${WORK}/cnn_short.bin
+    ${SACCADE} train-cnn ${CNN_CHECK} -o ${WORK}/cnn_short.bin --epochs 2 --batch 10 --seed 3)
+  saccade_cli_test(train_cnn_unwritable 2 "cannot write CNN weights file" - ${SACCADE} train-cnn ${CNN_CHECK} -o /nonexistent/dir/w.bin)
+endif()
+if(EXISTS ${CNN_SHIPPED})
+  saccade_cli_test(cnn_bench_shipped_weights 0 "cpu classifyPoints" - ${SACCADE} cnn-bench --weights ${CNN_SHIPPED} --samples 100 --reps 1 --backend cpu)
+endif()
 # AIM: learn-aim from the headless game and from image files, the saliency command on both backends
 # with the shipped basis, bad inputs (exit 2, one line), and one quick benchmark run.
 file(WRITE ${WORK}/not_a_basis.bin "this is text, not an AIM basis\n")
