@@ -15,6 +15,10 @@ constexpr uint32_t kMaxFeaturesPerInvocation = 8;  // aim_project.comp's block o
 core::Result<AimStage> AimStage::create(const gpu::GpuContext& ctx, const AimBasis& basis, int width, int height,
                                         const AimSettings& s) {
   SACCADE_TRY(basis.validate());
+  // aim_project broadcasts the weights of 8 features from lanes 0..7 of each subgroup.
+  if (ctx.info().subgroupSize != 0 && ctx.info().subgroupSize < kMaxFeaturesPerInvocation)
+    return core::makeError(core::ErrorCode::NoDevice, "AIM: the device's subgroups have " +
+                                                          std::to_string(ctx.info().subgroupSize) + " lanes, the projection needs 8");
   AimStage st;
   st.m_ctx = &ctx;
   st.m_geometry = aimGeometry(width, height, s.scale, basis.patch);
