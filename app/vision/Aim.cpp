@@ -104,7 +104,7 @@ core::Status AimStage::record(gpu::ComputeBatch& batch, const gpu::Buffer& fovea
   batch.barrier();
   struct { uint32_t w, h, vw, vh; } projPush{w, h, vw, vh};
   const uint32_t blocks = (K + kMaxFeaturesPerInvocation - 1) / kMaxFeaturesPerInvocation;
-  batch.dispatch(m_project, {m_planes, m_basisT, m_featuresBuf}, projPush, gpu::groupsFor(vw, 8), gpu::groupsFor(vh, 8),
+  batch.dispatch(m_project, {m_planes, m_basisT, m_featuresBuf}, projPush, gpu::groupsFor(vw, 8), gpu::groupsFor(vh, 32),
                  blocks);
   batch.barrier();
   batch.mark("aim_project");
