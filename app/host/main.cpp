@@ -44,6 +44,7 @@ int main(int argc, char** argv) {
   addCnnBenchCommand(app, commands);
   addTrainCnnCommand(app, commands);
   addFitJumpsCommand(app, commands);
+  addAgentInfoCommand(app, commands);
   addCollectPatchesCommand(app, commands);
   addLearnAimCommand(app, commands);
   addAimBenchCommand(app, commands);
