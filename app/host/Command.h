@@ -34,5 +34,8 @@ void addTrainCnnCommand(CLI::App& root, CommandList& out);
 void addFitJumpsCommand(CLI::App& root, CommandList& out);
 void addAgentInfoCommand(CLI::App& root, CommandList& out);
 void addCollectPatchesCommand(CLI::App& root, CommandList& out);
+void addLearnAimCommand(CLI::App& root, CommandList& out);
+void addAimBenchCommand(CLI::App& root, CommandList& out);
+void addAimCommand(CLI::App& root, CommandList& out);
 
 }  // namespace saccade::host

@@ -46,6 +46,9 @@ int main(int argc, char** argv) {
   addFitJumpsCommand(app, commands);
   addAgentInfoCommand(app, commands);
   addCollectPatchesCommand(app, commands);
+  addLearnAimCommand(app, commands);
+  addAimBenchCommand(app, commands);
+  addAimCommand(app, commands);
 
   try {
     app.parse(argc, argv);

@@ -9,12 +9,16 @@ using gpu::Buffer;
 using gpu::MemoryKind;
 
 namespace {
-constexpr uint32_t kMaxFeaturesPerInvocation = 8;
+constexpr uint32_t kMaxFeaturesPerInvocation = 8;  // aim_project.comp's block of features
 }
 
 core::Result<AimStage> AimStage::create(const gpu::GpuContext& ctx, const AimBasis& basis, int width, int height,
                                         const AimSettings& s) {
   SACCADE_TRY(basis.validate());
+  // aim_project broadcasts the weights of 8 features from lanes 0..7 of each subgroup.
+  if (ctx.info().subgroupSize != 0 && ctx.info().subgroupSize < kMaxFeaturesPerInvocation)
+    return core::makeError(core::ErrorCode::NoDevice, "AIM: the device's subgroups have " +
+                                                          std::to_string(ctx.info().subgroupSize) + " lanes, the projection needs 8");
   AimStage st;
   st.m_ctx = &ctx;
   st.m_geometry = aimGeometry(width, height, s.scale, basis.patch);
@@ -26,7 +30,7 @@ core::Result<AimStage> AimStage::create(const gpu::GpuContext& ctx, const AimBas
                                std::to_string(s.scale) + ") is smaller than the " + std::to_string(g.p) + " px patch");
   const uint32_t K = static_cast<uint32_t>(basis.features), P = static_cast<uint32_t>(basis.patch);
   const uint32_t blocks = (K + kMaxFeaturesPerInvocation - 1) / kMaxFeaturesPerInvocation;
-  const uint32_t KB = (K + blocks - 1) / blocks, KPAD = KB * blocks;
+  const uint32_t KPAD = kMaxFeaturesPerInvocation * blocks;
   const uint32_t N = static_cast<uint32_t>(g.validCount());
   st.m_histGroups = std::clamp<uint32_t>(gpu::groupsFor(N, 256 * 8), 1, 32);
   st.m_minmaxGroups = std::clamp<uint32_t>(gpu::groupsFor(N, 256 * 8), 1, 32);
@@ -40,7 +44,7 @@ core::Result<AimStage> AimStage::create(const gpu::GpuContext& ctx, const AimBas
   };
   SACCADE_TRY(make(st.m_downscale, "aim_downscale", 2, 16, {}));
   SACCADE_TRY(make(st.m_project, "aim_project", 3, 16,
-                   {gpu::specUint(0, K), gpu::specUint(1, P), gpu::specUint(2, KB), gpu::specUint(3, KPAD)}));
+                   {gpu::specUint(0, K), gpu::specUint(1, P), gpu::specUint(2, KPAD)}));
   SACCADE_TRY(make(st.m_minmax, "aim_minmax", 3, 4, {}));
   SACCADE_TRY(make(st.m_histogram, "aim_histogram", 5, 12, {gpu::specUint(0, K)}));
   SACCADE_TRY(make(st.m_histSum, "aim_hist_sum", 3, 8, {}));
@@ -100,7 +104,7 @@ core::Status AimStage::record(gpu::ComputeBatch& batch, const gpu::Buffer& fovea
   batch.barrier();
   struct { uint32_t w, h, vw, vh; } projPush{w, h, vw, vh};
   const uint32_t blocks = (K + kMaxFeaturesPerInvocation - 1) / kMaxFeaturesPerInvocation;
-  batch.dispatch(m_project, {m_planes, m_basisT, m_featuresBuf}, projPush, gpu::groupsFor(vw, 8), gpu::groupsFor(vh, 8),
+  batch.dispatch(m_project, {m_planes, m_basisT, m_featuresBuf}, projPush, gpu::groupsFor(vw, 8), gpu::groupsFor(vh, 32),
                  blocks);
   batch.barrier();
   batch.mark("aim_project");
