@@ -5,6 +5,7 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
+#include <mutex>
 
 #include <nlohmann/json.hpp>
 
@@ -150,7 +151,10 @@ core::Result<games::GameResult> HeadlessAgent::play(uint64_t seed) {
       j["lines"] = lines;
       j["notes"] = notes;
       j["keys"] = action.key_count;
-      trace << j.dump() << "\n";
+      static std::mutex traceMutex;  // games on several workers append to one file, a line at a time
+      const std::string line = j.dump() + "\n";
+      std::lock_guard lock(traceMutex);
+      trace << line << std::flush;
     }
     gaze = {action.next_gaze_x, action.next_gaze_y};
     t = std::max(now, t + 1);
