@@ -28,6 +28,7 @@ if(NOT SACCADE_GAMES_ONLY)
   find_package(Vulkan REQUIRED)
   find_package(Eigen3 3.4 REQUIRED NO_MODULE)
   find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
+  find_package(X11 REQUIRED)
 endif()
 
 # Every binary lands directly in build/ (build/saccade, build/saccade-game).
@@ -40,6 +41,9 @@ if(NOT SACCADE_GAMES_ONLY)
   add_subdirectory(shaders)
   add_subdirectory(app/gpu)
   add_subdirectory(app/vision)
+  add_subdirectory(app/record)
+  add_subdirectory(app/capture)
+  add_subdirectory(app/input)
   add_subdirectory(app/host)
 endif()
 

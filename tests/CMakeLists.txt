@@ -25,5 +25,8 @@ endif()
 
 if(NOT SACCADE_GAMES_ONLY)
   add_subdirectory(gpu)
+  add_subdirectory(record)
+  add_subdirectory(capture)
+  add_subdirectory(input)
   add_subdirectory(cli)
 endif()
