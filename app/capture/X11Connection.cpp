@@ -70,7 +70,9 @@ X11Connection::X11Connection(X11Connection&&) noexcept = default;
 X11Connection& X11Connection::operator=(X11Connection&&) noexcept = default;
 
 X11Connection::~X11Connection() {
-  if (m_state && m_state->display) XCloseDisplay(m_state->display);
+  // A broken Display is leaked, not closed: XCloseDisplay after an I/O error runs extension close
+  // hooks on a dead connection and crashed (libXext 1.3.4) when two threads did it at once.
+  if (m_state && m_state->display && !m_state->broken.load()) XCloseDisplay(m_state->display);
 }
 
 core::Result<X11Connection> X11Connection::open(const std::string& displayName) {

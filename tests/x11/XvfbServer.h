@@ -5,6 +5,8 @@
 #include <X11/Xatom.h>
 #include <X11/Xlib.h>
 #include <X11/Xutil.h>
+#include <X11/extensions/XTest.h>
+#undef Status  // Xlib's macro; clashes with core::Status
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -46,9 +48,10 @@ class XvfbServer {
   XvfbServer(const XvfbServer&) = delete;
   XvfbServer& operator=(const XvfbServer&) = delete;
 
-  void stop() {
+  // SIGKILL simulates a crashed server: clients get no DestroyNotify/FocusOut first, only a dead socket.
+  void stop(int signal = SIGTERM) {
     if (m_pid <= 0) return;
-    kill(m_pid, SIGTERM);
+    kill(m_pid, signal);
     waitpid(m_pid, nullptr, 0);
     m_pid = -1;
   }
