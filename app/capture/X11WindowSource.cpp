@@ -132,6 +132,7 @@ struct X11WindowSource::State {
   XImage* shmImage = nullptr;
   int64_t nextIndex = 0;
   std::string endText;
+  X11WindowSource::Timing timing;
 
   explicit State(X11Connection c) : conn(std::move(c)) {}
   Display* d() const { return conn.display(); }
@@ -306,6 +307,7 @@ core::Result<bool> X11WindowSource::next(core::Frame& out) {
   if (supported)
     bgrxToRgba(reinterpret_cast<const uint8_t*>(image->data), image->bytes_per_line, s.width, s.height,
                out.rgba.data());
+  s.timing = {t1 - t0, core::monotonicNs() - t1};
   if (image != s.shmImage) XDestroyImage(image);
   if (!supported) {
     s.end(s.name() + ": unsupported pixel format (need 32 bits per pixel)");
@@ -322,6 +324,7 @@ std::string X11WindowSource::describe() const {
 }
 
 bool X11WindowSource::usingShm() const { return m_state->shm; }
+X11WindowSource::Timing X11WindowSource::lastTiming() const { return m_state->timing; }
 unsigned long X11WindowSource::windowId() const { return m_state->drawable; }
 
 }  // namespace saccade::capture

@@ -41,6 +41,10 @@ class X11WindowSource final : public FrameSource {
   std::string describe() const override;
 
   bool usingShm() const;
+  // Cost of the last successful next(): the X request (server copy + round trip) and the
+  // BGRX -> RGBA conversion, in ns.
+  struct Timing { int64_t requestNs = 0, convertNs = 0; };
+  Timing lastTiming() const;
   unsigned long windowId() const;  // the window captured (the root for a rectangle)
 
  private:

@@ -26,5 +26,8 @@ core::Status writeJsonFile(const std::string& path, const std::string& jsonText)
 void addGpuInfoCommand(CLI::App& root, CommandList& out);
 void addFoveateCommand(CLI::App& root, CommandList& out);
 void addDemoCommand(CLI::App& root, CommandList& out);
+void addRecordCommand(CLI::App& root, CommandList& out);
+void addExportCommand(CLI::App& root, CommandList& out);
+void addCaptureBenchCommand(CLI::App& root, CommandList& out);
 
 }  // namespace saccade::host

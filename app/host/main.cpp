@@ -38,6 +38,9 @@ int main(int argc, char** argv) {
   addGpuInfoCommand(app, commands);
   addFoveateCommand(app, commands);
   addDemoCommand(app, commands);
+  addRecordCommand(app, commands);
+  addExportCommand(app, commands);
+  addCaptureBenchCommand(app, commands);
 
   try {
     app.parse(argc, argv);

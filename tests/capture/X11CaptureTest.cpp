@@ -160,15 +160,18 @@ TEST_CASE("capture time of a 960x320 window (printed, not asserted)") {
   for (bool shm : {true, false}) {
     auto src = openByName("Bench", shm);
     core::Frame f;
-    std::vector<double> ms;
+    std::vector<double> ms, req, conv;
     for (int i = 0; i < (shm ? 300 : 40); ++i) {
       const int64_t t0 = core::monotonicNs();
       REQUIRE(src->next(f).value());
       ms.push_back(double(core::monotonicNs() - t0) * 1e-6);
+      req.push_back(double(src->lastTiming().requestNs) * 1e-6);
+      conv.push_back(double(src->lastTiming().convertNs) * 1e-6);
     }
-    std::sort(ms.begin(), ms.end());
-    std::printf("capture 960x320 %s (incl. BGRX->RGBA): median %.3f ms, p90 %.3f ms\n", shm ? "XShm" : "XGetImage",
-                ms[ms.size() / 2], ms[ms.size() * 9 / 10]);
+    for (auto* v : {&ms, &req, &conv}) std::sort(v->begin(), v->end());
+    std::printf("capture 960x320 %s: next() median %.3f ms p90 %.3f ms (X request %.3f ms + BGRX->RGBA %.3f ms)\n",
+                shm ? "XShm" : "XGetImage", ms[ms.size() / 2], ms[ms.size() * 9 / 10], req[req.size() / 2],
+                conv[conv.size() / 2]);
     CHECK(mismatches(f, win) == 0);
   }
 }
