@@ -7,7 +7,11 @@
 #include <cstdio>
 #include <thread>
 
+#include <unistd.h>
+
+#include "capture/RecordingSource.h"
 #include "capture/X11WindowSource.h"
+#include "record/RecordingWriter.h"
 #include "core/Clock.h"
 #include "x11/XvfbServer.h"
 
@@ -174,4 +178,53 @@ TEST_CASE("capture time of a 960x320 window (printed, not asserted)") {
                 conv[conv.size() / 2]);
     CHECK(mismatches(f, win) == 0);
   }
+}
+
+TEST_CASE("a recording of a live capture replays frame-exact through RecordingSource") {
+  XvfbServer server;
+  TestWindow win("Replay", 0, 0, 240, 90);
+  auto src = openByName("Replay", true);
+  const std::string path = "/tmp/saccade_replay_" + std::to_string(::getpid()) + ".srec";
+  std::vector<core::Frame> live;
+  std::vector<core::KeyEvent> keys;
+  {
+    auto writer = record::RecordingWriter::create(path, {"test", 7, 240, 90, "a = 1\n"}, {.queueFrames = 64});
+    REQUIRE(writer.ok());
+    for (int i = 0; i < 30; ++i) {
+      win.draw(i * 3);
+      core::Frame f;
+      REQUIRE(src->next(f).value());
+      REQUIRE(mismatches(f, win) == 0);
+      REQUIRE(writer.value()->addFrame(f));
+      if (i % 5 == 0) {
+        keys.push_back({f.tCaptureNs + 1, core::Key::Jump, i % 10 == 0});
+        writer.value()->addKey(keys.back());
+      }
+      live.push_back(std::move(f));
+    }
+    REQUIRE(writer.value()->close().ok());
+  }
+  auto replay = capture::RecordingSource::open(path);
+  REQUIRE(replay.ok());
+  core::Frame f;
+  size_t n = 0, keysSeen = 0;
+  while (true) {
+    auto r = replay.value()->next(f);
+    REQUIRE(r.ok());
+    if (!r.value()) break;
+    REQUIRE(n < live.size());
+    CHECK(f.rgba == live[n].rgba);
+    CHECK(f.tCaptureNs == live[n].tCaptureNs);
+    CHECK(f.index == live[n].index);
+    for (const auto& k : replay.value()->newKeyEvents()) {
+      CHECK(k.tNs == keys[keysSeen].tNs);
+      CHECK(k.tNs <= f.tCaptureNs);
+      ++keysSeen;
+    }
+    ++n;
+  }
+  CHECK(n == live.size());
+  CHECK(keysSeen == keys.size());
+  CHECK(replay.value()->endReason() == path + ": end of recording (30 frames)");
+  std::remove(path.c_str());
 }

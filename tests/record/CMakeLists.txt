@@ -1,3 +1,9 @@
 # Recording format tests (CPU only).
 saccade_add_test_suite(saccade_tests_record cpu RecordingTest.cpp)
 target_link_libraries(saccade_tests_record PRIVATE saccade_record)
+
+add_executable(saccade_test_recorder RecorderChild.cpp)
+target_link_libraries(saccade_test_recorder PRIVATE saccade_record saccade_warnings)
+set_target_properties(saccade_test_recorder PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
+target_compile_definitions(saccade_tests_record PRIVATE SACCADE_RECORDER_CHILD="$<TARGET_FILE:saccade_test_recorder>")
+add_dependencies(saccade_tests_record saccade_test_recorder)

@@ -2,7 +2,9 @@
 // recovery (truncation at seeded random offsets, corrupted bytes), disk full, and the writer's cost.
 #include <doctest/doctest.h>
 
+#include <signal.h>
 #include <sys/mount.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -283,4 +285,45 @@ TEST_CASE("writer cost at 960x320: enqueue on the producer, throughput of the wr
               double(s.bytes) / double(s.frames) / 1024.0);
   CHECK(s.frames + s.droppedFrames == kFrames);
   fs::remove(path);
+}
+
+TEST_CASE("after kill -9 of a recording process the reader recovers every frame that reached the writer") {
+  core::Rng rng(kSeed + 5);
+  std::vector<int64_t> lost;
+  for (int trial = 0; trial < 5; ++trial) {
+    const std::string path = tempPath("killed.srec");
+    int out[2];
+    REQUIRE(pipe(out) == 0);
+    const pid_t pid = fork();
+    if (pid == 0) {
+      dup2(out[1], 1);
+      close(out[0]);
+      execl(SACCADE_RECORDER_CHILD, SACCADE_RECORDER_CHILD, path.c_str(), static_cast<char*>(nullptr));
+      _exit(127);
+    }
+    close(out[1]);
+    FILE* in = fdopen(out[0], "r");
+    const int64_t killAfter = rng.uniformInt(20, 60);  // frames
+    long long last = -1, index = 0;
+    while (last < killAfter && std::fscanf(in, "%lld", &index) == 1) last = index;
+    kill(pid, SIGKILL);
+    while (std::fscanf(in, "%lld", &index) == 1) last = index;  // anything accepted before the kill landed
+    std::fclose(in);
+    waitpid(pid, nullptr, 0);
+    auto reader = record::RecordingReader::open(path);
+    REQUIRE(reader.ok());
+    const auto& frames = reader.value()->frames();
+    REQUIRE(!frames.empty());
+    for (size_t i = 0; i < frames.size(); ++i) CHECK(frames[i].index == int64_t(i));
+    core::Frame f;
+    for (size_t i = 0; i < frames.size(); ++i) REQUIRE(reader.value()->readFrame(i, f).ok());
+    CHECK_FALSE(reader.value()->damage().empty());  // no END chunk: the message says so
+    lost.push_back(last + 1 - int64_t(frames.size()));
+    CHECK(lost.back() >= 0);
+    CHECK(lost.back() <= 8);  // bounded by the queue (WriterOptions::queueFrames); usually 0 or 1
+    fs::remove(path);
+  }
+  std::printf("kill -9 while recording 960x320 at 84 fps: frames accepted but not on disk per trial:");
+  for (auto n : lost) std::printf(" %lld", static_cast<long long>(n));
+  std::printf("\n");
 }
