@@ -129,8 +129,9 @@ TEST_CASE("hold(duration) is released by the sink's timer, not by the next call"
     REQUIRE(sink->hold(core::Key::Jump, kHoldNs).ok());
     CHECK(win.keyDown(kXKeysym));  // down while held
     REQUIRE(eventually([&] { return !win.keyDown(kXKeysym); }));
+    // The listener hears of the release just after the server has it.
+    REQUIRE(eventually([&] { std::lock_guard lock(mutex); return events.size() == size_t(2 * (i + 1)); }));
     std::lock_guard lock(mutex);
-    REQUIRE(events.size() == size_t(2 * (i + 1)));
     const auto& down = events[events.size() - 2];
     const auto& up = events.back();
     CHECK(down.down);
