@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <chrono>
 #include <cerrno>
 #include <cstdlib>
 #include <cstring>
@@ -30,6 +31,9 @@ std::atomic<uint64_t> g_down[4];         // bit k: keycode k is held down by thi
 std::atomic<bool> g_cooperative{false};
 std::atomic<int> g_stopSignal{0};
 std::atomic<int> g_releasedGeneration{0};  // bumped by the guard thread after each release
+std::atomic<bool> g_refusePresses{false};  // set by the first signal or by exit(): no new key-downs
+std::atomic<int> g_pressesInFlight{0};
+std::atomic<int> g_generationAtFirstSignal{-1};
 int g_pipe[2] = {-1, -1};
 
 std::mutex g_mutex;  // guards the emergency connection and the display name
@@ -40,6 +44,11 @@ bool anyDown() {
   for (auto& w : g_down)
     if (w.load(std::memory_order_relaxed)) return true;
   return false;
+}
+
+// Waits (bounded) until no sink is between beginPress() and endPress().
+void waitForPressesInFlight() {
+  for (int i = 0; i < 500 && g_pressesInFlight.load() != 0; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(1));
 }
 
 // Releases every noted keycode; opens a fresh connection when the old one is gone.
@@ -82,6 +91,7 @@ bool isCrash(int sig) {
 // Async-signal-safe: only write(), atomics, nanosleep, signal(), raise().
 void onSignal(int sig) {
   const int saved = errno;
+  g_refusePresses.store(true);
   if (isCrash(sig)) {
     if (anyDown()) {
       const int gen = g_releasedGeneration.load();
@@ -96,6 +106,17 @@ void onSignal(int sig) {
     raise(sig);
     return;
   }
+  int unset = -1;  // the release generation before the first stop signal (set before the flag below)
+  g_generationAtFirstSignal.compare_exchange_strong(unset, g_releasedGeneration.load());
+  int none = 0;
+  if (!g_stopSignal.compare_exchange_strong(none, sig)) {  // a second Ctrl-C: die once the first release is done
+    for (int i = 0; i < 200 && g_releasedGeneration.load() == g_generationAtFirstSignal.load(); ++i) {
+      timespec ts{0, 5'000'000};
+      nanosleep(&ts, nullptr);
+    }
+    signal(sig, SIG_DFL);
+    raise(sig);
+  }
   const int msg = sig;
   if (write(g_pipe[1], &msg, sizeof msg) < 0) {}
   errno = saved;
@@ -107,21 +128,25 @@ void guardThread() {
     const ssize_t n = read(g_pipe[0], &msg, sizeof msg);
     if (n < 0 && errno == EINTR) continue;
     if (n != sizeof msg) return;
+    if (msg > 0) waitForPressesInFlight();
     {
       std::lock_guard lock(g_mutex);
       releaseAllLocked();
     }
     g_releasedGeneration.fetch_add(1);
     if (msg <= 0 || isCrash(msg)) continue;  // a crash handler re-raises itself
-    const bool second = g_stopSignal.exchange(msg) != 0;
-    if (!g_cooperative.load() || second) {
+    if (!g_cooperative.load()) {
       signal(msg, SIG_DFL);
       kill(getpid(), msg);
     }
   }
 }
 
-void atExitRelease() { KeyGuard::emergencyReleaseNow(); }
+void atExitRelease() {
+  g_refusePresses.store(true);
+  waitForPressesInFlight();
+  KeyGuard::emergencyReleaseNow();
+}
 
 }  // namespace
 
@@ -153,6 +178,14 @@ std::string KeyGuard::stopReason() {
   const int sig = g_stopSignal.load();
   return sig ? std::string(signalName(sig)) + " received" : std::string();
 }
+
+bool KeyGuard::beginPress() {
+  g_pressesInFlight.fetch_add(1);
+  if (!g_refusePresses.load()) return true;
+  g_pressesInFlight.fetch_sub(1);
+  return false;
+}
+void KeyGuard::endPress() { g_pressesInFlight.fetch_sub(1); }
 
 void KeyGuard::noteDown(int keycode) { g_down[keycode / 64].fetch_or(uint64_t{1} << (keycode % 64)); }
 void KeyGuard::noteUp(int keycode) { g_down[keycode / 64].fetch_and(~(uint64_t{1} << (keycode % 64))); }

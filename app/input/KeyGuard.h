@@ -20,6 +20,11 @@ class KeyGuard {
   static bool stopRequested();
   static std::string stopReason();  // "SIGTERM received" or ""
 
+  // Sinks: bracket every key-down send with beginPress()/endPress(). beginPress() returns false once a
+  // signal or exit() began (then nothing may be pressed); the guard waits for presses in flight to
+  // finish before releasing, so no press can reach the server after the release.
+  static bool beginPress();
+  static void endPress();
   // Sinks: keycode bookkeeping (lock-free; safe from any thread).
   static void noteDown(int keycode);
   static void noteUp(int keycode);

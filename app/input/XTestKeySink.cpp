@@ -79,16 +79,22 @@ struct XTestKeySink::State {
     return false;
   }
 
-  // Sends one key event and waits until the server has processed it. Locked.
-  void send(core::Key key, bool isDown, int64_t now) {
+  // Sends one key event and waits until the server has processed it. Locked. A key-down is refused
+  // (false) once the KeyGuard began releasing for a signal or exit().
+  bool send(core::Key key, bool isDown, int64_t now) {
     const KeyCode kc = keycodes[static_cast<size_t>(key)];
-    if (isDown) KeyGuard::noteDown(kc);  // noted first: a signal in between still releases it
+    if (isDown) {
+      if (!KeyGuard::beginPress()) return false;
+      KeyGuard::noteDown(kc);  // noted first: a signal in between still releases it
+    }
     XTestFakeKeyEvent(d(), kc, isDown ? True : False, CurrentTime);
-    XSync(d(), False);
+    XSync(d(), False);  // the guard releases only after this returns (endPress)
+    if (isDown) KeyGuard::endPress();
     if (!isDown && !conn.broken()) KeyGuard::noteUp(kc);
     down[static_cast<size_t>(key)] = isDown;
     if (!isDown) deadline[static_cast<size_t>(key)] = 0;
     pending.push_back({now, key, isDown});
+    return true;
   }
 
   void releaseAllLocked() {
@@ -119,6 +125,12 @@ struct XTestKeySink::State {
       return makeError(ErrorCode::Runtime, "autopilot stopped: " + reason);
     }
     return {};
+  }
+
+  // A key-down the KeyGuard refused: the process is stopping.
+  core::Status refused() {
+    stop(KeyGuard::stopRequested() ? KeyGuard::stopReason() : std::string("the process is exiting"));
+    return makeError(ErrorCode::Runtime, "autopilot stopped: " + reason);
   }
 
   void flushEvents(std::unique_lock<std::mutex>& lock) {
@@ -245,7 +257,8 @@ XTestKeySink::~XTestKeySink() {
 core::Status XTestKeySink::press(core::Key key) {
   std::unique_lock lock(m_state->mutex);
   auto st = m_state->checkPress(key);
-  if (st && !m_state->down[static_cast<size_t>(key)]) m_state->send(key, true, core::monotonicNs());
+  if (st && !m_state->down[static_cast<size_t>(key)] && !m_state->send(key, true, core::monotonicNs()))
+    st = m_state->refused();
   if (st) m_state->deadline[static_cast<size_t>(key)] = 0;  // a plain press cancels a pending timed release
   m_state->flushEvents(lock);
   return st;
@@ -263,9 +276,12 @@ core::Status XTestKeySink::hold(core::Key key, int64_t durationNs) {
   auto st = m_state->checkPress(key);
   if (st) {
     const int64_t now = core::monotonicNs();
-    if (!m_state->down[static_cast<size_t>(key)]) m_state->send(key, true, now);
-    m_state->deadline[static_cast<size_t>(key)] = now + std::max<int64_t>(durationNs, 1);
-    m_state->wake();
+    if (!m_state->down[static_cast<size_t>(key)] && !m_state->send(key, true, now)) {
+      st = m_state->refused();
+    } else {
+      m_state->deadline[static_cast<size_t>(key)] = now + std::max<int64_t>(durationNs, 1);
+      m_state->wake();
+    }
   }
   m_state->flushEvents(lock);
   return st;

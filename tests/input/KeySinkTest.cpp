@@ -64,6 +64,29 @@ TEST_CASE("keymaps: the game assets parse; bad keymaps are one clear error") {
   CHECK(missing.error().message == "/nonexistent.toml: cannot open keymap file");
 }
 
+TEST_CASE("XTestKeySink refuses bad keymaps, panic keys and targets with one clear error") {
+  XvfbServer server;
+  TestWindow win("Target", 0, 0, 200, 100);
+  auto badKey = input::XTestKeySink::create(input::Keymap{"g", {"NoSuchKeysym", ""}}, {.targetWindow = win.id()});
+  REQUIRE_FALSE(badKey.ok());
+  CHECK(badKey.error().message == "keymap g: keysym 'NoSuchKeysym' for JUMP is not on this keyboard");
+  auto badPanic = input::XTestKeySink::create(testKeymap(), {.targetWindow = win.id(), .panicKey = "Nope"});
+  REQUIRE_FALSE(badPanic.ok());
+  CHECK(badPanic.error().message == "panic key 'Nope' is not a key on this keyboard");
+  auto noTarget = input::XTestKeySink::create(testKeymap(), {.targetWindow = 0x7ffff1});
+  REQUIRE_FALSE(noTarget.ok());
+  CHECK(noTarget.error().message == "no target window 0x7ffff1 on display " + server.name());
+  auto noServer = input::XTestKeySink::create(testKeymap(), {.display = ":987", .targetWindow = win.id()});
+  REQUIRE_FALSE(noServer.ok());
+  CHECK(noServer.error().message == "cannot open X display ':987'");
+  auto unmapped = input::XTestKeySink::create(input::Keymap{"g", {"x", ""}}, {.targetWindow = win.id()});
+  REQUIRE(unmapped.ok());
+  win.focus();
+  auto dash = unmapped.value()->press(core::Key::Dash);
+  REQUIRE_FALSE(dash.ok());
+  CHECK(dash.error().message == "no key is mapped to DASH in this game's keymap");
+}
+
 TEST_CASE("null sink reports presses, releases and holds") {
   input::NullKeySink sink;
   std::vector<core::KeyEvent> events;
@@ -195,13 +218,13 @@ TEST_CASE("destroying the sink releases every key (normal and error exit paths)"
   CHECK_FALSE(win.keyDown(0x7a));
 }
 
-TEST_CASE("a process holding a key releases it on SIGTERM, SIGINT, SIGSEGV, abort() and exit()") {
+TEST_CASE("a process holding a key releases it on SIGTERM, SIGINT (also cooperative), SIGSEGV, abort(), exit()") {
   XvfbServer server;
   TestWindow win("Target", 0, 0, 200, 100);
   win.focus();
   struct Case { const char* mode; int signal; int expectSignal; int expectExit; };
   for (const Case c : {Case{"wait", SIGTERM, SIGTERM, 0}, Case{"wait", SIGINT, SIGINT, 0},
-                       Case{"segv", 0, SIGSEGV, 0}, Case{"abort", 0, SIGABRT, 0}, Case{"exit", 0, 0, 4}}) {
+                       Case{"cooperative", SIGTERM, 0, 0}, Case{"segv", 0, SIGSEGV, 0}, Case{"abort", 0, SIGABRT, 0}, Case{"exit", 0, 0, 4}}) {
     CAPTURE(c.mode);
     CAPTURE(c.signal);
     int out[2];
