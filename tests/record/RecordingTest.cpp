@@ -240,7 +240,7 @@ TEST_CASE("disk full (simulated by a size cap) stops the recording and keeps it 
   fs::remove(path);
 }
 
-TEST_CASE("disk full on a real 1 MiB tmpfs (root only; skipped where mounting is not allowed)") {
+TEST_CASE("disk full on a real 1 MiB tmpfs (needs root to mount: skipped otherwise)") {
   const fs::path dir = fs::temp_directory_path() / ("saccade_full_" + std::to_string(::getpid()));
   fs::create_directories(dir);
   if (::mount("tmpfs", dir.c_str(), "tmpfs", 0, "size=1m") != 0) {
