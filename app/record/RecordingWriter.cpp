@@ -92,6 +92,21 @@ struct RecordingWriter::State {
     return true;
   }
 
+  // Reserves a queue slot and hands out a pooled buffer; false when the frame must be dropped.
+  bool takeSlot(std::vector<uint8_t>& buffer) {
+    std::lock_guard lock(mutex);
+    if (closing || failedFlag || framesQueued >= options.queueFrames) {
+      ++stats.droppedFrames;
+      return false;
+    }
+    ++framesQueued;
+    if (!pool.empty()) {
+      buffer = std::move(pool.back());
+      pool.pop_back();
+    }
+    return true;
+  }
+
   void encode(const FrameItem& f) {
     beginChunk(chunk, ChunkType::Frame);
     putU64(chunk, static_cast<uint64_t>(f.index));
@@ -192,19 +207,21 @@ RecordingWriter::~RecordingWriter() {
 bool RecordingWriter::addFrame(const core::Frame& frame) {
   State& s = *m_state;
   std::vector<uint8_t> buffer;
+  if (!s.takeSlot(buffer)) return false;
+  buffer.assign(frame.rgba.begin(), frame.rgba.end());  // the copy runs outside the lock
   {
     std::lock_guard lock(s.mutex);
-    if (s.closing || s.failedFlag || s.framesQueued >= s.options.queueFrames) {
-      ++s.stats.droppedFrames;
-      return false;
-    }
-    ++s.framesQueued;
-    if (!s.pool.empty()) {
-      buffer = std::move(s.pool.back());
-      s.pool.pop_back();
-    }
+    s.queue.push_back(FrameItem{std::move(buffer), frame.index, frame.tCaptureNs, frame.width, frame.height});
   }
-  buffer.assign(frame.rgba.begin(), frame.rgba.end());  // the copy runs outside the lock
+  s.wake.notify_one();
+  return true;
+}
+
+bool RecordingWriter::addFrame(core::Frame&& frame) {
+  State& s = *m_state;
+  std::vector<uint8_t> buffer;
+  if (!s.takeSlot(buffer)) return false;
+  buffer.swap(frame.rgba);
   {
     std::lock_guard lock(s.mutex);
     s.queue.push_back(FrameItem{std::move(buffer), frame.index, frame.tCaptureNs, frame.width, frame.height});

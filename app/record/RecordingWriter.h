@@ -45,6 +45,10 @@ class RecordingWriter {
   // Frame loop side; thread-safe, never blocks on I/O. addFrame copies the pixels (~0.1 ms for
   // 960x320) and returns false when the frame was dropped (queue full or writer stopped).
   bool addFrame(const core::Frame& frame);
+  // Zero-copy variant: takes frame.rgba and leaves a recycled buffer of the writer's in its place
+  // (contents unspecified, typically the right size), ready for the next capture. On a drop the
+  // frame keeps its pixels.
+  bool addFrame(core::Frame&& frame);
   void addKey(const core::KeyEvent& event);
   void addPercept(int64_t tNs, int64_t frameIndex, std::string text);
 

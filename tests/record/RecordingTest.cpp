@@ -64,7 +64,8 @@ Recorded writeSample(const std::string& path, int nFrames, int w = 96, int h = 4
   Recorded r;
   for (int i = 0; i < nFrames; ++i) {
     r.frames.push_back(makeFrame(w, h, i, rng));
-    REQUIRE(writer.value()->addFrame(r.frames.back()));
+    core::Frame moved = r.frames.back();  // odd frames through the zero-copy variant
+    REQUIRE((i % 2 ? writer.value()->addFrame(std::move(moved)) : writer.value()->addFrame(r.frames.back())));
     if (i % 3 == 0) {
       r.keys.push_back({r.frames.back().tCaptureNs + 5, core::Key::Jump, i % 2 == 0});
       writer.value()->addKey(r.keys.back());
@@ -254,37 +255,45 @@ TEST_CASE("disk full on a real 1 MiB tmpfs (needs root to mount: skipped otherwi
 }
 
 TEST_CASE("writer cost at 960x320: enqueue on the producer, throughput of the writer thread (printed)") {
-  const std::string path = tempPath("speed.srec");
-  core::Rng rng(kSeed + 4);
-  std::vector<core::Frame> frames;
-  for (int i = 0; i < 8; ++i) frames.push_back(makeFrame(960, 320, i, rng));
-  auto writer = record::RecordingWriter::create(path, {"rooftop", kSeed, 960, 320, ""}, {.queueFrames = 8});
-  REQUIRE(writer.ok());
-  constexpr int kFrames = 600;
-  std::vector<double> enqueueMs;
-  const int64_t t0 = core::monotonicNs();
-  for (int i = 0; i < kFrames; ++i) {
-    core::Frame& f = frames[size_t(i) % frames.size()];
-    f.index = i;
-    const int64_t a = core::monotonicNs();
-    const bool accepted = writer.value()->addFrame(f);
-    enqueueMs.push_back(double(core::monotonicNs() - a) * 1e-6);
-    if (!accepted) usleep(1000);
-    // Pace at 84 fps like the live loop would.
-    const int64_t due = t0 + int64_t(i + 1) * 11'904'762;
-    while (core::monotonicNs() < due) usleep(500);
+  for (const bool zeroCopy : {false, true}) {
+    const std::string path = tempPath("speed.srec");
+    core::Rng rng(kSeed + 4);
+    std::vector<core::Frame> frames;
+    for (int i = 0; i < 8; ++i) frames.push_back(makeFrame(960, 320, i, rng));
+    auto writer = record::RecordingWriter::create(path, {"rooftop", kSeed, 960, 320, ""}, {.queueFrames = 8});
+    REQUIRE(writer.ok());
+    constexpr int kFrames = 400;
+    std::vector<double> enqueueMs;
+    const int64_t t0 = core::monotonicNs();
+    for (int i = 0; i < kFrames; ++i) {
+      core::Frame& f = frames[size_t(i) % frames.size()];
+      if (f.rgba.size() != 960u * 320u * 4u) f = makeFrame(960, 320, i, rng);  // a fresh pool buffer was empty
+      f.index = i;
+      const int64_t a = core::monotonicNs();
+      const bool accepted = zeroCopy ? writer.value()->addFrame(std::move(f)) : writer.value()->addFrame(f);
+      enqueueMs.push_back(double(core::monotonicNs() - a) * 1e-6);
+      if (!accepted) usleep(1000);
+      const int64_t due = t0 + int64_t(i + 1) * 11'904'762;  // paced at 84 fps like the live loop
+      while (core::monotonicNs() < due) usleep(500);
+    }
+    REQUIRE(writer.value()->close().ok());
+    const auto s = writer.value()->stats();
+    std::sort(enqueueMs.begin(), enqueueMs.end());
+    const double fps = double(s.frames) / (double(s.encodeNs + s.writeNs) * 1e-9);
+    std::printf("recorder 960x320 at 84 fps (%s): %lld frames, %lld dropped, enqueue median %.3f ms p99 %.3f ms; "
+                "writer thread %.2f ms/frame (%.0f fps capacity), %.1f KiB/frame (raw 1200 KiB)\n",
+                zeroCopy ? "addFrame(Frame&&)" : "addFrame(const Frame&)", static_cast<long long>(s.frames),
+                static_cast<long long>(s.droppedFrames), enqueueMs[enqueueMs.size() / 2],
+                enqueueMs[enqueueMs.size() * 99 / 100], double(s.encodeNs + s.writeNs) * 1e-6 / double(s.frames), fps,
+                double(s.bytes) / double(s.frames) / 1024.0);
+    CHECK(s.frames + s.droppedFrames == kFrames);
+    auto reader = record::RecordingReader::open(path);
+    REQUIRE(reader.ok());
+    CHECK(reader.value()->damage() == "");
+    core::Frame back;
+    for (size_t i = 0; i < reader.value()->frames().size(); ++i) REQUIRE(reader.value()->readFrame(i, back).ok());
+    fs::remove(path);
   }
-  REQUIRE(writer.value()->close().ok());
-  const auto s = writer.value()->stats();
-  std::sort(enqueueMs.begin(), enqueueMs.end());
-  const double fps = double(s.frames) / (double(s.encodeNs + s.writeNs) * 1e-9);
-  std::printf("recorder 960x320 at 84 fps: %lld frames, %lld dropped, enqueue median %.3f ms p99 %.3f ms; "
-              "writer thread %.2f ms/frame (%.0f fps capacity), %.1f KiB/frame (raw 1200 KiB)\n",
-              static_cast<long long>(s.frames), static_cast<long long>(s.droppedFrames), enqueueMs[enqueueMs.size() / 2],
-              enqueueMs[enqueueMs.size() * 99 / 100], double(s.encodeNs + s.writeNs) * 1e-6 / double(s.frames), fps,
-              double(s.bytes) / double(s.frames) / 1024.0);
-  CHECK(s.frames + s.droppedFrames == kFrames);
-  fs::remove(path);
 }
 
 TEST_CASE("after kill -9 of a recording process the reader recovers every frame that reached the writer") {
