@@ -84,7 +84,7 @@ void addRecordCommand(CLI::App& root, CommandList& out) {
         }
         captureMs.push_back(double(core::monotonicNs() - c0) * 1e-6);
       }
-      rec.addFrame(frame);
+      rec.addFrame(std::move(frame));  // zero-copy: frame gets a recycled buffer for the next capture
       if (rec.failed()) break;
     }
     const auto closed = rec.close();
