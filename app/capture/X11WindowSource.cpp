@@ -54,11 +54,8 @@ core::Result<unsigned long> CaptureTarget::parseWindowId(const std::string& text
 namespace {
 
 std::string windowTitle(Display* d, Window w) {
-  static thread_local Atom netWmName = 0, utf8 = 0;
-  if (!netWmName) {
-    netWmName = XInternAtom(d, "_NET_WM_NAME", False);
-    utf8 = XInternAtom(d, "UTF8_STRING", False);
-  }
+  // Xlib caches interned atoms per Display: no round trip after the first window.
+  const Atom netWmName = XInternAtom(d, "_NET_WM_NAME", False), utf8 = XInternAtom(d, "UTF8_STRING", False);
   std::string title;
   Atom type = 0;
   int format = 0;
