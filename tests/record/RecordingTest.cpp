@@ -313,23 +313,25 @@ TEST_CASE("after kill -9 of a recording process the reader recovers every frame 
     close(out[1]);
     FILE* in = fdopen(out[0], "r");
     const int64_t killAfter = rng.uniformInt(20, 60);  // frames
-    long long last = -1, index = 0;
-    while (last < killAfter && std::fscanf(in, "%lld", &index) == 1) last = index;
+    std::vector<int64_t> accepted;                     // indices the writer took (a full queue drops)
+    long long index = 0;
+    while ((accepted.empty() || accepted.back() < killAfter) && std::fscanf(in, "%lld", &index) == 1)
+      accepted.push_back(index);
     kill(pid, SIGKILL);
-    while (std::fscanf(in, "%lld", &index) == 1) last = index;  // anything accepted before the kill landed
+    while (std::fscanf(in, "%lld", &index) == 1) accepted.push_back(index);  // accepted before the kill landed
     std::fclose(in);
     waitpid(pid, nullptr, 0);
     auto reader = record::RecordingReader::open(path);
     REQUIRE(reader.ok());
     const auto& frames = reader.value()->frames();
     REQUIRE(!frames.empty());
-    for (size_t i = 0; i < frames.size(); ++i) CHECK(frames[i].index == int64_t(i));
+    REQUIRE(frames.size() <= accepted.size());
+    for (size_t i = 0; i < frames.size(); ++i) CHECK(frames[i].index == accepted[i]);  // an exact prefix
     core::Frame f;
     for (size_t i = 0; i < frames.size(); ++i) REQUIRE(reader.value()->readFrame(i, f).ok());
     CHECK_FALSE(reader.value()->damage().empty());  // no END chunk: the message says so
-    lost.push_back(last + 1 - int64_t(frames.size()));
-    CHECK(lost.back() >= 0);
-    CHECK(lost.back() <= 8);  // bounded by the queue (WriterOptions::queueFrames); usually 0 or 1
+    lost.push_back(int64_t(accepted.size()) - int64_t(frames.size()));
+    CHECK(lost.back() <= 8);  // bounded by the queue (WriterOptions::queueFrames); 1 when the writer keeps up
     fs::remove(path);
   }
   std::printf("kill -9 while recording 960x320 at 84 fps: frames accepted but not on disk per trial:");
