@@ -74,3 +74,5 @@ if(NOT FFMPEG)
 endif()
 add_test(NAME cli/record_disk_full COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/disk_full.sh ${EXPECT} ${WITH_WINDOW} ${TEST_WINDOW} ${SACCADE})
 set_tests_properties(cli/record_disk_full PROPERTIES LABELS cli SKIP_RETURN_CODE 77)
+saccade_cli_test(record_sigint 0 "closed intact: exported [1-9][0-9]* frames" ${WORK}/sigint.srec
+  ${XVFB} ${WITH_WINDOW} ${TEST_WINDOW} 10 ${CMAKE_CURRENT_SOURCE_DIR}/sigint_record.sh ${SACCADE} ${WORK}/sigint.srec)
