@@ -38,10 +38,10 @@ set_tests_properties(cli/foveate cli/foveate_cpu cli/foveate_bad_gaze cli/foveat
   cli/foveate_bad_preset cli/foveate_unwritable_output PROPERTIES FIXTURES_REQUIRED demo_png)
 set_tests_properties(cli/demo PROPERTIES FIXTURES_SETUP demo_png)
 
-# --- record / export / capture-bench (X11 under xvfb-run; helper window from tests/capture) -----------
+# --- record / export / capture-bench (X11 under a private Xvfb, xvfb.sh; helper window from tests/capture)
 set(WITH_WINDOW ${CMAKE_CURRENT_SOURCE_DIR}/with_window.sh)
 set(TEST_WINDOW $<TARGET_FILE:saccade_test_window>)
-set(XVFB xvfb-run -a -s "-screen 0 1280x800x24")
+set(XVFB ${CMAKE_CURRENT_SOURCE_DIR}/xvfb.sh)
 saccade_cli_test(record_help 0 "--window-id" - ${SACCADE} record --help)
 saccade_cli_test(record_no_target 2 "say what to capture" - ${SACCADE} record -o ${WORK}/x.srec)
 saccade_cli_test(record_bad_rect 2 "--rect: expected X,Y,W,H" - ${SACCADE} record --rect 1,2,3 -o ${WORK}/x.srec)

@@ -12,5 +12,5 @@ if ! mount -t tmpfs -o size=1m tmpfs "$dir" 2>/dev/null; then
 fi
 trap 'umount "$dir"; rmdir "$dir"' EXIT
 "$expect" 1 "rec.srec: disk full after [0-9]+ frames" - \
-  xvfb-run -a "$with_window" "$window_program" 30 "$saccade" record --window "Saccade CLI Game" --seconds 20 -o "$dir/rec.srec" || exit 1
+  "$(dirname "$0")/xvfb.sh" "$with_window" "$window_program" 30 "$saccade" record --window "Saccade CLI Game" --seconds 20 -o "$dir/rec.srec" || exit 1
 "$expect" 0 "no END chunk.*read [0-9]+ intact frames" - "$saccade" export "$dir/rec.srec" --png "$(dirname "$dir")/disk_full_png"

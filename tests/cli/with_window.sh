@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# with_window.sh WINDOW-PROGRAM SECONDS CMD...: run under xvfb-run; opens the test window
+# with_window.sh WINDOW-PROGRAM SECONDS CMD...: run under xvfb.sh; opens the test window
 # "Saccade CLI Game" (320x120) for SECONDS, waits until it is mapped, then runs CMD and returns its code.
 set -u
 window_program="$1"; secs="$2"; shift 2
