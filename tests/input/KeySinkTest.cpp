@@ -4,9 +4,13 @@
 // (checked with XQueryKeymap). Also keymap parsing and the null sink.
 #include <doctest/doctest.h>
 
+#include <sys/socket.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 
 #include <algorithm>
+#include <filesystem>
+#include <set>
 #include <chrono>
 #include <cstdio>
 #include <mutex>
@@ -260,6 +264,40 @@ TEST_CASE("a process holding a key releases it on SIGTERM, SIGINT (also cooperat
   }
 }
 
+namespace {
+// The socket file descriptors of this process (to find the X connection a sink just opened).
+std::set<int> socketFds() {
+  std::set<int> fds;
+  for (const auto& entry : std::filesystem::directory_iterator("/proc/self/fd")) {
+    struct stat st {};
+    const int fd = std::stoi(entry.path().filename().string());
+    if (fstat(fd, &st) == 0 && S_ISSOCK(st.st_mode)) fds.insert(fd);
+  }
+  return fds;
+}
+}  // namespace
+
+TEST_CASE("a sink whose X connection is cut (server alive) stops, and the guard releases its keys") {
+  XvfbServer server;
+  TestWindow win("Target", 0, 0, 200, 100);
+  win.focus();
+  makeSink(win).reset();  // the first sink opens the KeyGuard's emergency connection
+  const auto before = socketFds();
+  auto sink = makeSink(win);
+  std::vector<int> opened;
+  for (int fd : socketFds())
+    if (!before.count(fd)) opened.push_back(fd);
+  REQUIRE(opened.size() == 1);  // the sink's own connection
+  REQUIRE(sink->press(core::Key::Jump).ok());
+  REQUIRE(win.keyDown(kXKeysym));
+  shutdown(opened[0], SHUT_RDWR);  // as if the connection died; the server and the key stay
+  REQUIRE(eventually([&] { return sink->autopilotStopped(); }));
+  CHECK(sink->stopReason().find("lost the connection") != std::string::npos);
+  CHECK(eventually([&] { return !win.keyDown(kXKeysym); }));
+}
+
+// Last in the file: after a server death, a new XTest connection in the same process crashed in
+// libXext (XextFindDisplay; see docs/live.md, known limits). CTest runs each case in its own process.
 TEST_CASE("a lost X server stops the autopilot instead of exiting") {
   XvfbServer server;
   auto win = std::make_unique<TestWindow>("Target", 0, 0, 200, 100);

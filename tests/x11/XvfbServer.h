@@ -30,6 +30,7 @@ class XvfbServer {
       close(fds[0]);
       const std::string fd = std::to_string(fds[1]);
       const int devnull = open("/dev/null", O_WRONLY);
+      dup2(devnull, 1);
       dup2(devnull, 2);
       execlp("Xvfb", "Xvfb", "-displayfd", fd.c_str(), "-screen", "0", "1280x800x24", "-nolisten", "tcp",
              "-noreset", static_cast<char*>(nullptr));
