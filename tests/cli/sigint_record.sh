@@ -4,9 +4,11 @@
 # any damage message. Prints "closed intact: N frames" on success.
 set -u
 saccade="$1"; out="$2"
-"$saccade" record --window "Saccade CLI Game" --seconds 30 -o "$out" &
+"$saccade" record --window "Saccade CLI Game" --seconds 30 -o "$out" >"$out.log" &
 pid=$!
-sleep 1
+# SIGINT only once the recorder has said it is recording (its handler is installed by then).
+for _ in $(seq 400); do grep -q "^recording" "$out.log" 2>/dev/null && break; sleep 0.05; done
+sleep 0.5
 kill -INT "$pid"
 wait "$pid"
 rc=$?
