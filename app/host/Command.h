@@ -37,5 +37,8 @@ void addCollectPatchesCommand(CLI::App& root, CommandList& out);
 void addLearnAimCommand(CLI::App& root, CommandList& out);
 void addAimBenchCommand(CLI::App& root, CommandList& out);
 void addAimCommand(CLI::App& root, CommandList& out);
+void addRecordCommand(CLI::App& root, CommandList& out);
+void addExportCommand(CLI::App& root, CommandList& out);
+void addCaptureBenchCommand(CLI::App& root, CommandList& out);
 
 }  // namespace saccade::host

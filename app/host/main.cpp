@@ -49,6 +49,9 @@ int main(int argc, char** argv) {
   addLearnAimCommand(app, commands);
   addAimBenchCommand(app, commands);
   addAimCommand(app, commands);
+  addRecordCommand(app, commands);
+  addExportCommand(app, commands);
+  addCaptureBenchCommand(app, commands);
 
   try {
     app.parse(argc, argv);
