@@ -4,8 +4,16 @@ add_library(saccade_agent_host STATIC AgentPlugin.cpp)
 target_include_directories(saccade_agent_host PUBLIC ${PROJECT_SOURCE_DIR}/app ${PROJECT_SOURCE_DIR}/agent/include)
 target_link_libraries(saccade_agent_host PUBLIC saccade_core ${CMAKE_DL_LIBS} PRIVATE saccade_warnings)
 
+# saccade_session: the headless player and the debugger's live frame loop (no UI), shared by the
+# program, the UI library and the tests.
+add_library(saccade_session STATIC HeadlessAgent.cpp Session.cpp)
+target_link_libraries(saccade_session PUBLIC saccade_core saccade_gpu saccade_vision saccade_games_eval
+  saccade_agent_host nlohmann_json::nlohmann_json PRIVATE saccade_warnings)
+
+add_subdirectory(${PROJECT_SOURCE_DIR}/ui ${PROJECT_BINARY_DIR}/ui)
+
 add_executable(saccade main.cpp GpuInfoCommand.cpp FoveateCommand.cpp DemoCommand.cpp EvalCommand.cpp
-  CnnBenchCommand.cpp TrainCnnCommand.cpp BenchCommand.cpp FitJumpsCommand.cpp HeadlessAgent.cpp
-  CollectPatchesCommand.cpp)
+  CnnBenchCommand.cpp TrainCnnCommand.cpp BenchCommand.cpp FitJumpsCommand.cpp
+  CollectPatchesCommand.cpp DebuggerCommand.cpp DumpFramesCommand.cpp)
 target_link_libraries(saccade PRIVATE saccade_core saccade_gpu saccade_vision saccade_games_eval saccade_agent_host
-  saccade_agent_sdk CLI11::CLI11 nlohmann_json::nlohmann_json saccade_warnings)
+  saccade_agent_sdk saccade_session saccade_ui CLI11::CLI11 nlohmann_json::nlohmann_json saccade_warnings)
