@@ -32,5 +32,8 @@ void addCnnBenchCommand(CLI::App& root, CommandList& out);
 void addTrainCnnCommand(CLI::App& root, CommandList& out);
 void addFitJumpsCommand(CLI::App& root, CommandList& out);
 void addCollectPatchesCommand(CLI::App& root, CommandList& out);
+void addDumpFramesCommand(CLI::App& root, CommandList& out);
+// The top-level options of the debugger (the main job); returns its runner (DebuggerCommand.cpp).
+std::function<int()> addDebuggerOptions(CLI::App& root);
 
 }  // namespace saccade::host

@@ -44,6 +44,8 @@ int main(int argc, char** argv) {
   addTrainCnnCommand(app, commands);
   addFitJumpsCommand(app, commands);
   addCollectPatchesCommand(app, commands);
+  addDumpFramesCommand(app, commands);
+  auto debugger = addDebuggerOptions(app);
 
   try {
     app.parse(argc, argv);
@@ -54,8 +56,6 @@ int main(int argc, char** argv) {
   }
   for (const auto& c : commands)
     if (c.app->parsed()) return c.run();
-  // No subcommand: the main job (until the debugger exists, the demo).
-  for (const auto& c : commands)
-    if (c.app->get_name() == "demo") return c.run();
-  return 0;
+  // No subcommand: the main job, the debugger (headless autoplay without a display).
+  return debugger();
 }

@@ -1,0 +1,27 @@
+// DebuggerApp: the `saccade` desktop tool (issue 6). Opens a GLFW window with an OpenGL 3 context,
+// runs Dear ImGui, steps the Session once per UI frame on this thread and draws the panels.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "host/Session.h"
+
+namespace saccade::ui {
+
+struct DebuggerOptions {
+  host::SessionOptions session;
+  std::string preset;
+  std::vector<std::string> sets;
+  std::string screenshot;   // non-empty: after `frames` UI frames save the window as PNG and exit
+  int frames = 120;
+  std::string recording;    // open this PNG-frame directory at start
+  int width = 1600, height = 900;
+  bool allOverlays = false; // every layer on (the frame-time benchmark)
+};
+
+// Returns the process exit code. With `screenshot` it also writes <screenshot minus .png>.json:
+// {"frames", "ui_ms_mean", "ui_ms_p50", "ui_ms_max", "truth_valid", "runner_window_box":[x,y,w,h]}.
+int runDebugger(const DebuggerOptions& options);
+
+}  // namespace saccade::ui
