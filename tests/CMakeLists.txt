@@ -32,3 +32,7 @@ endif()
 if(NOT SACCADE_GAMES_ONLY)
   add_subdirectory(agent)
 endif()
+
+if(NOT SACCADE_GAMES_ONLY)
+  add_subdirectory(ui)
+endif()
