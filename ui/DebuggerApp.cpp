@@ -124,13 +124,14 @@ void handleKeys(UiContext& c) {
   ImGuiIO& io = ImGui::GetIO();
   if (io.WantTextInput) return;
   host::Session& s = *c.session;
-  if (ImGui::IsKeyPressed(ImGuiKey_A, false)) s.post(host::cmd::SetAutopilot{!s.autopilot()});
-  if (ImGui::IsKeyPressed(ImGuiKey_Space, false)) s.post(host::cmd::SetPaused{!s.paused()});
-  if (ImGui::IsKeyPressed(ImGuiKey_Period) || ImGui::IsKeyPressed(ImGuiKey_RightArrow)) s.post(host::cmd::StepOnce{});
-  if (ImGui::IsKeyPressed(ImGuiKey_LeftArrow)) s.post(host::cmd::StepBack{});
-  if (ImGui::IsKeyPressed(ImGuiKey_R, false)) s.post(host::cmd::Rerun{});
-  if (ImGui::IsKeyPressed(ImGuiKey_UpArrow, false)) s.post(host::cmd::HoldKey{true});
-  if (ImGui::IsKeyReleased(ImGuiKey_UpArrow)) s.post(host::cmd::HoldKey{false});
+  // ImGui 1.86 indexes keys by the backend's codes (GLFW_KEY_*).
+  if (ImGui::IsKeyPressed(GLFW_KEY_A, false)) s.post(host::cmd::SetAutopilot{!s.autopilot()});
+  if (ImGui::IsKeyPressed(GLFW_KEY_SPACE, false)) s.post(host::cmd::SetPaused{!s.paused()});
+  if (ImGui::IsKeyPressed(GLFW_KEY_PERIOD) || ImGui::IsKeyPressed(GLFW_KEY_RIGHT)) s.post(host::cmd::StepOnce{});
+  if (ImGui::IsKeyPressed(GLFW_KEY_LEFT)) s.post(host::cmd::StepBack{});
+  if (ImGui::IsKeyPressed(GLFW_KEY_R, false)) s.post(host::cmd::Rerun{});
+  if (ImGui::IsKeyPressed(GLFW_KEY_UP, false)) s.post(host::cmd::HoldKey{true});
+  if (ImGui::IsKeyReleased(GLFW_KEY_UP)) s.post(host::cmd::HoldKey{false});
 }
 
 // [SECTION] Screenshot
@@ -195,12 +196,11 @@ int runDebugger(const DebuggerOptions& o) {
   c.session = &s;
   c.state = &state;
   const int64_t t0 = core::monotonicNs();
-  std::vector<double> frameMs;
+  std::vector<double> frameMs, drawMs;  // whole UI frame; the same without Session::update (ImGui + GL)
   std::deque<double> procTimes;
   int frame = 0;
   int rc = 0;
   nlohmann::json shotInfo;
-  int64_t lastFrameStart = core::monotonicNs();
 
   while (!glfwWindowShouldClose(window)) {
     const int64_t start = core::monotonicNs();
@@ -242,6 +242,7 @@ int runDebugger(const DebuggerOptions& o) {
       glFinish();
       const double uiMs = static_cast<double>(core::monotonicNs() - start) * 1e-6;
       frameMs.push_back(uiMs);
+      drawMs.push_back(uiMs - c.updateMs);
       if (auto st = saveScreenshot(window, o.screenshot); !st) {
         core::logError(st.error().message);
         rc = 1;
@@ -262,11 +263,9 @@ int runDebugger(const DebuggerOptions& o) {
     glfwSwapBuffers(window);
     const int64_t end = core::monotonicNs();
     const double ms = static_cast<double>(end - start) * 1e-6;
-    if (!shoot) frameMs.push_back(ms);
+    if (!shoot) { frameMs.push_back(ms); drawMs.push_back(ms - c.updateMs); }
     c.uiMs = ms;
     c.uiMsAvg = c.uiMsAvg == 0 ? ms : c.uiMsAvg * 0.95 + ms * 0.05;
-    (void)lastFrameStart;
-    lastFrameStart = end;
     if (shoot) break;
   }
 
@@ -275,12 +274,18 @@ int runDebugger(const DebuggerOptions& o) {
     std::sort(sorted.begin(), sorted.end());
     const double mean = std::accumulate(sorted.begin(), sorted.end(), 0.0) / static_cast<double>(sorted.size());
     const double p50 = sorted[sorted.size() / 2], mx = sorted.back();
-    std::printf("ui frame time: mean %.2f ms, p50 %.2f ms, max %.2f ms over %zu frames (session update included; %s backend)\n",
-                mean, p50, mx, sorted.size(), s.backendName());
+    std::vector<double> draw = drawMs;
+    std::sort(draw.begin(), draw.end());
+    const double drawMean = std::accumulate(draw.begin(), draw.end(), 0.0) / static_cast<double>(draw.size());
+    std::printf("ui frame time: mean %.2f ms, p50 %.2f ms, max %.2f ms over %zu frames (pipeline included, %s backend); "
+                "draw only (ImGui + overlays + GL + swap): mean %.2f ms, p50 %.2f ms\n",
+                mean, p50, mx, sorted.size(), s.backendName(), drawMean, draw[draw.size() / 2]);
     if (!o.screenshot.empty()) {
       shotInfo["ui_ms_mean"] = mean;
       shotInfo["ui_ms_p50"] = p50;
       shotInfo["ui_ms_max"] = mx;
+      shotInfo["draw_ms_mean"] = drawMean;
+      shotInfo["draw_ms_p50"] = draw[draw.size() / 2];
       std::string jp = o.screenshot;
       if (jp.size() > 4 && jp.substr(jp.size() - 4) == ".png") jp.resize(jp.size() - 4);
       std::ofstream(jp + ".json") << shotInfo.dump(1) << "\n";

@@ -1,6 +1,7 @@
 // ParamPanel: every registered parameter (vision, agent, physics) as a widget with its range, unit,
 // help tooltip, reset-to-default and a marker when changed, grouped by TOML table; preset save/load.
 // Edits are posted to the Session and applied between frames.
+#include <algorithm>
 #include <cstring>
 #include <string>
 

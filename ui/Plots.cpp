@@ -1,6 +1,7 @@
 // Plots over the last N seconds: speed estimate vs true speed, per-stage ms and fps,
 // capture-to-key latency, the press-duration histogram (thesis Fig. 24) and distance per game.
 #include <algorithm>
+#include <cfloat>
 #include <cmath>
 
 #include "ui/Panels.h"

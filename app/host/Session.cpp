@@ -139,6 +139,7 @@ core::Result<std::unique_ptr<Session>> Session::create(SessionOptions options, c
   s->m_frame.width = games::kFrameWidth;
   s->m_frame.height = games::kFrameHeight;
   s->m_frame.rgba.resize(games::kFrameBytes);
+  s->m_game->render(s->m_frame.rgba);  // a valid first frame even when started paused
   s->m_lastRealNs = core::monotonicNs();
   return s;
 }
