@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include <imgui.h>
+
 #include "host/Session.h"
 #include "ui/UiState.h"
 

@@ -154,7 +154,7 @@ void Session::releaseKeys() {
   m_manualKey = false;
 }
 
-void Session::apply(const Command& c) {
+void Session::apply(const SessionCommand& c) {
   std::visit([this](const auto& v) {
     using T = std::decay_t<decltype(v)>;
     auto report = [this](const core::Status& st) { m_lastError = st ? "" : st.error().message; };
@@ -251,7 +251,7 @@ void Session::advanceGameTo(int64_t gameNs) {
 
 bool Session::update() {
   while (!m_queue.empty()) {
-    Command c = std::move(m_queue.front());
+    SessionCommand c = std::move(m_queue.front());
     m_queue.pop_front();
     apply(c);
   }

@@ -103,7 +103,7 @@ struct UseGame { uint64_t seed; };
 struct RestartGame {};
 struct HoldKey { bool down; };            // manual jump key (autopilot off)
 }  // namespace cmd
-using Command = std::variant<cmd::SetParam, cmd::SetParamText, cmd::ResetParam, cmd::ResetAll, cmd::LoadPreset,
+using SessionCommand = std::variant<cmd::SetParam, cmd::SetParamText, cmd::ResetParam, cmd::ResetAll, cmd::LoadPreset,
                              cmd::SavePreset, cmd::SetAutopilot, cmd::SetPaused, cmd::StepOnce, cmd::StepBack,
                              cmd::Seek, cmd::Rerun, cmd::SetSpeed, cmd::OpenRecording, cmd::UseGame,
                              cmd::RestartGame, cmd::HoldKey>;
@@ -128,7 +128,7 @@ class Session {
                                                        const std::vector<std::string>& sets = {});
   ~Session();
 
-  void post(Command c) { m_queue.push_back(std::move(c)); }
+  void post(SessionCommand c) { m_queue.push_back(std::move(c)); }
   // Applies queued commands, advances the source on the clock and processes at most one frame.
   // Returns true when a new snapshot was published.
   bool update();
@@ -154,7 +154,7 @@ class Session {
 
  private:
   Session(SessionOptions options, core::ParamRegistry& params);
-  void apply(const Command& c);
+  void apply(const SessionCommand& c);
   core::Status processFrame(bool tickAgent);
   void advanceGameTo(int64_t gameNs);
   void endGame(const std::string& cause);
@@ -173,7 +173,7 @@ class Session {
 
   core::Frame m_frame;                 // latest source frame
   core::Point2f m_gaze{120, 150};
-  std::deque<Command> m_queue;
+  std::deque<SessionCommand> m_queue;
   std::shared_ptr<const Snapshot> m_snapshot;
   int64_t m_serial = 0;
   std::string m_lastError, m_lastInfo, m_empty;
