@@ -157,7 +157,7 @@ void drawOverlays(UiContext& c, const Mapper& m) {
   if (st.layerSamples)
     for (const auto& p : s.bb.samples) {
       const ImVec2 q = m.work(p.x, p.y);
-      dl->AddCircleFilled(q, std::max(2.0f, 1.6f * ws), classColor(static_cast<int>(p.cls)), 8);
+      dl->AddCircleFilled(q, std::max(1.8f, 1.2f * ws), classColor(static_cast<int>(p.cls)), 6);
     }
   // The agent's overlays, by layer id (RooftopAgent: 1 lines, 2 objects, 3 plan, 4 gaze).
   const auto& ov = s.overlays;

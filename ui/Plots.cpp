@@ -26,7 +26,7 @@ void drawPlots(UiContext& c, bool* p_open) {
   std::vector<const HistorySample*> h;
   for (const auto& s : c.history)
     if (s.tS >= c.nowS - st.plotSeconds) h.push_back(&s);
-  const ImVec2 size(0, 78);
+  const ImVec2 size(0, 66);
   {
     PlotSeries est{"estimate", {}, kPalette[0]}, tru{"truth", {}, kPalette[1]};
     for (const auto* s : h) { est.values.push_back(s->speedEst); tru.values.push_back(s->speedTrue); }
@@ -41,7 +41,7 @@ void drawPlots(UiContext& c, bool* p_open) {
       stages.push_back(std::move(ps));
     }
     ImGui::TextUnformatted(std::string_view(c.session->backendName()) == "cpu" ? "stage wall ms (cpu backend)" : "stage GPU ms");
-    plotLines("stages", stages, 0, 0, ImVec2(0, 96), "", false);
+    plotLines("stages", stages, 0, 0, ImVec2(0, 80), "", false);
   }
   {
     PlotSeries fps{"fps", {}, kPalette[2]}, lat{"capture->key ms", {}, kPalette[3]};
@@ -55,7 +55,7 @@ void drawPlots(UiContext& c, bool* p_open) {
   const float w = (ImGui::GetContentRegionAvail().x - ImGui::GetStyle().ItemSpacing.x) * 0.5f;
   ImGui::BeginGroup();
   ImGui::Text("press duration, %zu presses (0-400 ms)", press.size());
-  ImGui::PlotHistogram("##press", bins.data(), 20, 0, nullptr, 0.0f, FLT_MAX, ImVec2(w, 70));
+  ImGui::PlotHistogram("##press", bins.data(), 20, 0, nullptr, 0.0f, FLT_MAX, ImVec2(w, 54));
   ImGui::EndGroup();
   ImGui::SameLine();
   ImGui::BeginGroup();
@@ -63,7 +63,7 @@ void drawPlots(UiContext& c, bool* p_open) {
   for (const auto& g : c.session->games()) dist.push_back(static_cast<float>(g.distanceM));
   ImGui::Text("distance per game (m), %zu games", dist.size());
   if (dist.empty()) dist.push_back(0);
-  ImGui::PlotHistogram("##dist", dist.data(), static_cast<int>(dist.size()), 0, nullptr, 0.0f, FLT_MAX, ImVec2(w, 70));
+  ImGui::PlotHistogram("##dist", dist.data(), static_cast<int>(dist.size()), 0, nullptr, 0.0f, FLT_MAX, ImVec2(w, 54));
   ImGui::EndGroup();
   ImGui::End();
 }

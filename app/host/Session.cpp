@@ -288,10 +288,12 @@ bool Session::update() {
       m_frame.tCaptureNs = m_gameNs;
     }
   }
+  // A re-run of the same frame (not a new game frame) repeats its gaze, so only parameters differ.
+  const bool rerun = m_rerunRequest && !m_stepRequest && (m_recording.has_value() || m_paused);
   m_stepRequest = false;
   m_rerunRequest = false;
   if (!process) return false;
-  if (auto st = processFrame(tickAgent); !st) {
+  if (auto st = processFrame(tickAgent, rerun && !m_recording); !st) {
     m_lastError = st.error().message;
     m_autopilot = false;  // the design: a failing agent stops the autopilot
     releaseKeys();
@@ -299,7 +301,7 @@ bool Session::update() {
   return true;
 }
 
-core::Status Session::processFrame(bool tickAgent) {
+core::Status Session::processFrame(bool tickAgent, bool rerun) {
   const int64_t captureReal = core::monotonicNs();
   auto snap = std::make_shared<Snapshot>();
   snap->serial = ++m_serial;
@@ -319,7 +321,8 @@ core::Status Session::processFrame(bool tickAgent) {
     snap->truth = truthOf(*m_game);
   }
   int64_t t0 = core::monotonicNs();
-  auto bb = m_pipeline->run(m_frame, m_gaze, m_params, m_options.taps ? &snap->taps : nullptr);
+  if (!rerun) m_frameGaze = m_gaze;
+  auto bb = m_pipeline->run(m_frame, m_frameGaze, m_params, m_options.taps ? &snap->taps : nullptr);
   snap->pipelineMs = msSince(t0);
   if (!bb) {
     snap->error = bb.error().message;

@@ -155,7 +155,7 @@ class Session {
  private:
   Session(SessionOptions options, core::ParamRegistry& params);
   void apply(const SessionCommand& c);
-  core::Status processFrame(bool tickAgent);
+  core::Status processFrame(bool tickAgent, bool rerun);
   void advanceGameTo(int64_t gameNs);
   void endGame(const std::string& cause);
   void releaseKeys();
@@ -172,7 +172,8 @@ class Session {
   int64_t m_recIndex = 0;
 
   core::Frame m_frame;                 // latest source frame
-  core::Point2f m_gaze{120, 150};
+  core::Point2f m_gaze{120, 150};      // the agent's next gaze (working px)
+  core::Point2f m_frameGaze{120, 150}; // the gaze m_frame was last processed at (re-runs reuse it)
   std::deque<SessionCommand> m_queue;
   std::shared_ptr<const Snapshot> m_snapshot;
   int64_t m_serial = 0;
