@@ -212,7 +212,7 @@ int runDebugger(const DebuggerOptions& o) {
     c.snap = s.snapshot();
     if (fresh && c.snap) {
       procTimes.push_back(c.nowS);
-      while (procTimes.size() > 1 && procTimes.front() < c.nowS - 1.0) procTimes.pop_front();
+      while (procTimes.size() > 2 && procTimes.front() < c.nowS - 2.0) procTimes.pop_front();  // >= 2 frames, ~2 s
       c.procFps = procTimes.size() > 1 ? static_cast<double>(procTimes.size() - 1) / (procTimes.back() - procTimes.front()) : 0.0;
       recordHistory(c);
     }

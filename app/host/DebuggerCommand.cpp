@@ -9,6 +9,7 @@
 #include "host/Command.h"
 #include "host/HeadlessAgent.h"
 #include "host/ParamOptions.h"
+#include "host/Session.h"
 #include "ui/DebuggerApp.h"
 #include "vision/VisionParams.h"
 
@@ -32,8 +33,10 @@ int headlessAutoplay(const DebuggerCliOptions& o) {
   auto plugin = AgentPlugin::load(o.agent, params, o.seed);
   if (!plugin) return reportError(plugin.error());
   if (auto st = o.params.apply(params); !st) return reportError(st.error());
-  auto models = vision::loadPipelineModels();
+  bool synthetic = false;
+  auto models = loadModelsOrSynthetic("", "", o.seed, synthetic);
   if (!models) return reportError(models.error());
+  if (synthetic) std::cout << "(synthetic models: assets/rooftop/aim_basis.bin and cnn.bin are missing)\n";
   auto backend = vision::parseBackend(o.backend);
   if (!backend) return reportError(backend.error());
   std::unique_ptr<gpu::GpuContext> ctx;
@@ -63,16 +66,21 @@ std::function<int()> addDebuggerOptions(CLI::App& root) {
   auto all = std::make_shared<bool>(false);
   root.add_option("--screenshot", o->screenshot, "Run the debugger for --frames frames, save the window as PNG, exit");
   root.add_option("--frames", o->frames, "UI frames before --screenshot is taken")->check(CLI::PositiveNumber);
-  root.add_option("--backend", o->backend, "Vision backend: vulkan (default) or cpu")->check(CLI::IsMember({"vulkan", "cpu"}));
+  auto* backendOpt = root.add_option("--backend", o->backend, "Vision backend: vulkan (default; the headless autoplay: cpu) or cpu")
+                         ->check(CLI::IsMember({"vulkan", "cpu"}));
   root.add_option("--agent", o->agent, "Agent plugin name or path (default rooftop)");
   root.add_option("--seed", o->seed, "Seed of the built-in game and the pipeline");
   root.add_option("--recording", o->recording, "Open a PNG-frame directory (saccade dump-frames) instead of the game");
   root.add_option("--headless-games", o->headlessGames, "Games of the no-DISPLAY autoplay")->check(CLI::PositiveNumber);
   root.add_flag("--all-overlays", *all, "Start with every overlay layer on (benchmarks)");
   o->params.addTo(root);
-  return [o, all]() -> int {
+  return [o, all, backendOpt]() -> int {
     const char* display = std::getenv("DISPLAY");
-    if (o->screenshot.empty() && (display == nullptr || *display == '\0')) return headlessAutoplay(*o);
+    if (o->screenshot.empty() && (display == nullptr || *display == '\0')) {
+      DebuggerCliOptions h = *o;
+      if (backendOpt->count() == 0) h.backend = "cpu";  // faster than lavapipe for whole games
+      return headlessAutoplay(h);
+    }
     ui::DebuggerOptions d;
     auto backend = vision::parseBackend(o->backend);
     if (!backend) return reportError(backend.error());

@@ -95,6 +95,21 @@ core::Status dumpRooftopFrames(const std::string& dir, int frames, uint64_t seed
   return {};
 }
 
+core::Result<vision::PipelineModels> loadModelsOrSynthetic(const std::string& aimPath, const std::string& cnnPath,
+                                                            uint64_t seed, bool& synthetic) {
+  synthetic = false;
+  auto m = vision::loadPipelineModels(aimPath, cnnPath);
+  if (m) return m;
+  if (!aimPath.empty() || !cnnPath.empty()) return m.error();  // asked for by name: not found is an error
+  core::logInfo(m.error().message, "; using synthetic models");
+  vision::PipelineModels models;
+  core::Rng rng(seed);
+  models.aim = vision::randomAimBasis(8, 9, seed);
+  models.cnn = vision::CnnWeights::randomInit(rng);
+  synthetic = true;
+  return models;
+}
+
 // [SECTION] Session
 Session::Session(SessionOptions options, core::ParamRegistry& params)
     : m_options(std::move(options)), m_params(params), m_pressAt(kNever), m_releaseAt(kNever) {}
@@ -112,24 +127,14 @@ core::Result<std::unique_ptr<Session>> Session::create(SessionOptions options, c
   if (!presetPath.empty()) SACCADE_TRY(params.loadTomlFile(presetPath));
   SACCADE_TRY(params.applyOverrides(sets));
 
-  vision::PipelineModels models;
-  if (auto m = vision::loadPipelineModels(options.aimBasis, options.cnnWeights)) {
-    models = std::move(m.value());
-  } else {
-    if (!options.aimBasis.empty() || !options.cnnWeights.empty()) return m.error();  // asked for, not found
-    // Clearly labelled fallback until the shipped assets exist: the UI shows "synthetic models".
-    core::logInfo("session: ", m.error().message, "; using synthetic models");
-    core::Rng rng(options.seed);
-    models.aim = vision::randomAimBasis(8, 9, options.seed);
-    models.cnn = vision::CnnWeights::randomInit(rng);
-    s->m_synthetic = true;
-  }
+  auto models = loadModelsOrSynthetic(options.aimBasis, options.cnnWeights, options.seed, s->m_synthetic);
+  if (!models) return models.error();
   if (options.backend == vision::Backend::Vulkan) {
     auto c = gpu::GpuContext::create(gpu::GpuOptions::fromEnvironment());
     if (!c) return c.error();
     s->m_ctx = std::move(c.value());
   }
-  auto p = vision::VisionPipeline::create(options.backend, s->m_ctx.get(), std::move(models), params, options.seed);
+  auto p = vision::VisionPipeline::create(options.backend, s->m_ctx.get(), std::move(models.value()), params, options.seed);
   if (!p) return p.error();
   s->m_pipeline = std::move(p.value());
   s->m_autopilot = options.autopilot;

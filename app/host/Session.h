@@ -55,6 +55,11 @@ struct PngRecording {
 // per 60 Hz tick) plus meta.json (with the runner's truth box) to dir. `saccade dump-frames`, tests.
 core::Status dumpRooftopFrames(const std::string& dir, int frames, uint64_t seed);
 
+// The shipped models (or the given files); when the shipped files are missing (not yet on main),
+// a clearly labelled fallback: randomAimBasis + CnnWeights::randomInit, with synthetic = true.
+core::Result<vision::PipelineModels> loadModelsOrSynthetic(const std::string& aimPath, const std::string& cnnPath,
+                                                            uint64_t seed, bool& synthetic);
+
 // [SECTION] Snapshot (immutable, one per processed frame)
 struct GroundTruth {
   bool valid = false;
