@@ -190,6 +190,7 @@ int runDebugger(const DebuggerOptions& o) {
 
   UiState state;
   state.seed = static_cast<int>(o.session.seed);
+  state.view = static_cast<FrameViewKind>(std::clamp(o.view, 0, 5));
   if (o.allOverlays) state.layerHoughLines = state.layerSalient = state.layerTruth = true;
   if (!o.recording.empty()) std::snprintf(state.recordingPath, sizeof state.recordingPath, "%s", o.recording.c_str());
   UiContext c;

@@ -17,6 +17,7 @@ struct DebuggerOptions {
   int frames = 120;
   std::string recording;    // open this PNG-frame directory at start
   int width = 1600, height = 900;
+  int view = 0;             // initial Frame view tab: 0 frame, 1 fovea, 2 edges, 3 hough, 4 saliency, 5 patches
   bool allOverlays = false; // every layer on (the frame-time benchmark)
 };
 

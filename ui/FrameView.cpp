@@ -299,9 +299,11 @@ void drawFrameView(UiContext& c, bool* p_open) {
   if (ImGui::BeginTabBar("views")) {
     static const char* tabs[] = {"Frame", "Fovea", "Edges", "Hough", "Saliency", "Patches"};
     for (int i = 0; i < 6; ++i) {
-      ImGuiTabItemFlags f = 0;
-      if (ImGui::BeginTabItem(tabs[i], nullptr, f)) {
-        st.view = static_cast<FrameViewKind>(i);
+      // The tab follows st.view when it was set elsewhere (View menu, --view) this frame.
+      const bool select = static_cast<int>(st.view) == i && c.viewTabShown != i;
+      if (ImGui::BeginTabItem(tabs[i], nullptr, select ? ImGuiTabItemFlags_SetSelected : 0)) {
+        if (!select && c.viewTabShown == static_cast<int>(st.view)) st.view = static_cast<FrameViewKind>(i);
+        c.viewTabShown = static_cast<int>(st.view);
         ImGui::EndTabItem();
       }
     }

@@ -72,9 +72,12 @@ std::function<int()> addDebuggerOptions(CLI::App& root) {
   root.add_option("--seed", o->seed, "Seed of the built-in game and the pipeline");
   root.add_option("--recording", o->recording, "Open a PNG-frame directory (saccade dump-frames) instead of the game");
   root.add_option("--headless-games", o->headlessGames, "Games of the no-DISPLAY autoplay")->check(CLI::PositiveNumber);
+  auto view = std::make_shared<std::string>("frame");
+  root.add_option("--view", *view, "Initial Frame view tab")
+      ->check(CLI::IsMember({"frame", "fovea", "edges", "hough", "saliency", "patches"}));
   root.add_flag("--all-overlays", *all, "Start with every overlay layer on (benchmarks)");
   o->params.addTo(root);
-  return [o, all, backendOpt]() -> int {
+  return [o, all, backendOpt, view]() -> int {
     const char* display = std::getenv("DISPLAY");
     if (o->screenshot.empty() && (display == nullptr || *display == '\0')) {
       DebuggerCliOptions h = *o;
@@ -93,6 +96,9 @@ std::function<int()> addDebuggerOptions(CLI::App& root) {
     d.frames = o->frames;
     d.recording = o->recording;
     d.allOverlays = *all;
+    const char* views[] = {"frame", "fovea", "edges", "hough", "saliency", "patches"};
+    for (int i = 0; i < 6; ++i)
+      if (*view == views[i]) d.view = i;
     return ui::runDebugger(d);
   };
 }
