@@ -295,18 +295,20 @@ void drawFrameView(UiContext& c, bool* p_open) {
     ImGui::Checkbox("inspector", &st.inspector);
     ImGui::EndMenuBar();
   }
-  // View tabs (the same choice as the View menu, one click away).
+  // View tabs (the same choice as the View menu, one click away). A view set elsewhere (menu,
+  // --view) is pushed to the tab bar with SetSelected until the bar shows it.
   if (ImGui::BeginTabBar("views")) {
     static const char* tabs[] = {"Frame", "Fovea", "Edges", "Hough", "Saliency", "Patches"};
-    for (int i = 0; i < 6; ++i) {
-      // The tab follows st.view when it was set elsewhere (View menu, --view) this frame.
-      const bool select = static_cast<int>(st.view) == i && c.viewTabShown != i;
-      if (ImGui::BeginTabItem(tabs[i], nullptr, select ? ImGuiTabItemFlags_SetSelected : 0)) {
-        if (!select && c.viewTabShown == static_cast<int>(st.view)) st.view = static_cast<FrameViewKind>(i);
-        c.viewTabShown = static_cast<int>(st.view);
+    const int want = static_cast<int>(st.view);
+    const bool external = want != c.viewTabShown;
+    int visible = -1;
+    for (int i = 0; i < 6; ++i)
+      if (ImGui::BeginTabItem(tabs[i], nullptr, external && i == want ? ImGuiTabItemFlags_SetSelected : 0)) {
+        visible = i;
         ImGui::EndTabItem();
       }
-    }
+    if (!external && visible >= 0 && visible != want) st.view = static_cast<FrameViewKind>(visible);  // a click
+    c.viewTabShown = visible;
     ImGui::EndTabBar();
   }
   if (!c.snap) { ImGui::TextDisabled("waiting for the first frame..."); ImGui::End(); return; }
