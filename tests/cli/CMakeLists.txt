@@ -82,3 +82,8 @@ endif()
 if(EXISTS ${CNN_SHIPPED})
   saccade_cli_test(cnn_bench_shipped_weights 0 "cpu classifyPoints" - ${SACCADE} cnn-bench --weights ${CNN_SHIPPED} --samples 100 --reps 1 --backend cpu)
 endif()
+
+# dump-frames (the debugger's PNG-frame recordings) and the top-level debugger options.
+saccade_cli_test(dump_frames 0 "wrote 3 frames" ${WORK}/dumped/meta.json ${SACCADE} dump-frames --frames 3 -o ${WORK}/dumped)
+saccade_cli_test(dump_frames_needs_out 2 "--out" - ${SACCADE} dump-frames --frames 3)
+saccade_cli_test(debugger_bad_backend 2 "backend" - ${SACCADE} --backend nope)
