@@ -27,7 +27,7 @@ struct DebuggerCliOptions {
 
 int headlessAutoplay(const DebuggerCliOptions& o) {
   std::cout << "saccade: no DISPLAY: headless autoplay of " << o.headlessGames
-            << " games (open the debugger with a display, or: xvfb-run -a ./run --screenshot shot.png)\n";
+            << " games (open the debugger with a display, or: xvfb-run -a ./run --screenshot shot.png)" << std::endl;
   core::ParamRegistry params;
   if (auto st = vision::declareVisionParams(params); !st) return reportError(st.error());
   auto plugin = AgentPlugin::load(o.agent, params, o.seed);
@@ -36,7 +36,7 @@ int headlessAutoplay(const DebuggerCliOptions& o) {
   bool synthetic = false;
   auto models = loadModelsOrSynthetic("", "", o.seed, synthetic);
   if (!models) return reportError(models.error());
-  if (synthetic) std::cout << "(synthetic models: assets/rooftop/aim_basis.bin and cnn.bin are missing)\n";
+  if (synthetic) std::cout << "(synthetic models: assets/rooftop/aim_basis.bin and cnn.bin are missing)" << std::endl;
   auto backend = vision::parseBackend(o.backend);
   if (!backend) return reportError(backend.error());
   std::unique_ptr<gpu::GpuContext> ctx;
