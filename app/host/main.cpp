@@ -52,6 +52,8 @@ int main(int argc, char** argv) {
   addRecordCommand(app, commands);
   addExportCommand(app, commands);
   addCaptureBenchCommand(app, commands);
+  addDumpFramesCommand(app, commands);
+  auto debugger = addDebuggerOptions(app);
 
   try {
     app.parse(argc, argv);
@@ -62,8 +64,6 @@ int main(int argc, char** argv) {
   }
   for (const auto& c : commands)
     if (c.app->parsed()) return c.run();
-  // No subcommand: the main job (until the debugger exists, the demo).
-  for (const auto& c : commands)
-    if (c.app->get_name() == "demo") return c.run();
-  return 0;
+  // No subcommand: the main job, the debugger (headless autoplay without a display).
+  return debugger();
 }

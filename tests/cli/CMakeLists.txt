@@ -162,3 +162,8 @@ add_test(NAME cli/record_disk_full COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/disk_full
 set_tests_properties(cli/record_disk_full PROPERTIES LABELS cli SKIP_RETURN_CODE 77)
 saccade_cli_test(record_sigint 0 "closed intact: exported [1-9][0-9]* frames" ${WORK}/sigint.srec
   ${XVFB} ${WITH_WINDOW} ${TEST_WINDOW} 10 ${CMAKE_CURRENT_SOURCE_DIR}/sigint_record.sh ${SACCADE} ${WORK}/sigint.srec)
+
+# dump-frames (the debugger's PNG-frame recordings) and the top-level debugger options.
+saccade_cli_test(dump_frames 0 "wrote 3 frames" ${WORK}/dumped/meta.json ${SACCADE} dump-frames --frames 3 -o ${WORK}/dumped)
+saccade_cli_test(dump_frames_needs_out 2 "--out" - ${SACCADE} dump-frames --frames 3)
+saccade_cli_test(debugger_bad_backend 2 "backend" - ${SACCADE} --backend nope)
