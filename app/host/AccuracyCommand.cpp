@@ -89,7 +89,8 @@ void addAccuracyCommand(CLI::App& root, CommandList& out) {
       game.render(frame.rgba);
       frame.index = tick;
       // Gaze as the agent would look: between the runner and the first object ahead of it.
-      const float rx = (truth.runner.x + truth.runner.w * 0.5f) * 2, ry = (truth.runner.y + truth.runner.h * 0.5f) * 2;
+      // The runner's middle: the middle of its drawn sprite (the hitbox is the lower part of it).
+      const float rx = (truth.runnerSprite.x + truth.runnerSprite.w * 0.5f) * 2, ry = (truth.runnerSprite.y + truth.runnerSprite.h * 0.5f) * 2;
       float gx = rx + 150, gy = ry;
       for (const auto& ob : truth.objects)
         if ((ob.box.x * 2 > rx) && ob.box.x * 2 < 960) { gx = (rx + ob.box.x * 2) * 0.5f + 60; gy = ob.box.y * 2; break; }

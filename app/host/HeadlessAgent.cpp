@@ -110,7 +110,9 @@ core::Result<games::GameResult> HeadlessAgent::play(uint64_t seed) {
     // Perception figure (thesis 4.1): a runner centroid within 5 px of the runner's middle.
     if (!world.dead()) {
       const auto truth = game.truth();
-      const float mx = (truth.runner.x + truth.runner.w * 0.5f) * 2.0f, my = (truth.runner.y + truth.runner.h * 0.5f) * 2.0f;
+      // The runner's middle: the middle of its drawn sprite (the hitbox is the lower part of it).
+      const float mx = (truth.runnerSprite.x + truth.runnerSprite.w * 0.5f) * 2.0f,
+                  my = (truth.runnerSprite.y + truth.runnerSprite.h * 0.5f) * 2.0f;
       for (const auto& o : bb->objects) {
         if (o.cls != core::ObjectClass::Runner) continue;
         const core::Point2f f = bb->toFrame({o.x, o.y});
@@ -137,7 +139,7 @@ core::Result<games::GameResult> HeadlessAgent::play(uint64_t seed) {
     if (trace) {
       const auto truth = game.truth();
       nlohmann::json j{{"seed", seed}, {"t_ms", static_cast<double>(t) * 1e-6}, {"tick", ticks},
-                       {"truth_runner_frame_px", {(truth.runner.x + truth.runner.w * 0.5f) * 2, (truth.runner.y + truth.runner.h * 0.5f) * 2}},
+                       {"truth_runner_frame_px", {(truth.runnerSprite.x + 12) * 2, (truth.runnerSprite.y + 12) * 2}},
                        {"truth_speed", truth.speed}, {"dead", world.dead()}, {"gaze", {gaze.x, gaze.y}},
                        {"edges", bb->edgeCount}, {"salient", bb->salient.size()}};
       nlohmann::json objs = nlohmann::json::array(), lines = nlohmann::json::array(), notes = nlohmann::json::object();

@@ -57,6 +57,7 @@ RooftopTruth RooftopGame::truth() const {
   const Runner& r = m_world.runner();
   t.frame = m_world.frame();
   t.runner = toScreen(r.box());
+  t.runnerSprite = TruthBox{t.runner.x - 6, t.runner.y - 10, 24, 24};  // as RooftopRenderer draws it
   t.state = r.state();
   t.cameraX = static_cast<float>(ox);
   t.cameraY = static_cast<float>(oy);

@@ -35,6 +35,7 @@ struct TruthEdge {
 struct RooftopTruth {
   int64_t frame = 0;
   TruthBox runner;            // hitbox
+  TruthBox runnerSprite;      // the drawn 24x24 sprite (hitbox origin - (6, 10)): what the eye sees
   RunnerState state = RunnerState::Running;
   std::vector<TruthObject> objects;
   std::vector<TruthEdge> edges;  // oldest building first
