@@ -1,4 +1,4 @@
 # app/core: parameter registry, result/error type, logging, clock, RNG. Depends on std, toml++.
-add_library(saccade_core STATIC Clock.cpp Log.cpp Params.cpp)
+add_library(saccade_core STATIC Clock.cpp FileIO.cpp Log.cpp Params.cpp)
 target_include_directories(saccade_core PUBLIC ${PROJECT_SOURCE_DIR}/app)
 target_link_libraries(saccade_core PUBLIC Threads::Threads PRIVATE PkgConfig::TOMLPP saccade_warnings)

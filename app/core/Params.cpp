@@ -1,5 +1,6 @@
 // Implementation of the parameter registry (Params.h): validation, --set parsing, TOML in and out.
 #include "core/Params.h"
+#include "core/FileIO.h"
 
 #include <algorithm>
 #include <cassert>
@@ -352,17 +353,7 @@ std::string ParamRegistry::toToml() const {
 }
 
 Status ParamRegistry::saveTomlFile(const std::string& path) const {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) return makeError(ErrorCode::BadInput, path + ": cannot write preset file");
-    out << toToml();
-    out.flush();
-    if (!out) return makeError(ErrorCode::Runtime, path + ": write failed");
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0)
-    return makeError(ErrorCode::Runtime, path + ": cannot replace preset file");
-  return {};
+  return writeFileAtomic(path, toToml(), "preset file");
 }
 
 }  // namespace saccade::core

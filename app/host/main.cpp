@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <fstream>
 
+#include "core/FileIO.h"
 #include "core/Log.h"
 #include "host/Command.h"
 
@@ -14,17 +15,7 @@ int reportError(const core::Error& error) {
 }
 
 core::Status writeJsonFile(const std::string& path, const std::string& jsonText) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) return core::makeError(core::ErrorCode::BadInput, path + ": cannot write JSON file");
-    out << jsonText << "\n";
-    out.flush();
-    if (!out) return core::makeError(core::ErrorCode::Runtime, path + ": write failed");
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0)
-    return core::makeError(core::ErrorCode::Runtime, path + ": cannot write JSON file");
-  return {};
+  return core::writeFileAtomic(path, jsonText + "\n", "JSON file");
 }
 
 }  // namespace saccade::host

@@ -1,5 +1,6 @@
 // Implementation of the AIM basis file format (AimBasis.h).
 #include "vision/AimBasis.h"
+#include "core/FileIO.h"
 
 #include <cmath>
 #include <cstdio>
@@ -127,16 +128,8 @@ core::Result<AimBasis> loadAimBasis(const std::string& path) {
 core::Status saveAimBasis(const std::string& path, const AimBasis& b) {
   SACCADE_TRY(b.validate());
   const auto bytes = serializeAimBasis(b);
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) return bad(path, "cannot write AIM basis file");
-    out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
-    out.flush();
-    if (!out) return bad(path, "write failed");
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) return bad(path, "cannot write AIM basis file");
-  return {};
+  return core::writeFileAtomic(path, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()),
+                               "AIM basis file");
 }
 
 AimBasis randomAimBasis(int features, int patch, uint64_t seed) {

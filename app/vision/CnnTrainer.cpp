@@ -1,6 +1,7 @@
 // Implementation of the CNN trainer and the patch file (CnnTrainer.h). Forward and backward passes
 // follow DeepLearnToolbox cnnff/cnnbp (algorithms.md section 2) in correlation form.
 #include "vision/CnnTrainer.h"
+#include "core/FileIO.h"
 
 #include <algorithm>
 #include <chrono>
@@ -248,16 +249,7 @@ core::Status savePatchSet(const std::string& path, const PatchSet& set) {
     s.append(reinterpret_cast<const char*>(set.patch(i)), kCnnPatchPixels * 4);
   }
   put<uint32_t>(s, fnv1a32(s));
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) return core::makeError(core::ErrorCode::BadInput, path + ": cannot write patch file");
-    out.write(s.data(), static_cast<std::streamsize>(s.size()));
-    if (!out) return core::makeError(core::ErrorCode::Runtime, path + ": write failed");
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0)
-    return core::makeError(core::ErrorCode::BadInput, path + ": cannot write patch file");
-  return {};
+  return core::writeFileAtomic(path, s, "patch file");
 }
 
 core::Result<PatchSet> loadPatchSet(const std::string& path) {

@@ -1,5 +1,6 @@
 // Implementation of the CNN weights file (CnnWeights.h).
 #include "vision/CnnWeights.h"
+#include "core/FileIO.h"
 
 #include <cmath>
 #include <cstring>
@@ -103,17 +104,7 @@ core::Result<CnnWeights> parseCnnWeights(std::string_view s, const std::string& 
 }
 
 core::Status saveCnnWeights(const std::string& path, const CnnWeights& w) {
-  const std::string bytes = serializeCnnWeights(w);
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) return core::makeError(core::ErrorCode::BadInput, path + ": cannot write CNN weights file");
-    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-    if (!out) return core::makeError(core::ErrorCode::Runtime, path + ": write failed");
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0)
-    return core::makeError(core::ErrorCode::BadInput, path + ": cannot write CNN weights file");
-  return {};
+  return core::writeFileAtomic(path, serializeCnnWeights(w), "CNN weights file");
 }
 
 core::Result<CnnWeights> loadCnnWeights(const std::string& path) {
