@@ -74,6 +74,7 @@ class RooftopAgent final : public Agent {
     h.declareFloat("scan_step_px", 60, 5, 400, "px", "How far the gaze moves right per frame while scanning the roof.");
     h.declareFloat("airborne_timeout_s", 1.6, 0.2, 5.0, "s", "Longest a jump is assumed to last before the runner is searched for again.");
     h.declareFloat("speed_match_tolerance_px", 1.5, 0.2, 10, "px", "Landmark displacements within this agree.");
+    h.declareBool("speed_use_objects", true, "Use object centroids as speed landmarks (besides roof ends and walls).");
     h.declareBool("log_perception", false, "Write the perception log for saccade fit-jumps (file from SACCADE_PERCEPTION_LOG).");
     auto physics = loadJumpPhysics(std::string(SACCADE_ASSET_DIR) + "/rooftop/physics.toml");
     if (physics) m_physics = physics.value();
@@ -130,8 +131,9 @@ class RooftopAgent final : public Agent {
 
     // 3. Speed from landmarks: object centroids, roof edge endpoints away from the borders, walls.
     std::vector<Landmark> marks;
-    for (const auto& o : p.objects())
-      if (o.cls != SACCADE_CLASS_RUNNER) marks.push_back({o.x, LandmarkKind::Object});
+    if (host().flag("speed_use_objects", true))
+      for (const auto& o : p.objects())
+        if (o.cls != SACCADE_CLASS_RUNNER) marks.push_back({o.x, LandmarkKind::Object});
     for (const auto& l : p.lines()) {
       if (l.horizontal) {
         if (l.x0 > 4) marks.push_back({l.x0, LandmarkKind::EdgeStart});
