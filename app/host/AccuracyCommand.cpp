@@ -58,13 +58,7 @@ void addAccuracyCommand(CLI::App& root, CommandList& out) {
     if (!backend) return reportError(backend.error());
     auto models = vision::loadPipelineModels(o->aimBasis, o->cnnWeights);
     if (!models) return reportError(models.error());
-    std::unique_ptr<gpu::GpuContext> ctx;
-    if (*backend == vision::Backend::Vulkan) {
-      auto c = gpu::GpuContext::create(gpu::GpuOptions::fromEnvironment());
-      if (!c) return reportError(c.error());
-      ctx = std::move(c.value());
-    }
-    auto pipeline = vision::VisionPipeline::create(*backend, ctx.get(), std::move(models.value()), params, o->seed);
+    auto pipeline = vision::VisionPipeline::open(*backend, std::move(models.value()), params, o->seed);
     if (!pipeline) return reportError(pipeline.error());
 
     games::rooftop::RooftopGame game;

@@ -87,13 +87,7 @@ void addBenchCommand(CLI::App& root, CommandList& out) {
       if (!m) return reportError(m.error());
       models = std::move(m.value());
     }
-    std::unique_ptr<gpu::GpuContext> ctx;
-    if (*backend == vision::Backend::Vulkan) {
-      auto c = gpu::GpuContext::create(gpu::GpuOptions::fromEnvironment());
-      if (!c) return reportError(c.error());
-      ctx = std::move(c.value());
-    }
-    auto pipeline = vision::VisionPipeline::create(*backend, ctx.get(), std::move(models), params, o->seed);
+    auto pipeline = vision::VisionPipeline::open(*backend, std::move(models), params, o->seed);
     if (!pipeline) return reportError(pipeline.error());
     const auto frames = gameFrames(o->frames, o->seed);
     std::map<std::string, std::vector<double>> gpuMs, wallMs;

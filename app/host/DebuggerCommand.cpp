@@ -39,13 +39,7 @@ int headlessAutoplay(const DebuggerCliOptions& o) {
   if (synthetic) std::cout << "(synthetic models: assets/rooftop/aim_basis.bin and cnn.bin are missing)" << std::endl;
   auto backend = vision::parseBackend(o.backend);
   if (!backend) return reportError(backend.error());
-  std::unique_ptr<gpu::GpuContext> ctx;
-  if (*backend == vision::Backend::Vulkan) {
-    auto c = gpu::GpuContext::create(gpu::GpuOptions::fromEnvironment());
-    if (!c) return reportError(c.error());
-    ctx = std::move(c.value());
-  }
-  auto pipeline = vision::VisionPipeline::create(*backend, ctx.get(), std::move(models.value()), params, o.seed);
+  auto pipeline = vision::VisionPipeline::open(*backend, std::move(models.value()), params, o.seed);
   if (!pipeline) return reportError(pipeline.error());
   HeadlessAgent agent(std::move(pipeline.value()), std::move(plugin.value()), params, HeadlessOptions{});
   for (int g = 0; g < o.headlessGames; ++g) {

@@ -26,7 +26,6 @@ struct VisionEvalOptions {
 };
 
 struct Worker {
-  std::unique_ptr<gpu::GpuContext> ctx;
   core::ParamRegistry params;
   std::unique_ptr<HeadlessAgent> agent;
 };
@@ -39,13 +38,7 @@ core::Status makeWorker(Worker& w, const games::EvalOptions& eo, const VisionEva
   SACCADE_TRY(vo.params.apply(w.params));
   auto backend = vision::parseBackend(vo.backend);
   if (!backend) return backend.error();
-  if (*backend == vision::Backend::Vulkan) {
-    auto c = gpu::GpuContext::create(gpu::GpuOptions::fromEnvironment());
-    if (!c) return c.error();
-    w.ctx = std::move(c.value());
-  }
-  auto pipeline = vision::VisionPipeline::create(*backend, w.ctx.get(), models, w.params,
-                                                 eo.seed * 7919u + static_cast<uint64_t>(index));
+  auto pipeline = vision::VisionPipeline::open(*backend, models, w.params, eo.seed * 7919u + static_cast<uint64_t>(index));
   if (!pipeline) return pipeline.error();
   HeadlessOptions ho;
   ho.capM = eo.capM;

@@ -129,12 +129,7 @@ core::Result<std::unique_ptr<Session>> Session::create(SessionOptions options, c
 
   auto models = loadModelsOrSynthetic(options.aimBasis, options.cnnWeights, options.seed, s->m_synthetic);
   if (!models) return models.error();
-  if (options.backend == vision::Backend::Vulkan) {
-    auto c = gpu::GpuContext::create(gpu::GpuOptions::fromEnvironment());
-    if (!c) return c.error();
-    s->m_ctx = std::move(c.value());
-  }
-  auto p = vision::VisionPipeline::create(options.backend, s->m_ctx.get(), std::move(models.value()), params, options.seed);
+  auto p = vision::VisionPipeline::open(options.backend, std::move(models.value()), params, options.seed);
   if (!p) return p.error();
   s->m_pipeline = std::move(p.value());
   s->m_autopilot = options.autopilot;

@@ -168,7 +168,6 @@ class Session {
 
   SessionOptions m_options;
   core::ParamRegistry& m_params;
-  std::unique_ptr<gpu::GpuContext> m_ctx;
   std::unique_ptr<vision::VisionPipeline> m_pipeline;
   std::unique_ptr<AgentPlugin> m_plugin;
   PerceptBuilder m_percept;

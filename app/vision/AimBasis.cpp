@@ -1,5 +1,6 @@
 // Implementation of the AIM basis file format (AimBasis.h).
 #include "vision/AimBasis.h"
+#include "core/Bytes.h"
 #include "core/FileIO.h"
 
 #include <cmath>
@@ -22,13 +23,6 @@ namespace {
 constexpr char kMagic[8] = {'S', 'A', 'C', 'A', 'I', 'M', 'B', '\0'};
 constexpr size_t kHeaderBytes = 32;
 
-uint32_t fnv1a(uint32_t h, const uint8_t* data, size_t n) {
-  for (size_t i = 0; i < n; ++i) {
-    h ^= data[i];
-    h *= 16777619u;
-  }
-  return h;
-}
 
 uint32_t readU32(const uint8_t* p) {
   return static_cast<uint32_t>(p[0]) | static_cast<uint32_t>(p[1]) << 8 | static_cast<uint32_t>(p[2]) << 16 |
@@ -78,8 +72,8 @@ std::vector<uint8_t> serializeAimBasis(const AimBasis& b) {
   writeU32(&out[20], static_cast<uint32_t>(b.channels));
   writeU32(&out[24], floatToBits(b.learnedScale));
   for (size_t i = 0; i < b.rows.size(); ++i) writeU32(&out[kHeaderBytes + 4 * i], floatToBits(b.rows[i]));
-  uint32_t h = fnv1a(2166136261u, out.data(), 28);
-  h = fnv1a(h, out.data() + kHeaderBytes, out.size() - kHeaderBytes);
+  uint32_t h = core::fnv1a32(out.data(), 28);
+  h = core::fnv1a32(out.data() + kHeaderBytes, out.size() - kHeaderBytes, h);
   writeU32(&out[28], h);
   return out;
 }
@@ -108,8 +102,8 @@ core::Result<AimBasis> parseAimBasis(const std::vector<uint8_t>& bytes, const st
                          " p=" + std::to_string(p) + " needs " + std::to_string(want) + ")");
   if (bytes.size() > want)
     return bad(name, "AIM basis file has " + std::to_string(bytes.size() - want) + " trailing bytes");
-  uint32_t h = fnv1a(2166136261u, bytes.data(), 28);
-  h = fnv1a(h, bytes.data() + kHeaderBytes, bytes.size() - kHeaderBytes);
+  uint32_t h = core::fnv1a32(bytes.data(), 28);
+  h = core::fnv1a32(bytes.data() + kHeaderBytes, bytes.size() - kHeaderBytes, h);
   if (h != readU32(&bytes[28])) return bad(name, "AIM basis file is corrupt (checksum mismatch)");
   b.rows.resize(count);
   for (size_t i = 0; i < count; ++i) b.rows[i] = bitsToFloat(readU32(&bytes[kHeaderBytes + 4 * i]));

@@ -1,6 +1,7 @@
 // Implementation of the CNN trainer and the patch file (CnnTrainer.h). Forward and backward passes
 // follow DeepLearnToolbox cnnff/cnnbp (algorithms.md section 2) in correlation form.
 #include "vision/CnnTrainer.h"
+#include "core/Bytes.h"
 #include "core/FileIO.h"
 
 #include <algorithm>
@@ -156,17 +157,9 @@ float backward(const CnnWeights& w, const float* x, uint32_t label, Activations&
   return loss;
 }
 
-template <class T> void put(std::string& s, T v) {
-  char b[sizeof(T)];
-  std::memcpy(b, &v, sizeof(T));
-  s.append(b, sizeof(T));
-}
-template <class T> T get(std::string_view s, size_t& at) {
-  T v;
-  std::memcpy(&v, s.data() + at, sizeof(T));
-  at += sizeof(T);
-  return v;
-}
+using core::fnv1a32;
+template <class T> void put(std::string& s, T v) { core::putBytes(s, v); }
+template <class T> T get(std::string_view s, size_t& at) { return core::getBytes<T>(s, at); }
 constexpr char kPatchMagic[4] = {'S', 'P', 'A', 'T'};
 constexpr size_t kPatchHeader = 4 + 4 * 4;
 constexpr size_t kPatchRecord = 5 * 4 + kCnnPatchPixels * 4;

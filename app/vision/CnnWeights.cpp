@@ -1,5 +1,6 @@
 // Implementation of the CNN weights file (CnnWeights.h).
 #include "vision/CnnWeights.h"
+#include "core/Bytes.h"
 #include "core/FileIO.h"
 
 #include <cmath>
@@ -17,17 +18,9 @@ constexpr std::array<uint32_t, 8> kShape = {kCnnPatch, kCnnMaps1, kCnnK1, kCnnMa
 constexpr size_t kHeaderBytes = 4 + 4 + 8 * 4 + 4 + 4;
 constexpr size_t kFileBytes = kHeaderBytes + CnnLayout::kCount * 4 + 4;
 
-template <class T> void put(std::string& s, T v) {
-  char b[sizeof(T)];
-  std::memcpy(b, &v, sizeof(T));
-  s.append(b, sizeof(T));
-}
-template <class T> T get(std::string_view s, size_t& at) {
-  T v;
-  std::memcpy(&v, s.data() + at, sizeof(T));
-  at += sizeof(T);
-  return v;
-}
+using core::fnv1a32;
+template <class T> void put(std::string& s, T v) { core::putBytes(s, v); }
+template <class T> T get(std::string_view s, size_t& at) { return core::getBytes<T>(s, at); }
 }  // namespace
 
 const char* cnnClassName(uint32_t cls) {
@@ -35,14 +28,6 @@ const char* cnnClassName(uint32_t cls) {
   return cls < 4 ? kNames[cls] : "?";
 }
 
-uint32_t fnv1a32(std::string_view bytes) {
-  uint32_t h = 2166136261u;
-  for (char c : bytes) {
-    h ^= static_cast<uint8_t>(c);
-    h *= 16777619u;
-  }
-  return h;
-}
 
 CnnWeights CnnWeights::randomInit(core::Rng& rng) {
   CnnWeights w;

@@ -93,6 +93,4 @@ core::Result<CnnWeights> loadCnnWeights(const std::string& path);
 core::Result<CnnWeights> parseCnnWeights(std::string_view bytes, const std::string& sourceName);
 std::string serializeCnnWeights(const CnnWeights& weights);
 
-uint32_t fnv1a32(std::string_view bytes);
-
 }  // namespace saccade::vision

@@ -97,8 +97,8 @@ void startBlackboard(core::Blackboard& bb, const core::Frame& frame, core::Point
 // ---------------------------------------------------------------------------------------------
 class GpuPipeline final : public VisionPipeline {
  public:
-  GpuPipeline(const gpu::GpuContext& ctx, PipelineModels models, uint64_t seed)
-      : m_ctx(ctx), m_models(std::move(models)), m_host{seed} {}
+  GpuPipeline(std::unique_ptr<gpu::GpuContext> owned, const gpu::GpuContext& ctx, PipelineModels models, uint64_t seed)
+      : m_ownedCtx(std::move(owned)), m_ctx(ctx), m_models(std::move(models)), m_host{seed} {}
 
   core::Status build(const core::ParamRegistry& p) {
     m_early = EarlyVisionSettings::from(p);
@@ -201,6 +201,7 @@ class GpuPipeline final : public VisionPipeline {
     return {};
   }
 
+  std::unique_ptr<gpu::GpuContext> m_ownedCtx;  // first member: destroyed after every stage
   const gpu::GpuContext& m_ctx;
   PipelineModels m_models;
   HostSteps m_host;
@@ -306,7 +307,18 @@ core::Result<std::unique_ptr<VisionPipeline>> VisionPipeline::create(Backend bac
                                                                      const core::ParamRegistry& params, uint64_t seed) {
   if (backend == Backend::Cpu) return std::unique_ptr<VisionPipeline>(new CpuPipeline(std::move(models), seed));
   if (!ctx) return core::makeError(core::ErrorCode::Runtime, "vision: the vulkan backend needs a GPU context");
-  auto p = std::make_unique<GpuPipeline>(*ctx, std::move(models), seed);
+  auto p = std::make_unique<GpuPipeline>(nullptr, *ctx, std::move(models), seed);
+  SACCADE_TRY(p->build(params));
+  return std::unique_ptr<VisionPipeline>(std::move(p));
+}
+
+core::Result<std::unique_ptr<VisionPipeline>> VisionPipeline::open(Backend backend, PipelineModels models,
+                                                                   const core::ParamRegistry& params, uint64_t seed) {
+  if (backend == Backend::Cpu) return create(backend, nullptr, std::move(models), params, seed);
+  auto ctx = gpu::GpuContext::create(gpu::GpuOptions::fromEnvironment());
+  if (!ctx) return ctx.error();
+  const gpu::GpuContext& ref = *ctx.value();
+  auto p = std::make_unique<GpuPipeline>(std::move(ctx.value()), ref, std::move(models), seed);
   SACCADE_TRY(p->build(params));
   return std::unique_ptr<VisionPipeline>(std::move(p));
 }

@@ -52,6 +52,10 @@ class VisionPipeline {
   static core::Result<std::unique_ptr<VisionPipeline>> create(Backend backend, const gpu::GpuContext* ctx,
                                                                PipelineModels models,
                                                                const core::ParamRegistry& params, uint64_t seed);
+  // Same, with a GPU context of its own for the vulkan backend (device from SACCADE_DEVICE,
+  // validation from SACCADE_VALIDATION), owned by the pipeline: what the commands use.
+  static core::Result<std::unique_ptr<VisionPipeline>> open(Backend backend, PipelineModels models,
+                                                             const core::ParamRegistry& params, uint64_t seed);
 
   // Runs every stage on `frame` foveated at `gaze` (working px) with the current parameters.
   // Shape parameters (ParamApply::Rebuild) changed since the last call rebuild the stages first.
