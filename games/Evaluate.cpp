@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <atomic>
 #include <cstdio>
-#include <fstream>
 #include <iomanip>
 #include <iostream>
 #include <map>
@@ -13,8 +12,10 @@
 #include <optional>
 #include <nlohmann/json.hpp>
 #include <thread>
+#include <tuple>
 #include <unistd.h>
 
+#include "core/FileIO.h"
 #include "rooftop/RooftopBaselines.h"
 #include "rooftop/RooftopWorld.h"
 
@@ -22,6 +23,28 @@ namespace saccade::games {
 
 namespace {
 constexpr int64_t kMaxFrames = 60LL * 60 * 60 * 4;  // 4 h of game time: a guard, never reached
+}
+
+SeedSlice shardSlice(int games, int shard, int shards) {
+  const auto bound = [&](int k) { return static_cast<int>(static_cast<int64_t>(games) * k / shards); };
+  return {bound(shard - 1), bound(shard) - bound(shard - 1)};
+}
+
+core::Result<std::pair<int, int>> parseShard(const std::string& text) {
+  const auto bad = [&] {
+    return core::makeError(core::ErrorCode::Usage, "--shard: expected K/N with 1 <= K <= N, got '" + text + "'");
+  };
+  const size_t slash = text.find('/');
+  if (slash == std::string::npos) return bad();
+  try {
+    size_t usedK = 0, usedN = 0;
+    const int k = std::stoi(text.substr(0, slash), &usedK);
+    const int n = std::stoi(text.substr(slash + 1), &usedN);
+    if (usedK != slash || usedN != text.size() - slash - 1 || k < 1 || n < 1 || k > n) return bad();
+    return std::pair{k, n};
+  } catch (...) {
+    return bad();
+  }
 }
 
 core::Result<GameResult> playGame(const EvalOptions& options, uint64_t seed) {
@@ -56,8 +79,13 @@ core::Result<EvalSummary> evaluate(const EvalOptions& options, const PlayFn& pla
   if (options.games <= 0) return core::makeError(core::ErrorCode::Usage, "--games must be > 0");
   if (options.jobs <= 0) return core::makeError(core::ErrorCode::Usage, "--jobs must be > 0");
   if (!(options.capM > 0)) return core::makeError(core::ErrorCode::Usage, "--cap-m must be > 0");
+  if (options.shards > options.games)
+    return core::makeError(core::ErrorCode::Usage, "--shard: " + std::to_string(options.shards) +
+                                                       " shards for only " + std::to_string(options.games) + " games");
+  const SeedSlice slice = shardSlice(options.games, options.shard, options.shards);
+  const uint64_t firstSeed = options.seed + static_cast<uint64_t>(slice.first);
 
-  const size_t n = static_cast<size_t>(options.games);
+  const size_t n = static_cast<size_t>(slice.count);
   std::vector<GameResult> results(n);
   std::vector<bool> ready(n, false);
   std::atomic<size_t> nextGame{0};
@@ -69,7 +97,7 @@ core::Result<EvalSummary> evaluate(const EvalOptions& options, const PlayFn& pla
     for (;;) {
       const size_t i = nextGame.fetch_add(1);
       if (i >= n) return;
-      auto r = play(options.seed + i, workerIndex);
+      auto r = play(firstSeed + i, workerIndex);
       std::lock_guard lock(mutex);
       if (!r.ok()) {
         if (!failure) failure = r.error();
@@ -85,18 +113,25 @@ core::Result<EvalSummary> evaluate(const EvalOptions& options, const PlayFn& pla
       }
     }
   };
-  const int threads = std::min<int>(options.jobs, options.games);
+  const int threads = std::min<int>(options.jobs, slice.count);
   std::vector<std::thread> pool;
   for (int t = 1; t < threads; ++t) pool.emplace_back(worker, t);
   worker(0);
   for (auto& t : pool) t.join();
   if (failure) return *failure;
 
+  return summarize(std::move(results));
+}
+
+core::Result<EvalSummary> summarize(std::vector<GameResult> perGame) {
+  if (perGame.empty()) return core::makeError(core::ErrorCode::Usage, "no games to summarise");
+  std::sort(perGame.begin(), perGame.end(), [](const GameResult& a, const GameResult& b) { return a.seed < b.seed; });
   EvalSummary s;
-  s.perGame = results;
+  s.perGame = std::move(perGame);
+  const size_t n = s.perGame.size();
   std::vector<int> d;
   double sum = 0;
-  for (const auto& r : results) {
+  for (const auto& r : s.perGame) {
     d.push_back(r.distanceM);
     sum += r.distanceM;
     if (r.cause == "wall") ++s.wall;
@@ -112,8 +147,14 @@ core::Result<EvalSummary> evaluate(const EvalOptions& options, const PlayFn& pla
   return s;
 }
 
-std::string summaryJson(const EvalSummary& s) {
+std::string summaryJson(const EvalOptions& o, const EvalSummary& s) {
   nlohmann::json j;
+  j["game"] = o.game;
+  j["agent"] = o.agent;
+  j["seed"] = o.seed;
+  j["games_total"] = o.games;
+  j["cap_m"] = o.capM;
+  j["shard"] = std::to_string(o.shard) + "/" + std::to_string(o.shards);
   j["games"] = s.perGame.size();
   j["mean_m"] = s.meanM;
   j["median_m"] = s.medianM;
@@ -137,7 +178,24 @@ void addEvalOptions(CLI::App& app, EvalOptions& o) {
   app.add_option("--seed", o.seed, "first seed (64-bit unsigned)");
   app.add_option("--cap-m", o.capM, "end a game at this distance, counted as capped (m)");
   app.add_option("--jobs", o.jobs, "worker threads (results do not depend on it)");
+  app.add_option_function<std::string>(
+         "--shard",
+         [&o](const std::string& text) {
+           auto kn = parseShard(text);
+           if (!kn) throw CLI::ValidationError("--shard", kn.error().message);
+           std::tie(o.shard, o.shards) = kn.value();
+         },
+         "K/N: play only the K-th of N contiguous slices of the seeds (join the JSONs with saccade eval-merge)")
+      ->type_name("K/N");
   app.add_option("--json", o.jsonPath, "write the JSON summary to this file");
+}
+
+void printSummary(std::ostream& out, const EvalSummary& s) {
+  out << std::fixed << std::setprecision(1);
+  out << "games " << s.perGame.size() << "  mean " << s.meanM << " m  median " << s.medianM
+      << " m  min " << s.minM << " m  max " << s.maxM << " m\n";
+  out << "deaths: wall " << s.wall << ", fall " << s.fall << ", bomb " << s.bomb << "; capped "
+      << s.capped << "\n";
 }
 
 int runEvalCli(const EvalOptions& o, std::ostream& out, std::ostream& err, PlayFn play,
@@ -156,7 +214,13 @@ int runEvalCli(const EvalOptions& o, std::ostream& out, std::ostream& err, PlayF
     return 2;
   }
   out << "eval: game " << o.game << ", agent " << o.agent << ", " << o.games << " games from seed "
-      << o.seed << ", cap " << o.capM << " m, jobs " << o.jobs << "\n";
+      << o.seed << ", cap " << o.capM << " m, jobs " << o.jobs;
+  if (o.shards > 1) {
+    const SeedSlice slice = shardSlice(o.games, o.shard, o.shards);
+    out << ", shard " << o.shard << "/" << o.shards << ": seeds " << o.seed + static_cast<uint64_t>(slice.first)
+        << ".." << o.seed + static_cast<uint64_t>(slice.first + slice.count - 1);
+  }
+  out << "\n";
   out << std::fixed << std::setprecision(1);
   auto summary = evaluate(o, play, [&](const GameResult& r, int done) {
     if (tty) err << "\r" << std::string(40, ' ') << "\r";
@@ -164,7 +228,7 @@ int runEvalCli(const EvalOptions& o, std::ostream& out, std::ostream& err, PlayF
         << "  duration " << r.durationS << " s";
     for (const auto& [k, v] : r.metrics) out << "  " << k << " " << v;
     out << "\n" << std::flush;
-    if (tty) err << "[" << done << "/" << o.games << " games done]" << std::flush;
+    if (tty) err << "[" << done << "/" << shardSlice(o.games, o.shard, o.shards).count << " games done]" << std::flush;
   });
   if (tty) err << "\r" << std::string(40, ' ') << "\r" << std::flush;
   if (!summary.ok()) {
@@ -172,18 +236,13 @@ int runEvalCli(const EvalOptions& o, std::ostream& out, std::ostream& err, PlayF
     return core::exitCode(summary.error());
   }
   const EvalSummary& s = summary.value();
-  out << "games " << s.perGame.size() << "  mean " << s.meanM << " m  median " << s.medianM
-      << " m  min " << s.minM << " m  max " << s.maxM << " m\n";
-  out << "deaths: wall " << s.wall << ", fall " << s.fall << ", bomb " << s.bomb << "; capped "
-      << s.capped << "\n";
+  printSummary(out, s);
   if (!o.jsonPath.empty()) {
-    std::ofstream f(o.jsonPath);
-    if (!f) {
-      err << "saccade: eval: cannot write " << o.jsonPath << "\n";
-      return 2;
+    const std::string json = summaryJson(o, s);
+    if (auto st = core::writeFileAtomic(o.jsonPath, (extendJson ? extendJson(s, json) : json) + "\n", "JSON file"); !st) {
+      err << "saccade: eval: " << st.error().message << "\n";
+      return core::exitCode(st.error());
     }
-    const std::string json = summaryJson(s);
-    f << (extendJson ? extendJson(s, json) : json) << "\n";
   }
   return 0;
 }

@@ -23,7 +23,16 @@ struct EvalOptions {
   double capM = 50000;            // a game reaching this distance ends, counted as capped
   int jobs = 1;                   // worker threads
   std::string jsonPath;           // empty = no JSON file
+  // --shard K/N: this run plays the K-th (1-based) of N contiguous slices of the seed range
+  // [seed, seed + games), so N runs on a cluster cover it exactly once (saccade eval-merge joins them).
+  int shard = 1, shards = 1;
 };
+
+// The contiguous slice of the `games` seeds that shard k of n plays: [first, first + count).
+struct SeedSlice { int first = 0, count = 0; };
+SeedSlice shardSlice(int games, int shard, int shards);
+// Parses "K/N" (1 <= K <= N); Usage error otherwise.
+core::Result<std::pair<int, int>> parseShard(const std::string& text);
 
 struct GameResult {
   uint64_t seed = 0;
@@ -48,11 +57,17 @@ struct EvalSummary {
 core::Result<GameResult> playGame(const EvalOptions& options, uint64_t seed);
 // The baselines' player (options.agent: random | oracle); Usage error for unknown names.
 core::Result<PlayFn> baselinePlayer(const EvalOptions& options);
-// Plays all games with `play`; onResult is called (serialised, in seed order) as each result
+// Plays this shard's games with `play`; onResult is called (serialised, in seed order) as each result
 // becomes final. The first failing game's error is returned.
 core::Result<EvalSummary> evaluate(const EvalOptions& options, const PlayFn& play,
                                    const std::function<void(const GameResult&, int done)>& onResult);
-std::string summaryJson(const EvalSummary& summary);
+// Summary statistics of per-game results (sorted by seed here); Usage error when empty.
+core::Result<EvalSummary> summarize(std::vector<GameResult> perGame);
+// The JSON document of a run: the options that define it (game, agent, seed, games, cap_m, shard)
+// and the summary. `saccade eval-merge` reads it back (host/EvalMergeCommand.cpp).
+std::string summaryJson(const EvalOptions& options, const EvalSummary& summary);
+// The two summary lines (distances, death causes) that eval and eval-merge print.
+void printSummary(std::ostream& out, const EvalSummary& summary);
 
 // CLI glue shared by `saccade eval` and `saccade-game eval`.
 void addEvalOptions(CLI::App& app, EvalOptions& options);

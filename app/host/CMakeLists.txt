@@ -12,7 +12,7 @@ target_link_libraries(saccade_session PUBLIC saccade_core saccade_gpu saccade_vi
 
 add_subdirectory(${PROJECT_SOURCE_DIR}/ui ${PROJECT_BINARY_DIR}/ui)
 
-add_executable(saccade main.cpp GpuInfoCommand.cpp FoveateCommand.cpp DemoCommand.cpp EvalCommand.cpp
+add_executable(saccade main.cpp GpuInfoCommand.cpp FoveateCommand.cpp DemoCommand.cpp EvalCommand.cpp EvalMergeCommand.cpp EvalReport.cpp
   CnnBenchCommand.cpp TrainCnnCommand.cpp BenchCommand.cpp FitJumpsCommand.cpp
   CollectPatchesCommand.cpp AccuracyCommand.cpp AgentInfoCommand.cpp LearnAimCommand.cpp AimBenchCommand.cpp
   AimCommand.cpp RecordCommand.cpp ExportCommand.cpp CaptureBenchCommand.cpp DebuggerCommand.cpp

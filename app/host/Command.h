@@ -27,6 +27,7 @@ void addGpuInfoCommand(CLI::App& root, CommandList& out);
 void addFoveateCommand(CLI::App& root, CommandList& out);
 void addDemoCommand(CLI::App& root, CommandList& out);
 void addEvalCommand(CLI::App& root, CommandList& out);
+void addEvalMergeCommand(CLI::App& root, CommandList& out);
 void addBenchCommand(CLI::App& root, CommandList& out);
 void addAccuracyCommand(CLI::App& root, CommandList& out);
 void addCnnBenchCommand(CLI::App& root, CommandList& out);

@@ -10,6 +10,7 @@
 #include "Evaluate.h"
 #include "core/Log.h"
 #include "host/Command.h"
+#include "host/EvalReport.h"
 #include "host/HeadlessAgent.h"
 #include "host/ParamOptions.h"
 #include "vision/VisionParams.h"
@@ -81,7 +82,9 @@ void addEvalCommand(CLI::App& root, CommandList& out) {
     if (!models) return reportError(models.error());
     // One pipeline, plugin instance and registry per worker thread; built before any game runs so
     // that bad input is reported once, up front.
-    const int workers = std::min(o->jobs, o->games);
+    if (o->shards > o->games)
+      return reportError(core::makeError(core::ErrorCode::Usage, "eval: --shard: more shards than games"));
+    const int workers = std::min(o->jobs, games::shardSlice(o->games, o->shard, o->shards).count);
     std::vector<Worker> pool(static_cast<size_t>(workers));
     for (int i = 0; i < workers; ++i)
       if (auto st = makeWorker(pool[static_cast<size_t>(i)], *o, *v, i, models.value()); !st)
@@ -97,21 +100,9 @@ void addEvalCommand(CLI::App& root, CommandList& out) {
       return r;
     };
     auto extend = [&](const games::EvalSummary& s, const std::string& json) {
-      auto j = nlohmann::json::parse(json);
-      double press = 0, rate = 0;
-      for (double p : pressMs) press += p;
-      for (const auto& g : s.perGame)
-        for (const auto& [k, val] : g.metrics)
-          if (k == "runner_rate") rate += val;
-      j["press_ms_mean"] = pressMs.empty() ? 0.0 : press / static_cast<double>(pressMs.size());
-      j["runner_rate_mean"] = s.perGame.empty() ? 0.0 : rate / static_cast<double>(s.perGame.size());
-      // Press-duration histogram (thesis Fig. 24): 20 ms bins up to 400 ms.
-      std::vector<int> hist(20, 0);
-      for (double p : pressMs) hist[static_cast<size_t>(std::clamp(p / 20.0, 0.0, 19.0))]++;
-      j["press_histogram_20ms"] = hist;
-      j["backend"] = v->backend;
-      j["frame_ms"] = v->frameMs;
-      return j.dump(2);
+      std::vector<int> hist(kPressBins, 0);
+      for (double p : pressMs) hist[pressBin(p)]++;
+      return visionEvalJson(s, json, hist, v->backend, v->frameMs);
     };
     const int rc = games::runEvalCli(*o, std::cout, std::cerr, play, extend);
     if (rc == 0 && !pressMs.empty()) {

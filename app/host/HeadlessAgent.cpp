@@ -62,6 +62,7 @@ core::Result<games::GameResult> HeadlessAgent::play(uint64_t seed) {
   using games::rooftop::RooftopGame;
   RooftopGame game;
   game.reset(seed);
+  m_pipeline->reseed(seed);
   SACCADE_TRY(m_plugin->reset());
   core::Frame frame;
   frame.width = games::kFrameWidth;

@@ -30,6 +30,7 @@ int main(int argc, char** argv) {
   addFoveateCommand(app, commands);
   addDemoCommand(app, commands);
   addEvalCommand(app, commands);
+  addEvalMergeCommand(app, commands);
   addBenchCommand(app, commands);
   addAccuracyCommand(app, commands);
   addCnnBenchCommand(app, commands);

@@ -179,6 +179,7 @@ class GpuPipeline final : public VisionPipeline {
   }
 
   Backend backend() const override { return Backend::Vulkan; }
+  void reseed(uint64_t seed) override { m_host.seed = seed; }
   std::string deviceName() const override { return m_ctx.info().name; }
 
  private:
@@ -291,6 +292,7 @@ class CpuPipeline final : public VisionPipeline {
     return bb;
   }
   Backend backend() const override { return Backend::Cpu; }
+  void reseed(uint64_t seed) override { m_host.seed = seed; }
   std::string deviceName() const override { return "cpu (OpenCV reference)"; }
 
  private:

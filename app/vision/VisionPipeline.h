@@ -61,6 +61,9 @@ class VisionPipeline {
   // Shape parameters (ParamApply::Rebuild) changed since the last call rebuild the stages first.
   virtual core::Result<core::Blackboard> run(const core::Frame& frame, core::Point2f gaze,
                                              const core::ParamRegistry& params, DebugTaps* taps = nullptr) = 0;
+  // Restarts the sampling streams from `seed` (a headless game seeds them with its own seed, so its
+  // result does not depend on which worker or shard plays it).
+  virtual void reseed(uint64_t seed) = 0;
   virtual Backend backend() const = 0;
   virtual std::string deviceName() const = 0;
   // The working-image size the current parameters give.

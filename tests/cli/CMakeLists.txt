@@ -167,3 +167,35 @@ saccade_cli_test(record_sigint 0 "closed intact: exported [1-9][0-9]* frames" ${
 saccade_cli_test(dump_frames 0 "wrote 3 frames" ${WORK}/dumped/meta.json ${SACCADE} dump-frames --frames 3 -o ${WORK}/dumped)
 saccade_cli_test(dump_frames_needs_out 2 "--out" - ${SACCADE} dump-frames --frames 3)
 saccade_cli_test(debugger_bad_backend 2 "backend" - ${SACCADE} --backend nope)
+
+# eval: results do not depend on --jobs or --shard, and eval-merge joins shards exactly
+# (tests/cli/eval_shard_merge.sh); then eval-merge's refusals, on the files that test leaves.
+set(SHARD_MERGE ${CMAKE_CURRENT_SOURCE_DIR}/eval_shard_merge.sh)
+add_test(NAME cli/eval_shard_merge_random COMMAND ${SHARD_MERGE} ${SACCADE} ${WORK} random 7 3 50000)
+# The vision agent: two games that must jump out of the launch hallway (~90 m) to reach the cap.
+add_test(NAME cli/eval_shard_merge_rooftop COMMAND ${SHARD_MERGE} ${SACCADE} ${WORK} rooftop 2 2 100 --backend cpu)
+set_tests_properties(cli/eval_shard_merge_random cli/eval_shard_merge_rooftop PROPERTIES LABELS cli)
+set_tests_properties(cli/eval_shard_merge_random PROPERTIES FIXTURES_SETUP eval_shards)
+set(SHARDS ${WORK}/shard_random)
+file(WRITE ${WORK}/not_json.json "{ this is not json\n")
+file(WRITE ${WORK}/not_eval.json "{\"device\": \"llvmpipe\"}\n")
+saccade_cli_test(eval_shard_bad_syntax 2 "--shard: expected K/N with 1 <= K <= N, got '4/3'" -
+  ${SACCADE} eval --agent random --games 5 --shard 4/3)
+saccade_cli_test(eval_shard_not_a_fraction 2 "--shard: expected K/N" - ${SACCADE} eval --agent random --games 5 --shard x)
+saccade_cli_test(eval_shard_more_than_games 2 "3 shards for only 2 games" -
+  ${SACCADE} eval --agent random --games 2 --shard 1/3)
+saccade_cli_test(eval_merge_missing_file 2 "/nonexistent.json: cannot open eval JSON" -
+  ${SACCADE} eval-merge /nonexistent.json)
+saccade_cli_test(eval_merge_not_json 2 "not_json.json: not a JSON document" - ${SACCADE} eval-merge ${WORK}/not_json.json)
+saccade_cli_test(eval_merge_not_eval 2 "not_eval.json: not a saccade eval result" - ${SACCADE} eval-merge ${WORK}/not_eval.json)
+saccade_cli_test(eval_merge_missing_seeds 2 "2 of 7 games missing \\(first: seed 5\\)" -
+  ${SACCADE} eval-merge ${SHARDS}/s1.json ${SHARDS}/s3.json)
+saccade_cli_test(eval_merge_partial 0 "games 5  mean" - ${SACCADE} eval-merge ${SHARDS}/s1.json ${SHARDS}/s3.json --allow-partial)
+saccade_cli_test(eval_merge_duplicate_seed 2 "seed 3 appears in .*s1.json and .*s1.json" -
+  ${SACCADE} eval-merge ${SHARDS}/s1.json ${SHARDS}/s1.json ${SHARDS}/s2.json ${SHARDS}/s3.json)
+saccade_cli_test(eval_merge_other_evaluation 2 "are not the same evaluation: 'agent'" -
+  ${SACCADE} eval-merge ${SHARDS}/ref.json ${WORK}/shard_rooftop/ref.json)
+set_tests_properties(cli/eval_merge_missing_seeds cli/eval_merge_partial cli/eval_merge_duplicate_seed
+  cli/eval_merge_other_evaluation PROPERTIES FIXTURES_REQUIRED eval_shards)
+set_tests_properties(cli/eval_shard_merge_rooftop PROPERTIES FIXTURES_SETUP eval_shards_rooftop)
+set_tests_properties(cli/eval_merge_other_evaluation PROPERTIES FIXTURES_REQUIRED "eval_shards;eval_shards_rooftop")
