@@ -6,9 +6,15 @@ target_link_libraries(saccade_agent_host PUBLIC saccade_core ${CMAKE_DL_LIBS} PR
 
 # saccade_session: the headless player and the debugger's live frame loop (no UI), shared by the
 # program, the UI library and the tests.
-add_library(saccade_session STATIC HeadlessAgent.cpp Session.cpp)
+add_library(saccade_session STATIC PerceptBuilder.cpp HeadlessAgent.cpp Session.cpp)
 target_link_libraries(saccade_session PUBLIC saccade_core saccade_gpu saccade_vision saccade_games_eval
   saccade_agent_host nlohmann_json::nlohmann_json PRIVATE saccade_warnings)
+
+# saccade_live: the live loop on an X11 window (capture -> pipeline -> plugin -> XTest keys, recording).
+add_library(saccade_live STATIC LiveRunner.cpp)
+target_link_libraries(saccade_live PUBLIC saccade_session saccade_capture saccade_input saccade_record
+  PRIVATE saccade_warnings)
+target_compile_definitions(saccade_live PRIVATE SACCADE_ASSET_DIR="${PROJECT_SOURCE_DIR}/assets")
 
 add_subdirectory(${PROJECT_SOURCE_DIR}/ui ${PROJECT_BINARY_DIR}/ui)
 
@@ -16,7 +22,7 @@ add_executable(saccade main.cpp GpuInfoCommand.cpp FoveateCommand.cpp DemoComman
   CnnBenchCommand.cpp TrainCnnCommand.cpp BenchCommand.cpp FitJumpsCommand.cpp
   CollectPatchesCommand.cpp AccuracyCommand.cpp AgentInfoCommand.cpp LearnAimCommand.cpp AimBenchCommand.cpp
   AimCommand.cpp RecordCommand.cpp ExportCommand.cpp CaptureBenchCommand.cpp DebuggerCommand.cpp
-  DumpFramesCommand.cpp)
+  DumpFramesCommand.cpp LiveCommand.cpp LearnHudCommand.cpp)
 target_link_libraries(saccade PRIVATE saccade_core saccade_gpu saccade_vision saccade_games_eval saccade_agent_host
-  saccade_agent_sdk saccade_session saccade_ui saccade_capture saccade_input saccade_record CLI11::CLI11
+  saccade_agent_sdk saccade_session saccade_live saccade_ui saccade_capture saccade_input saccade_record CLI11::CLI11
   nlohmann_json::nlohmann_json saccade_warnings)

@@ -41,6 +41,8 @@ void addRecordCommand(CLI::App& root, CommandList& out);
 void addExportCommand(CLI::App& root, CommandList& out);
 void addCaptureBenchCommand(CLI::App& root, CommandList& out);
 void addDumpFramesCommand(CLI::App& root, CommandList& out);
+void addLiveCommand(CLI::App& root, CommandList& out);
+void addLearnHudCommand(CLI::App& root, CommandList& out);
 // The top-level options of the debugger (the main job); returns its runner (DebuggerCommand.cpp).
 std::function<int()> addDebuggerOptions(CLI::App& root);
 

@@ -1,6 +1,8 @@
 // `saccade export REC.srec --png DIR [--video OUT.mp4]`: writes a recording's frames as numbered PNGs
 // (lossless) plus frames.csv (index, capture time), keys.csv and percepts.jsonl; with --video also an
-// MP4 through ffmpeg when it is installed. A damaged recording exports its intact part with a warning.
+// MP4 through ffmpeg when it is installed; with --hashes one line per frame replayed through the
+// RecordingSource (index, capture time, FNV-1a of the pixels: the format of `live --hash-log`, so a
+// replay can be compared frame-exact). A damaged recording exports its intact part with a warning.
 #include <unistd.h>
 
 #include <cstdio>
@@ -9,6 +11,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "capture/RecordingSource.h"
+#include "core/Bytes.h"
 #include "core/Log.h"
 #include "host/Command.h"
 #include "record/RecordingReader.h"
@@ -70,20 +74,41 @@ core::Status writeVideo(record::RecordingReader& rec, const std::string& output)
   return {};
 }
 
+// Replays the recording through a RecordingSource and writes "index t_capture_ns fnv1a32" per frame.
+core::Status writeHashes(const std::string& input, const std::string& output) {
+  auto source = capture::RecordingSource::open(input);
+  if (!source) return source.error();
+  std::ofstream out(output, std::ios::trunc);
+  if (!out) return makeError(ErrorCode::BadInput, output + ": cannot write hash file");
+  core::Frame frame;
+  for (;;) {
+    auto got = source.value()->next(frame);
+    if (!got) return got.error();
+    if (!got.value()) break;
+    char line[64];
+    std::snprintf(line, sizeof line, "%lld %lld %08x\n", static_cast<long long>(frame.index),
+                  static_cast<long long>(frame.tCaptureNs), core::fnv1a32(frame.rgba.data(), frame.rgba.size()));
+    out << line;
+  }
+  if (!out) return makeError(ErrorCode::Runtime, output + ": cannot write hash file");
+  return {};
+}
+
 }  // namespace
 
 void addExportCommand(CLI::App& root, CommandList& out) {
   auto* cmd = root.add_subcommand("export", "Export a .srec recording as PNG frames + CSV tables (and a video)");
   struct Opts {
-    std::string input, png, video;
+    std::string input, png, video, hashes;
   };
   auto o = std::make_shared<Opts>();
   cmd->add_option("recording", o->input, "Recording (.srec)")->required();
   cmd->add_option("--png", o->png, "Folder for frame_NNNNNN.png, frames.csv, keys.csv, percepts.jsonl");
   cmd->add_option("--video", o->video, "Also write a lossless H.264 video (needs ffmpeg)");
+  cmd->add_option("--hashes", o->hashes, "Write 'index t_capture_ns fnv1a32' per replayed frame (as live --hash-log)");
   out.push_back({cmd, [o]() -> int {
-    if (o->png.empty() && o->video.empty())
-      return reportError(makeError(ErrorCode::Usage, "export: say what to write: --png DIR and/or --video OUT.mp4"));
+    if (o->png.empty() && o->video.empty() && o->hashes.empty())
+      return reportError(makeError(ErrorCode::Usage, "export: say what to write: --png DIR, --video OUT.mp4 and/or --hashes FILE"));
     if (!o->video.empty() && !onPath("ffmpeg"))
       return reportError(makeError(ErrorCode::BadInput, "--video: ffmpeg is not installed (apt-get install ffmpeg); "
                                                         "use --png to export frames"));
@@ -109,6 +134,8 @@ void addExportCommand(CLI::App& root, CommandList& out) {
     }
     if (!o->video.empty())
       if (auto st = writeVideo(rec, o->video); !st) return reportError(st.error());
+    if (!o->hashes.empty())
+      if (auto st = writeHashes(o->input, o->hashes); !st) return reportError(st.error());
     std::printf("exported %zu frames, %zu key events, %zu percepts from %s%s%s%s%s\n", rec.frames().size(),
                 rec.keys().size(), rec.percepts().size(), o->input.c_str(), written ? " to " : "",
                 written ? o->png.c_str() : "", o->video.empty() ? "" : " and ", o->video.c_str());

@@ -17,43 +17,6 @@ namespace {
 int64_t tickTimeNs(int64_t k) { return k * 1'000'000'000LL / 60; }
 }  // namespace
 
-uint32_t countWhitePixels(const core::Frame& f) {
-  uint32_t n = 0;
-  const uint8_t* p = f.rgba.data();
-  const size_t px = f.rgba.size() / 4;
-  for (size_t i = 0; i < px; ++i, p += 4) n += (p[0] >= 250) & (p[1] >= 250) & (p[2] >= 250);
-  return n;
-}
-
-const saccade_percept& PerceptBuilder::build(const core::Blackboard& bb, const core::Frame& frame, int64_t nowNs,
-                                             int32_t keysHeld) {
-  m_lines.clear();
-  for (const auto& l : bb.lines)
-    m_lines.push_back({l.x0, l.y0, l.x1, l.y1, l.horizontal ? 1 : 0, l.lengthPx, l.gapPx, l.votes});
-  m_objects.clear();
-  for (const auto& o : bb.objects) m_objects.push_back({static_cast<int32_t>(o.cls), o.x, o.y, o.support, o.clusterSize});
-  m_percept = saccade_percept{};
-  m_percept.struct_size = sizeof(saccade_percept);
-  m_percept.frame_index = bb.frameIndex;
-  m_percept.t_capture_ns = bb.tCaptureNs;
-  m_percept.t_now_ns = nowNs;
-  m_percept.work_width = bb.workWidth;
-  m_percept.work_height = bb.workHeight;
-  m_percept.gaze_x = bb.gaze.x;
-  m_percept.gaze_y = bb.gaze.y;
-  m_percept.lines = m_lines.data();
-  m_percept.line_count = m_lines.size();
-  m_percept.objects = m_objects.data();
-  m_percept.object_count = m_objects.size();
-  m_percept.edge_count = bb.edgeCount;
-  m_percept.white_pixels = countWhitePixels(frame);
-  m_percept.frame_width = frame.width;
-  m_percept.frame_height = frame.height;
-  m_percept.frame_rgba = frame.rgba.data();
-  m_percept.keys_held = keysHeld;
-  return m_percept;
-}
-
 HeadlessAgent::HeadlessAgent(std::unique_ptr<vision::VisionPipeline> pipeline, std::unique_ptr<AgentPlugin> plugin,
                              core::ParamRegistry& params, HeadlessOptions options)
     : m_pipeline(std::move(pipeline)), m_plugin(std::move(plugin)), m_params(params), m_options(options) {}

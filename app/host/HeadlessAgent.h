@@ -15,6 +15,7 @@
 #include "core/Blackboard.h"
 #include "core/Params.h"
 #include "host/AgentPlugin.h"
+#include "host/PerceptBuilder.h"
 #include "saccade/agent.h"
 #include "vision/VisionPipeline.h"
 
@@ -26,20 +27,6 @@ struct HeadlessOptions {
   double maxGameS = 3600;    // guard: a game longer than this ends as capped
   std::string tracePath;     // if set: one JSON line per agent frame (truth vs perception, notes)
 };
-
-// Builds a percept for the plugin from the pipeline output (arrays owned by the builder).
-class PerceptBuilder {
- public:
-  const saccade_percept& build(const core::Blackboard& bb, const core::Frame& frame, int64_t nowNs, int32_t keysHeld);
-
- private:
-  std::vector<saccade_line> m_lines;
-  std::vector<saccade_object> m_objects;
-  saccade_percept m_percept{};
-};
-
-// Pixels with all of R, G, B >= 250 (saccade_percept::white_pixels).
-uint32_t countWhitePixels(const core::Frame& frame);
 
 class HeadlessAgent {
  public:

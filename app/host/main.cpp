@@ -44,6 +44,8 @@ int main(int argc, char** argv) {
   addExportCommand(app, commands);
   addCaptureBenchCommand(app, commands);
   addDumpFramesCommand(app, commands);
+  addLiveCommand(app, commands);
+  addLearnHudCommand(app, commands);
   auto debugger = addDebuggerOptions(app);
 
   try {

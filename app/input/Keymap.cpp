@@ -26,7 +26,7 @@ core::Result<Keymap> Keymap::parse(std::string_view text, const std::string& sou
   for (auto&& [name, node] : *keys) {
     const std::string at = sourceName + ":" + std::to_string(node.source().begin.line);
     const auto key = core::parseKey(name.str());
-    if (!key) return makeError(ErrorCode::BadInput, at + ": unknown action '" + std::string(name.str()) + "' (known: JUMP, DASH)");
+    if (!key) return makeError(ErrorCode::BadInput, at + ": unknown action '" + std::string(name.str()) + "' (known: JUMP, DASH, RESTART)");
     const auto keysym = node.value<std::string>();
     if (!keysym || keysym->empty())
       return makeError(ErrorCode::BadInput, at + ": '" + std::string(name.str()) + "' must be a keysym name such as \"x\"");

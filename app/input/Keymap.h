@@ -17,7 +17,7 @@ struct Keymap {
 
   const std::string& keysym(core::Key key) const { return keysyms[static_cast<size_t>(key)]; }
 
-  // Errors (BadInput) name the file and line: "rooftop.toml:4: unknown action 'JUMPP' (known: JUMP, DASH)".
+  // Errors (BadInput) name the file and line: "rooftop.toml:4: unknown action 'JUMPP' (known: JUMP, DASH, RESTART)".
   static core::Result<Keymap> parse(std::string_view text, const std::string& sourceName);
   static core::Result<Keymap> loadFile(const std::string& path);
 };

@@ -167,3 +167,24 @@ saccade_cli_test(record_sigint 0 "closed intact: exported [1-9][0-9]* frames" ${
 saccade_cli_test(dump_frames 0 "wrote 3 frames" ${WORK}/dumped/meta.json ${SACCADE} dump-frames --frames 3 -o ${WORK}/dumped)
 saccade_cli_test(dump_frames_needs_out 2 "--out" - ${SACCADE} dump-frames --frames 3)
 saccade_cli_test(debugger_bad_backend 2 "backend" - ${SACCADE} --backend nope)
+
+# live: autoplay of the real `saccade-game rooftop` window under a private Xvfb (label x11 and cli):
+# keys reach the game, distances read from the screen match the game's log, nothing stays pressed
+# after SIGTERM, the recording replays frame-exact and damaged copies read up to the damage; window
+# closed mid-run; disk full while recording (root: tmpfs); one-line errors for bad targets.
+set(GAME $<TARGET_FILE:saccade-game>)
+set(KEYSTATE $<TARGET_FILE:saccade_test_keystate>)
+add_test(NAME cli/live_rooftop COMMAND ${XVFB} ${CMAKE_CURRENT_SOURCE_DIR}/live_rooftop.sh ${SACCADE} ${GAME} ${KEYSTATE} ${WORK}/live_rooftop 40)
+add_test(NAME cli/live_window_closed COMMAND ${XVFB} ${CMAKE_CURRENT_SOURCE_DIR}/live_window_closed.sh ${SACCADE} ${GAME} ${KEYSTATE} ${WORK}/live_closed)
+add_test(NAME cli/live_disk_full COMMAND ${XVFB} ${CMAKE_CURRENT_SOURCE_DIR}/live_disk_full.sh ${SACCADE} ${GAME} ${KEYSTATE})
+set_tests_properties(cli/live_rooftop cli/live_window_closed cli/live_disk_full PROPERTIES LABELS "cli;x11" TIMEOUT 150)
+set_tests_properties(cli/live_disk_full PROPERTIES SKIP_RETURN_CODE 77)
+saccade_cli_test(live_help 0 "--hash-log" - ${SACCADE} live --help)
+saccade_cli_test(live_no_target 2 "say what to capture" - ${SACCADE} live --agent rooftop)
+saccade_cli_test(live_unreachable_display 2 "cannot open X display ':987'" - env DISPLAY=:987 ${SACCADE} live --window game)
+saccade_cli_test(live_unknown_window 2 "no visible window titled '\\*zz-no-such-game\\*'"
+  - ${XVFB} ${SACCADE} live --window zz-no-such-game)
+saccade_cli_test(live_unknown_agent 2 "libsaccade_agent_nosuch.so not found" - ${SACCADE} live --window game --agent nosuch)
+saccade_cli_test(live_bad_hud_font 2 "cannot open HUD font file" - ${SACCADE} live --window game --hud-font /nonexistent/font.txt)
+saccade_cli_test(export_hashes 0 "exported [0-9]+ frames" ${WORK}/closed.hashes ${SACCADE} export ${WORK}/closed.srec --hashes ${WORK}/closed.hashes)
+set_tests_properties(cli/export_hashes PROPERTIES FIXTURES_REQUIRED closed_srec)

@@ -55,13 +55,14 @@ TEST_CASE("keymaps: the game assets parse; bad keymaps are one clear error") {
   CHECK(rooftop->game == "rooftop");
   CHECK(rooftop->keysym(core::Key::Jump) == "x");
   CHECK(rooftop->keysym(core::Key::Dash) == "");
+  CHECK(rooftop->keysym(core::Key::Restart) == "x");
   auto unicorn = input::Keymap::loadFile(SACCADE_SOURCE_DIR "/assets/keymaps/unicorn.toml");
   REQUIRE(unicorn.ok());
   CHECK(unicorn->keysym(core::Key::Jump) == "z");
   CHECK(unicorn->keysym(core::Key::Dash) == "x");
   auto bad = input::Keymap::parse("[keys]\nJUMPP = \"x\"\n", "bad.toml");
   REQUIRE_FALSE(bad.ok());
-  CHECK(bad.error().message == "bad.toml:2: unknown action 'JUMPP' (known: JUMP, DASH)");
+  CHECK(bad.error().message == "bad.toml:2: unknown action 'JUMPP' (known: JUMP, DASH, RESTART)");
   CHECK_FALSE(input::Keymap::parse("[keys\n", "broken.toml").ok());
   auto missing = input::Keymap::loadFile("/nonexistent.toml");
   REQUIRE_FALSE(missing.ok());

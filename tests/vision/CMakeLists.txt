@@ -2,3 +2,7 @@
 # reference and trainer, salient-point thinning, mean-shift). Label: cpu.
 saccade_add_test_suite(saccade_tests_vision cpu AimCpuTest.cpp CnnTest.cpp SalientSamplingTest.cpp MeanShiftTest.cpp)
 target_link_libraries(saccade_tests_vision PRIVATE saccade_vision)
+
+# The HUD number reader against the reference game's own renderer (the truth of every frame). Label: cpu.
+saccade_add_test_suite(saccade_tests_hud cpu HudReaderTest.cpp)
+target_link_libraries(saccade_tests_hud PRIVATE saccade_vision saccade_game_rooftop)
