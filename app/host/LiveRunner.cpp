@@ -236,7 +236,11 @@ core::Result<bool> LiveRunner::step() {
     if (s.sink->hold(core::Key::Restart, s.options.restartHoldNs)) pressed = true;
     s.nextRestartNs = now + s.options.restartRetryNs;
   }
-  if (pressed) s.stats.latencyMs.push_back(msSince(s.frame.tCaptureNs, core::monotonicNs()));
+  if (pressed) {
+    const int64_t acked = core::monotonicNs();  // the sink XSyncs: the server has the key down
+    s.stats.latencyMs.push_back(msSince(s.frame.tCaptureNs, acked));
+    s.stats.keyOverheadMs.push_back(msSince(p1, acked));
+  }
   s.stats.keysSent = s.keysDown.load(std::memory_order_relaxed);
 
   const auto hud = vision::readHudNumber(s.frame, s.font);

@@ -59,6 +59,7 @@ struct LiveStats {
   std::vector<double> pipelineMs; // VisionPipeline::run
   std::vector<double> agentMs;    // plugin tick
   std::vector<double> latencyMs;  // capture time -> the key-down acknowledged by the server (frames that pressed)
+  std::vector<double> keyOverheadMs;  // of that: pipeline done -> key acknowledged (agent tick + XTest + XSync)
   std::vector<LiveGame> games;    // finished games
   std::optional<LiveGame> current;  // the game on screen when the run ended
   double seconds = 0;             // wall time of the loop
