@@ -1,0 +1,30 @@
+#!/usr/bin/env bash
+# live_lost_server.sh SACCADE SACCADE-GAME: `saccade live --record` on a private Xvfb that is killed
+# (SIGKILL: a crashed server) mid-run: one error line naming the lost connection, exit 1, and the
+# recording closed normally (export reads it without a damage message).
+set -u
+saccade="$1"; game="$2"
+dir=$(mktemp -d)
+fifo="$dir/fifo"; mkfifo "$fifo"
+Xvfb -displayfd 3 -screen 0 1280x800x24 -nolisten tcp 3>"$fifo" 2>/dev/null &
+xvfb=$!
+read -r number <"$fifo"
+export DISPLAY=":$number"
+"$game" rooftop --seed 2 2>/dev/null &
+gpid=$!
+trap 'kill $xvfb $gpid 2>/dev/null; wait $xvfb $gpid 2>/dev/null; rm -rf "$dir"' EXIT
+fail() { echo "FAIL: $*"; cat "$dir/live.log"; exit 1; }
+for _ in $(seq 200); do xwininfo -name "Saccade rooftop" >/dev/null 2>&1 && break; sleep 0.05; done
+"$saccade" live --window "Saccade rooftop" --record "$dir/rec.srec" >"$dir/live.log" 2>&1 &
+lpid=$!
+for _ in $(seq 600); do grep -q "^live: window" "$dir/live.log" 2>/dev/null && break; sleep 0.05; done
+sleep 2
+kill -KILL "$xvfb"
+wait "$lpid"; rc=$?
+[ "$rc" = 1 ] || fail "live exited $rc after the X server died (expected 1)"
+[ "$(grep -c '^saccade: error:' "$dir/live.log")" = 1 ] || fail "expected one error line"
+grep -q "^saccade: error: lost the connection to X display" "$dir/live.log" || fail "no lost-connection line"
+out=$("$saccade" export "$dir/rec.srec" --hashes /dev/null 2>&1) || fail "export: $out"
+echo "$out" | grep -qE "damaged|truncated|no END" && fail "recording damaged: $out"
+grep "^saccade: error:" "$dir/live.log"
+echo "recording intact: $out"
