@@ -171,7 +171,7 @@ saccade_cli_test(debugger_bad_backend 2 "backend" - ${SACCADE} --backend nope)
 # live: autoplay of the real `saccade-game rooftop` window under a private Xvfb (label x11 and cli):
 # keys reach the game, distances read from the screen match the game's log, nothing stays pressed
 # after SIGTERM, the recording replays frame-exact and damaged copies read up to the damage; window
-# closed mid-run; the X server killed mid-run; disk full while recording (root: tmpfs); one-line
+# closed mid-run; the X server killed mid-run; focus loss and the panic key; disk full while recording (root: tmpfs); one-line
 # errors for bad targets.
 set(GAME $<TARGET_FILE:saccade-game>)
 set(KEYSTATE $<TARGET_FILE:saccade_test_keystate>)
@@ -179,7 +179,8 @@ add_test(NAME cli/live_rooftop COMMAND ${XVFB} ${CMAKE_CURRENT_SOURCE_DIR}/live_
 add_test(NAME cli/live_window_closed COMMAND ${XVFB} ${CMAKE_CURRENT_SOURCE_DIR}/live_window_closed.sh ${SACCADE} ${GAME} ${KEYSTATE} ${WORK}/live_closed)
 add_test(NAME cli/live_disk_full COMMAND ${XVFB} ${CMAKE_CURRENT_SOURCE_DIR}/live_disk_full.sh ${SACCADE} ${GAME} ${KEYSTATE})
 add_test(NAME cli/live_lost_server COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/live_lost_server.sh ${SACCADE} ${GAME})
-set_tests_properties(cli/live_rooftop cli/live_window_closed cli/live_disk_full cli/live_lost_server PROPERTIES
+add_test(NAME cli/live_focus_panic COMMAND ${XVFB} ${CMAKE_CURRENT_SOURCE_DIR}/live_focus_panic.sh ${SACCADE} ${GAME} ${TEST_WINDOW} ${KEYSTATE})
+set_tests_properties(cli/live_rooftop cli/live_window_closed cli/live_disk_full cli/live_lost_server cli/live_focus_panic PROPERTIES
   LABELS "cli;x11" TIMEOUT 150)
 set_tests_properties(cli/live_disk_full PROPERTIES SKIP_RETURN_CODE 77)
 saccade_cli_test(live_help 0 "--hash-log" - ${SACCADE} live --help)
