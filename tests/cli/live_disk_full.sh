@@ -14,6 +14,7 @@ gpid=$!
 trap 'kill $gpid 2>/dev/null; wait $gpid 2>/dev/null; umount "$dir"; rmdir "$dir"; rm -f "$log"' EXIT
 fail() { echo "FAIL: $*"; cat "$log"; exit 1; }
 for _ in $(seq 200); do xwininfo -name "Saccade rooftop" >/dev/null 2>&1 && break; sleep 0.05; done
+xwininfo -name "Saccade rooftop" >/dev/null 2>&1 || fail "the game window did not appear"
 timeout 80 "$saccade" live --window "Saccade rooftop" --agent rooftop --seconds 70 --record "$dir/rec.srec" >"$log" 2>&1
 rc=$?
 [ "$rc" = 1 ] || fail "live exited $rc (expected 1: disk full)"

@@ -11,13 +11,14 @@ trap 'kill $gpid $tpid 2>/dev/null; wait 2>/dev/null; rm -f "$log"' EXIT
 tpid=
 fail() { echo "FAIL: $*"; cat "$log"; exit 1; }
 for _ in $(seq 200); do xwininfo -name "Saccade rooftop" >/dev/null 2>&1 && break; sleep 0.05; done
+xwininfo -name "Saccade rooftop" >/dev/null 2>&1 || fail "the game window did not appear"
 # run_until WHAT ACTION...: starts live, waits until it plays, runs ACTION, expects a clean stop naming WHAT.
 run_until() {
   what="$1"; shift
   xdotool search --name "Saccade rooftop" windowfocus
   "$saccade" live --window "Saccade rooftop" --seconds 60 >"$log" 2>&1 &
   lpid=$!
-  for _ in $(seq 600); do grep -q "^live: window" "$log" 2>/dev/null && break; sleep 0.05; done
+  for _ in $(seq 600); do grep -q "^live: window" "$log" 2>/dev/null && break; kill -0 "$lpid" 2>/dev/null || break; sleep 0.05; done
   sleep 1
   "$@"
   for _ in $(seq 200); do kill -0 "$lpid" 2>/dev/null || break; sleep 0.05; done

@@ -15,11 +15,14 @@ gpid=$!
 trap 'kill $xvfb $gpid 2>/dev/null; wait $xvfb $gpid 2>/dev/null; rm -rf "$dir"' EXIT
 fail() { echo "FAIL: $*"; cat "$dir/live.log"; exit 1; }
 for _ in $(seq 200); do xwininfo -name "Saccade rooftop" >/dev/null 2>&1 && break; sleep 0.05; done
+xwininfo -name "Saccade rooftop" >/dev/null 2>&1 || fail "the game window did not appear"
 "$saccade" live --window "Saccade rooftop" --record "$dir/rec.srec" >"$dir/live.log" 2>&1 &
 lpid=$!
-for _ in $(seq 600); do grep -q "^live: window" "$dir/live.log" 2>/dev/null && break; sleep 0.05; done
+for _ in $(seq 600); do grep -q "^live: window" "$dir/live.log" 2>/dev/null && break; kill -0 "$lpid" 2>/dev/null || break; sleep 0.05; done
 sleep 2
 kill -KILL "$xvfb"
+wait "$xvfb" 2>/dev/null
+rm -f "/tmp/.X$number-lock" "/tmp/.X11-unix/X$number"  # a killed server leaves them behind
 wait "$lpid"; rc=$?
 [ "$rc" = 1 ] || fail "live exited $rc after the X server died (expected 1)"
 [ "$(grep -c '^saccade: error:' "$dir/live.log")" = 1 ] || fail "expected one error line"

@@ -16,11 +16,12 @@ rm -rf "$work"; mkdir -p "$work"
 gpid=$!
 trap 'kill $gpid 2>/dev/null; wait $gpid 2>/dev/null' EXIT
 for _ in $(seq 200); do xwininfo -name "Saccade rooftop" >/dev/null 2>&1 && break; sleep 0.05; done
+xwininfo -name "Saccade rooftop" >/dev/null 2>&1 || fail "the game window did not appear"
 "$saccade" live --window "Saccade rooftop" --agent rooftop --seconds 600 --record "$work/live.srec" \
   --hash-log "$work/live.hashes" --json "$work/live.json" >"$work/live.log" 2>&1 &
 lpid=$!
 # SIGTERM only once the loop runs (its cooperative handler is installed by then).
-for _ in $(seq 600); do grep -q "^live: window" "$work/live.log" 2>/dev/null && break; sleep 0.05; done
+for _ in $(seq 600); do grep -q "^live: window" "$work/live.log" 2>/dev/null && break; kill -0 "$lpid" 2>/dev/null || break; sleep 0.05; done
 sleep "$secs"
 kill -TERM "$lpid"
 wait "$lpid"; rc=$?

@@ -9,9 +9,10 @@ rm -rf "$work"; mkdir -p "$work"
 "$game" rooftop --seed 3 2>/dev/null &
 gpid=$!
 for _ in $(seq 200); do xwininfo -name "Saccade rooftop" >/dev/null 2>&1 && break; sleep 0.05; done
+xwininfo -name "Saccade rooftop" >/dev/null 2>&1 || fail "the game window did not appear"
 "$saccade" live --window "Saccade rooftop" --agent rooftop --seconds 120 --record "$work/closed.srec" >"$work/live.log" 2>&1 &
 lpid=$!
-for _ in $(seq 600); do grep -q "^live: window" "$work/live.log" 2>/dev/null && break; sleep 0.05; done
+for _ in $(seq 600); do grep -q "^live: window" "$work/live.log" 2>/dev/null && break; kill -0 "$lpid" 2>/dev/null || break; sleep 0.05; done
 sleep 3
 kill -TERM "$gpid"; wait "$gpid"
 for _ in $(seq 200); do kill -0 "$lpid" 2>/dev/null || break; sleep 0.05; done

@@ -9,6 +9,8 @@ xvfb=$!
 read -r number <"$fifo"
 rm -f "$fifo"
 [ -n "$number" ] || { echo "xvfb.sh: Xvfb did not start" >&2; exit 1; }
+# Accepting connections? (seen under ctest -j: the first client could not connect yet)
+for _ in $(seq 100); do xwininfo -root -display ":$number" >/dev/null 2>&1 && break; sleep 0.05; done
 DISPLAY=":$number" "$@"
 rc=$?
 kill "$xvfb" 2>/dev/null

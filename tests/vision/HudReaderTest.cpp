@@ -54,7 +54,7 @@ TEST_CASE("HUD reader: the distance of random-policy games, read from pixels, eq
   CHECK(wrong == 0);
 }
 
-TEST_CASE("HUD reader: no number without a HUD; a damaged font file is one clear error") {
+TEST_CASE("HUD reader: no number without a HUD, and a damaged font file is one clear error") {
   const auto font = shippedFont();
   core::Frame sky = gameFrame();
   for (size_t i = 0; i < sky.rgba.size(); i += 4) { sky.rgba[i] = 90; sky.rgba[i + 1] = 120; sky.rgba[i + 2] = 200; sky.rgba[i + 3] = 255; }
