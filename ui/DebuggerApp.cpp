@@ -24,6 +24,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/Bytes.h"
 #include "core/Clock.h"
 #include "core/Log.h"
 #include "ui/Panels.h"
@@ -107,14 +108,14 @@ void drawMainMenu(UiContext& c) {
   ImGui::SameLine(0, 30);
   ImGui::TextColored(ImVec4(0.55f, 0.8f, 1.0f, 1.0f), "Saccade");
   ImGui::SameLine();
-  ImGui::TextDisabled("%s | %s | %s", s.backendName(), s.deviceName().c_str(), s.recording() ? "recording" : "built-in game");
+  ImGui::TextDisabled("%s | %s | %s", s.backendName(), s.deviceName().c_str(), s.sourceName().c_str());
   if (s.syntheticModels()) {
     ImGui::SameLine();
     ImGui::TextColored(ImVec4(1.0f, 0.6f, 0.2f, 1.0f), "| synthetic models (assets/rooftop/*.bin missing)");
   }
   char buf[160];
   std::snprintf(buf, sizeof buf, "%s  %s  pipeline %.1f fps  UI %.2f ms/frame (update %.1f ms)",
-                s.autopilot() ? "AUTOPILOT" : "manual", s.paused() ? "PAUSED" : "running", c.procFps, c.uiMsAvg, c.updateMs);
+                s.autopilotArmed() ? "AUTOPILOT ARMED" : s.autopilot() ? "AUTOPILOT" : "manual", s.paused() ? "PAUSED" : "running", c.procFps, c.uiMsAvg, c.updateMs);
   ImGui::SameLine(ImGui::GetWindowWidth() - ImGui::CalcTextSize(buf).x - 12);
   ImGui::TextUnformatted(buf);
   ImGui::EndMainMenuBar();
@@ -164,7 +165,21 @@ int runDebugger(const DebuggerOptions& o) {
     return core::exitCode(session.error());
   }
   host::Session& s = *session.value();
-  if (!o.recording.empty()) s.post(host::cmd::OpenRecording{o.recording});
+  // The source named on the command line opens before the window: bad input is one line, exit 2.
+  if (!o.recording.empty() || !o.window.empty()) {
+    if (!o.recording.empty()) {
+      s.post(host::cmd::OpenRecording{o.recording});
+      if (o.seek > 0) s.post(host::cmd::Seek{o.seek});
+    } else {
+      s.post(host::cmd::OpenWindow{o.window});
+    }
+    s.update();
+    if (s.sourceKind() == host::SourceKind::Game) {
+      core::logError(s.lastError());
+      return 2;
+    }
+    if (!s.lastError().empty()) core::logWarn(s.lastError());  // a damaged recording plays its intact part
+  }
 
   glfwSetErrorCallback([](int code, const char* msg) { core::logError("glfw ", code, ": ", msg); });
   if (!glfwInit()) {
@@ -174,6 +189,10 @@ int runDebugger(const DebuggerOptions& o) {
   glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
   glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 0);
   glfwWindowHint(GLFW_RESIZABLE, GLFW_TRUE);
+  // Playing a live window: do not take the input focus from the game (XTest keys go only to a
+  // focused target); the operator clicks the game to let the autopilot engage.
+  glfwWindowHint(GLFW_FOCUSED, o.window.empty() ? GLFW_TRUE : GLFW_FALSE);
+  glfwWindowHint(GLFW_FOCUS_ON_SHOW, o.window.empty() ? GLFW_TRUE : GLFW_FALSE);
   GLFWwindow* window = glfwCreateWindow(o.width, o.height, "Saccade debugger", nullptr, nullptr);
   if (!window) {
     glfwTerminate();
@@ -193,11 +212,13 @@ int runDebugger(const DebuggerOptions& o) {
   state.view = static_cast<FrameViewKind>(std::clamp(o.view, 0, 5));
   if (o.allOverlays) state.layerHoughLines = state.layerSalient = state.layerTruth = true;
   if (!o.recording.empty()) std::snprintf(state.recordingPath, sizeof state.recordingPath, "%s", o.recording.c_str());
+  if (!o.window.empty()) std::snprintf(state.windowTitle, sizeof state.windowTitle, "%s", o.window.c_str());
   UiContext c;
   c.session = &s;
   c.state = &state;
   const int64_t t0 = core::monotonicNs();
-  std::vector<double> frameMs, drawMs;  // whole UI frame; the same without Session::update (ImGui + GL)
+  // Per UI frame: whole; without Session::update (ImGui + GL); the ImGui build alone (panels, overlays).
+  std::vector<double> frameMs, drawMs, buildMs;
   std::deque<double> procTimes;
   int frame = 0;
   int rc = 0;
@@ -231,6 +252,7 @@ int runDebugger(const DebuggerOptions& o) {
     if (state.showInspector) drawInspector(c, &state.showInspector);
     if (state.showImGuiDemo) ImGui::ShowDemoWindow(&state.showImGuiDemo);
     ImGui::Render();
+    buildMs.push_back(static_cast<double>(core::monotonicNs() - u0) * 1e-6 - c.updateMs);
     int fw = 0, fh = 0;
     glfwGetFramebufferSize(window, &fw, &fh);
     glViewport(0, 0, fw, fh);
@@ -260,6 +282,19 @@ int runDebugger(const DebuggerOptions& o) {
       shotInfo["synthetic_models"] = s.syntheticModels();
       shotInfo["backend"] = s.backendName();
       shotInfo["processed_frames"] = snap ? snap->serial : 0;
+      const char* kinds[] = {"game", "recording", "window"};
+      shotInfo["source_kind"] = kinds[static_cast<int>(s.sourceKind())];
+      shotInfo["source"] = s.sourceName();
+      shotInfo["presses"] = s.pressMs().size();
+      shotInfo["error"] = s.lastError();
+      if (snap) {
+        shotInfo["source_index"] = snap->sourceIndex;
+        shotInfo["frame_index"] = snap->frame.index;
+        shotInfo["frame_fnv1a32"] = core::fnv1a32(snap->frame.rgba.data(), snap->frame.rgba.size());
+        if (c.imageDrawn)
+          shotInfo["image_box"] = {c.imageX, c.imageY, static_cast<float>(snap->frame.width) * c.imageScale,
+                                   static_cast<float>(snap->frame.height) * c.imageScale};
+      }
     }
     glfwSwapBuffers(window);
     const int64_t end = core::monotonicNs();
@@ -275,18 +310,20 @@ int runDebugger(const DebuggerOptions& o) {
     std::sort(sorted.begin(), sorted.end());
     const double mean = std::accumulate(sorted.begin(), sorted.end(), 0.0) / static_cast<double>(sorted.size());
     const double p50 = sorted[sorted.size() / 2], mx = sorted.back();
-    std::vector<double> draw = drawMs;
+    std::vector<double> draw = drawMs, build = buildMs;
     std::sort(draw.begin(), draw.end());
+    std::sort(build.begin(), build.end());
     const double drawMean = std::accumulate(draw.begin(), draw.end(), 0.0) / static_cast<double>(draw.size());
     std::printf("ui frame time: mean %.2f ms, p50 %.2f ms, max %.2f ms over %zu frames (pipeline included, %s backend); "
-                "draw only (ImGui + overlays + GL + swap): mean %.2f ms, p50 %.2f ms\n",
-                mean, p50, mx, sorted.size(), s.backendName(), drawMean, draw[draw.size() / 2]);
+                "draw only (ImGui + overlays + GL + swap): mean %.2f ms, p50 %.2f ms, of which ImGui build p50 %.2f ms\n",
+                mean, p50, mx, sorted.size(), s.backendName(), drawMean, draw[draw.size() / 2], build[build.size() / 2]);
     if (!o.screenshot.empty()) {
       shotInfo["ui_ms_mean"] = mean;
       shotInfo["ui_ms_p50"] = p50;
       shotInfo["ui_ms_max"] = mx;
       shotInfo["draw_ms_mean"] = drawMean;
       shotInfo["draw_ms_p50"] = draw[draw.size() / 2];
+      shotInfo["build_ms_p50"] = build[build.size() / 2];
       std::string jp = o.screenshot;
       if (jp.size() > 4 && jp.substr(jp.size() - 4) == ".png") jp.resize(jp.size() - 4);
       std::ofstream(jp + ".json") << shotInfo.dump(1) << "\n";

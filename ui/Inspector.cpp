@@ -1,4 +1,5 @@
-// Inspector: the agent's notepad (tWM), the Blackboard's current objects and lines, the planned jump.
+// Inspector: the agent's notepad (tWM), the Blackboard's current objects and lines, the planned jump,
+// the recording's percept line for this frame and per-stage timing.
 #include <cstring>
 
 #include "ui/Panels.h"
@@ -60,6 +61,7 @@ void drawInspector(UiContext& c, bool* p_open) {
       }
     ImGui::TextDisabled("%d trajectory primitives (layer 3)", pts);
   }
+  if (!s.recordedPercept.empty() && ImGui::CollapsingHeader("Recorded percept (.srec)")) ImGui::TextWrapped("%s", s.recordedPercept.c_str());
   if (ImGui::CollapsingHeader("Timing")) {
     ImGui::Text("pipeline %.2f ms   agent %.3f ms   capture->key %.2f ms", s.pipelineMs, s.agentMs, s.latencyMs);
     for (const auto& t : s.bb.stages) ImGui::BulletText("%-12s gpu %.3f ms  wall %.3f ms", t.name.c_str(), t.gpuMs, t.wallMs);

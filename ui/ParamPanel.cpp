@@ -87,8 +87,8 @@ void paramRow(UiContext& c, const core::Param& p) {
 
 void drawParamPanel(UiContext& c, bool* p_open) {
   UiState& st = *c.state;
-  ImGui::SetNextWindowPos(ImVec2(1000, 372), ImGuiCond_FirstUseEver);
-  ImGui::SetNextWindowSize(ImVec2(592, 520), ImGuiCond_FirstUseEver);
+  ImGui::SetNextWindowPos(ImVec2(1000, 408), ImGuiCond_FirstUseEver);
+  ImGui::SetNextWindowSize(ImVec2(592, 484), ImGuiCond_FirstUseEver);
   if (!ImGui::Begin("Parameters", p_open)) { ImGui::End(); return; }
   const auto& reg = c.session->params();
   // Presets

@@ -40,7 +40,8 @@ struct UiState {
   char presetPath[256] = "saccade-preset.toml";
 
   // Source / recording
-  char recordingPath[256] = "frames";
+  char recordingPath[256] = "frames.srec";
+  char windowTitle[128] = "Saccade rooftop";  // the title of `saccade-game rooftop`
   int dumpFrames = 300;
   int seed = 1;
 };

@@ -7,6 +7,10 @@
 
 namespace saccade::ui {
 
+namespace {
+std::vector<ImVec2> g_run;  // plotLines' point buffer, reused across frames (UI thread only)
+}
+
 void plotLines(const char* id, const std::vector<PlotSeries>& series, float yMin, float yMax, ImVec2 size,
                const char* unit, bool gapsBelowZero) {
   ImGui::PushID(id);
@@ -44,19 +48,24 @@ void plotLines(const char* id, const std::vector<PlotSeries>& series, float yMin
     dl->AddText(ImVec2(p0.x + 4, y - 7), IM_COL32(150, 155, 170, 255), buf);
   }
   if (n >= 2) {
+    // One polyline per unbroken run, at most ~one point per pixel column (a 60 fps source gives
+    // thousands of samples per window).
     const float dx = (right - left) / static_cast<float>(n - 1);
+    const size_t stride = std::max<size_t>(1, n / static_cast<size_t>(std::max(1.0f, right - left)));
+    std::vector<ImVec2>& run = g_run;
     for (const auto& s : series) {
       const size_t off = n - s.values.size();  // right-align shorter series
-      ImVec2 prev;
-      bool havePrev = false;
-      for (size_t i = 0; i < s.values.size(); ++i) {
+      run.clear();
+      auto flush = [&] {
+        if (run.size() >= 2) dl->AddPolyline(run.data(), static_cast<int>(run.size()), s.color, 0, 1.5f);
+        run.clear();
+      };
+      for (size_t i = 0; i < s.values.size(); i += stride) {
         const float v = s.values[i];
-        if (!std::isfinite(v) || (gapsBelowZero && v < 0)) { havePrev = false; continue; }
-        const ImVec2 q(left + dx * static_cast<float>(i + off), std::clamp(yOf(v), top, bottom));
-        if (havePrev) dl->AddLine(prev, q, s.color, 1.5f);
-        prev = q;
-        havePrev = true;
+        if (!std::isfinite(v) || (gapsBelowZero && v < 0)) { flush(); continue; }
+        run.emplace_back(left + dx * static_cast<float>(i + off), std::clamp(yOf(v), top, bottom));
       }
+      flush();
     }
   }
   // Legend: label and latest value of each series.

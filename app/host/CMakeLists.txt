@@ -4,11 +4,13 @@ add_library(saccade_agent_host STATIC AgentPlugin.cpp)
 target_include_directories(saccade_agent_host PUBLIC ${PROJECT_SOURCE_DIR}/app ${PROJECT_SOURCE_DIR}/agent/include)
 target_link_libraries(saccade_agent_host PUBLIC saccade_core ${CMAKE_DL_LIBS} PRIVATE saccade_warnings)
 
-# saccade_session: the headless player and the debugger's live frame loop (no UI), shared by the
-# program, the UI library and the tests.
+# saccade_session: the headless player and the debugger's live frame loop (no UI; its sources: the
+# built-in game, .srec recordings, a live X11 window with XTest keys), shared by the program, the UI
+# library and the tests.
 add_library(saccade_session STATIC HeadlessAgent.cpp Session.cpp)
 target_link_libraries(saccade_session PUBLIC saccade_core saccade_gpu saccade_vision saccade_games_eval
-  saccade_agent_host nlohmann_json::nlohmann_json PRIVATE saccade_warnings)
+  saccade_agent_host saccade_record saccade_capture saccade_input nlohmann_json::nlohmann_json PRIVATE saccade_warnings)
+target_compile_definitions(saccade_session PRIVATE SACCADE_ASSET_DIR="${PROJECT_SOURCE_DIR}/assets")  # keymaps
 
 add_subdirectory(${PROJECT_SOURCE_DIR}/ui ${PROJECT_BINARY_DIR}/ui)
 

@@ -1,6 +1,6 @@
 // The main job: `saccade` with no subcommand opens the debugger (ui/DebuggerApp.h). Top-level
 // options: --screenshot OUT.png --frames N, --backend, --agent, --seed, --preset, --set,
-// --recording DIR, --all-overlays. With no DISPLAY and no --screenshot it plays a few games
+// --recording FILE.srec [--seek K], --window NAME, --all-overlays. With no DISPLAY and no --screenshot it plays a few games
 // headless through HeadlessAgent and prints per-game scores (what `./run` shows on a server).
 #include <cstdlib>
 #include <iostream>
@@ -18,8 +18,9 @@ namespace saccade::host {
 namespace {
 
 struct DebuggerCliOptions {
-  std::string screenshot, backend = "vulkan", agent = "rooftop", recording;
+  std::string screenshot, backend = "vulkan", agent = "rooftop", recording, window;
   int frames = 120;
+  int64_t seek = 0;
   uint64_t seed = 1;
   int headlessGames = 3;
   ParamOptions params;
@@ -64,7 +65,11 @@ std::function<int()> addDebuggerOptions(CLI::App& root) {
                          ->check(CLI::IsMember({"vulkan", "cpu"}));
   root.add_option("--agent", o->agent, "Agent plugin name or path (default rooftop)");
   root.add_option("--seed", o->seed, "Seed of the built-in game and the pipeline");
-  root.add_option("--recording", o->recording, "Open a PNG-frame directory (saccade dump-frames) instead of the game");
+  auto* rec = root.add_option("--recording", o->recording, "Open a .srec recording (saccade record, dump-frames) instead of the game");
+  root.add_option("--window", o->window, "Play a live X11 window (first visible title containing NAME) through XTest")
+      ->excludes(rec);
+  root.add_option("--seek", o->seek, "With --recording: start on this frame (0-based position)")->needs(rec)
+      ->check(CLI::NonNegativeNumber);
   root.add_option("--headless-games", o->headlessGames, "Games of the no-DISPLAY autoplay")->check(CLI::PositiveNumber);
   auto view = std::make_shared<std::string>("frame");
   root.add_option("--view", *view, "Initial Frame view tab")
@@ -89,6 +94,8 @@ std::function<int()> addDebuggerOptions(CLI::App& root) {
     d.screenshot = o->screenshot;
     d.frames = o->frames;
     d.recording = o->recording;
+    d.window = o->window;
+    d.seek = o->seek;
     d.allOverlays = *all;
     const char* views[] = {"frame", "fovea", "edges", "hough", "saliency", "patches"};
     for (int i = 0; i < 6; ++i)

@@ -37,6 +37,7 @@ struct RecordingWriter::State {
 
   mutable std::mutex mutex;
   std::condition_variable wake;
+  std::condition_variable slotFree;        // a frame left the queue (blockWhenFull producers wait on it)
   std::deque<Item> queue;
   std::vector<std::vector<uint8_t>> pool;  // free frame buffers
   int framesQueued = 0;
@@ -94,7 +95,9 @@ struct RecordingWriter::State {
 
   // Reserves a queue slot and hands out a pooled buffer; false when the frame must be dropped.
   bool takeSlot(std::vector<uint8_t>& buffer) {
-    std::lock_guard lock(mutex);
+    std::unique_lock lock(mutex);
+    if (options.blockWhenFull)
+      slotFree.wait(lock, [&] { return closing || failedFlag || framesQueued < options.queueFrames; });
     if (closing || failedFlag || framesQueued >= options.queueFrames) {
       ++stats.droppedFrames;
       return false;
@@ -131,6 +134,7 @@ struct RecordingWriter::State {
           if (auto* f = std::get_if<FrameItem>(&item)) {
             --framesQueued;
             pool.push_back(std::move(f->rgba));
+            slotFree.notify_one();
           }
           continue;
         }
@@ -148,6 +152,7 @@ struct RecordingWriter::State {
         }
         --framesQueued;
         pool.push_back(std::move(f->rgba));
+        slotFree.notify_one();
       } else if (auto* k = std::get_if<core::KeyEvent>(&item)) {
         beginChunk(chunk, ChunkType::Key);
         putU64(chunk, static_cast<uint64_t>(k->tNs));
@@ -273,6 +278,7 @@ core::Status RecordingWriter::close() {
     s.closing = true;
   }
   s.wake.notify_one();
+  s.slotFree.notify_all();
   if (s.thread.joinable()) s.thread.join();
   if (!s.failedFlag) {
     beginChunk(s.chunk, ChunkType::End);

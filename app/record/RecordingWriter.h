@@ -19,6 +19,8 @@ struct WriterOptions {
   int queueFrames = 8;                    // frames waiting for the writer thread; more are dropped
   int64_t syncIntervalNs = 100'000'000;   // fdatasync at most this often (power-loss safety)
   int64_t maxFileBytes = 0;               // > 0: behave as if the disk were full past this size
+  bool blockWhenFull = false;             // offline producers (dump-frames): addFrame waits for a free
+                                          // slot instead of dropping (never set in a live loop)
 };
 
 struct WriterStats {

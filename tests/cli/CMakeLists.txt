@@ -163,7 +163,11 @@ set_tests_properties(cli/record_disk_full PROPERTIES LABELS cli SKIP_RETURN_CODE
 saccade_cli_test(record_sigint 0 "closed intact: exported [1-9][0-9]* frames" ${WORK}/sigint.srec
   ${XVFB} ${WITH_WINDOW} ${TEST_WINDOW} 10 ${CMAKE_CURRENT_SOURCE_DIR}/sigint_record.sh ${SACCADE} ${WORK}/sigint.srec)
 
-# dump-frames (the debugger's PNG-frame recordings) and the top-level debugger options.
-saccade_cli_test(dump_frames 0 "wrote 3 frames" ${WORK}/dumped/meta.json ${SACCADE} dump-frames --frames 3 -o ${WORK}/dumped)
+# dump-frames (a .srec of the built-in game with ground truth) and the top-level debugger options.
+saccade_cli_test(dump_frames 0 "exported 3 frames" ${WORK}/dumped_png/frame_000002.png
+  sh -c "${SACCADE} dump-frames --frames 3 -o ${WORK}/dumped.srec && ${SACCADE} export ${WORK}/dumped.srec --png ${WORK}/dumped_png")
+saccade_cli_test(debugger_no_such_window 2 "no visible window titled .*zz-no-such-game"
+  - ${XVFB} ${SACCADE} --window zz-no-such-game --screenshot ${WORK}/x.png --backend cpu)
+saccade_cli_test(debugger_seek_needs_recording 2 "--seek requires --recording" - ${SACCADE} --seek 3)
 saccade_cli_test(dump_frames_needs_out 2 "--out" - ${SACCADE} dump-frames --frames 3)
 saccade_cli_test(debugger_bad_backend 2 "backend" - ${SACCADE} --backend nope)

@@ -1,10 +1,10 @@
 #!/usr/bin/env bash
-# xvfb.sh CMD...: runs CMD with DISPLAY set to a private Xvfb (1280x800x24) that it starts and stops.
+# xvfb.sh CMD...: runs CMD with DISPLAY set to a private Xvfb (1280x800x24, or $XVFB_SCREEN) that it starts and stops.
 # Replaces `xvfb-run -a`, whose display pick and temp-dir clean-up race when CTest runs tests in parallel.
 set -u
 fifo=$(mktemp -u)
 mkfifo "$fifo"
-Xvfb -displayfd 3 -screen 0 1280x800x24 -nolisten tcp 3>"$fifo" 2>/dev/null &
+Xvfb -displayfd 3 -screen 0 "${XVFB_SCREEN:-1280x800x24}" -nolisten tcp 3>"$fifo" 2>/dev/null &
 xvfb=$!
 read -r number <"$fifo"
 rm -f "$fifo"

@@ -1,19 +1,35 @@
 // End-to-end under Xvfb: `saccade --screenshot OUT.png --frames 120` starts, runs 120 frames and
 // writes a screenshot that is not blank and has overlay colours near the runner's true position
-// (the truth box in window coordinates comes from OUT.json, written by the same run).
+// (the truth box in window coordinates comes from OUT.json, written by the same run); a .srec opened
+// on the command line lands on the asked frame with the recorded pixels; a live `saccade-game` window
+// played with --window shows the game's frame in the Frame view.
 #include <doctest/doctest.h>
 
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <set>
+
+#include <sys/wait.h>
 
 #include <nlohmann/json.hpp>
 
+#include "core/Bytes.h"
+#include "record/RecordingReader.h"
+#include "rooftop/RooftopGame.h"
 #include "vision/ImageFile.h"
 
 using namespace saccade;
+
+namespace {
+nlohmann::json readJson(const std::string& path) {
+  std::ifstream in(path);
+  REQUIRE_MESSAGE(in, path);
+  return nlohmann::json::parse(in);
+}
+}  // namespace
 
 TEST_CASE("debugger: 120 frames under Xvfb, screenshot with overlays at the runner") {
   const std::string dir = SACCADE_BINARY_DIR "/tests/ui";
@@ -53,4 +69,87 @@ TEST_CASE("debugger: 120 frames under Xvfb, screenshot with overlays at the runn
   INFO("runner box in window px: " << bx << "," << by << " " << bw << "x" << bh);
   CHECK(hits >= 20);
   CHECK(j["ui_ms_mean"].get<double>() > 0);
+}
+
+TEST_CASE("debugger: --recording FILE.srec --seek K shows exactly the recording's frame K") {
+  const std::string dir = SACCADE_BINARY_DIR "/tests/ui";
+  std::filesystem::create_directories(dir);
+  const std::string rec = dir + "/seek.srec", png = dir + "/seek.png";
+  const std::string dump = SACCADE_BINARY_DIR "/saccade dump-frames --frames 40 --seed 4 -o " + rec + " > " + dir + "/seek.log 2>&1";
+  REQUIRE(std::system(dump.c_str()) == 0);
+  const std::string cmd = SACCADE_SOURCE_DIR "/tests/cli/xvfb.sh " SACCADE_BINARY_DIR "/saccade --recording " + rec +
+                          " --seek 23 --screenshot " + png +
+                          " --frames 6 --backend cpu --set vision.width=512 --set vision.height=128 >> " + dir + "/seek.log 2>&1";
+  REQUIRE_MESSAGE(std::system(cmd.c_str()) == 0, "see " << dir << "/seek.log");
+  const auto j = readJson(dir + "/seek.json");
+  CHECK(j["source_kind"] == "recording");
+  CHECK(j["source_index"].get<int64_t>() == 23);
+  CHECK(j["frame_index"].get<int64_t>() == 23);
+  auto reader = record::RecordingReader::open(rec);
+  REQUIRE(reader.ok());
+  core::Frame f;
+  REQUIRE(reader.value()->readFrame(23, f).ok());
+  CHECK(j["frame_fnv1a32"].get<uint32_t>() == core::fnv1a32(f.rgba.data(), f.rgba.size()));
+  REQUIRE(reader.value()->readFrame(22, f).ok());
+  CHECK(j["frame_fnv1a32"].get<uint32_t>() != core::fnv1a32(f.rgba.data(), f.rgba.size()));
+  CHECK(j["truth_valid"].get<bool>());  // dump-frames records the truth with each frame
+}
+
+TEST_CASE("debugger: a missing recording is one error line and exit 2") {
+  const std::string dir = SACCADE_BINARY_DIR "/tests/ui";
+  std::filesystem::create_directories(dir);
+  const std::string log = dir + "/missing.log";
+  const std::string cmd = SACCADE_SOURCE_DIR "/tests/cli/xvfb.sh " SACCADE_BINARY_DIR
+                          "/saccade --recording /nonexistent.srec --screenshot " + dir + "/missing.png --backend cpu > " + log + " 2>&1";
+  const int rc = std::system(cmd.c_str());
+  CHECK(WEXITSTATUS(rc) == 2);
+  std::ifstream in(log);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  CHECK(text.find("saccade: error: /nonexistent.srec: cannot open recording") != std::string::npos);
+}
+
+TEST_CASE("debugger: --window plays a live saccade-game window and shows its frame") {
+  const std::string dir = SACCADE_BINARY_DIR "/tests/ui";
+  std::filesystem::create_directories(dir);
+  const std::string png = dir + "/window.png";
+  std::filesystem::remove(png);
+  const std::string cmd = "XVFB_SCREEN=1600x1240x24 " SACCADE_SOURCE_DIR "/tests/cli/xvfb.sh " SACCADE_SOURCE_DIR
+                          "/tests/ui/with_game.sh " SACCADE_BINARY_DIR "/saccade-game " SACCADE_BINARY_DIR
+                          "/saccade --window 'Saccade rooftop' --screenshot " + png +
+                          " --frames 30 --backend cpu --set vision.width=512 --set vision.height=128 > " + dir + "/window.log 2>&1";
+  REQUIRE_MESSAGE(std::system(cmd.c_str()) == 0, "see " << dir << "/window.log");
+  const auto j = readJson(dir + "/window.json");
+  CHECK(j["source_kind"] == "window");
+  CHECK(j["source"].get<std::string>().find("Saccade rooftop") != std::string::npos);
+  CHECK(j["processed_frames"].get<int>() >= 5);
+  CHECK(j["frame_index"].get<int64_t>() > 0);
+  REQUIRE(j.contains("image_box"));
+  const auto box = j["image_box"];
+  const int bx = static_cast<int>(box[0].get<float>()), by = static_cast<int>(box[1].get<float>());
+  const int bw = static_cast<int>(box[2].get<float>()), bh = static_cast<int>(box[3].get<float>());
+  CHECK(bw == games::kFrameWidth);  // zoom 1: the captured 960x320 window, pixel for pixel
+  CHECK(bh == games::kFrameHeight);
+  // The game's palette ("nearly monochrome"): every colour of a few hundred rendered frames.
+  std::set<uint32_t> palette;
+  games::rooftop::RooftopGame game;
+  game.reset(1);
+  std::vector<uint8_t> rgba(games::kFrameBytes);
+  for (int i = 0; i < 600; ++i) {
+    game.step(games::GameKeys{i % 50 < 12, false});
+    if (i % 5) continue;
+    game.render(rgba);
+    for (size_t k = 0; k < rgba.size(); k += 4) palette.insert(uint32_t{rgba[k]} << 16 | uint32_t{rgba[k + 1]} << 8 | rgba[k + 2]);
+  }
+  auto shot = vision::loadFrame(png);
+  REQUIRE(shot.ok());
+  int inPalette = 0, total = 0;
+  for (int y = by; y < by + bh && y < shot->height; ++y)
+    for (int x = bx; x < bx + bw && x < shot->width; ++x) {
+      const uint8_t* p = &shot->rgba[(static_cast<size_t>(y) * static_cast<size_t>(shot->width) + static_cast<size_t>(x)) * 4];
+      ++total;
+      inPalette += palette.count(uint32_t{p[0]} << 16 | uint32_t{p[1]} << 8 | p[2]) ? 1 : 0;
+    }
+  INFO("palette " << palette.size() << " colours; " << inPalette << " of " << total << " frame-view pixels in it");
+  REQUIRE(total > 100000);
+  CHECK(inPalette > total * 6 / 10);  // the overlays cover the rest
 }

@@ -1,0 +1,17 @@
+#!/usr/bin/env bash
+# with_game.sh GAME-PROGRAM CMD...: run under tests/cli/xvfb.sh; starts `GAME-PROGRAM rooftop` (the
+# window "Saccade rooftop", 960x320, which takes the input focus when mapped), moves it to (0,900)
+# below where the debugger's 1600x900 window opens (no window manager: a covered window captures
+# what covers it), then runs CMD and returns its code; the game is stopped afterwards.
+set -u
+game="$1"; shift
+"$game" rooftop >/dev/null 2>&1 &
+pid=$!
+for _ in $(seq 200); do xwininfo -name "Saccade rooftop" >/dev/null 2>&1 && break; sleep 0.05; done
+xwininfo -name "Saccade rooftop" >/dev/null 2>&1 || { echo "with_game.sh: the game window did not appear" >&2; kill "$pid"; exit 1; }
+xdotool search --name "Saccade rooftop" windowmove 0 900
+"$@"
+rc=$?
+kill "$pid" 2>/dev/null
+wait "$pid" 2>/dev/null
+exit $rc
