@@ -218,7 +218,8 @@ int runDebugger(const DebuggerOptions& o) {
   c.state = &state;
   const int64_t t0 = core::monotonicNs();
   // Per UI frame: whole; without Session::update (ImGui + GL); the ImGui build alone (panels, overlays).
-  std::vector<double> frameMs, drawMs, buildMs;
+  std::vector<double> frameMs, drawMs, buildMs, swapMs;
+  std::vector<int> vertices;  // ImGui vertices per frame
   std::deque<double> procTimes;
   int frame = 0;
   int rc = 0;
@@ -228,6 +229,13 @@ int runDebugger(const DebuggerOptions& o) {
     const int64_t start = core::monotonicNs();
     glfwPollEvents();
     c.nowS = static_cast<double>(start - t0) * 1e-9;
+    // The debug taps (fovea, edges, saliency, Hough, patches: ~7 MB copied or read back per frame)
+    // only while a view or the pixel inspector shows them; paused, the frame is re-run to get them.
+    const bool wantTaps = (state.showFrameView && state.view != FrameViewKind::Frame) || c.inspectorHovered;
+    if (wantTaps != s.taps()) {
+      s.post(host::cmd::SetTaps{wantTaps});
+      if (wantTaps && (s.paused() || s.recording()) && c.snap && c.snap->taps.width == 0) s.post(host::cmd::Rerun{});
+    }
     const int64_t u0 = core::monotonicNs();
     const bool fresh = s.update();
     c.updateMs = static_cast<double>(core::monotonicNs() - u0) * 1e-6;
@@ -274,7 +282,7 @@ int runDebugger(const DebuggerOptions& o) {
       const auto& snap = c.snap;
       shotInfo["frames"] = frame;
       shotInfo["truth_valid"] = snap && snap->truth.valid && c.imageDrawn;
-      if (snap && c.imageDrawn) {
+      if (snap && snap->truth.valid && c.imageDrawn) {
         const float sc = c.imageScale;
         shotInfo["runner_window_box"] = {c.imageX + snap->truth.runnerX * sc, c.imageY + snap->truth.runnerY * sc,
                                          snap->truth.runnerW * sc, snap->truth.runnerH * sc};
@@ -296,7 +304,10 @@ int runDebugger(const DebuggerOptions& o) {
                                    static_cast<float>(snap->frame.height) * c.imageScale};
       }
     }
-    glfwSwapBuffers(window);
+    const int64_t swap0 = core::monotonicNs();
+    glfwSwapBuffers(window);  // llvmpipe rasterizes here (at the flush), then copies to the X window
+    swapMs.push_back(static_cast<double>(core::monotonicNs() - swap0) * 1e-6);
+    vertices.push_back(ImGui::GetDrawData()->TotalVtxCount);
     const int64_t end = core::monotonicNs();
     const double ms = static_cast<double>(end - start) * 1e-6;
     if (!shoot) { frameMs.push_back(ms); drawMs.push_back(ms - c.updateMs); }
@@ -314,9 +325,14 @@ int runDebugger(const DebuggerOptions& o) {
     std::sort(draw.begin(), draw.end());
     std::sort(build.begin(), build.end());
     const double drawMean = std::accumulate(draw.begin(), draw.end(), 0.0) / static_cast<double>(draw.size());
+    std::vector<double> swap = swapMs;
+    std::sort(swap.begin(), swap.end());
+    std::sort(vertices.begin(), vertices.end());
     std::printf("ui frame time: mean %.2f ms, p50 %.2f ms, max %.2f ms over %zu frames (pipeline included, %s backend); "
-                "draw only (ImGui + overlays + GL + swap): mean %.2f ms, p50 %.2f ms, of which ImGui build p50 %.2f ms\n",
-                mean, p50, mx, sorted.size(), s.backendName(), drawMean, draw[draw.size() / 2], build[build.size() / 2]);
+                "draw only (ImGui + overlays + GL + swap): mean %.2f ms, p50 %.2f ms, of which ImGui build p50 %.2f ms, "
+                "swap (GL rasterization + copy) p50 %.2f ms; %d vertices p50\n",
+                mean, p50, mx, sorted.size(), s.backendName(), drawMean, draw[draw.size() / 2], build[build.size() / 2],
+                swap.empty() ? 0.0 : swap[swap.size() / 2], vertices.empty() ? 0 : vertices[vertices.size() / 2]);
     if (!o.screenshot.empty()) {
       shotInfo["ui_ms_mean"] = mean;
       shotInfo["ui_ms_p50"] = p50;
@@ -324,6 +340,8 @@ int runDebugger(const DebuggerOptions& o) {
       shotInfo["draw_ms_mean"] = drawMean;
       shotInfo["draw_ms_p50"] = draw[draw.size() / 2];
       shotInfo["build_ms_p50"] = build[build.size() / 2];
+      shotInfo["swap_ms_p50"] = swap.empty() ? 0.0 : swap[swap.size() / 2];
+      shotInfo["vertices_p50"] = vertices.empty() ? 0 : vertices[vertices.size() / 2];
       std::string jp = o.screenshot;
       if (jp.size() > 4 && jp.substr(jp.size() - 4) == ".png") jp.resize(jp.size() - 4);
       std::ofstream(jp + ".json") << shotInfo.dump(1) << "\n";

@@ -274,6 +274,7 @@ void drawFrameView(UiContext& c, bool* p_open) {
   ImGui::SetNextWindowPos(ImVec2(8, 30), ImGuiCond_FirstUseEver);
   ImGui::SetNextWindowSize(ImVec2(984, 430), ImGuiCond_FirstUseEver);
   c.imageDrawn = false;
+  c.inspectorHovered = false;
   if (!ImGui::Begin("Frame view", p_open, ImGuiWindowFlags_MenuBar)) { ImGui::End(); return; }
   if (ImGui::BeginMenuBar()) {
     if (ImGui::BeginMenu("Layers")) {
@@ -340,7 +341,8 @@ void drawFrameView(UiContext& c, bool* p_open) {
     c.imageY = origin.y;
     c.imageScale = sc;
     c.imageDrawn = true;
-    if (hovered && st.inspector) {
+    c.inspectorHovered = hovered && st.inspector;
+    if (c.inspectorHovered) {
       const ImVec2 mp = ImGui::GetIO().MousePos;
       pixelInspector(c, (mp.x - origin.x) / sc, (mp.y - origin.y) / sc);
     }

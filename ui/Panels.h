@@ -41,6 +41,7 @@ struct UiContext {
   // Where FrameView drew the frame this UI frame (screen px), for the screenshot's truth JSON.
   float imageX = 0, imageY = 0, imageScale = 1;
   bool imageDrawn = false;
+  bool inspectorHovered = false;     // the pixel inspector showed this frame (it reads the taps)
   int viewTabShown = -1;             // the Frame view tab selected last frame
   std::string message;               // last UI-side info (dump-frames result, ...)
 };

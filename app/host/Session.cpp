@@ -183,7 +183,7 @@ const std::string& Session::recordingDamage() const { return m_recording ? m_rec
 int64_t Session::recordingLength() const {
   return m_recording ? static_cast<int64_t>(m_recording->reader->frames().size()) : 0;
 }
-int64_t Session::currentIndex() const { return m_recording ? m_recIndex : m_window ? m_captures : m_ticks; }
+int64_t Session::currentIndex() const { return m_recording ? m_recIndex : m_window ? m_frame.index : m_ticks; }
 
 void Session::releaseKeys() {
   m_pressAt = m_releaseAt = kNever;
@@ -213,8 +213,6 @@ core::Status Session::openWindow(const std::string& title) {
   m_recording.reset();
   m_window = std::move(src.value());
   m_sink = std::move(sink.value());
-  m_windowName = title;
-  m_captures = 0;
   m_jumps = 0;
   (void)m_plugin->reset();
   m_armed = m_autopilot;  // keys wait until the game window has the focus
@@ -285,6 +283,8 @@ void Session::apply(const SessionCommand& c) {
       m_lastInfo = "built-in game, seed " + std::to_string(v.seed);
     } else if constexpr (std::is_same_v<T, cmd::RestartGame>) {
       if (!m_recording && !m_window) endGame("restart");
+    } else if constexpr (std::is_same_v<T, cmd::SetTaps>) {
+      m_options.taps = v.on;
     } else if constexpr (std::is_same_v<T, cmd::HoldKey>) {
       if (!m_autopilot && !m_window) m_manualKey = v.down;  // never type into a live window by hand from here
     }
@@ -322,7 +322,6 @@ bool Session::captureWindowFrame() {
     m_paused = true;
     return false;
   }
-  ++m_captures;
   return true;
 }
 
@@ -448,7 +447,7 @@ core::Status Session::processFrame(bool rerun) {
     snap->recordedPercept = m_recording->percepts[pos];
     snap->keyHeld = recordedKeyHeld(m_frame.tCaptureNs);
   } else if (m_window) {
-    snap->sourceIndex = m_captures;
+    snap->sourceIndex = m_frame.index;
     snap->keyHeld = m_sink->isDown(core::Key::Jump);
   } else {
     snap->sourceIndex = m_ticks;

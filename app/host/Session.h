@@ -76,7 +76,7 @@ struct Snapshot {
   double latencyMs = 0;           // capture -> key decision (real clock); window: capture -> keys at the X server
   bool keySent = false;           // this frame sent a key (the window source) or started a hold (game)
   double agentSpeedPxS = -1;      // the agent's speed estimate (notepad speed_px_s), working px/s; <0 unknown
-  int64_t sourceIndex = 0;        // game tick, recording frame position (0-based) or window capture count
+  int64_t sourceIndex = 0;        // game tick, recording frame position (0-based) or window capture index
   int64_t sourceCount = 0;        // recording length (0: live source)
   std::string recordedPercept;    // the recording's PERCEPT text for this frame, if any
   std::string error;              // a pipeline/plugin error of this frame, if any
@@ -102,11 +102,12 @@ struct OpenWindow { std::string title; };    // a live X11 window by title subst
 struct UseGame { uint64_t seed; };
 struct RestartGame {};
 struct HoldKey { bool down; };            // manual jump key (autopilot off)
+struct SetTaps { bool on; };              // fill the DebugTaps (the UI's other views, the pixel inspector)
 }  // namespace cmd
 using SessionCommand = std::variant<cmd::SetParam, cmd::SetParamText, cmd::ResetParam, cmd::ResetAll, cmd::LoadPreset,
                              cmd::SavePreset, cmd::SetAutopilot, cmd::SetPaused, cmd::StepOnce, cmd::StepBack,
                              cmd::Seek, cmd::Rerun, cmd::SetSpeed, cmd::OpenRecording, cmd::OpenWindow, cmd::UseGame,
-                             cmd::RestartGame, cmd::HoldKey>;
+                             cmd::RestartGame, cmd::HoldKey, cmd::SetTaps>;
 
 // [SECTION] Session
 struct SessionOptions {
@@ -115,7 +116,7 @@ struct SessionOptions {
   uint64_t seed = 1;
   std::string aimBasis, cnnWeights;   // empty: shipped assets, else synthetic fallback
   bool autopilot = true;
-  bool taps = true;                   // fill DebugTaps every frame (the UI's other views)
+  bool taps = true;                   // fill DebugTaps every frame (initially; cmd::SetTaps changes it)
   bool realClock = true;              // false: each update() advances the game by exactly one agent frame (tests)
   double virtualFrameMs = 16.6667;    // game time per update() when !realClock
 };
@@ -145,6 +146,7 @@ class Session {
   // (keys go out only then; XTestKeySink's rule).
   bool autopilotArmed() const { return m_armed; }
   bool paused() const { return m_paused; }
+  bool taps() const { return m_options.taps; }
   double speed() const { return m_speed; }
   bool syntheticModels() const { return m_synthetic; }
   SourceKind sourceKind() const;
@@ -153,7 +155,7 @@ class Session {
   const std::string& recordingPath() const;
   // "" for an intact recording; else the reader's one line (what was lost); the intact part plays.
   const std::string& recordingDamage() const;
-  int64_t currentIndex() const;       // game tick, recording frame position or window capture count
+  int64_t currentIndex() const;       // game tick, recording frame position or the window capture's index
   int64_t recordingLength() const;
   const std::vector<GameStat>& games() const { return m_games; }
   const std::vector<double>& pressMs() const { return m_pressMs; }
@@ -185,8 +187,6 @@ class Session {
   int64_t m_recIndex = 0;              // position in the recording (0-based)
   std::unique_ptr<capture::FrameSource> m_window;  // live X11 window (X11WindowSource)
   std::unique_ptr<input::KeySink> m_sink;          // its XTestKeySink (keys only while it has focus)
-  std::string m_windowName;
-  int64_t m_captures = 0;              // window frames captured
 
   core::Frame m_frame;                 // latest source frame
   core::Point2f m_gaze{120, 150};      // the agent's next gaze (working px)
