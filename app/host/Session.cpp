@@ -360,6 +360,14 @@ bool Session::update() {
   // same gaze, only parameters differ).
   bool process = false, rerun = false;
   if (m_recording) {
+    // Playing (not paused): one recorded frame per update, pausing on the last one.
+    if (!m_paused && !m_newFrame) {
+      if (m_recIndex + 1 < recordingLength()) {
+        if (auto st = loadRecordedFrame(m_recIndex + 1); !st) { m_lastError = st.error().message; m_paused = true; }
+      } else {
+        m_paused = true;
+      }
+    }
     process = m_newFrame || m_rerunRequest;
     rerun = !m_newFrame;
   } else if (m_window) {

@@ -143,6 +143,16 @@ TEST_CASE("session: frame stepping in a .srec lands on the exact frame index wit
   REQUIRE(s->update());
   CHECK(s->snapshot()->frame.index == 11);
   CHECK_FALSE(s->update());  // paused on a recording: nothing new until asked
+  s->post(host::cmd::Seek{9});
+  s->post(host::cmd::SetPaused{false});  // playing: one recorded frame per update, pausing at the end
+  REQUIRE(s->update());
+  CHECK(s->snapshot()->frame.index == 9);
+  REQUIRE(s->update());
+  CHECK(s->snapshot()->frame.index == 10);
+  REQUIRE(s->update());
+  CHECK(s->snapshot()->frame.index == 11);
+  CHECK_FALSE(s->update());
+  CHECK(s->paused());
   // A live game ticks once per step while paused.
   s->post(host::cmd::UseGame{5});
   s->post(host::cmd::SetPaused{true});
