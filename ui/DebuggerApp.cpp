@@ -294,6 +294,7 @@ int runDebugger(const DebuggerOptions& o) {
       shotInfo["source_kind"] = kinds[static_cast<int>(s.sourceKind())];
       shotInfo["source"] = s.sourceName();
       shotInfo["presses"] = s.pressMs().size();
+      shotInfo["autopilot"] = s.autopilotArmed() ? "armed" : s.autopilot() ? "on" : "off";
       shotInfo["error"] = s.lastError();
       if (snap) {
         shotInfo["source_index"] = snap->sourceIndex;

@@ -27,7 +27,7 @@ struct DebuggerOptions {
 // {"frames", "processed_frames", "ui_ms_mean", "ui_ms_p50", "ui_ms_max", "draw_ms_mean", "draw_ms_p50",
 //  "source_kind" (game|recording|window), "source", "source_index", "frame_index", "frame_fnv1a32" (the
 //  shown frame's RGBA bytes), "image_box":[x,y,w,h] (the frame in window px), "truth_valid",
-//  "runner_window_box":[x,y,w,h], "presses", "error"}.
+//  "runner_window_box":[x,y,w,h], "presses", "autopilot" (on|armed|off), "error"}.
 int runDebugger(const DebuggerOptions& options);
 
 }  // namespace saccade::ui
