@@ -123,6 +123,8 @@ TEST_CASE("debugger: --window plays a live saccade-game window and shows its fra
   CHECK(j["source"].get<std::string>().find("Saccade rooftop") != std::string::npos);
   CHECK(j["processed_frames"].get<int>() >= 5);
   CHECK(j["frame_index"].get<int64_t>() > 0);
+  // The game took the focus when mapped and the debugger did not take it: the autopilot engaged.
+  CHECK(j["autopilot"] == "on");
   REQUIRE(j.contains("image_box"));
   const auto box = j["image_box"];
   const int bx = static_cast<int>(box[0].get<float>()), by = static_cast<int>(box[1].get<float>());
