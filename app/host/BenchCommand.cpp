@@ -3,6 +3,7 @@
 // time) and in total, and the device. A benchmark command, never a test.
 #include <algorithm>
 #include <cstdio>
+#include <ctime>
 #include <map>
 
 #include <nlohmann/json.hpp>
@@ -17,6 +18,14 @@
 namespace saccade::host {
 
 namespace {
+
+// CPU time of the whole process (lavapipe's worker threads included), ns: on a shared machine the
+// fairer cost than wall time. (aim-bench and cnn-bench have their own ms variants.)
+int64_t processCpuNs() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<int64_t>(ts.tv_sec) * 1000000000 + static_cast<int64_t>(ts.tv_nsec);
+}
 
 double percentile(std::vector<double> v, double q) {
   if (v.empty()) return 0;
@@ -92,12 +101,17 @@ void addBenchCommand(CLI::App& root, CommandList& out) {
     const auto frames = gameFrames(o->frames, o->seed);
     std::map<std::string, std::vector<double>> gpuMs, wallMs;
     std::vector<std::string> order;
-    std::vector<double> totalGpu, totalWall;
+    std::vector<double> totalGpu, totalWall, totalCpu;
     // One warm-up frame (pipeline caches, first-touch allocations) is not counted.
     if (auto w = pipeline.value()->run(frames[0], {200, 150}, params); !w) return reportError(w.error());
+    size_t samples = 0, salient = 0;
     for (const auto& f : frames) {
+      const int64_t cpu0 = processCpuNs();
       auto bb = pipeline.value()->run(f, {200, 150}, params);
       if (!bb) return reportError(bb.error());
+      totalCpu.push_back(static_cast<double>(processCpuNs() - cpu0) * 1e-6);
+      samples += bb->samples.size();
+      salient += bb->salient.size();
       for (const auto& s : bb->stages) {
         if (!gpuMs.count(s.name)) order.push_back(s.name);
         gpuMs[s.name].push_back(s.gpuMs);
@@ -119,8 +133,17 @@ void addBenchCommand(CLI::App& root, CommandList& out) {
       stagesWall[name] = wm;
     }
     const double tw = percentile(totalWall, 0.5);
+    const double tc = percentile(totalCpu, 0.5);
     std::printf("%-16s %9.3f ms %9.3f ms %9.3f ms %9.3f ms  (%.1f frames/s wall)\n", "total", percentile(totalGpu, 0.5),
                 percentile(totalGpu, 0.9), tw, percentile(totalWall, 0.9), tw > 0 ? 1000.0 / tw : 0.0);
+    std::printf("process CPU time %.3f ms/frame median (all threads; %.1f frames/s if the cores were ours); "
+                "%.1f salient points, %.0f samples per frame\n",
+                tc, tc > 0 ? 1000.0 / tc : 0.0, static_cast<double>(salient) / static_cast<double>(frames.size()),
+                static_cast<double>(samples) / static_cast<double>(frames.size()));
+    const double fps = tw > 0 ? 1000.0 / tw : 0.0;
+    if (*backend == vision::Backend::Cpu)
+      std::printf("target: cpu backend >= 100 frames/s (wall) with the eval preset: %.1f frames/s, %s\n", fps,
+                  fps >= 100.0 ? "met" : "NOT met");
     if (!o->json.empty()) {
       nlohmann::json j{{"device", device},
                        {"backend", o->backend},
@@ -129,6 +152,8 @@ void addBenchCommand(CLI::App& root, CommandList& out) {
                        {"total_ms_median", tw},
                        {"total_gpu_ms_median", percentile(totalGpu, 0.5)},
                        {"total_ms_p90", percentile(totalWall, 0.9)},
+                       {"total_cpu_ms_median", tc},
+                       {"frames_per_s", fps},
                        {"stages", stages},
                        {"stages_wall", stagesWall}};
       if (auto st = writeJsonFile(o->json, j.dump(2)); !st) return reportError(st.error());

@@ -6,7 +6,8 @@ target_link_libraries(saccade_agent_host PUBLIC saccade_core ${CMAKE_DL_LIBS} PR
 
 # saccade_session: the headless player and the debugger's live frame loop (no UI), shared by the
 # program, the UI library and the tests.
-add_library(saccade_session STATIC HeadlessAgent.cpp Session.cpp)
+add_library(saccade_session STATIC HeadlessAgent.cpp Session.cpp Presets.cpp)
+target_compile_definitions(saccade_session PRIVATE SACCADE_ASSET_DIR="${PROJECT_SOURCE_DIR}/assets")
 target_link_libraries(saccade_session PUBLIC saccade_core saccade_gpu saccade_vision saccade_games_eval
   saccade_agent_host nlohmann_json::nlohmann_json PRIVATE saccade_warnings)
 

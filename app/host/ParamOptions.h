@@ -1,4 +1,4 @@
-// The --preset FILE and --set name=value options every pipeline subcommand shares, and their
+// The --preset NAME|FILE and --set name=value options every pipeline subcommand shares, and their
 // application to a registry (preset first, then each --set in order).
 #pragma once
 
@@ -8,6 +8,7 @@
 #include <CLI/CLI.hpp>
 
 #include "core/Params.h"
+#include "host/Presets.h"
 
 namespace saccade::host {
 
@@ -16,11 +17,13 @@ struct ParamOptions {
   std::vector<std::string> sets;
 
   void addTo(CLI::App& cmd) {
-    cmd.add_option("--preset", preset, "Parameter preset (TOML) to load before --set overrides");
+    cmd.add_option("--preset", preset,
+                   "Parameter preset to load before --set overrides: a shipped name (default, eval: "
+                   "assets/presets/NAME.toml) or a TOML file");
     cmd.add_option("--set", sets, "Override a parameter: --set name=value (repeatable)")->take_all();
   }
   core::Status apply(core::ParamRegistry& registry) const {
-    if (!preset.empty()) SACCADE_TRY(registry.loadTomlFile(preset));
+    if (!preset.empty()) SACCADE_TRY(registry.loadTomlFile(resolvePresetPath(preset)));
     return registry.applyOverrides(sets);
   }
 };

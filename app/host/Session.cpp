@@ -13,6 +13,7 @@
 #include "core/Clock.h"
 #include "core/Log.h"
 #include "core/Rng.h"
+#include "host/Presets.h"
 #include "rooftop/RooftopGame.h"
 #include "vision/ImageFile.h"
 #include "vision/VisionParams.h"
@@ -124,7 +125,7 @@ core::Result<std::unique_ptr<Session>> Session::create(SessionOptions options, c
   auto plugin = AgentPlugin::load(options.agent, params, options.seed);
   if (!plugin) return plugin.error();
   s->m_plugin = std::move(plugin.value());
-  if (!presetPath.empty()) SACCADE_TRY(params.loadTomlFile(presetPath));
+  if (!presetPath.empty()) SACCADE_TRY(params.loadTomlFile(resolvePresetPath(presetPath)));
   SACCADE_TRY(params.applyOverrides(sets));
 
   auto models = loadModelsOrSynthetic(options.aimBasis, options.cnnWeights, options.seed, s->m_synthetic);
@@ -165,7 +166,7 @@ void Session::apply(const SessionCommand& c) {
     else if constexpr (std::is_same_v<T, cmd::LoadPreset>) {
       // Load into a copy first so a corrupt preset leaves the live values untouched.
       core::ParamRegistry copy = m_params;
-      auto st = copy.loadTomlFile(v.path);
+      auto st = copy.loadTomlFile(resolvePresetPath(v.path));
       if (st) { m_params = copy; m_lastInfo = "loaded preset " + v.path; }
       report(st);
     } else if constexpr (std::is_same_v<T, cmd::SavePreset>) {

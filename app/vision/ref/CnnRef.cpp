@@ -6,6 +6,8 @@
 #include <cmath>
 #include <cstring>
 
+#include <opencv2/core/utility.hpp>
+
 namespace saccade::vision::ref {
 
 namespace {
@@ -13,7 +15,7 @@ inline float sigm(float x) { return 1.0f / (1.0f + std::exp(-x)); }
 // Sigmoid over a row, vectorisable: exp(-z) by Cephes-style range reduction (2^n * e^r, |r| <= ln2/2)
 // and a degree-6 polynomial, ~2 ulp; the per-patch oracle above keeps std::exp. Differences
 // against it stay near 1e-7 (test: dense vs per-patch < 1e-5).
-void sigmoidRow(const float* z, float bias, float* out, int n) {
+inline __attribute__((always_inline)) void sigmoidRow(const float* z, float bias, float* out, int n) {
   for (int i = 0; i < n; ++i) {
     float x = -(z[i] + bias);
     x = x < -87.0f ? -87.0f : (x > 87.0f ? 87.0f : x);
@@ -117,6 +119,139 @@ uint32_t argmaxClass(const float* s) {
   return best;
 }
 
+namespace {
+
+// The dense path's maps are computed only where some sample needs them: per map row, the x-runs
+// covered by the samples' rectangles. With the patch top-left at the clamped centre (ox, oy) in
+// region coordinates, a sample reads conv2 outputs T in [oy, oy+19) x [ox, ox+19), pooled maps Q
+// in [oy, oy+25) x [ox, ox+25) and conv1 outputs S in [oy, oy+26) x [ox, ox+26); the region's
+// gray in [oy, oy+30) x [ox, ox+30). Each set contains what the next layer reads.
+constexpr int kSpanT = 2 * (kCnnConv2 - 1) + 1;            // 19
+constexpr int kSpanQ = kSpanT + 2 * (kCnnK2 - 1);          // 25
+constexpr int kSpanS = kSpanQ + 1;                         // 26
+
+struct Run { int x0, x1; };
+// The runs of every row of one map: runs[start[y] .. start[y+1]).
+struct RowRuns {
+  std::vector<Run> runs;
+  std::vector<int> start;
+  // bits: rows x words bitmap of the sample origins whose rectangle covers the row; a set bit x
+  // covers [x, x + span), clipped to `width`.
+  void build(const std::vector<uint64_t>& bits, int words, int rows, int span, int width) {
+    runs.clear();
+    start.assign(static_cast<size_t>(rows) + 1, 0);
+    for (int y = 0; y < rows; ++y) {
+      start[static_cast<size_t>(y)] = static_cast<int>(runs.size());
+      int a = -1, b = -1;
+      for (int w = 0; w < words; ++w) {
+        uint64_t word = bits[static_cast<size_t>(y * words + w)];
+        while (word) {
+          const int x = w * 64 + __builtin_ctzll(word);
+          word &= word - 1;
+          if (x <= b) {
+            b = std::max(b, std::min(x + span, width));
+          } else {
+            if (b > a) runs.push_back({a, b});
+            a = x;
+            b = std::min(x + span, width);
+          }
+        }
+      }
+      if (b > a) runs.push_back({a, b});
+    }
+    start[static_cast<size_t>(rows)] = static_cast<int>(runs.size());
+  }
+  std::span<const Run> row(int y) const {
+    return {runs.data() + start[static_cast<size_t>(y)], runs.data() + start[static_cast<size_t>(y) + 1]};
+  }
+};
+
+// Scratch reused from frame to frame (one per calling thread): no allocation once warm.
+struct DenseScratch {
+  std::vector<float> region, s1, p1, t2;
+  std::vector<uint64_t> origin, dT, dQ, dS;
+  RowRuns runsT, runsQ, runsS;
+};
+
+// The row kernels, compiled for AVX2 and baseline x86-64 (chosen at load time). No FMA: both
+// clones round exactly like the per-patch oracle's separate multiply and add.
+__attribute__((target_clones("avx2", "default")))
+void conv1Row(const float* region, int Rw, const float* w, const float* b, std::span<const Run> runs, float* acc,
+              float* s1, size_t plane) {
+  for (int m = 0; m < kCnnMaps1; ++m) {
+    const float* k = w + m * kCnnK1 * kCnnK1;
+    float* out = s1 + plane * static_cast<size_t>(m);
+    for (const Run& r : runs) {
+      const int n = r.x1 - r.x0;
+      float* a = acc + r.x0;
+      for (int x = 0; x < n; ++x) a[x] = 0.0f;
+      for (int u = 0; u < kCnnK1; ++u) {
+        const float* src = region + static_cast<ptrdiff_t>(u) * Rw + r.x0;
+        for (int v = 0; v < kCnnK1; ++v) {
+          const float kv = k[u * kCnnK1 + v];
+          const float* sv = src + v;
+          for (int x = 0; x < n; ++x) a[x] += sv[x] * kv;
+        }
+      }
+      sigmoidRow(a, b[m], out + r.x0, n);
+    }
+  }
+}
+
+__attribute__((target_clones("avx2", "default")))
+void pool1Row(const float* s1, int Rw, size_t plane, std::span<const Run> runs, float* p1) {
+  for (int m = 0; m < kCnnMaps1; ++m) {
+    const float* a = s1 + plane * static_cast<size_t>(m);
+    const float* c = a + Rw;
+    float* dst = p1 + plane * static_cast<size_t>(m);
+    for (const Run& r : runs)
+      for (int x = r.x0; x < r.x1; ++x) dst[x] = 0.25f * (a[x] + a[x + 1] + c[x] + c[x + 1]);
+  }
+}
+
+__attribute__((target_clones("avx2", "default")))
+void conv2Row(const float* p1, int Rw, size_t plane, const float* w, const float* b, std::span<const Run> runs,
+              float* acc, float* t2) {
+  for (int n = 0; n < kCnnMaps2; ++n) {
+    float* out = t2 + plane * static_cast<size_t>(n);
+    for (const Run& r : runs) {
+      const int len = r.x1 - r.x0;
+      float* a = acc + r.x0;
+      for (int x = 0; x < len; ++x) a[x] = 0.0f;
+      for (int m = 0; m < kCnnMaps1; ++m) {
+        const float* k = w + (n * kCnnMaps1 + m) * kCnnK2 * kCnnK2;
+        const float* pm = p1 + plane * static_cast<size_t>(m) + r.x0;
+        for (int u = 0; u < kCnnK2; ++u) {
+          const float* src = pm + static_cast<ptrdiff_t>(2 * u) * Rw;
+          for (int v = 0; v < kCnnK2; ++v) {
+            const float kv = k[u * kCnnK2 + v];
+            const float* sv = src + 2 * v;
+            for (int x = 0; x < len; ++x) a[x] += sv[x] * kv;
+          }
+        }
+      }
+      sigmoidRow(a, b[n], out + r.x0, len);
+    }
+  }
+}
+
+// Row y of `dst` = OR of rows y-k of `src`, k in [kLo, kHi) (rows outside [0, srcRows) are empty).
+void orRows(const std::vector<uint64_t>& src, int srcRows, int words, int rows, int kLo, int kHi,
+            std::vector<uint64_t>& dst, bool accumulate) {
+  if (!accumulate) dst.assign(static_cast<size_t>(rows) * static_cast<size_t>(words), 0);
+  for (int y = 0; y < rows; ++y) {
+    uint64_t* d = dst.data() + static_cast<size_t>(y) * static_cast<size_t>(words);
+    for (int k = kLo; k < kHi; ++k) {
+      const int sy = y - k;
+      if (sy < 0 || sy >= srcRows) continue;
+      const uint64_t* sr = src.data() + static_cast<size_t>(sy) * static_cast<size_t>(words);
+      for (int w = 0; w < words; ++w) d[w] |= sr[w];
+    }
+  }
+}
+
+}  // namespace
+
 CnnClassification classifyPoints(const CnnWeights& w, const cv::Mat& gray, std::span<const CnnSample> samples) {
   assert(gray.type() == CV_32FC1 && gray.isContinuous() && "gray must be a continuous CV_32FC1 image");
   CnnClassification out;
@@ -124,6 +259,8 @@ CnnClassification classifyPoints(const CnnWeights& w, const cv::Mat& gray, std::
   out.scores.assign(N * kCnnClasses, 0.0f);
   out.classes.assign(N, 0);
   if (N == 0) return out;
+  thread_local DenseScratch scratch;
+  DenseScratch& sc = scratch;  // the caller's: the worker threads below must not see their own
   const int W = gray.cols, H = gray.rows;
   const float* g = gray.ptr<float>(0);
   // Patch top-left corners in padded coordinates (the image padded by 15 px of replicated edge on
@@ -138,83 +275,78 @@ CnnClassification classifyPoints(const CnnWeights& w, const cv::Mat& gray, std::
   }
   // Region of the padded image every patch lies in, origin (y0, x0) in padded coordinates.
   const int Rw = x1 - x0 + kCnnPatch, Rh = y1 - y0 + kCnnPatch;
-  std::vector<float> region(static_cast<size_t>(Rw) * static_cast<size_t>(Rh));
+  const size_t plane = static_cast<size_t>(Rw) * static_cast<size_t>(Rh);
+  sc.region.resize(plane);
   for (int y = 0; y < Rh; ++y) {
     const float* row = g + static_cast<size_t>(clampi(y0 + y - kHalf, 0, H - 1)) * static_cast<size_t>(W);
-    for (int x = 0; x < Rw; ++x) region[static_cast<size_t>(y * Rw + x)] = row[clampi(x0 + x - kHalf, 0, W - 1)];
+    float* dst = sc.region.data() + static_cast<size_t>(y) * static_cast<size_t>(Rw);
+    for (int x = 0; x < Rw; ++x) dst[x] = row[clampi(x0 + x - kHalf, 0, W - 1)];
   }
   // Dense maps over the region; every map keeps the region's row stride Rw (unused columns at the
   // right are never read). conv1+sigmoid: Rh-4 rows; pool1 (2x2 box, stride 1): Rh-5 rows;
-  // conv2 dilated by 2 + sigmoid: Rh-11 rows.
+  // conv2 dilated by 2 + sigmoid: Rh-11 rows. Only the runs some sample reads are computed.
   const int Sh = Rh - kCnnK1 + 1, Sw = Rw - kCnnK1 + 1;
   const int Ph = Sh - 1, Pw = Sw - 1;
   const int Ch = Ph - 2 * (kCnnK2 - 1), Cw = Pw - 2 * (kCnnK2 - 1);
-  const size_t plane = static_cast<size_t>(Rw) * static_cast<size_t>(Rh);
-  std::vector<float> s1(plane), p1(plane * kCnnMaps1), t2(plane * kCnnMaps2);
-  std::vector<float> acc(static_cast<size_t>(Rw));
-  for (int m = 0; m < kCnnMaps1; ++m) {
-    const float* k = w.w1() + m * kCnnK1 * kCnnK1;
-    const float b = w.b1()[m];
-    for (int y = 0; y < Sh; ++y) {
-      std::fill(acc.begin(), acc.begin() + Sw, 0.0f);
-      for (int u = 0; u < kCnnK1; ++u) {
-        const float* src = region.data() + static_cast<size_t>((y + u) * Rw);
-        for (int v = 0; v < kCnnK1; ++v) {
-          const float kv = k[u * kCnnK1 + v];
-          const float* sv = src + v;
-          for (int x = 0; x < Sw; ++x) acc[static_cast<size_t>(x)] += sv[x] * kv;
-        }
-      }
-      sigmoidRow(acc.data(), b, s1.data() + static_cast<size_t>(y * Rw), Sw);
-    }
-    float* pm = p1.data() + plane * static_cast<size_t>(m);
-    for (int y = 0; y < Ph; ++y) {
-      const float* a = s1.data() + static_cast<size_t>(y * Rw);
-      const float* c = a + Rw;
-      float* dst = pm + static_cast<size_t>(y * Rw);
-      for (int x = 0; x < Pw; ++x) dst[x] = 0.25f * (a[x] + a[x + 1] + c[x] + c[x + 1]);
-    }
-  }
-  for (int n = 0; n < kCnnMaps2; ++n) {
-    const float b = w.b2()[n];
-    float* tn = t2.data() + plane * static_cast<size_t>(n);
-    for (int y = 0; y < Ch; ++y) {
-      std::fill(acc.begin(), acc.begin() + Cw, 0.0f);
-      for (int m = 0; m < kCnnMaps1; ++m) {
-        const float* k = w.w2() + (n * kCnnMaps1 + m) * kCnnK2 * kCnnK2;
-        const float* pm = p1.data() + plane * static_cast<size_t>(m);
-        for (int u = 0; u < kCnnK2; ++u) {
-          const float* src = pm + static_cast<size_t>((y + 2 * u) * Rw);
-          for (int v = 0; v < kCnnK2; ++v) {
-            const float kv = k[u * kCnnK2 + v];
-            const float* sv = src + 2 * v;
-            for (int x = 0; x < Cw; ++x) acc[static_cast<size_t>(x)] += sv[x] * kv;
-          }
-        }
-      }
-      sigmoidRow(acc.data(), b, tn + static_cast<size_t>(y * Rw), Cw);
-    }
-  }
-  // Per sample: pool2 at stride 4 (taps 2 apart) into the features, then the FC layer.
+  const int words = (Rw + 63) / 64, originRows = y1 - y0 + 1;
+  sc.origin.assign(static_cast<size_t>(originRows) * static_cast<size_t>(words), 0);
   for (size_t i = 0; i < N; ++i) {
     const int ox = px[i] - x0, oy = py[i] - y0;
-    float fv[kCnnFeatures];
-    for (int n = 0; n < kCnnMaps2; ++n) {
-      const float* tn = t2.data() + plane * static_cast<size_t>(n);
-      for (int r = 0; r < kCnnPool2; ++r)
-        for (int c = 0; c < kCnnPool2; ++c) {
-          const float* a = tn + static_cast<size_t>((oy + 4 * r) * Rw + ox + 4 * c);
-          fv[cnnFeatureIndex(n, r, c)] = 0.25f * (a[0] + a[2] + a[2 * Rw] + a[2 * Rw + 2]);
-        }
-    }
-    float* o = out.scores.data() + i * kCnnClasses;
-    for (int j = 0; j < kCnnClasses; ++j) {
-      float z = 0.0f;
-      for (int f = 0; f < kCnnFeatures; ++f) z += w.wf()[j * kCnnFeatures + f] * fv[f];
-      o[j] = sigm(z + w.bf()[j]);
-    }
-    out.classes[i] = argmaxClass(o);
+    sc.origin[static_cast<size_t>(oy * words + ox / 64)] |= uint64_t{1} << (ox % 64);
   }
+  orRows(sc.origin, originRows, words, Ch, 0, kSpanT, sc.dT, false);
+  orRows(sc.dT, Ch, words, Ph, 0, 1, sc.dQ, false);
+  orRows(sc.dT, Ch, words, Ph, kSpanQ - kSpanT, kSpanQ - kSpanT + 1, sc.dQ, true);
+  orRows(sc.dQ, Ph, words, Sh, 0, 1, sc.dS, false);
+  orRows(sc.origin, originRows, words, Sh, kSpanS - 1, kSpanS, sc.dS, true);
+  sc.runsT.build(sc.dT, words, Ch, kSpanT, Cw);
+  sc.runsQ.build(sc.dQ, words, Ph, kSpanQ, Pw);
+  sc.runsS.build(sc.dS, words, Sh, kSpanS, Sw);
+  sc.s1.resize(plane * kCnnMaps1);
+  sc.p1.resize(plane * kCnnMaps1);
+  sc.t2.resize(plane * kCnnMaps2);
+  const int stripes = std::max(1, cv::getNumThreads()) * 4;
+  cv::parallel_for_(cv::Range(0, Sh), [&](const cv::Range& r) {
+    thread_local std::vector<float> acc;
+    acc.resize(static_cast<size_t>(Rw));
+    for (int y = r.start; y < r.end; ++y)
+      conv1Row(sc.region.data() + static_cast<size_t>(y) * static_cast<size_t>(Rw), Rw, w.w1(), w.b1(),
+               sc.runsS.row(y), acc.data(), sc.s1.data() + static_cast<size_t>(y) * static_cast<size_t>(Rw), plane);
+  }, stripes);
+  cv::parallel_for_(cv::Range(0, Ph), [&](const cv::Range& r) {
+    for (int y = r.start; y < r.end; ++y)
+      pool1Row(sc.s1.data() + static_cast<size_t>(y) * static_cast<size_t>(Rw), Rw, plane, sc.runsQ.row(y),
+               sc.p1.data() + static_cast<size_t>(y) * static_cast<size_t>(Rw));
+  }, stripes);
+  cv::parallel_for_(cv::Range(0, Ch), [&](const cv::Range& r) {
+    thread_local std::vector<float> acc;
+    acc.resize(static_cast<size_t>(Rw));
+    for (int y = r.start; y < r.end; ++y)
+      conv2Row(sc.p1.data() + static_cast<size_t>(y) * static_cast<size_t>(Rw), Rw, plane, w.w2(), w.b2(),
+               sc.runsT.row(y), acc.data(), sc.t2.data() + static_cast<size_t>(y) * static_cast<size_t>(Rw));
+  }, stripes);
+  // Per sample: pool2 at stride 4 (taps 2 apart) into the features, then the FC layer.
+  cv::parallel_for_(cv::Range(0, static_cast<int>(N)), [&](const cv::Range& range) {
+    for (size_t i = static_cast<size_t>(range.start); i < static_cast<size_t>(range.end); ++i) {
+      const int ox = px[i] - x0, oy = py[i] - y0;
+      float fv[kCnnFeatures];
+      for (int n = 0; n < kCnnMaps2; ++n) {
+        const float* tn = sc.t2.data() + plane * static_cast<size_t>(n);
+        for (int r = 0; r < kCnnPool2; ++r)
+          for (int c = 0; c < kCnnPool2; ++c) {
+            const float* a = tn + static_cast<size_t>((oy + 4 * r) * Rw + ox + 4 * c);
+            fv[cnnFeatureIndex(n, r, c)] = 0.25f * (a[0] + a[2] + a[2 * Rw] + a[2 * Rw + 2]);
+          }
+      }
+      float* o = out.scores.data() + i * kCnnClasses;
+      for (int j = 0; j < kCnnClasses; ++j) {
+        float z = 0.0f;
+        for (int f = 0; f < kCnnFeatures; ++f) z += w.wf()[j * kCnnFeatures + f] * fv[f];
+        o[j] = sigm(z + w.bf()[j]);
+      }
+      out.classes[i] = argmaxClass(o);
+    }
+  }, 4);
   return out;
 }
 

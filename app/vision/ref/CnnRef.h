@@ -30,7 +30,8 @@ struct CnnClassification {
 };
 // Classifies every sample of `gray` (CV_32FC1). Equivalent to extractPatch + cnnForward per sample
 // (within float rounding) but shares conv1/pool1 and conv2/pool2 between overlapping patches by
-// computing them densely over the samples' bounding box.
+// computing them densely, only on the rows and column runs some sample's patch covers; rows split
+// over cv::parallel_for_, AVX2 row loops where the CPU has them. Per-thread scratch is reused.
 CnnClassification classifyPoints(const CnnWeights& w, const cv::Mat& gray, std::span<const CnnSample> samples);
 
 }  // namespace saccade::vision::ref

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>
 
 namespace saccade::vision::ref {
@@ -28,28 +29,65 @@ std::vector<cv::Mat> buildPyramid(const cv::Mat& level0, int levels) {
   return pyr;
 }
 
+namespace {
+// Bilinear taps of every destination index when resizing nSrc -> nDst along one axis: cv::resize
+// INTER_LINEAR's mapping (pixel centres at +0.5) with clamp-to-edge, as image.glsl's linearTaps.
+struct LinearTap { int i0, i1; float w; };
+std::vector<LinearTap> linearTaps(int nSrc, int nDst) {
+  std::vector<LinearTap> taps(static_cast<size_t>(nDst));
+  const float scale = static_cast<float>(nSrc) / static_cast<float>(nDst);
+  for (int d = 0; d < nDst; ++d) {
+    const float x = (static_cast<float>(d) + 0.5f) * scale - 0.5f;
+    const float f = std::floor(x);
+    float w = x - f;
+    int i = static_cast<int>(f);
+    if (i < 0) i = 0, w = 0.0f;
+    if (i >= nSrc - 1) i = nSrc - 1, w = 0.0f;
+    taps[static_cast<size_t>(d)] = {i, std::min(i + 1, nSrc - 1), w};
+  }
+  return taps;
+}
+}  // namespace
+
 cv::Mat foveate(const std::vector<cv::Mat>& pyramid, core::Point2f gaze, float radiusPx) {
+  // Each pixel samples only the two levels it blends (bilinearly, at its own position), instead
+  // of upsampling every level to full size: the same values as cv::resize + blend within float
+  // rounding, at a fraction of the memory traffic.
   const int W = pyramid[0].cols, H = pyramid[0].rows;
-  std::vector<cv::Mat> up{pyramid[0]};
-  for (size_t l = 1; l < pyramid.size(); ++l) {
-    cv::Mat u;
-    cv::resize(pyramid[l], u, cv::Size(W, H), 0, 0, cv::INTER_LINEAR);
-    up.push_back(u);
+  const size_t L = pyramid.size();
+  std::vector<std::vector<LinearTap>> tx(L), ty(L);
+  for (size_t l = 0; l < L; ++l) {
+    tx[l] = linearTaps(pyramid[l].cols, W);
+    ty[l] = linearTaps(pyramid[l].rows, H);
   }
-  const float maxLod = static_cast<float>(pyramid.size() - 1);
+  const float maxLod = static_cast<float>(L - 1);
   cv::Mat out(H, W, CV_32FC4);
-  for (int y = 0; y < H; ++y) {
-    for (int x = 0; x < W; ++x) {
-      const float dist = std::hypot(static_cast<float>(x) - gaze.x, static_cast<float>(y) - gaze.y);
-      const float lod = dist > 0.0f ? std::clamp(std::log2(dist / radiusPx), 0.0f, maxLod) : 0.0f;
-      const int l1 = static_cast<int>(std::floor(lod));
-      const int l2 = std::min(l1 + 1, static_cast<int>(maxLod));
-      const float m = lod - static_cast<float>(l1);
-      const cv::Vec4f a = up[static_cast<size_t>(l1)].at<cv::Vec4f>(y, x);
-      const cv::Vec4f b = up[static_cast<size_t>(l2)].at<cv::Vec4f>(y, x);
-      out.at<cv::Vec4f>(y, x) = a * (1.0f - m) + b * m;
+  cv::parallel_for_(cv::Range(0, H), [&](const cv::Range& range) {
+    for (int y = range.start; y < range.end; ++y) {
+      cv::Vec4f* dst = out.ptr<cv::Vec4f>(y);
+      const float dy = static_cast<float>(y) - gaze.y;
+      auto sample = [&](size_t l, int x) {
+        const LinearTap& a = tx[l][static_cast<size_t>(x)];
+        const LinearTap& b = ty[l][static_cast<size_t>(y)];
+        const cv::Vec4f* r0 = pyramid[l].ptr<cv::Vec4f>(b.i0);
+        const cv::Vec4f* r1 = pyramid[l].ptr<cv::Vec4f>(b.i1);
+        const cv::Vec4f top = r0[a.i0] * (1.0f - a.w) + r0[a.i1] * a.w;
+        const cv::Vec4f bottom = r1[a.i0] * (1.0f - a.w) + r1[a.i1] * a.w;
+        return top * (1.0f - b.w) + bottom * b.w;
+      };
+      for (int x = 0; x < W; ++x) {
+        const float dx = static_cast<float>(x) - gaze.x;
+        const float dist = std::sqrt(dx * dx + dy * dy);
+        const float lod = dist > 0.0f ? std::clamp(std::log2(dist / radiusPx), 0.0f, maxLod) : 0.0f;
+        const size_t l1 = static_cast<size_t>(std::floor(lod));
+        const size_t l2 = std::min(l1 + 1, L - 1);
+        const float m = lod - static_cast<float>(l1);
+        cv::Vec4f pix = l1 == 0 ? pyramid[0].ptr<cv::Vec4f>(y)[x] : sample(l1, x);
+        if (m > 0.0f) pix = pix * (1.0f - m) + sample(l2, x) * m;
+        dst[x] = pix;
+      }
     }
-  }
+  });
   return out;
 }
 

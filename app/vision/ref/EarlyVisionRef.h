@@ -18,7 +18,8 @@ cv::Mat resizeFrame(const core::Frame& frame, int width, int height);
 // Levels 0..levels-1; level l+1 is level l resized to max(1, W>>(l+1)) x max(1, H>>(l+1)).
 std::vector<cv::Mat> buildPyramid(const cv::Mat& level0, int levels);
 // Foveated image: per pixel, lod = clamp(log2(dist/r), 0, levels-1) blends the two nearest levels,
-// each upsampled to full size with cv::resize INTER_LINEAR.
+// each sampled bilinearly at the pixel (cv::resize INTER_LINEAR's mapping, clamp-to-edge); rows
+// split over cv::parallel_for_.
 cv::Mat foveate(const std::vector<cv::Mat>& pyramid, core::Point2f gaze, float radiusPx);
 cv::Mat toGray(const cv::Mat& rgba);
 
