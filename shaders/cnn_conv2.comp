@@ -2,11 +2,12 @@
 // T_n(y,x) = sigmoid(b2_n + sum_m sum_uv Q_m(y+2u, x+2v) k2_nm(u,v)); a patch at top-left (cx, cy)
 // reads its conv2 output (a, b) at T(cy+2a, cx+2b).
 // Bindings: 0 Q float[M1][SH][SW], 1 weights float[858], 2 T float[M2][SH][SW] (same stride; valid
-// (SW-1-2(K2-1)) x (SH-1-2(K2-1))).
-// Push: SW, SH. Specialization: 0 local X (16), 1 local Y (16), 2 M1 (5), 3 K1 (5), 4 M2 (4), 5 K2 (4).
+// (SW-1-2(K2-1)) x (SH-1-2(K2-1))), 3 tiles uint[] (x | y << 16: 64x16 tiles of T some sample
+// reads, from tileBase).
+// Push: SW, SH, tileBase. Specialization: 0 local X (16), 1 local Y (16), 2 M1 (5), 3 K1 (5), 4 M2 (4), 5 K2 (4).
 // Each invocation computes R = 4 outputs of one parity, x0 + 2r (x0 = 8*(gid.x/2) + gid.x%2), which
 // share 7 of their 16 loads per kernel row and every weight load (lavapipe is load-bound here).
-// Dispatch: ceil(2*ceil(TW/8)/16) x ceil(TH/16) with TW = SW-1-2(K2-1), TH = SH-1-2(K2-1).
+// Dispatch: one workgroup per listed tile (16 x-invocations x 4 outputs cover 64 columns).
 #version 450
 
 layout(local_size_x_id = 0, local_size_y_id = 1) in;
@@ -21,12 +22,14 @@ const uint OB2 = OW2 + M2 * M1 * K2 * K2;
 layout(std430, binding = 0) readonly buffer Q { float q[]; };
 layout(std430, binding = 1) readonly buffer Weights { float weights[]; };
 layout(std430, binding = 2) writeonly buffer T { float t[]; };
-layout(push_constant) uniform Push { uint SW, SH; } pc;
+layout(std430, binding = 3) readonly buffer Tiles { uint tiles[]; };
+layout(push_constant) uniform Push { uint SW, SH, tileBase; } pc;
 
 const uint R = 4u;
 
 void main() {
-  uvec2 g = gl_GlobalInvocationID.xy;
+  uint tile = tiles[pc.tileBase + gl_WorkGroupID.x];
+  uvec2 g = uvec2((tile & 0xffffu) * gl_WorkGroupSize.x, (tile >> 16) * gl_WorkGroupSize.y) + gl_LocalInvocationID.xy;
   uint reach = 1u + 2u * (K2 - 1u);
   uint TW = pc.SW - reach;
   uint x0 = (g.x / 2u) * 2u * R + g.x % 2u;

@@ -1,6 +1,7 @@
 // Implementation of the GPU CNN stage (CnnStage.h).
 #include "vision/CnnStage.h"
 
+#include <algorithm>
 #include <cstring>
 
 namespace saccade::vision {
@@ -29,6 +30,39 @@ core::Status makeKernel(const gpu::GpuContext& ctx, gpu::Kernel& k, gpu::KernelD
 // Dense map geometry for a W x H image: every map has row stride SW and plane height SH.
 uint32_t denseW(uint32_t W) { return W + kCnnPatch - kCnnK1; }
 uint32_t denseH(uint32_t H) { return H + kCnnPatch - kCnnK1; }
+// Dense tiles: 64 x 16 map positions (one conv1 / conv2 workgroup, four pool1 workgroups).
+constexpr uint32_t kTileW = 64, kTileH = 16;
+// A sample at clamped centre (cx, cy) reads conv2 outputs T in [c, c+19), pooled maps Q in
+// [c, c+25) and conv1 outputs S in [c, c+26) per axis (see cnn_conv1.comp; ref/CnnRef.cpp).
+constexpr uint32_t kSpanT = 2 * (kCnnConv2 - 1) + 1, kSpanQ = kSpanT + 2 * (kCnnK2 - 1), kSpanS = kSpanQ + 1;
+
+// The tile lists of the three maps (S, Q, T) written back to back into `out` (capacity 3 * the
+// tile grid); counts[3]. Without samples (null) every tile of the grid is listed.
+void buildTileLists(const CnnSample* samples, uint32_t n, uint32_t W, uint32_t H, uint32_t SW, uint32_t SH,
+                    uint32_t* out, uint32_t counts[3]) {
+  const uint32_t tx = (SW + kTileW - 1) / kTileW, ty = (SH + kTileH - 1) / kTileH;
+  const uint32_t spans[3] = {kSpanS, kSpanQ, kSpanT};
+  std::vector<uint8_t> mark(static_cast<size_t>(tx) * ty);
+  uint32_t* dst = out;
+  for (int level = 0; level < 3; ++level) {
+    if (samples) {
+      std::fill(mark.begin(), mark.end(), uint8_t{0});
+      for (uint32_t i = 0; i < n; ++i) {
+        const uint32_t cx = std::min(samples[i].x, W - 1), cy = std::min(samples[i].y, H - 1);
+        const uint32_t x1 = std::min((cx + spans[level] - 1) / kTileW, tx - 1);
+        const uint32_t y1 = std::min((cy + spans[level] - 1) / kTileH, ty - 1);
+        for (uint32_t y = cy / kTileH; y <= y1; ++y)
+          for (uint32_t x = cx / kTileW; x <= x1; ++x) mark[static_cast<size_t>(y) * tx + x] = 1;
+      }
+    }
+    uint32_t count = 0;
+    for (uint32_t y = 0; y < ty; ++y)
+      for (uint32_t x = 0; x < tx; ++x)
+        if (!samples || mark[static_cast<size_t>(y) * tx + x]) dst[count++] = x | (y << 16);
+    counts[level] = count;
+    dst += static_cast<size_t>(tx) * ty;
+  }
+}
 }  // namespace
 
 core::Result<CnnStage> CnnStage::create(const gpu::GpuContext& ctx, const CnnWeights& weights,
@@ -47,12 +81,12 @@ core::Result<CnnStage> CnnStage::create(const gpu::GpuContext& ctx, const CnnWei
                           {specUint(0, workgroupSize), specUint(1, kCnnPatch), specUint(2, kCnnMaps1), specUint(3, kCnnK1),
                            specUint(4, kCnnMaps2), specUint(5, kCnnK2), specUint(6, kCnnClasses)}}));
   SACCADE_TRY(makeKernel(ctx, st.m_conv1Kernel,
-                         {"cnn_conv1", 3, 0, 16,
+                         {"cnn_conv1", 4, 0, 20,
                           {specUint(0, kTile), specUint(1, kTile), specUint(2, kCnnPatch), specUint(3, kCnnMaps1),
                            specUint(4, kCnnK1)}}));
-  SACCADE_TRY(makeKernel(ctx, st.m_pool1Kernel, {"cnn_pool1", 2, 0, 8, {specUint(0, kTile), specUint(1, kTile), specUint(2, kCnnMaps1)}}));
+  SACCADE_TRY(makeKernel(ctx, st.m_pool1Kernel, {"cnn_pool1", 3, 0, 12, {specUint(0, kTile), specUint(1, kTile), specUint(2, kCnnMaps1)}}));
   SACCADE_TRY(makeKernel(ctx, st.m_conv2Kernel,
-                         {"cnn_conv2", 3, 0, 8,
+                         {"cnn_conv2", 4, 0, 12,
                           {specUint(0, kTile), specUint(1, kTile), specUint(2, kCnnMaps1), specUint(3, kCnnK1),
                            specUint(4, kCnnMaps2), specUint(5, kCnnK2)}}));
   SACCADE_TRY(makeKernel(ctx, st.m_classifyKernel,
@@ -82,11 +116,16 @@ core::Status CnnStage::record(gpu::ComputeBatch& batch, const Buffer& gray, int 
                                                           " samples exceed the maximum of " +
                                                           std::to_string(m_maxSamples));
   if (!samples.empty()) std::memcpy(m_samples.mapped(), samples.data(), samples.size_bytes());
-  return record(batch, gray, width, height, m_samples, static_cast<uint32_t>(samples.size()));
+  return recordImpl(batch, gray, width, height, m_samples, static_cast<uint32_t>(samples.size()), samples.data());
 }
 
 core::Status CnnStage::record(gpu::ComputeBatch& batch, const Buffer& gray, int width, int height,
                               const Buffer& samples, uint32_t count) {
+  return recordImpl(batch, gray, width, height, samples, count, nullptr);
+}
+
+core::Status CnnStage::recordImpl(gpu::ComputeBatch& batch, const Buffer& gray, int width, int height,
+                                  const Buffer& samples, uint32_t count, const CnnSample* hostSamples) {
   if (width < 1 || height < 1 || gray.size() < static_cast<VkDeviceSize>(width) * static_cast<VkDeviceSize>(height) * 4)
     return core::makeError(core::ErrorCode::BadInput, "cnn: gray buffer smaller than the image size");
   if (count > m_maxSamples || samples.size() < static_cast<VkDeviceSize>(count) * sizeof(CnnSample))
@@ -123,19 +162,22 @@ core::Status CnnStage::record(gpu::ComputeBatch& batch, const Buffer& gray, int 
     m_denseW = W;
     m_denseH = H;
   }
-  struct { uint32_t W, H, SW, SH; } conv1Push{W, H, SW, SH};
-  constexpr uint32_t kRun = 4;  // outputs per invocation in cnn_conv1 / cnn_conv2
-  batch.dispatch(m_conv1Kernel, {gray, m_weights, m_s}, conv1Push, gpu::groupsFor(gpu::groupsFor(SW, kRun), kTile),
-                 gpu::groupsFor(SH, kTile));
+  // Tile lists from the host's copy of the samples (every tile without one).
+  const uint32_t grid = ((SW + kTileW - 1) / kTileW) * ((SH + kTileH - 1) / kTileH);
+  if (!m_tiles.valid()) SACCADE_TRY(alloc(*m_ctx, m_tiles, static_cast<VkDeviceSize>(grid) * 3 * 4, MemoryKind::Host));
+  uint32_t counts[3];
+  buildTileLists(hostSamples, count, W, H, SW, SH,
+                 static_cast<uint32_t*>(m_tiles.mapped()), counts);
+  struct { uint32_t W, H, SW, SH, tileBase; } conv1Push{W, H, SW, SH, 0};
+  if (counts[0] > 0) batch.dispatch(m_conv1Kernel, {gray, m_weights, m_s, m_tiles}, conv1Push, counts[0]);
   batch.barrier();
-  struct { uint32_t SW, SH; } densePush{SW, SH};
   if (m_detailedMarks) batch.mark("cnn.conv1");
-  batch.dispatch(m_pool1Kernel, {m_s, m_q}, densePush, gpu::groupsFor(SW - 1, kTile), gpu::groupsFor(SH - 1, kTile));
+  struct { uint32_t SW, SH, tileBase; } pool1Push{SW, SH, grid};
+  if (counts[1] > 0) batch.dispatch(m_pool1Kernel, {m_s, m_q, m_tiles}, pool1Push, counts[1], kTileW / kTile);
   batch.barrier();
-  const uint32_t reach = 1 + 2 * (kCnnK2 - 1);
   if (m_detailedMarks) batch.mark("cnn.pool1");
-  batch.dispatch(m_conv2Kernel, {m_q, m_weights, m_t}, densePush,
-                 gpu::groupsFor(2 * gpu::groupsFor(SW - reach, 2 * kRun), kTile), gpu::groupsFor(SH - reach, kTile));
+  struct { uint32_t SW, SH, tileBase; } conv2Push{SW, SH, 2 * grid};
+  if (counts[2] > 0) batch.dispatch(m_conv2Kernel, {m_q, m_weights, m_t, m_tiles}, conv2Push, counts[2]);
   batch.barrier();
   struct { uint32_t W, H, SW, SH, N; } classifyPush{W, H, SW, SH, count};
   if (m_detailedMarks) batch.mark("cnn.conv2");

@@ -18,9 +18,10 @@
 namespace saccade::vision {
 
 // How the stage computes the network (cnn.mode):
-// - Dense: conv1, pool1 (stride 1) and conv2 (dilated 2) once over the whole padded gray image,
-//   then pool2 + FC per sample (cnn_conv1, cnn_pool1, cnn_conv2, cnn_classify). Cost independent
-//   of N (~0.5 G MAC at 1024x256); the fast path on lavapipe.
+// - Dense: conv1, pool1 (stride 1) and conv2 (dilated 2) once over the padded gray image, only
+//   on the 64x16 tiles some sample's patch reads (tile lists built on the host from the samples;
+//   every tile when the samples come in a caller's buffer), then pool2 + FC per sample (cnn_conv1,
+//   cnn_pool1, cnn_conv2, cnn_classify). At most ~0.13 G MAC at 1024x256; the fast path on lavapipe.
 // - PerPatch: cut each patch (cnn_patches), then the whole network per patch, one workgroup each
 //   with weights in shared memory (cnn_forward). 117 k MAC per sample; better for small N.
 enum class CnnMode : uint32_t { Dense = 0, PerPatch = 1 };
@@ -64,6 +65,10 @@ class CnnStage {
   uint32_t maxSamples() const { return m_maxSamples; }
 
  private:
+  // hostSamples: the same samples on the host (tile lists), or null (every tile).
+  core::Status recordImpl(gpu::ComputeBatch& batch, const gpu::Buffer& gray, int width, int height,
+                          const gpu::Buffer& samples, uint32_t count, const CnnSample* hostSamples);
+
   const gpu::GpuContext* m_ctx = nullptr;
   uint32_t m_maxSamples = 0;
   uint32_t m_count = 0;
@@ -75,6 +80,7 @@ class CnnStage {
   gpu::Kernel m_patchKernel, m_forwardKernel, m_conv1Kernel, m_pool1Kernel, m_conv2Kernel, m_classifyKernel;
   uint32_t m_denseW = 0, m_denseH = 0;  // image size the dense maps are allocated for
   gpu::Buffer m_s, m_q, m_t;  // Device: dense conv1, pool1 and conv2 maps (Dense)
+  gpu::Buffer m_tiles;        // Host: the S, Q and T tile lists back to back, x | y << 16 (Dense)
   gpu::Buffer m_samples;  // Host: uvec2 per sample
   gpu::Buffer m_patches;  // Device: 900 floats per sample (PerPatch, or on readPatches)
   gpu::Buffer m_weights;  // Device: 858 floats

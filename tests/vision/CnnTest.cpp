@@ -3,6 +3,8 @@
 // differences, and the trainer lowering the loss on a small separable synthetic set.
 #include <doctest/doctest.h>
 
+#include <algorithm>
+
 #include <cmath>
 #include <fstream>
 
@@ -141,6 +143,35 @@ TEST_CASE("dense classifyPoints matches the per-patch forward pass, borders incl
   MESSAGE("max |dense - per-patch| = " << maxErr);
   CHECK(maxErr < 1e-5f);
   CHECK(classMismatch == 0);
+}
+
+TEST_CASE("sparse sample clusters: only the covered runs are computed, scratch reuse leaks nothing") {
+  // Clusters far apart split the dense maps into separate row runs; a second call with other
+  // samples reuses the per-thread scratch (stale maps from the first call must not be read).
+  const CnnWeights w = randomWeights(8);
+  const cv::Mat g = randomGray(400, 160, 9);
+  core::Rng rng(10);
+  for (int call = 0; call < 3; ++call) {
+    CAPTURE(call);
+    std::vector<CnnSample> samples;
+    const int clusters = 2 + call;
+    for (int c = 0; c < clusters; ++c) {
+      const int cx = static_cast<int>(rng.uniformInt(0, 399)), cy = static_cast<int>(rng.uniformInt(0, 159));
+      for (int i = 0; i < 20; ++i)
+        samples.push_back({static_cast<uint32_t>(std::clamp(cx + static_cast<int>(rng.uniformInt(-12, 12)), 0, 399)),
+                           static_cast<uint32_t>(std::clamp(cy + static_cast<int>(rng.uniformInt(-12, 12)), 0, 159))});
+    }
+    samples.push_back({static_cast<uint32_t>(call * 150), 0});  // a lone sample on the top border
+    const auto r = ref::classifyPoints(w, g, samples);
+    float maxErr = 0;
+    float p[kCnnPatchPixels];
+    for (size_t i = 0; i < samples.size(); ++i) {
+      ref::extractPatch(g, samples[i], p);
+      const auto o = ref::cnnForward(w, p);
+      for (size_t j = 0; j < 4; ++j) maxErr = std::max(maxErr, std::abs(o[j] - r.scores[i * 4 + j]));
+    }
+    CHECK(maxErr < 1e-5f);
+  }
 }
 
 TEST_CASE("backward pass matches finite differences") {

@@ -64,16 +64,24 @@ cv::Mat foveate(const std::vector<cv::Mat>& pyramid, core::Point2f gaze, float r
   cv::Mat out(H, W, CV_32FC4);
   cv::parallel_for_(cv::Range(0, H), [&](const cv::Range& range) {
     for (int y = range.start; y < range.end; ++y) {
-      cv::Vec4f* dst = out.ptr<cv::Vec4f>(y);
+      float* dst = out.ptr<float>(y);
+      const float* base = pyramid[0].ptr<float>(y);
       const float dy = static_cast<float>(y) - gaze.y;
-      auto sample = [&](size_t l, int x) {
+      // Level l's bilinear sample at (x, y), RGBA into s[4] (plain float loops: SSE-vectorised).
+      auto sample = [&](size_t l, int x, float* s) {
         const LinearTap& a = tx[l][static_cast<size_t>(x)];
         const LinearTap& b = ty[l][static_cast<size_t>(y)];
-        const cv::Vec4f* r0 = pyramid[l].ptr<cv::Vec4f>(b.i0);
-        const cv::Vec4f* r1 = pyramid[l].ptr<cv::Vec4f>(b.i1);
-        const cv::Vec4f top = r0[a.i0] * (1.0f - a.w) + r0[a.i1] * a.w;
-        const cv::Vec4f bottom = r1[a.i0] * (1.0f - a.w) + r1[a.i1] * a.w;
-        return top * (1.0f - b.w) + bottom * b.w;
+        const float* r0 = pyramid[l].ptr<float>(b.i0);
+        const float* r1 = pyramid[l].ptr<float>(b.i1);
+        const float* a0 = r0 + 4 * a.i0;
+        const float* a1 = r0 + 4 * a.i1;
+        const float* c0 = r1 + 4 * a.i0;
+        const float* c1 = r1 + 4 * a.i1;
+        for (int c = 0; c < 4; ++c) {
+          const float top = a0[c] * (1.0f - a.w) + a1[c] * a.w;
+          const float bottom = c0[c] * (1.0f - a.w) + c1[c] * a.w;
+          s[c] = top * (1.0f - b.w) + bottom * b.w;
+        }
       };
       for (int x = 0; x < W; ++x) {
         const float dx = static_cast<float>(x) - gaze.x;
@@ -82,9 +90,18 @@ cv::Mat foveate(const std::vector<cv::Mat>& pyramid, core::Point2f gaze, float r
         const size_t l1 = static_cast<size_t>(std::floor(lod));
         const size_t l2 = std::min(l1 + 1, L - 1);
         const float m = lod - static_cast<float>(l1);
-        cv::Vec4f pix = l1 == 0 ? pyramid[0].ptr<cv::Vec4f>(y)[x] : sample(l1, x);
-        if (m > 0.0f) pix = pix * (1.0f - m) + sample(l2, x) * m;
-        dst[x] = pix;
+        float a[4], b[4];
+        if (l1 == 0)
+          for (int c = 0; c < 4; ++c) a[c] = base[4 * x + c];
+        else
+          sample(l1, x, a);
+        float* d = dst + 4 * x;
+        if (m > 0.0f) {
+          sample(l2, x, b);
+          for (int c = 0; c < 4; ++c) d[c] = a[c] * (1.0f - m) + b[c] * m;
+        } else {
+          for (int c = 0; c < 4; ++c) d[c] = a[c];
+        }
       }
     }
   });
