@@ -18,10 +18,11 @@
 namespace saccade::host {
 
 namespace {
-// CPU time of this thread, ms: on a shared machine it is the honest cost of the CPU classifier.
-double threadCpuMs() {
+// CPU time of the process (all threads: classifyPoints splits rows over cv::parallel_for_), ms: on
+// a shared machine it is the honest cost of the CPU classifier.
+double processCpuMs() {
   timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
   return static_cast<double>(ts.tv_sec) * 1e3 + static_cast<double>(ts.tv_nsec) * 1e-6;
 }
 double median(std::vector<double> v) {
@@ -80,13 +81,13 @@ void addCnnBenchCommand(CLI::App& root, CommandList& out) {
       std::vector<double> ms, cpuMs;
       for (int r = 0; r < o->reps; ++r) {
         const auto t0 = std::chrono::steady_clock::now();
-        const double c0 = threadCpuMs();
+        const double c0 = processCpuMs();
         const auto res = vision::ref::classifyPoints(weights, gray, samples);
-        cpuMs.push_back(threadCpuMs() - c0);
+        cpuMs.push_back(processCpuMs() - c0);
         ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
         if (res.classes.size() != samples.size()) return 1;
       }
-      std::printf("cpu classifyPoints (1 thread): %.2f ms wall, %.2f ms thread CPU time\n", median(ms), median(cpuMs));
+      std::printf("cpu classifyPoints: %.2f ms wall, %.2f ms process CPU time\n", median(ms), median(cpuMs));
     }
     if (o->backend != "cpu") {
       auto ctx = gpu::GpuContext::create(gpu::GpuOptions::fromEnvironment());

@@ -120,6 +120,14 @@ saccade_cli_test(aim_corrupt_basis 2 "not_a_basis.bin: not an AIM basis file" - 
 saccade_cli_test(aim_missing_basis 2 "cannot open AIM basis file" - ${SACCADE} aim ${WORK}/demo.png --basis /nonexistent.bin -o ${WORK}/x.png)
 saccade_cli_test(aim_patch_too_large 2 "smaller than the" - ${SACCADE} aim ${WORK}/demo.png --set aim.scale=0.1 --set vision.width=64 --set vision.height=64 -o ${WORK}/x.png)
 saccade_cli_test(aim_bench 0 "vulkan/cpu" - ${SACCADE} aim-bench --scales 0.25 --repeat 1)
+# Presets by name (assets/presets/NAME.toml): the eval preset runs the pipeline bench on both
+# backends; an unknown name is one error line naming the file looked for.
+saccade_cli_test(bench_cpu_eval_preset 0 "target: cpu backend >= 100 frames/s" ${WORK}/bench_cpu.json
+  ${SACCADE} bench --game rooftop --frames 2 --backend cpu --preset eval --json ${WORK}/bench_cpu.json)
+saccade_cli_test(bench_vulkan_eval_preset 0 "process CPU time" ${WORK}/bench_vulkan.json
+  ${SACCADE} bench --game rooftop --frames 1 --backend vulkan --preset eval --json ${WORK}/bench_vulkan.json)
+saccade_cli_test(bench_unknown_preset 2 "presets/nosuch[.]toml: cannot open preset file" -
+  ${SACCADE} bench --frames 1 --backend cpu --preset nosuch)
 set_tests_properties(cli/learn_aim_files cli/aim_cpu cli/aim_vulkan cli/aim_learned_basis cli/aim_corrupt_basis
   cli/aim_missing_basis cli/aim_patch_too_large PROPERTIES DEPENDS cli/demo FIXTURES_REQUIRED demo_png)
 set_tests_properties(cli/learn_aim_game PROPERTIES FIXTURES_SETUP learned_basis)

@@ -1,0 +1,38 @@
+// The shipped parameter presets (assets/presets/*.toml): each loads into the vision registry,
+// "default" is exactly the declared defaults, and "eval" changes only what it says it changes.
+#include <doctest/doctest.h>
+
+#include <string>
+
+#include "core/Params.h"
+#include "vision/SalientPoints.h"
+#include "vision/VisionParams.h"
+
+using namespace saccade;
+
+namespace {
+std::string presetFile(const char* name) { return std::string(SACCADE_SOURCE_DIR) + "/assets/presets/" + name + ".toml"; }
+}  // namespace
+
+TEST_CASE("the default preset is exactly the registry's defaults") {
+  core::ParamRegistry declared, loaded;
+  REQUIRE(vision::declareVisionParams(declared).ok());
+  REQUIRE(vision::declareVisionParams(loaded).ok());
+  const auto st = loaded.loadTomlFile(presetFile("default"));
+  REQUIRE_MESSAGE(st.ok(), st.error().message);
+  CHECK(loaded.toToml() == declared.toToml());
+}
+
+TEST_CASE("the eval preset loads and only thins the CNN sampling") {
+  core::ParamRegistry declared, loaded;
+  REQUIRE(vision::declareVisionParams(declared).ok());
+  REQUIRE(vision::declareVisionParams(loaded).ok());
+  const auto st = loaded.loadTomlFile(presetFile("eval"));
+  REQUIRE_MESSAGE(st.ok(), st.error().message);
+  const auto d = vision::SalientSettings::from(declared), e = vision::SalientSettings::from(loaded);
+  CHECK(e.maxPoints * e.samplesPerPoint < d.maxPoints * d.samplesPerPoint);
+  // Everything else stays at its default.
+  REQUIRE(loaded.applyOverride("salient.max_points=" + std::to_string(d.maxPoints)).ok());
+  REQUIRE(loaded.applyOverride("salient.samples_per_point=" + std::to_string(d.samplesPerPoint)).ok());
+  CHECK(loaded.toToml() == declared.toToml());
+}
