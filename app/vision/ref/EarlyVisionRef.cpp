@@ -63,24 +63,33 @@ cv::Mat foveate(const std::vector<cv::Mat>& pyramid, core::Point2f gaze, float r
   const float maxLod = static_cast<float>(L - 1);
   cv::Mat out(H, W, CV_32FC4);
   cv::parallel_for_(cv::Range(0, H), [&](const cv::Range& range) {
+    // Per row: each level's two source rows and vertical weight, hoisted out of the pixel loop.
+    std::vector<const float*> r0(L), r1(L);
+    std::vector<float> wy(L);
+    std::vector<const LinearTap*> txl(L);
+    for (size_t l = 0; l < L; ++l) txl[l] = tx[l].data();
     for (int y = range.start; y < range.end; ++y) {
+      for (size_t l = 0; l < L; ++l) {
+        const LinearTap& b = ty[l][static_cast<size_t>(y)];
+        r0[l] = pyramid[l].ptr<float>(b.i0);
+        r1[l] = pyramid[l].ptr<float>(b.i1);
+        wy[l] = b.w;
+      }
       float* dst = out.ptr<float>(y);
-      const float* base = pyramid[0].ptr<float>(y);
+      const float* base = r0[0];
       const float dy = static_cast<float>(y) - gaze.y;
       // Level l's bilinear sample at (x, y), RGBA into s[4] (plain float loops: SSE-vectorised).
       auto sample = [&](size_t l, int x, float* s) {
-        const LinearTap& a = tx[l][static_cast<size_t>(x)];
-        const LinearTap& b = ty[l][static_cast<size_t>(y)];
-        const float* r0 = pyramid[l].ptr<float>(b.i0);
-        const float* r1 = pyramid[l].ptr<float>(b.i1);
-        const float* a0 = r0 + 4 * a.i0;
-        const float* a1 = r0 + 4 * a.i1;
-        const float* c0 = r1 + 4 * a.i0;
-        const float* c1 = r1 + 4 * a.i1;
+        const LinearTap& a = txl[l][x];
+        const float* a0 = r0[l] + 4 * a.i0;
+        const float* a1 = r0[l] + 4 * a.i1;
+        const float* c0 = r1[l] + 4 * a.i0;
+        const float* c1 = r1[l] + 4 * a.i1;
+        const float w = wy[l];
         for (int c = 0; c < 4; ++c) {
           const float top = a0[c] * (1.0f - a.w) + a1[c] * a.w;
           const float bottom = c0[c] * (1.0f - a.w) + c1[c] * a.w;
-          s[c] = top * (1.0f - b.w) + bottom * b.w;
+          s[c] = top * (1.0f - w) + bottom * w;
         }
       };
       for (int x = 0; x < W; ++x) {
