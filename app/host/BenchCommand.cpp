@@ -1,6 +1,7 @@
 // `saccade bench --game rooftop --frames N --backend vulkan|cpu [--json FILE]`: the whole vision
 // pipeline over N reference-game frames; median and p90 ms per stage (GPU timestamps and host wall
-// time) and in total, and the device. A benchmark command, never a test.
+// time) and in total, the device, the process CPU time per frame and the speed target. A benchmark
+// command, never a test.
 #include <algorithm>
 #include <cstdio>
 #include <ctime>
@@ -136,14 +137,17 @@ void addBenchCommand(CLI::App& root, CommandList& out) {
     const double tc = percentile(totalCpu, 0.5);
     std::printf("%-16s %9.3f ms %9.3f ms %9.3f ms %9.3f ms  (%.1f frames/s wall)\n", "total", percentile(totalGpu, 0.5),
                 percentile(totalGpu, 0.9), tw, percentile(totalWall, 0.9), tw > 0 ? 1000.0 / tw : 0.0);
-    std::printf("process CPU time %.3f ms/frame median (all threads; %.1f frames/s if the cores were ours); "
+    std::printf("process CPU time %.3f ms/frame median (all threads, lavapipe's workers included); "
                 "%.1f salient points, %.0f samples per frame\n",
-                tc, tc > 0 ? 1000.0 / tc : 0.0, static_cast<double>(salient) / static_cast<double>(frames.size()),
+                tc, static_cast<double>(salient) / static_cast<double>(frames.size()),
                 static_cast<double>(samples) / static_cast<double>(frames.size()));
     const double fps = tw > 0 ? 1000.0 / tw : 0.0;
     if (*backend == vision::Backend::Cpu)
       std::printf("target: cpu backend >= 100 frames/s (wall) with the eval preset: %.1f frames/s, %s\n", fps,
                   fps >= 100.0 ? "met" : "NOT met");
+    else
+      std::printf("target: vulkan on lavapipe within 2x of the cpu backend: compare total and CPU time with "
+                  "`bench --backend cpu` on the same machine\n");
     if (!o->json.empty()) {
       nlohmann::json j{{"device", device},
                        {"backend", o->backend},
