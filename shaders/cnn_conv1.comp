@@ -1,4 +1,4 @@
-// cnn_conv1: dense first CNN layer over the whole gray image (the shortcut of algorithms.md
+// cnn_conv1: dense first CNN layer over the listed tiles of the gray image (the shortcut of algorithms.md
 // section 5): S_m = sigmoid(b1_m + sum_uv G(y+u, x+v) k1_m(u,v)) for every patch position at once.
 // G is the gray image padded by P/2 px of replicated edge on the left/top and P/2-1 on the
 // right/bottom (the CnnSample border rule), so a patch centred on (cx, cy) is the P x P window of G

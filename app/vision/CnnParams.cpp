@@ -7,7 +7,7 @@ using core::ParamApply;
 
 core::Status declareCnnParams(core::ParamRegistry& r) {
   SACCADE_TRY(r.declareInt("cnn.max_samples", 5000, 1, 65535, "", "Most sample points (patches) classified per frame; sizes the CNN buffers.", ParamApply::Rebuild));
-  SACCADE_TRY(r.declareChoice("cnn.mode", {"dense", "per_patch"}, "dense", "dense: conv layers once over the whole image, then per sample (fast on lavapipe); per_patch: the whole network per patch, one workgroup each.", ParamApply::Rebuild));
+  SACCADE_TRY(r.declareChoice("cnn.mode", {"dense", "per_patch"}, "dense", "dense: conv layers once over the image tiles the samples read, then per sample (fast on lavapipe); per_patch: the whole network per patch, one workgroup each.", ParamApply::Rebuild));
   SACCADE_TRY(r.declareInt("cnn.workgroup_size", 64, 1, 256, "", "Local size of the cnn_forward kernel (per_patch mode; one workgroup per patch).", ParamApply::Rebuild));
   return {};
 }
