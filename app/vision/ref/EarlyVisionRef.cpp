@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include <emmintrin.h>
+
 #include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -78,19 +80,16 @@ cv::Mat foveate(const std::vector<cv::Mat>& pyramid, core::Point2f gaze, float r
       float* dst = out.ptr<float>(y);
       const float* base = r0[0];
       const float dy = static_cast<float>(y) - gaze.y;
-      // Level l's bilinear sample at (x, y), RGBA into s[4] (plain float loops: SSE-vectorised).
-      auto sample = [&](size_t l, int x, float* s) {
+      // Level l's bilinear sample at (x, y), RGBA in one SSE register (baseline x86-64; the same
+      // separate multiplies and adds as the scalar formula, so the same rounding).
+      auto sample = [&](size_t l, int x) {
         const LinearTap& a = txl[l][x];
-        const float* a0 = r0[l] + 4 * a.i0;
-        const float* a1 = r0[l] + 4 * a.i1;
-        const float* c0 = r1[l] + 4 * a.i0;
-        const float* c1 = r1[l] + 4 * a.i1;
-        const float w = wy[l];
-        for (int c = 0; c < 4; ++c) {
-          const float top = a0[c] * (1.0f - a.w) + a1[c] * a.w;
-          const float bottom = c0[c] * (1.0f - a.w) + c1[c] * a.w;
-          s[c] = top * (1.0f - w) + bottom * w;
-        }
+        const __m128 wa = _mm_set1_ps(a.w), wa1 = _mm_set1_ps(1.0f - a.w);
+        const __m128 top = _mm_add_ps(_mm_mul_ps(_mm_loadu_ps(r0[l] + 4 * a.i0), wa1),
+                                      _mm_mul_ps(_mm_loadu_ps(r0[l] + 4 * a.i1), wa));
+        const __m128 bottom = _mm_add_ps(_mm_mul_ps(_mm_loadu_ps(r1[l] + 4 * a.i0), wa1),
+                                         _mm_mul_ps(_mm_loadu_ps(r1[l] + 4 * a.i1), wa));
+        return _mm_add_ps(_mm_mul_ps(top, _mm_set1_ps(1.0f - wy[l])), _mm_mul_ps(bottom, _mm_set1_ps(wy[l])));
       };
       for (int x = 0; x < W; ++x) {
         const float dx = static_cast<float>(x) - gaze.x;
@@ -99,18 +98,10 @@ cv::Mat foveate(const std::vector<cv::Mat>& pyramid, core::Point2f gaze, float r
         const size_t l1 = static_cast<size_t>(std::floor(lod));
         const size_t l2 = std::min(l1 + 1, L - 1);
         const float m = lod - static_cast<float>(l1);
-        float a[4], b[4];
-        if (l1 == 0)
-          for (int c = 0; c < 4; ++c) a[c] = base[4 * x + c];
-        else
-          sample(l1, x, a);
-        float* d = dst + 4 * x;
-        if (m > 0.0f) {
-          sample(l2, x, b);
-          for (int c = 0; c < 4; ++c) d[c] = a[c] * (1.0f - m) + b[c] * m;
-        } else {
-          for (int c = 0; c < 4; ++c) d[c] = a[c];
-        }
+        __m128 pix = l1 == 0 ? _mm_loadu_ps(base + 4 * x) : sample(l1, x);
+        if (m > 0.0f)
+          pix = _mm_add_ps(_mm_mul_ps(pix, _mm_set1_ps(1.0f - m)), _mm_mul_ps(sample(l2, x), _mm_set1_ps(m)));
+        _mm_storeu_ps(dst + 4 * x, pix);
       }
     }
   });
