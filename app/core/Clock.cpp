@@ -2,6 +2,7 @@
 #include "core/Clock.h"
 
 #include <chrono>
+#include <ctime>
 
 namespace saccade::core {
 
@@ -9,6 +10,12 @@ int64_t monotonicNs() {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(
              std::chrono::steady_clock::now().time_since_epoch())
       .count();
+}
+
+int64_t processCpuNs() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<int64_t>(ts.tv_sec) * 1000000000 + static_cast<int64_t>(ts.tv_nsec);
 }
 
 }  // namespace saccade::core

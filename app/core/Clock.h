@@ -8,6 +8,10 @@ namespace saccade::core {
 
 // Steady-clock time in ns since an arbitrary epoch.
 int64_t monotonicNs();
+// CPU time of the whole process (all threads, lavapipe's and OpenCV's included) in ns: on a shared
+// machine the fairer cost of a benchmark than wall time.
+int64_t processCpuNs();
+inline double processCpuMs() { return static_cast<double>(processCpuNs()) * 1e-6; }
 
 class Clock {
  public:

@@ -6,9 +6,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
-#include <ctime>
 #include <sstream>
 
+#include "core/Clock.h"
 #include "core/Rng.h"
 #include "gpu/ComputeBatch.h"
 #include "host/Command.h"
@@ -54,11 +54,6 @@ core::Frame benchFrame(int width, int height, uint64_t seed) {
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   return v.empty() ? 0.0 : v[v.size() / 2];
-}
-double processCpuMs() {
-  timespec ts{};
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) * 1e3 + static_cast<double>(ts.tv_nsec) * 1e-6;
 }
 double minimum(const std::vector<double>& v) { return v.empty() ? 0.0 : *std::min_element(v.begin(), v.end()); }
 
@@ -137,11 +132,11 @@ void addAimBenchCommand(CLI::App& root, CommandList& out) {
         if (auto st = batch->begin(); !st) return reportError(st.error());
         if (auto st = stage->record(*batch, *input, s); !st) return reportError(st.error());
         const auto t0 = std::chrono::steady_clock::now();
-        const double c0 = processCpuMs();
+        const double c0 = core::processCpuMs();
         if (auto st = batch->submitAndWait(); !st) return reportError(st.error());
         const double wall = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
         if (i == 0) continue;  // warm-up
-        gpuProcMs.push_back(processCpuMs() - c0);
+        gpuProcMs.push_back(core::processCpuMs() - c0);
         gpuMs.push_back(batch->totalMs());
         wallMs.push_back(wall);
         steps = batch->stageTimes();
@@ -150,12 +145,12 @@ void addAimBenchCommand(CLI::App& root, CommandList& out) {
       vision::ref::AimRefTimes last;
       for (int i = 0; i <= o->repeat; ++i) {
         const auto t0 = std::chrono::steady_clock::now();
-        const double c0 = processCpuMs();
+        const double c0 = core::processCpuMs();
         last = ref.run(working, s).times;
         const double wall = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
         if (i > 0) {
           cpuMs.push_back(wall);
-          cpuProcMs.push_back(processCpuMs() - c0);
+          cpuProcMs.push_back(core::processCpuMs() - c0);
         }
       }
       std::printf("scale %.3g: AIM %dx%d, valid %dx%d\n", static_cast<double>(scale), g.w, g.h, g.vw, g.vh);

@@ -4,11 +4,11 @@
 // command, never a test.
 #include <algorithm>
 #include <cstdio>
-#include <ctime>
 #include <map>
 
 #include <nlohmann/json.hpp>
 
+#include "core/Clock.h"
 #include "host/Command.h"
 #include "host/ParamOptions.h"
 #include "rooftop/RooftopBaselines.h"
@@ -19,14 +19,6 @@
 namespace saccade::host {
 
 namespace {
-
-// CPU time of the whole process (lavapipe's worker threads included), ns: on a shared machine the
-// fairer cost than wall time. (aim-bench and cnn-bench have their own ms variants.)
-int64_t processCpuNs() {
-  timespec ts{};
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-  return static_cast<int64_t>(ts.tv_sec) * 1000000000 + static_cast<int64_t>(ts.tv_nsec);
-}
 
 double percentile(std::vector<double> v, double q) {
   if (v.empty()) return 0;
@@ -107,10 +99,10 @@ void addBenchCommand(CLI::App& root, CommandList& out) {
     if (auto w = pipeline.value()->run(frames[0], {200, 150}, params); !w) return reportError(w.error());
     size_t samples = 0, salient = 0;
     for (const auto& f : frames) {
-      const int64_t cpu0 = processCpuNs();
+      const int64_t cpu0 = core::processCpuNs();
       auto bb = pipeline.value()->run(f, {200, 150}, params);
       if (!bb) return reportError(bb.error());
-      totalCpu.push_back(static_cast<double>(processCpuNs() - cpu0) * 1e-6);
+      totalCpu.push_back(static_cast<double>(core::processCpuNs() - cpu0) * 1e-6);
       samples += bb->samples.size();
       salient += bb->salient.size();
       for (const auto& s : bb->stages) {

@@ -10,13 +10,11 @@ target_link_libraries(saccade_agent_host PUBLIC saccade_core ${CMAKE_DL_LIBS} PR
 add_library(saccade_session STATIC PerceptBuilder.cpp HeadlessAgent.cpp Session.cpp Presets.cpp)
 target_link_libraries(saccade_session PUBLIC saccade_core saccade_gpu saccade_vision saccade_games_eval
   saccade_agent_host saccade_record saccade_capture saccade_input nlohmann_json::nlohmann_json PRIVATE saccade_warnings)
-target_compile_definitions(saccade_session PRIVATE SACCADE_ASSET_DIR="${PROJECT_SOURCE_DIR}/assets")  # keymaps
 
 # saccade_live: the live loop on an X11 window (capture -> pipeline -> plugin -> XTest keys, recording).
 add_library(saccade_live STATIC LiveRunner.cpp)
 target_link_libraries(saccade_live PUBLIC saccade_session saccade_capture saccade_input saccade_record
   PRIVATE saccade_warnings)
-target_compile_definitions(saccade_live PRIVATE SACCADE_ASSET_DIR="${PROJECT_SOURCE_DIR}/assets")
 
 add_subdirectory(${PROJECT_SOURCE_DIR}/ui ${PROJECT_BINARY_DIR}/ui)
 

@@ -4,8 +4,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
-#include <ctime>
 
+#include "core/Clock.h"
 #include "core/Rng.h"
 #include "gpu/ComputeBatch.h"
 #include "host/Command.h"
@@ -18,13 +18,6 @@
 namespace saccade::host {
 
 namespace {
-// CPU time of the process (all threads: classifyPoints splits rows over cv::parallel_for_), ms: on
-// a shared machine it is the honest cost of the CPU classifier.
-double processCpuMs() {
-  timespec ts{};
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) * 1e3 + static_cast<double>(ts.tv_nsec) * 1e-6;
-}
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   return v.empty() ? 0.0 : v[v.size() / 2];
@@ -81,9 +74,9 @@ void addCnnBenchCommand(CLI::App& root, CommandList& out) {
       std::vector<double> ms, cpuMs;
       for (int r = 0; r < o->reps; ++r) {
         const auto t0 = std::chrono::steady_clock::now();
-        const double c0 = processCpuMs();
+        const double c0 = core::processCpuMs();
         const auto res = vision::ref::classifyPoints(weights, gray, samples);
-        cpuMs.push_back(processCpuMs() - c0);
+        cpuMs.push_back(core::processCpuMs() - c0);
         ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
         if (res.classes.size() != samples.size()) return 1;
       }

@@ -10,6 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/Assets.h"
 #include "core/Bytes.h"
 #include "core/Clock.h"
 #include "core/Log.h"
@@ -20,10 +21,6 @@
 #include "record/RecordingWriter.h"
 #include "vision/HudReader.h"
 #include "vision/VisionParams.h"
-
-#ifndef SACCADE_ASSET_DIR
-#define SACCADE_ASSET_DIR "assets"
-#endif
 
 namespace saccade::host {
 
@@ -124,7 +121,7 @@ core::Result<std::unique_ptr<LiveRunner>> LiveRunner::create(const LiveOptions& 
   SACCADE_TRY(params.applyOverrides(sets));
   const std::string game = s->plugin->game();
   const std::string keymapPath =
-      options.keymapPath.empty() ? std::string(SACCADE_ASSET_DIR) + "/keymaps/" + game + ".toml" : options.keymapPath;
+      options.keymapPath.empty() ? core::assetPath("keymaps/" + game + ".toml") : options.keymapPath;
   auto keymap = input::Keymap::loadFile(keymapPath);
   if (!keymap) return keymap.error();
   s->hasRestartKey = !keymap->keysym(core::Key::Restart).empty();

@@ -1,9 +1,7 @@
 // Implementation of the preset lookup (Presets.h).
 #include "host/Presets.h"
 
-#ifndef SACCADE_ASSET_DIR
-#define SACCADE_ASSET_DIR "assets"
-#endif
+#include "core/Assets.h"
 
 namespace saccade::host {
 
@@ -11,7 +9,7 @@ std::string resolvePresetPath(const std::string& nameOrPath) {
   const bool isPath = nameOrPath.find('/') != std::string::npos ||
                       (nameOrPath.size() >= 5 && nameOrPath.compare(nameOrPath.size() - 5, 5, ".toml") == 0);
   if (isPath || nameOrPath.empty()) return nameOrPath;
-  return std::string(SACCADE_ASSET_DIR) + "/presets/" + nameOrPath + ".toml";
+  return core::assetPath("presets/" + nameOrPath + ".toml");
 }
 
 }  // namespace saccade::host

@@ -9,6 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/Assets.h"
 #include "core/Clock.h"
 #include "core/Log.h"
 #include "core/Rng.h"
@@ -20,10 +21,6 @@
 #include "host/Presets.h"
 #include "rooftop/RooftopGame.h"
 #include "vision/VisionParams.h"
-
-#ifndef SACCADE_ASSET_DIR
-#define SACCADE_ASSET_DIR "assets"
-#endif
 
 namespace saccade::host {
 
@@ -204,7 +201,7 @@ core::Status Session::openWindow(const std::string& title) {
   target.windowName = title;
   auto src = capture::X11WindowSource::open(target);
   if (!src) return src.error();
-  auto keymap = input::Keymap::loadFile(std::string(SACCADE_ASSET_DIR) + "/keymaps/rooftop.toml");
+  auto keymap = input::Keymap::loadFile(core::assetPath("keymaps/rooftop.toml"));
   if (!keymap) return keymap.error();
   input::XTestOptions xo;
   xo.targetWindow = src.value()->windowId();

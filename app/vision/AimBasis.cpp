@@ -1,5 +1,6 @@
 // Implementation of the AIM basis file format (AimBasis.h).
 #include "vision/AimBasis.h"
+#include "core/Assets.h"
 #include "core/Bytes.h"
 #include "core/FileIO.h"
 
@@ -11,10 +12,6 @@
 
 #include "core/Rng.h"
 #include "vision/AimParams.h"
-
-#ifndef SACCADE_ASSET_DIR
-#define SACCADE_ASSET_DIR "assets"
-#endif
 
 namespace saccade::vision {
 
@@ -140,6 +137,6 @@ AimBasis randomAimBasis(int features, int patch, uint64_t seed) {
   return b;
 }
 
-std::string defaultAimBasisPath() { return std::string(SACCADE_ASSET_DIR) + "/rooftop/aim_basis.bin"; }
+std::string defaultAimBasisPath() { return core::assetPath("rooftop/aim_basis.bin"); }
 
 }  // namespace saccade::vision

@@ -5,4 +5,3 @@ add_library(saccade_vision STATIC VisionParams.cpp EarlyVision.cpp ImageFile.cpp
   ref/EarlyVisionRef.cpp ref/HoughRef.cpp ref/CnnRef.cpp ref/AimRef.cpp ref/AimGemm.cpp)
 target_link_libraries(saccade_vision PUBLIC saccade_core saccade_gpu ${OpenCV_LIBS} Eigen3::Eigen PRIVATE saccade_warnings)
 target_include_directories(saccade_vision SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
-target_compile_definitions(saccade_vision PRIVATE SACCADE_ASSET_DIR="${PROJECT_SOURCE_DIR}/assets")

@@ -2,15 +2,13 @@
 // the font file.
 #include "vision/HudReader.h"
 
+#include "core/Assets.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
-
-#ifndef SACCADE_ASSET_DIR
-#define SACCADE_ASSET_DIR "assets"
-#endif
 
 namespace saccade::vision {
 
@@ -21,7 +19,7 @@ constexpr int kMinPixels = 4;          // smaller specks are noise, not glyph st
 }  // namespace
 
 std::string defaultHudFontPath(const std::string& game) {
-  return std::string(SACCADE_ASSET_DIR) + "/" + game + "/hud_font.txt";
+  return core::assetPath(game + "/hud_font.txt");
 }
 
 std::vector<HudComponent> hudComponents(const core::Frame& frame, const HudFont& font) {

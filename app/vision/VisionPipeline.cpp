@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <chrono>
 
+#include "core/Assets.h"
 #include "core/Clock.h"
 #include "gpu/ComputeBatch.h"
 #include "vision/Aim.h"
@@ -22,10 +23,6 @@
 #include "vision/ref/EarlyVisionRef.h"
 #include "vision/ref/HoughRef.h"
 
-#ifndef SACCADE_ASSET_DIR
-#define SACCADE_ASSET_DIR "assets"
-#endif
-
 namespace saccade::vision {
 
 core::Result<Backend> parseBackend(const std::string& name) {
@@ -36,7 +33,7 @@ core::Result<Backend> parseBackend(const std::string& name) {
 
 const char* backendName(Backend b) { return b == Backend::Vulkan ? "vulkan" : "cpu"; }
 
-std::string defaultCnnWeightsPath() { return std::string(SACCADE_ASSET_DIR) + "/rooftop/cnn.bin"; }
+std::string defaultCnnWeightsPath() { return core::assetPath("rooftop/cnn.bin"); }
 
 core::Result<PipelineModels> loadPipelineModels(const std::string& aimPath, const std::string& cnnPath) {
   auto aim = loadAimBasis(aimPath.empty() ? defaultAimBasisPath() : aimPath);
