@@ -3,13 +3,21 @@
 // runner detection (a runner centroid within 5 px of the runner's middle, thesis 4.1), crate and
 // bomb detection (a centroid of the class inside the object's box), false positives per frame,
 // and the recall of building top edges by the Hough segments. An evaluation tool: it reads truth.
+// Diagnostics explain the misses: per object, whether any sample point fell on it, whether its
+// samples were classified as it, and (runner) how far and in which direction the nearest runner
+// centroid lay; the CNN's confusion matrix on the pipeline's own samples, labelled by the
+// training rule (host/PatchLabels.h); false positives per class.
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
+#include <tuple>
 
 #include <nlohmann/json.hpp>
 
 #include "host/Command.h"
 #include "host/ParamOptions.h"
+#include "host/PatchLabels.h"
 #include "rooftop/RooftopBaselines.h"
 #include "rooftop/RooftopGame.h"
 #include "vision/VisionParams.h"
@@ -24,6 +32,18 @@ struct Counts {
   int crates = 0, crateHits = 0, bombs = 0, bombHits = 0;
   int frames = 0, falsePositives = 0;
   int edges = 0, edgeHits = 0;
+  // Diagnostics. Runner misses: no sample on the sprite / samples but no runner centroid within
+  // 24 px / a centroid within 24 px but more than 5 px off.
+  int runnerNoSamples = 0, runnerNoCluster = 0, runnerOffset = 0;
+  int64_t runnerSamples = 0, runnerSamplesAsRunner = 0;  // samples inside the sprite box, and of them classified runner
+  double nearDx = 0, nearDy = 0, nearDist = 0;          // nearest runner centroid within 24 px - middle (frame px), summed
+  int nearCount = 0;
+  // Crate/bomb misses: no sample inside the box / samples but no centroid of the class inside.
+  std::array<int, 2> objNoSamples{}, objNoCluster{};
+  std::array<int64_t, 2> objSamples{}, objSamplesAsClass{};
+  std::array<int, 3> fpByClass{};  // runner, crate, bomb
+  std::array<std::array<int64_t, 4>, 4> confusion{};  // pipeline samples: [truth label][CNN class]
+  int64_t ambiguousSamples = 0;
 };
 
 bool inside(core::Point2f p, const games::rooftop::TruthBox& b, float pad) {
@@ -102,27 +122,67 @@ void addAccuracyCommand(CLI::App& root, CommandList& out) {
         if (ob.cls == core::ObjectClass::NonLethal) crates.push_back(p);
         if (ob.cls == core::ObjectClass::Lethal) bombs.push_back(p);
       }
+      // Samples in frame px with their CNN class; the confusion matrix by the training label rule.
+      const FrameObjects truthW(truth, W, H);
+      std::vector<std::pair<core::Point2f, int>> samples;
+      samples.reserve(bb->samples.size());
+      for (const auto& sp : bb->samples) {
+        const int cls = static_cast<int>(sp.cls);
+        samples.push_back({bb->toFrame({sp.x, sp.y}), cls});
+        const int label = truthW.label(sp.x, sp.y, PatchLabelRule{});
+        if (label < 0) ++c.ambiguousSamples;
+        else ++c.confusion[static_cast<size_t>(label)][static_cast<size_t>(std::clamp(cls, 0, 3))];
+      }
       const bool runnerOnScreen = rx > 0 && rx < 960 && ry > 0 && ry < 320;
       if (runnerOnScreen) {
         ++c.runnerFrames;
-        for (const auto& p : runners)
-          if (std::hypot(p.x - rx, p.y - ry) <= 5.0f) { ++c.runnerHits; break; }
+        bool hit = false;
+        const core::Point2f* nearest = nullptr;
+        float nearestD = 24.0f;
+        for (const auto& p : runners) {
+          const float d = std::hypot(p.x - rx, p.y - ry);
+          if (d <= 5.0f) hit = true;
+          if (d <= nearestD) nearestD = d, nearest = &p;
+        }
+        int on = 0, asRunner = 0;
+        for (const auto& [p, cls] : samples)
+          if (inside(p, truth.runnerSprite, 0)) ++on, asRunner += cls == 0;
+        c.runnerSamples += on;
+        c.runnerSamplesAsRunner += asRunner;
+        if (nearest) {
+          c.nearDx += nearest->x - rx, c.nearDy += nearest->y - ry, c.nearDist += nearestD;
+          ++c.nearCount;
+        }
+        if (hit) ++c.runnerHits;
+        else if (on == 0) ++c.runnerNoSamples;
+        else if (!nearest) ++c.runnerNoCluster;
+        else ++c.runnerOffset;
       }
       for (const auto& ob : truth.objects) {
         const bool onScreen = ob.box.x * 2 >= 0 && (ob.box.x + ob.box.w) * 2 <= 960 && ob.box.y * 2 >= 0 && (ob.box.y + ob.box.h) * 2 <= 320;
         if (!onScreen || (ob.cls == games::rooftop::ObjectClass::Crate && ob.hit)) continue;
         const auto& list = ob.cls == games::rooftop::ObjectClass::Crate ? crates : bombs;
         const bool hit = std::any_of(list.begin(), list.end(), [&](core::Point2f p) { return inside(p, ob.box, 0); });
-        if (ob.cls == games::rooftop::ObjectClass::Crate) { ++c.crates; c.crateHits += hit; }
+        const bool isCrate = ob.cls == games::rooftop::ObjectClass::Crate;
+        if (isCrate) { ++c.crates; c.crateHits += hit; }
         else { ++c.bombs; c.bombHits += hit; }
+        const size_t k = isCrate ? 0 : 1;
+        int on = 0, asClass = 0;
+        for (const auto& [p, cls] : samples)
+          if (inside(p, ob.box, 0)) ++on, asClass += cls == (isCrate ? 1 : 2);
+        c.objSamples[k] += on;
+        c.objSamplesAsClass[k] += asClass;
+        if (!hit) ++(on == 0 ? c.objNoSamples[k] : c.objNoCluster[k]);
       }
       // False positives: detections of a class near no true object of that class.
-      for (const auto& p : runners) c.falsePositives += std::hypot(p.x - rx, p.y - ry) > 24.0f;
-      for (const auto& [list, cls] : {std::pair{&crates, games::rooftop::ObjectClass::Crate}, std::pair{&bombs, games::rooftop::ObjectClass::Bomb}})
+      for (const auto& p : runners) c.fpByClass[0] += std::hypot(p.x - rx, p.y - ry) > 24.0f;
+      for (const auto& [list, cls, k] : {std::tuple{&crates, games::rooftop::ObjectClass::Crate, 1},
+                                         std::tuple{&bombs, games::rooftop::ObjectClass::Bomb, 2}})
         for (const auto& p : *list)
-          c.falsePositives += std::none_of(truth.objects.begin(), truth.objects.end(), [&](const auto& ob) {
+          c.fpByClass[static_cast<size_t>(k)] += std::none_of(truth.objects.begin(), truth.objects.end(), [&](const auto& ob) {
             return ob.cls == cls && inside(p, ob.box, 10.0f);
           });
+      c.falsePositives = c.fpByClass[0] + c.fpByClass[1] + c.fpByClass[2];
       // Building tops: visible spans of at least 100 working px, recalled by a horizontal segment.
       for (const auto& e : truth.edges) {
         const float x0 = std::max(0.0f, e.x0 * 2), x1 = std::min(960.0f, e.x1 * 2), y = e.y * 2;
@@ -149,10 +209,48 @@ void addAccuracyCommand(CLI::App& root, CommandList& out) {
     std::printf("bombs    %6.2f%%  (%d/%d)\n", 100 * bomb, c.bombHits, c.bombs);
     std::printf("false positives per frame %.3f\n", fp);
     std::printf("edge recall %6.2f%%  (%d/%d building tops)\n", 100 * edge, c.edgeHits, c.edges);
+    auto share = [](int64_t a, int64_t b) { return b ? 100.0 * static_cast<double>(a) / static_cast<double>(b) : 0.0; };
+    std::printf("diagnostics:\n");
+    std::printf("  runner misses: %d no sample on the sprite, %d samples but no runner centroid within 24 px, %d centroid 5-24 px off\n",
+                c.runnerNoSamples, c.runnerNoCluster, c.runnerOffset);
+    std::printf("  runner samples: %.1f per frame on the sprite, %.1f%% of them classified runner\n",
+                c.runnerFrames ? static_cast<double>(c.runnerSamples) / c.runnerFrames : 0.0,
+                share(c.runnerSamplesAsRunner, c.runnerSamples));
+    if (c.nearCount)
+      std::printf("  nearest runner centroid (within 24 px, %d frames): mean offset (%+.2f, %+.2f) px, mean distance %.2f px\n",
+                  c.nearCount, c.nearDx / c.nearCount, c.nearDy / c.nearCount, c.nearDist / c.nearCount);
+    const int nObj[2] = {c.crates, c.bombs};
+    for (size_t k = 0; k < 2; ++k)
+      std::printf("  %s misses: %d no sample inside, %d samples but no centroid inside; %.1f samples per object, %.1f%% classified %s\n",
+                  k ? "bomb" : "crate", c.objNoSamples[k], c.objNoCluster[k],
+                  nObj[k] ? static_cast<double>(c.objSamples[k]) / nObj[k] : 0.0, share(c.objSamplesAsClass[k], c.objSamples[k]),
+                  k ? "lethal" : "non-lethal");
+    std::printf("  false positives per frame: runner %.3f, crate %.3f, bomb %.3f\n", static_cast<double>(c.fpByClass[0]) / c.frames,
+                static_cast<double>(c.fpByClass[1]) / c.frames, static_cast<double>(c.fpByClass[2]) / c.frames);
+    int64_t labelled = 0, agree = 0;
+    for (size_t t = 0; t < 4; ++t)
+      for (size_t p = 0; p < 4; ++p) labelled += c.confusion[t][p], agree += t == p ? c.confusion[t][p] : 0;
+    std::printf("  CNN on the pipeline's samples (training label rule; %lld ambiguous left out): %.2f%% of %lld agree\n",
+                static_cast<long long>(c.ambiguousSamples), share(agree, labelled), static_cast<long long>(labelled));
+    std::printf("    true \\ CNN      runner non-lethal     lethal      other\n");
+    const char* names[4] = {"runner", "non-lethal", "lethal", "other"};
+    for (size_t t = 0; t < 4; ++t)
+      std::printf("    %-10s %10lld %10lld %10lld %10lld\n", names[t], static_cast<long long>(c.confusion[t][0]),
+                  static_cast<long long>(c.confusion[t][1]), static_cast<long long>(c.confusion[t][2]),
+                  static_cast<long long>(c.confusion[t][3]));
     if (!o->json.empty()) {
       nlohmann::json j{{"runner_rate", runner}, {"crate_rate", crate}, {"bomb_rate", bomb},
                        {"false_pos_per_frame", fp}, {"edge_recall", edge}, {"frames", c.frames},
-                       {"backend", o->backend}, {"device", pipeline.value()->deviceName()}};
+                       {"backend", o->backend}, {"device", pipeline.value()->deviceName()},
+                       {"diagnostics",
+                        {{"runner_miss_no_samples", c.runnerNoSamples}, {"runner_miss_no_cluster", c.runnerNoCluster},
+                         {"runner_miss_offset", c.runnerOffset},
+                         {"crate_miss_no_samples", c.objNoSamples[0]}, {"crate_miss_no_cluster", c.objNoCluster[0]},
+                         {"bomb_miss_no_samples", c.objNoSamples[1]}, {"bomb_miss_no_cluster", c.objNoCluster[1]},
+                         {"false_pos_per_frame_by_class", {static_cast<double>(c.fpByClass[0]) / c.frames,
+                                                           static_cast<double>(c.fpByClass[1]) / c.frames,
+                                                           static_cast<double>(c.fpByClass[2]) / c.frames}},
+                         {"sample_confusion", c.confusion}}}};
       if (auto st = writeJsonFile(o->json, j.dump(2)); !st) return reportError(st.error());
     }
     return 0;

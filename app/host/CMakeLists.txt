@@ -14,7 +14,7 @@ add_subdirectory(${PROJECT_SOURCE_DIR}/ui ${PROJECT_BINARY_DIR}/ui)
 
 add_executable(saccade main.cpp GpuInfoCommand.cpp FoveateCommand.cpp DemoCommand.cpp EvalCommand.cpp
   CnnBenchCommand.cpp TrainCnnCommand.cpp BenchCommand.cpp FitJumpsCommand.cpp
-  CollectPatchesCommand.cpp AccuracyCommand.cpp AgentInfoCommand.cpp LearnAimCommand.cpp AimBenchCommand.cpp
+  CollectPatchesCommand.cpp PatchLabels.cpp AccuracyCommand.cpp AgentInfoCommand.cpp LearnAimCommand.cpp AimBenchCommand.cpp
   AimCommand.cpp RecordCommand.cpp ExportCommand.cpp CaptureBenchCommand.cpp DebuggerCommand.cpp
   DumpFramesCommand.cpp)
 target_link_libraries(saccade PRIVATE saccade_core saccade_gpu saccade_vision saccade_games_eval saccade_agent_host

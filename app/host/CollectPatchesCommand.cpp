@@ -1,22 +1,29 @@
 // `saccade collect-patches --game rooftop --games N --seed S -o PATCHES [--agent oracle|random]
-// [--max-frames F] [--every K] [--max-per-class M]`: the CNN's training-data tool. Plays games
-// headless, runs every K-th frame through the CPU early-vision reference exactly as the pipeline
-// does (resize to the working size, foveate around a gaze, gray), samples patch centres and labels
-// each from the game's ground truth. A training tool: the only vision-side code that reads truth.
+// [--max-frames F] [--every K] [--max-per-class M] [--inset I] [--margin D]`: the CNN's
+// training-data tool. Plays games headless, runs every K-th frame through the CPU early-vision
+// reference exactly as the pipeline does (resize to the working size, foveate around a gaze, gray),
+// samples patch centres and labels each from the game's ground truth. A training tool: the only
+// vision-side code that reads truth.
 //
-// Labelling rule (working px, boxes = truth hitboxes scaled from the 480x160 logical screen):
-//   runner      the centre lies inside the runner box;
-//   lethal      inside a bomb box (falling or landed), not inside the runner box;
-//   non-lethal  inside a crate box (standing or flying off), not inside a runner or bomb box;
-//   other       at least --margin px (default 8) outside every runner/crate/bomb box.
-// Centres in the ring between a box and its margin are never sampled (ambiguous patches).
+// Labelling rule (working px; boxes scaled from the 480x160 logical screen):
+//   runner      the centre lies at least --inset px (default 3) inside the runner's drawn 24x24
+//               sprite box (not its hitbox, the lower part of the sprite: the detection is scored
+//               against the sprite's middle, so the runner class must be centred on it);
+//   lethal      at least --inset px inside a bomb box (falling or landed), not a runner centre;
+//   non-lethal  at least --inset px inside a crate box (standing or flying off), not runner/lethal;
+//   other       at least --margin px (default 12) outside every runner-sprite/crate/bomb box, so an
+//               "other" patch (30x30, half-width 15) holds at most a 3 px strip of any object.
+// Centres between --inset inside a box and --margin outside it are never sampled: their patches
+// look alike on both sides of the box edge (ambiguous labels).
 // Frames: every K-th, and every frame while a bomb is on screen (bombs are rare). Sampling per kept
 // frame: 4 points uniform in the runner box, 4 per crate, 12 per bomb (centres inside the image),
-// and 8 "other" candidates uniform over the image plus 8 on Sobel edges (the
-// salient-ish places the pipeline samples). Gaze: the runner (p 0.5), an object (0.25) or a
-// uniform point (0.25), so the patches span the blur levels of the foveated image. Classes are
-// balanced at the end by keeping a seeded random min(count of the rarest class, max-per-class)
-// patches of each class.
+// and 8 "other" candidates uniform over the image, 8 on Sobel edges (the salient-ish places the
+// pipeline samples) and 2 around each object (its box grown by 30 px: the hard negatives).
+// Gaze: the runner (p 0.5), an object (0.25) or a uniform point (0.25), so the patches span the
+// blur levels of the foveated image. Classes are balanced at the end: n = min(count of the rarest
+// object class, max-per-class) seeded random patches of each object class and --other-ratio x n
+// (default 3, the thesis's 15,000 other : 5,000 per object class) of "other": the pipeline's
+// samples are mostly background, so "other" must be recognised best.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -25,6 +32,7 @@
 #include "core/Rng.h"
 #include "host/Command.h"
 #include "host/ParamOptions.h"
+#include "host/PatchLabels.h"
 #include "rooftop/RooftopBaselines.h"
 #include "rooftop/RooftopGame.h"
 #include "vision/CnnTrainer.h"
@@ -35,31 +43,15 @@
 
 namespace saccade::host {
 
-namespace {
-
 namespace rt = games::rooftop;
-
-struct WBox {
-  float x0, y0, x1, y1;  // working px
-  bool contains(float x, float y, float margin = 0) const {
-    return x >= x0 - margin && x < x1 + margin && y >= y0 - margin && y < y1 + margin;
-  }
-};
-
-WBox toWorkingBox(const rt::TruthBox& b, float sx, float sy) {
-  // Logical px -> frame px (x2) -> working px (scale of the resize).
-  return {b.x * 2 * sx, b.y * 2 * sy, (b.x + b.w) * 2 * sx, (b.y + b.h) * 2 * sy};
-}
-
-}  // namespace
 
 void addCollectPatchesCommand(CLI::App& root, CommandList& out) {
   auto* cmd = root.add_subcommand("collect-patches", "Collect labelled CNN training patches from a reference game's ground truth");
   struct Opts {
     std::string game = "rooftop", agent = "oracle", output;
     int games = 20, maxFrames = 3600, every = 6, maxPerClass = 100000;
-    float margin = 8.0f;
-    double sharpFraction = 0.25;
+    PatchLabelRule rule;
+    double sharpFraction = 0.25, otherRatio = 3.0;
     uint64_t seed = 1;
     ParamOptions params;
   };
@@ -72,8 +64,12 @@ void addCollectPatchesCommand(CLI::App& root, CommandList& out) {
   cmd->add_option("--max-frames", o->maxFrames, "Frames per game at most (default 3600 = 60 s)")->check(CLI::Range(1, 10000000));
   cmd->add_option("--every", o->every, "Sample every K-th frame (default 6)")->check(CLI::Range(1, 100000));
   cmd->add_option("--max-per-class", o->maxPerClass, "Patches kept per class at most (default 100000)")->check(CLI::Range(1, 10000000));
-  cmd->add_option("--margin", o->margin, "Other-class centres keep this distance from every object box, working px (default 8)")
+  cmd->add_option("--margin", o->rule.margin, "Other-class centres keep this distance from every object box, working px (default 12)")
       ->check(CLI::Range(0.0, 100.0));
+  cmd->add_option("--inset", o->rule.inset, "Object-class centres lie at least this far inside their box, working px (default 3)")
+      ->check(CLI::Range(0.0, 100.0));
+  cmd->add_option("--other-ratio", o->otherRatio, "Keep this many times as many 'other' patches as per object class (default 3, the thesis)")
+      ->check(CLI::Range(0.1, 100.0));
   cmd->add_option("--sharp-fraction", o->sharpFraction, "Fraction of frames taken without foveation blur (default 0.25)")
       ->check(CLI::Range(0.0, 1.0));
   o->params.addTo(*cmd);
@@ -89,8 +85,6 @@ void addCollectPatchesCommand(CLI::App& root, CommandList& out) {
     }
     const auto settings = vision::EarlyVisionSettings::from(registry);
     const int W = settings.width, H = settings.height;
-    const float sx = static_cast<float>(W) / static_cast<float>(games::kFrameWidth);
-    const float sy = static_cast<float>(H) / static_cast<float>(games::kFrameHeight);
     core::Rng rng = core::Rng(o->seed).fork(0x70617463ull);  // "patc"
     vision::PatchSet all;
     float patch[vision::kCnnPatchPixels];
@@ -115,16 +109,16 @@ void addCollectPatchesCommand(CLI::App& root, CommandList& out) {
         // Bombs are on screen in ~1% of frames: sample every one of those frames.
         if (!bombVisible && f % o->every != 0) continue;
         game.render(frame.rgba);
-        const WBox runner = toWorkingBox(truth.runner, sx, sy);
-        std::vector<WBox> crates, bombs;
-        for (const auto& obj : truth.objects)
-          (obj.cls == rt::ObjectClass::Bomb ? bombs : crates).push_back(toWorkingBox(obj.box, sx, sy));
+        const FrameObjects objects(truth, W, H);
+        const WorkingBox& runner = objects.runner;
+        const auto& crates = objects.crates;
+        const auto& bombs = objects.bombs;
         // Gaze in working px.
         core::Point2f gaze{(runner.x0 + runner.x1) / 2, (runner.y0 + runner.y1) / 2};
         const double pick = rng.uniform();
         if (pick >= 0.5 && pick < 0.75 && !(crates.empty() && bombs.empty())) {
           const size_t k = static_cast<size_t>(rng.uniformInt(0, static_cast<int64_t>(crates.size() + bombs.size()) - 1));
-          const WBox& b = k < crates.size() ? crates[k] : bombs[k - crates.size()];
+          const WorkingBox& b = k < crates.size() ? crates[k] : bombs[k - crates.size()];
           gaze = {(b.x0 + b.x1) / 2, (b.y0 + b.y1) / 2};
         } else if (pick >= 0.75) {
           gaze = {static_cast<float>(rng.uniform(0, W)), static_cast<float>(rng.uniform(0, H))};
@@ -135,30 +129,17 @@ void addCollectPatchesCommand(CLI::App& root, CommandList& out) {
         if (rng.uniform() < o->sharpFraction) frameSettings.radiusPx = 1e6f;
         const auto ev = vision::ref::runEarlyVision(frame, gaze, frameSettings);
         ++framesUsed;
-        auto labelOf = [&](float x, float y) -> int {
-          if (runner.contains(x, y)) return 0;
-          for (const auto& b : bombs)
-            if (b.contains(x, y)) return 2;
-          for (const auto& b : crates)
-            if (b.contains(x, y)) return 1;
-          if (runner.contains(x, y, o->margin)) return -1;
-          for (const auto& b : bombs)
-            if (b.contains(x, y, o->margin)) return -1;
-          for (const auto& b : crates)
-            if (b.contains(x, y, o->margin)) return -1;
-          return 3;
-        };
         auto take = [&](float x, float y, int wantLabel) {
           const float rx = std::round(x), ry = std::round(y);
           if (rx < 0 || ry < 0 || rx > static_cast<float>(W - 1) || ry > static_cast<float>(H - 1)) return;
-          const int label = labelOf(rx, ry);
+          const int label = objects.label(rx, ry, o->rule);
           if (label < 0 || (wantLabel >= 0 && label != wantLabel)) return;
           const vision::CnnSample s{static_cast<uint32_t>(rx), static_cast<uint32_t>(ry)};
           vision::ref::extractPatch(ev.gray, s, patch);
           all.add(patch, static_cast<uint32_t>(label),
                   {static_cast<uint32_t>(seed), static_cast<uint32_t>(f), s.x, s.y});
         };
-        auto inBox = [&](const WBox& b, int n, int label) {
+        auto inBox = [&](const WorkingBox& b, int n, int label) {
           for (int i = 0; i < n; ++i)
             take(static_cast<float>(rng.uniform(b.x0, b.x1)), static_cast<float>(rng.uniform(b.y0, b.y1)), label);
         };
@@ -167,6 +148,13 @@ void addCollectPatchesCommand(CLI::App& root, CommandList& out) {
         for (const auto& b : bombs) inBox(b, 12, 2);
         for (int i = 0; i < 8; ++i)
           take(static_cast<float>(rng.uniformInt(0, W - 1)), static_cast<float>(rng.uniformInt(0, H - 1)), 3);
+        // Hard negatives: 2 "other" candidates around each object (its box grown by 30 px).
+        auto around = [&](const WorkingBox& b) {
+          inBox(WorkingBox{b.x0 - 30, b.y0 - 30, b.x1 + 30, b.y1 + 30}, 2, 3);
+        };
+        around(runner);
+        for (const auto& b : crates) around(b);
+        for (const auto& b : bombs) around(b);
         for (int i = 0, tries = 0; i < 8 && tries < 400; ++tries) {
           const int x = static_cast<int>(rng.uniformInt(0, W - 1)), y = static_cast<int>(rng.uniformInt(0, H - 1));
           if (!ev.edges.mask.at<uint8_t>(y, x)) continue;
@@ -181,7 +169,8 @@ void addCollectPatchesCommand(CLI::App& root, CommandList& out) {
     std::printf("collect-patches: %zu frames from %d games; raw counts runner %zu, non-lethal %zu, lethal %zu, other %zu\n",
                 framesUsed, o->games, counts[0], counts[1], counts[2], counts[3]);
     size_t keep = static_cast<size_t>(o->maxPerClass);
-    for (size_t c : counts) keep = std::min(keep, c);
+    for (uint32_t cls = 0; cls < 3; ++cls) keep = std::min(keep, counts[cls]);
+    keep = std::min(keep, static_cast<size_t>(static_cast<double>(counts[3]) / o->otherRatio));
     if (keep == 0)
       return reportError(core::makeError(core::ErrorCode::Runtime, "collect-patches: a class got no patches; play more games"));
     vision::PatchSet balanced;
@@ -191,12 +180,13 @@ void addCollectPatchesCommand(CLI::App& root, CommandList& out) {
         if (all.labels[i] == cls) idx.push_back(i);
       for (size_t i = idx.size(); i > 1; --i)
         std::swap(idx[i - 1], idx[static_cast<size_t>(rng.uniformInt(0, static_cast<int64_t>(i - 1)))]);
-      idx.resize(keep);
+      idx.resize(cls == 3 ? static_cast<size_t>(o->otherRatio * static_cast<double>(keep)) : keep);
       std::sort(idx.begin(), idx.end());
       for (size_t i : idx) balanced.add(all.patch(i), cls, all.origins[i]);
     }
     if (auto st = vision::savePatchSet(o->output, balanced); !st) return reportError(st.error());
-    std::printf("wrote %s: %zu patches, %zu per class\n", o->output.c_str(), balanced.size(), keep);
+    std::printf("wrote %s: %zu patches, %zu per object class, %zu other\n", o->output.c_str(), balanced.size(), keep,
+                balanced.classCounts()[3]);
     return 0;
   }});
 }

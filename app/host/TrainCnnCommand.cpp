@@ -1,5 +1,5 @@
 // `saccade train-cnn PATCHES -o WEIGHTS [--epochs 400] [--batch 50] [--alpha 1.0] [--seed S]
-// [--test-fraction 0.2] [--threads 2] [--init W]`: the in-tree CNN trainer (vision/CnnTrainer.h).
+// [--test-fraction 0.2] [--threads 2] [--loss mse|logistic|softmax] [--alpha-end A] [--init W]`: the in-tree CNN trainer (vision/CnnTrainer.h).
 // Holds out a stratified test split, prints the loss per epoch, the final test accuracy and the
 // confusion matrix, and writes the weights with their test accuracy recorded in the file.
 #include <algorithm>
@@ -21,6 +21,7 @@ void addTrainCnnCommand(CLI::App& root, CommandList& out) {
     double testFraction = 0.2;
     int reportEvery = 10;
     std::string splitBy = "game";
+    std::string loss = "mse";
     std::string checkOut;
     int limitPerClass = 0;
     bool checkpoint = false;
@@ -38,6 +39,10 @@ void addTrainCnnCommand(CLI::App& root, CommandList& out) {
   cmd->add_option("--split", o->splitBy, "Hold out whole games (game, default) or random patches per class (patch)")
       ->check(CLI::IsMember({"game", "patch"}));
   cmd->add_option("--momentum", o->train.momentum, "SGD momentum (default 0: plain SGD, the thesis)")->check(CLI::Range(0.0, 0.999));
+  cmd->add_option("--loss", o->loss, "Training loss: mse (default, the thesis), logistic (cross-entropy per sigmoid output) or softmax (cross-entropy over the classes)")
+      ->check(CLI::IsMember({"mse", "logistic", "softmax"}));
+  cmd->add_option("--alpha-end", o->train.alphaEnd, "Decay the learning rate geometrically from --alpha to this over the epochs (default 0: constant)")
+      ->check(CLI::Range(0.0, 100.0));
   cmd->add_flag("!--no-normalize", o->train.normalize, "Train on raw gray (the thesis) instead of standardised input folded into conv1");
   cmd->add_option("--check-out", o->checkOut, "Also write 10 held-out test patches per class here (the shipped-weights test data)");
   cmd->add_option("--limit-per-class", o->limitPerClass, "Use at most N patches per class (seeded choice; 0 = all)")->check(CLI::Range(0, 10000000));
@@ -46,6 +51,9 @@ void addTrainCnnCommand(CLI::App& root, CommandList& out) {
   cmd->add_option("--init", o->init, "Start from these weights instead of a random initialisation");
   cmd->add_option("--report-every", o->reportEvery, "Print test accuracy every N epochs (default 10)")->check(CLI::Range(1, 100000));
   out.push_back({cmd, [o]() -> int {
+    o->train.loss = o->loss == "logistic" ? vision::CnnLoss::Logistic
+                    : o->loss == "softmax"  ? vision::CnnLoss::Softmax
+                                            : vision::CnnLoss::Mse;
     auto set = vision::loadPatchSet(o->patches);
     if (!set) return reportError(set.error());
     if (o->output.empty() && !o->evalOnly)
@@ -83,9 +91,10 @@ void addTrainCnnCommand(CLI::App& root, CommandList& out) {
                 "(split by %s; test runner %zu, non-lethal %zu, lethal %zu, other %zu)\n",
                 set->size(), counts[0], counts[1], counts[2], counts[3], train.size(), test.size(), o->splitBy.c_str(),
                 testCounts[0], testCounts[1], testCounts[2], testCounts[3]);
-    std::printf("train-cnn: epochs %d, batch %d, alpha %g, momentum %g, normalize %s, seed %llu, threads %d\n",
+    std::printf("train-cnn: epochs %d, batch %d, alpha %g -> %g, momentum %g, loss %s, normalize %s, seed %llu, threads %d\n",
                 o->train.epochs, o->train.batch, static_cast<double>(o->train.alpha),
-                static_cast<double>(o->train.momentum), o->train.normalize ? "on" : "off",
+                static_cast<double>(o->train.alphaEnd > 0 ? o->train.alphaEnd : o->train.alpha),
+                static_cast<double>(o->train.momentum), vision::cnnLossName(o->train.loss), o->train.normalize ? "on" : "off",
                 static_cast<unsigned long long>(o->train.seed), o->train.threads);
     vision::CnnWeights init;
     if (o->init.empty()) {
@@ -101,7 +110,7 @@ void addTrainCnnCommand(CLI::App& root, CommandList& out) {
         return reportError(core::makeError(core::ErrorCode::Usage, "train-cnn: --eval-only needs --init WEIGHTS"));
       const auto ev = vision::evaluateCnn(init, test);
       std::printf("test accuracy %.4f (%zu/%zu), test loss %.6f\n", ev.accuracy(), ev.correct, ev.total,
-                  vision::cnnLoss(init, test));
+                  vision::cnnLoss(init, test, o->train.loss));
       std::printf("test confusion matrix:\n%s", ev.table().c_str());
       return 0;
     }
@@ -127,7 +136,7 @@ void addTrainCnnCommand(CLI::App& root, CommandList& out) {
     w.testAccuracy = static_cast<float>(test.size() ? testEval.accuracy() : -1.0);
     std::printf("train accuracy %.4f (%zu/%zu)\n", trainEval.accuracy(), trainEval.correct, trainEval.total);
     std::printf("test accuracy %.4f (%zu/%zu), test loss %.6f\n", testEval.accuracy(), testEval.correct,
-                testEval.total, vision::cnnLoss(w, test));
+                testEval.total, vision::cnnLoss(w, test, o->train.loss));
     std::printf("test confusion matrix:\n%s", testEval.table().c_str());
     if (auto st = vision::saveCnnWeights(o->output, w); !st) return reportError(st.error());
     if (!o->checkOut.empty()) {

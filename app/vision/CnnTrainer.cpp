@@ -30,7 +30,8 @@ struct Activations {
   float p1[kCnnMaps1][kCnnPool1][kCnnPool1];
   float a2[kCnnMaps2][kCnnConv2][kCnnConv2];
   float fv[kCnnFeatures];
-  float o[kCnnClasses];
+  float z[kCnnClasses];  // output pre-activations
+  float o[kCnnClasses];  // sigm(z)
 };
 
 void forward(const CnnWeights& w, const float* x, Activations& A) {
@@ -76,20 +77,44 @@ void forward(const CnnWeights& w, const float* x, Activations& A) {
   for (int j = 0; j < kCnnClasses; ++j) {
     float z = w.bf()[j];
     for (int f = 0; f < kCnnFeatures; ++f) z += w.wf()[j * kCnnFeatures + f] * A.fv[f];
+    A.z[j] = z;
     A.o[j] = sigm(z);
   }
 }
 
-// Adds the gradient of 1/2 sum e^2 for one sample to `g` (flat layout); returns its loss.
-float backward(const CnnWeights& w, const float* x, uint32_t label, Activations& A, std::vector<float>& g) {
+// Loss of one sample and its derivative by the output pre-activations z.
+float outputDelta(const Activations& A, uint32_t label, CnnLoss loss, float od[kCnnClasses]) {
+  float L = 0.0f;
+  if (loss == CnnLoss::Softmax) {
+    float zmax = A.z[0];
+    for (int j = 1; j < kCnnClasses; ++j) zmax = std::max(zmax, A.z[j]);
+    float e[kCnnClasses], sum = 0.0f;
+    for (int j = 0; j < kCnnClasses; ++j) sum += e[j] = std::exp(A.z[j] - zmax);
+    for (int j = 0; j < kCnnClasses; ++j) od[j] = e[j] / sum - (static_cast<uint32_t>(j) == label ? 1.0f : 0.0f);
+    return std::log(sum) - (A.z[label] - zmax);
+  }
+  for (int j = 0; j < kCnnClasses; ++j) {
+    const float y = static_cast<uint32_t>(j) == label ? 1.0f : 0.0f;
+    const float e = A.o[j] - y;
+    if (loss == CnnLoss::Mse) {
+      L += 0.5f * e * e;
+      od[j] = e * A.o[j] * (1.0f - A.o[j]);
+    } else {
+      // ln(1 + exp(-z)) for y = 1, ln(1 + exp(z)) for y = 0, in a form that cannot overflow.
+      const float s = y > 0.5f ? -A.z[j] : A.z[j];
+      L += std::max(s, 0.0f) + std::log1p(std::exp(-std::abs(s)));
+      od[j] = e;
+    }
+  }
+  return L;
+}
+
+// Adds the gradient of one sample's loss to `g` (flat layout); returns its loss.
+float backward(const CnnWeights& w, const float* x, uint32_t label, CnnLoss lossKind, Activations& A,
+               std::vector<float>& g) {
   forward(w, x, A);
   float od[kCnnClasses];
-  float loss = 0.0f;
-  for (int j = 0; j < kCnnClasses; ++j) {
-    const float e = A.o[j] - (static_cast<uint32_t>(j) == label ? 1.0f : 0.0f);
-    loss += 0.5f * e * e;
-    od[j] = e * A.o[j] * (1.0f - A.o[j]);
-  }
+  const float loss = outputDelta(A, label, lossKind, od);
   float* gWf = g.data() + CnnLayout::kWf;
   float* gBf = g.data() + CnnLayout::kBf;
   float fvd[kCnnFeatures] = {};
@@ -166,10 +191,19 @@ constexpr size_t kPatchRecord = 5 * 4 + kCnnPatchPixels * 4;
 
 }  // namespace
 
-float cnnGradient(const CnnWeights& w, const float* patch, uint32_t label, std::vector<float>& grad) {
+const char* cnnLossName(CnnLoss loss) {
+  switch (loss) {
+    case CnnLoss::Mse: return "mse";
+    case CnnLoss::Logistic: return "logistic";
+    case CnnLoss::Softmax: return "softmax";
+  }
+  return "?";
+}
+
+float cnnGradient(const CnnWeights& w, const float* patch, uint32_t label, std::vector<float>& grad, CnnLoss loss) {
   grad.resize(CnnLayout::kCount);
   auto A = std::make_unique<Activations>();
-  return backward(w, patch, label, *A, grad);
+  return backward(w, patch, label, loss, *A, grad);
 }
 
 void PatchSet::add(const float* p, uint32_t label, PatchOrigin origin) {
@@ -292,8 +326,8 @@ core::Result<PatchSet> loadPatchSet(const std::string& path) {
 
 core::Result<CnnWeights> trainCnn(const PatchSet& train, const CnnWeights& init, const CnnTrainOptions& opt,
                                   const std::function<bool(const EpochReport&)>& onEpoch) {
-  if (opt.batch < 1 || opt.epochs < 0 || opt.threads < 1 || !(opt.alpha > 0.0f))
-    return core::makeError(core::ErrorCode::BadInput, "train-cnn: epochs >= 0, batch >= 1, alpha > 0 required");
+  if (opt.batch < 1 || opt.epochs < 0 || opt.threads < 1 || !(opt.alpha > 0.0f) || opt.alphaEnd < 0.0f)
+    return core::makeError(core::ErrorCode::BadInput, "train-cnn: epochs >= 0, batch >= 1, alpha > 0, alpha-end >= 0 required");
   const size_t m = train.size();
   const size_t batch = static_cast<size_t>(opt.batch);
   if (m < batch)
@@ -344,13 +378,18 @@ core::Result<CnnWeights> trainCnn(const PatchSet& train, const CnnWeights& init,
       std::swap(perm[i - 1], perm[static_cast<size_t>(rng.uniformInt(0, static_cast<int64_t>(i - 1)))]);
     double lossSum = 0.0;
     const size_t batches = m / batch;
+    // Geometric decay alpha -> alphaEnd: epoch 1 runs at alpha, the last at alphaEnd.
+    const double progress = opt.epochs > 1 ? static_cast<double>(epoch - 1) / (opt.epochs - 1) : 0.0;
+    const float alpha = opt.alphaEnd > 0.0f
+                            ? static_cast<float>(opt.alpha * std::pow(static_cast<double>(opt.alphaEnd) / opt.alpha, progress))
+                            : opt.alpha;
     for (size_t b = 0; b < batches; ++b) {
       auto work = [&](size_t t) {
         std::fill(grads[t].begin(), grads[t].end(), 0.0f);
         auto A = std::make_unique<Activations>();
         float l = 0.0f;
         const size_t lo = b * batch + t * batch / nThreads, hi = b * batch + (t + 1) * batch / nThreads;
-        for (size_t k = lo; k < hi; ++k) l += backward(w, data->patch(perm[k]), data->labels[perm[k]], *A, grads[t]);
+        for (size_t k = lo; k < hi; ++k) l += backward(w, data->patch(perm[k]), data->labels[perm[k]], opt.loss, *A, grads[t]);
         losses[t] = l;
       };
       if (nThreads == 1) {
@@ -364,7 +403,7 @@ core::Result<CnnWeights> trainCnn(const PatchSet& train, const CnnWeights& init,
       float L = 0.0f;
       for (size_t t = 0; t < nThreads; ++t) L += losses[t];
       L /= static_cast<float>(batch);
-      const float scale = opt.alpha / static_cast<float>(batch);
+      const float scale = alpha / static_cast<float>(batch);
       for (size_t i = 0; i < static_cast<size_t>(CnnLayout::kCount); ++i) {
         float gsum = 0.0f;
         for (size_t t = 0; t < nThreads; ++t) gsum += grads[t][i];
@@ -391,15 +430,14 @@ core::Result<CnnWeights> trainCnn(const PatchSet& train, const CnnWeights& init,
   return result;
 }
 
-double cnnLoss(const CnnWeights& w, const PatchSet& set) {
+double cnnLoss(const CnnWeights& w, const PatchSet& set, CnnLoss loss) {
   if (set.size() == 0) return 0.0;
   double L = 0.0;
+  auto A = std::make_unique<Activations>();
+  float od[kCnnClasses];
   for (size_t i = 0; i < set.size(); ++i) {
-    const auto o = ref::cnnForward(w, set.patch(i));
-    for (uint32_t j = 0; j < kCnnClasses; ++j) {
-      const double e = static_cast<double>(o[j]) - (j == set.labels[i] ? 1.0 : 0.0);
-      L += 0.5 * e * e;
-    }
+    forward(w, set.patch(i), *A);
+    L += outputDelta(*A, set.labels[i], loss, od);
   }
   return L / static_cast<double>(set.size());
 }

@@ -1,6 +1,7 @@
 // The in-tree CNN trainer (DeepLearnToolbox cnntrain semantics: MSE on sigmoid outputs, plain
-// mini-batch SGD, alpha 1.0, batch 50, a fresh permutation each epoch) and the labelled patch set
-// it learns from, with its file format (written by `saccade collect-patches`). CPU only.
+// mini-batch SGD, alpha 1.0, batch 50, a fresh permutation each epoch; cross-entropy losses as a
+// measured option) and the labelled patch set it learns from, with its file format (written by
+// `saccade collect-patches`). CPU only.
 #pragma once
 
 #include <array>
@@ -44,6 +45,15 @@ struct PatchSet {
 core::Status savePatchSet(const std::string& path, const PatchSet& set);
 core::Result<PatchSet> loadPatchSet(const std::string& path);
 
+// Training loss on the 4 outputs. Inference is the same for all three (argmax of the sigmoid
+// outputs equals argmax of the pre-activations, so softmax needs no change in any kernel).
+enum class CnnLoss {
+  Mse,       // 1/2 sum (sigm(z) - y)^2: DeepLearnToolbox, the thesis
+  Logistic,  // -sum y ln sigm(z) + (1-y) ln(1-sigm(z)): cross-entropy per sigmoid output
+  Softmax,   // -ln softmax(z)_label: cross-entropy over the 4 classes
+};
+const char* cnnLossName(CnnLoss loss);
+
 struct CnnTrainOptions {
   int epochs = 400;       // thesis
   int batch = 50;         // thesis
@@ -54,11 +64,13 @@ struct CnnTrainOptions {
   bool normalize = true;  // train on (x - mean) / std of the training pixels; folded into conv1 at the
                           // end, so the shipped weights still take raw gray in [0,1]
   float momentum = 0.0f;  // classical momentum on the SGD step (0 = plain SGD as the thesis)
+  CnnLoss loss = CnnLoss::Mse;
+  float alphaEnd = 0.0f;  // > 0: the learning rate decays geometrically from alpha to alphaEnd over the epochs
 };
 
 struct EpochReport {
   int epoch = 0;              // 1-based
-  double loss = 0;            // mean over the epoch's batches of L = 1/2 sum e^2 / m
+  double loss = 0;            // mean over the epoch's batches of the training loss per sample
   double smoothedLoss = 0;    // DeepLearnToolbox rL: 0.99 rL + 0.01 L per batch
   double seconds = 0;         // wall time of the epoch
   const CnnWeights* weights = nullptr;  // the weights after this epoch (valid during the callback)
@@ -70,12 +82,13 @@ struct EpochReport {
 core::Result<CnnWeights> trainCnn(const PatchSet& train, const CnnWeights& init, const CnnTrainOptions& options,
                                   const std::function<bool(const EpochReport&)>& onEpoch = {});
 
-// Gradient of one sample's loss 1/2 sum e^2 (added to `grad`, flat layout, size 858); returns the
-// loss. Exposed for the finite-difference test.
-float cnnGradient(const CnnWeights& w, const float* patch, uint32_t label, std::vector<float>& grad);
+// Gradient of one sample's loss (added to `grad`, flat layout, size 858); returns the loss.
+// Exposed for the finite-difference test.
+float cnnGradient(const CnnWeights& w, const float* patch, uint32_t label, std::vector<float>& grad,
+                  CnnLoss loss = CnnLoss::Mse);
 
-// Mean loss 1/2 sum e^2 over the set (one-hot targets).
-double cnnLoss(const CnnWeights& w, const PatchSet& set);
+// Mean loss per sample over the set (one-hot targets).
+double cnnLoss(const CnnWeights& w, const PatchSet& set, CnnLoss loss = CnnLoss::Mse);
 
 struct CnnEvaluation {
   std::array<std::array<uint32_t, kCnnClasses>, kCnnClasses> confusion{};  // [true][predicted]

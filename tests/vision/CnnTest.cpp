@@ -143,32 +143,37 @@ TEST_CASE("dense classifyPoints matches the per-patch forward pass, borders incl
   CHECK(classMismatch == 0);
 }
 
-TEST_CASE("backward pass matches finite differences") {
+TEST_CASE("backward pass matches finite differences, for every loss") {
   const CnnWeights w = randomWeights(8, 0.3f);
   const cv::Mat g = randomGray(30, 30, 9);
-  std::vector<float> grad(CnnLayout::kCount, 0.0f);
-  cnnGradient(w, g.ptr<float>(0), 2, grad);
-  auto lossAt = [&](const CnnWeights& ww) {
-    const auto o = ref::cnnForward(ww, g.ptr<float>(0));
-    double L = 0;
-    for (uint32_t j = 0; j < 4; ++j) L += 0.5 * std::pow(o[j] - (j == 2 ? 1.0 : 0.0), 2);
-    return L;
-  };
-  int checked = 0;
-  double worst = 0;
-  for (int i = 0; i < CnnLayout::kCount; i += 7) {
-    CnnWeights a = w, b = w;
-    const float h = 1e-2f;
-    a.params[static_cast<size_t>(i)] += h;
-    b.params[static_cast<size_t>(i)] -= h;
-    const double fd = (lossAt(a) - lossAt(b)) / (2.0 * h);
-    const double an = grad[static_cast<size_t>(i)];
-    const double err = std::abs(fd - an) / std::max(1e-4, std::abs(fd) + std::abs(an));
-    if (std::abs(fd) > 1e-5) worst = std::max(worst, err), ++checked;
+  PatchSet one;
+  one.add(g.ptr<float>(0), 2);
+  for (CnnLoss loss : {CnnLoss::Mse, CnnLoss::Logistic, CnnLoss::Softmax}) {
+    CAPTURE(cnnLossName(loss));
+    std::vector<float> grad(CnnLayout::kCount, 0.0f);
+    const float L = cnnGradient(w, g.ptr<float>(0), 2, grad, loss);
+    CHECK(std::abs(L - cnnLoss(w, one, loss)) < 1e-5 * std::max(1.0, std::abs(static_cast<double>(L))));
+    int checked = 0;
+    double worst = 0;
+    for (int i = 0; i < CnnLayout::kCount; i += 7) {
+      CnnWeights a = w, b = w;
+      const float h = 1e-2f;
+      a.params[static_cast<size_t>(i)] += h;
+      b.params[static_cast<size_t>(i)] -= h;
+      const double fd = (cnnLoss(a, one, loss) - cnnLoss(b, one, loss)) / (2.0 * h);
+      const double an = grad[static_cast<size_t>(i)];
+      const double err = std::abs(fd - an) / std::max(1e-4, std::abs(fd) + std::abs(an));
+      if (std::abs(fd) > 1e-5) worst = std::max(worst, err), ++checked;
+    }
+    MESSAGE(cnnLossName(loss) << ": checked " << checked << " parameters, worst relative error " << worst);
+    CHECK(checked > 50);
+    CHECK(worst < 0.05);
   }
-  MESSAGE("checked " << checked << " parameters, worst relative error " << worst);
-  CHECK(checked > 50);
-  CHECK(worst < 0.05);
+  // The MSE loss is the DeepLearnToolbox one: 1/2 sum (o - y)^2 of the sigmoid outputs.
+  const auto o = ref::cnnForward(w, g.ptr<float>(0));
+  double mse = 0;
+  for (uint32_t j = 0; j < 4; ++j) mse += 0.5 * std::pow(o[j] - (j == 2 ? 1.0 : 0.0), 2);
+  CHECK(std::abs(cnnLoss(w, one, CnnLoss::Mse) - mse) < 1e-6);
 }
 
 TEST_CASE("the trainer lowers the loss on a separable synthetic set, deterministically") {
@@ -191,6 +196,17 @@ TEST_CASE("the trainer lowers the loss on a separable synthetic set, determinist
   auto again = trainCnn(train, init, o);
   REQUIRE(again.ok());
   CHECK(again->params == r->params);
+  // Cross-entropy with a decaying learning rate learns the same set.
+  o.loss = CnnLoss::Softmax;
+  o.alpha = 0.5f;
+  o.alphaEnd = 0.05f;
+  const double ceBefore = cnnLoss(init, train, CnnLoss::Softmax);
+  auto ce = trainCnn(train, init, o);
+  REQUIRE(ce.ok());
+  const double ceAfter = cnnLoss(ce.value(), train, CnnLoss::Softmax);
+  MESSAGE("softmax loss " << ceBefore << " -> " << ceAfter << ", test accuracy " << evaluateCnn(ce.value(), test).accuracy());
+  CHECK(ceAfter < 0.5 * ceBefore);
+  CHECK(evaluateCnn(ce.value(), test).accuracy() > 0.95);
 }
 
 TEST_CASE("patch file round trip and corruption") {

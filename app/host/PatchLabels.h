@@ -1,0 +1,37 @@
+// The CNN's labelling rule from the rooftop game's ground truth, shared by `collect-patches` (which
+// labels its training patches with it) and `accuracy` (which scores the pipeline's classified
+// samples with it). Reads truth: host-side training/evaluation code only, never vision/agent code.
+#pragma once
+
+#include <vector>
+
+#include "rooftop/RooftopGame.h"
+
+namespace saccade::host {
+
+struct WorkingBox {
+  float x0, y0, x1, y1;  // working px
+  // Inside the box grown by `margin` px on every side (a negative margin shrinks it).
+  bool contains(float x, float y, float margin = 0) const {
+    return x >= x0 - margin && x < x1 + margin && y >= y0 - margin && y < y1 + margin;
+  }
+};
+
+struct PatchLabelRule {
+  float inset = 3.0f;    // object classes: the centre lies at least this far inside the box, working px
+  float margin = 12.0f;  // other: the centre lies at least this far outside every box, working px
+};
+
+// The objects of one frame in working px: truth boxes (logical 480x160 px) x2 to frame px, then
+// x (workW / 960, workH / 320). The runner is its drawn 24x24 sprite box, not its hitbox.
+struct FrameObjects {
+  WorkingBox runner;
+  std::vector<WorkingBox> crates, bombs;
+  FrameObjects(const games::rooftop::RooftopTruth& truth, int workW, int workH);
+  // CnnClass of a patch centred at (x, y) working px: 0 runner, 2 lethal, 1 non-lethal (in that
+  // priority), 3 other, or -1 for an ambiguous centre (between `inset` inside a box and `margin`
+  // outside it) that gets no label.
+  int label(float x, float y, const PatchLabelRule& rule) const;
+};
+
+}  // namespace saccade::host
