@@ -1,4 +1,4 @@
-// edges_gray: luminance of the foveated image, 0.299 R + 0.587 G + 0.114 B (cv::COLOR_RGBA2GRAY).
+// edges_gray: luminance of an RGBA image (the foveated one; pyramid level 0 for the CNN), 0.299 R + 0.587 G + 0.114 B (cv::COLOR_RGBA2GRAY).
 // Bindings: 0 src vec4[] (n), 1 dst float[] (n). Push: n. Dispatch: ceil(n/256).
 #version 450
 

@@ -35,6 +35,7 @@
 #include "host/PatchLabels.h"
 #include "rooftop/RooftopBaselines.h"
 #include "rooftop/RooftopGame.h"
+#include "vision/CnnParams.h"
 #include "vision/CnnTrainer.h"
 #include "vision/EarlyVision.h"
 #include "vision/VisionParams.h"
@@ -70,7 +71,7 @@ void addCollectPatchesCommand(CLI::App& root, CommandList& out) {
       ->check(CLI::Range(0.0, 100.0));
   cmd->add_option("--other-ratio", o->otherRatio, "Keep this many times as many 'other' patches as per object class (default 3, the thesis)")
       ->check(CLI::Range(0.1, 100.0));
-  cmd->add_option("--sharp-fraction", o->sharpFraction, "Fraction of frames taken without foveation blur (default 0.25)")
+  cmd->add_option("--sharp-fraction", o->sharpFraction, "With cnn.input=fovea: fraction of frames taken without foveation blur (default 0.25); with sharp every patch is unblurred")
       ->check(CLI::Range(0.0, 1.0));
   o->params.addTo(*cmd);
   out.push_back({cmd, [o]() -> int {
@@ -84,6 +85,8 @@ void addCollectPatchesCommand(CLI::App& root, CommandList& out) {
       std::remove((o->output + ".tmp").c_str());
     }
     const auto settings = vision::EarlyVisionSettings::from(registry);
+    // The patches come from the image the pipeline classifies (cnn.input).
+    const bool sharpInput = vision::CnnSettings::from(registry).sharpInput;
     const int W = settings.width, H = settings.height;
     core::Rng rng = core::Rng(o->seed).fork(0x70617463ull);  // "patc"
     vision::PatchSet all;
@@ -135,7 +138,7 @@ void addCollectPatchesCommand(CLI::App& root, CommandList& out) {
           const int label = objects.label(rx, ry, o->rule);
           if (label < 0 || (wantLabel >= 0 && label != wantLabel)) return;
           const vision::CnnSample s{static_cast<uint32_t>(rx), static_cast<uint32_t>(ry)};
-          vision::ref::extractPatch(ev.gray, s, patch);
+          vision::ref::extractPatch(sharpInput ? ev.sharpGray : ev.gray, s, patch);
           all.add(patch, static_cast<uint32_t>(label),
                   {static_cast<uint32_t>(seed), static_cast<uint32_t>(f), s.x, s.y});
         };

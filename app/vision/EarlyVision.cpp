@@ -52,6 +52,7 @@ core::Result<EarlyVision> EarlyVision::create(const gpu::GpuContext& ctx, const 
   SACCADE_TRY(alloc(ev.m_pyramid, pyramidPixels(s.width, s.height, s.levels) * 16, MemoryKind::Device));
   SACCADE_TRY(alloc(ev.m_fovea, px * 16, MemoryKind::Device));
   SACCADE_TRY(alloc(ev.m_gray, px * 4, MemoryKind::Device));
+  SACCADE_TRY(alloc(ev.m_sharpGray, px * 4, MemoryKind::Device));
   SACCADE_TRY(alloc(ev.m_magnitude, px * 4, MemoryKind::Device));
   SACCADE_TRY(alloc(ev.m_mask, px * 4, MemoryKind::Host));  // read on the host by the Hough segment walk
   SACCADE_TRY(alloc(ev.m_counter, 4, MemoryKind::Host));
@@ -97,6 +98,7 @@ core::Status EarlyVision::record(gpu::ComputeBatch& batch, const core::Frame& fr
 
   const uint32_t n = W * H;
   batch.dispatch(m_grayKernel, {m_fovea, m_gray}, n, gpu::groupsFor(n, 256));
+  batch.dispatch(m_grayKernel, {m_pyramid, m_sharpGray}, n, gpu::groupsFor(n, 256));  // level 0 = the first n pixels
   batch.barrier();
   struct { uint32_t W, H; float threshold; } sobelPush{W, H, s.sobelThreshold};
   batch.dispatch(m_sobelKernel, {m_gray, m_magnitude, m_mask, m_counter}, sobelPush, gpu::groupsFor(W, 16),
@@ -127,6 +129,10 @@ core::Status EarlyVision::readFovea(std::vector<float>& v) const {
 }
 core::Status EarlyVision::readGray(std::vector<float>& v) const {
   return readInto(*m_ctx, m_gray, v, static_cast<size_t>(m_width) * static_cast<size_t>(m_height));
+}
+
+core::Status EarlyVision::readSharpGray(std::vector<float>& v) const {
+  return readInto(*m_ctx, m_sharpGray, v, static_cast<size_t>(m_width) * static_cast<size_t>(m_height));
 }
 core::Status EarlyVision::readMagnitude(std::vector<float>& v) const {
   return readInto(*m_ctx, m_magnitude, v, static_cast<size_t>(m_width) * static_cast<size_t>(m_height));

@@ -36,11 +36,14 @@ class EarlyVision {
   core::Status readPyramid(std::vector<float>& rgba) const;    // every level, back to back
   core::Status readFovea(std::vector<float>& rgba) const;      // foveated image, W*H*4
   core::Status readGray(std::vector<float>& gray) const;       // W*H
+  core::Status readSharpGray(std::vector<float>& gray) const;  // W*H, gray of the unfoveated working image
   core::Status readMagnitude(std::vector<float>& mag) const;   // W*H
   core::Status readMask(std::vector<uint32_t>& mask) const;    // W*H, 0 or 1
 
   const gpu::Buffer& foveaBuffer() const { return m_fovea; }
   const gpu::Buffer& grayBuffer() const { return m_gray; }
+  // Gray of the unfoveated working image (pyramid level 0), float W*H: the CNN's input when cnn.input = sharp.
+  const gpu::Buffer& sharpGrayBuffer() const { return m_sharpGray; }
   const gpu::Buffer& maskBuffer() const { return m_mask; }
   // The edge mask in host memory (W*H, 0 or 1), valid after the batch completed.
   std::span<const uint32_t> mask() const { return m_mask.as<const uint32_t>().first(static_cast<size_t>(m_width) * static_cast<size_t>(m_height)); }
@@ -58,6 +61,7 @@ class EarlyVision {
   gpu::Buffer m_pyramid;  // all levels, vec4 per pixel; level 0 is the resized frame
   gpu::Buffer m_fovea;    // foveated image, vec4
   gpu::Buffer m_gray;     // float per pixel
+  gpu::Buffer m_sharpGray;  // float per pixel, gray of pyramid level 0
   gpu::Buffer m_magnitude;
   gpu::Buffer m_mask;
   gpu::Buffer m_counter;  // Host: uint edge count

@@ -161,7 +161,8 @@ class GpuPipeline final : public VisionPipeline {
 
     if (!cnnSamples.empty()) {
       SACCADE_TRY(m_batch->begin());
-      SACCADE_TRY(m_cnnStage->record(*m_batch, m_earlyStage->grayBuffer(), W, H, cnnSamples));
+      SACCADE_TRY(m_cnnStage->record(*m_batch, m_cnn.sharpInput ? m_earlyStage->sharpGrayBuffer() : m_earlyStage->grayBuffer(),
+                                     W, H, cnnSamples));
       SACCADE_TRY(m_batch->submitAndWait());
       for (const auto& s : m_batch->stageTimes()) bb.stages.push_back({s.name, s.ms, 0.0});
       HostSteps::classify(bb.samples, m_cnnStage->scores(), m_cnnStage->classes());
@@ -265,7 +266,8 @@ class CpuPipeline final : public VisionPipeline {
     const auto cnnSamples = HostSteps::cnnSamples(bb.samples, cnn.maxSamples);
     bb.stages.push_back({"salient", 0.0, msSince(ts)});
     ts = core::monotonicNs();
-    const auto cls = ref::classifyPoints(m_models.cnn, ev.gray, cnnSamples);
+    const cv::Mat& cnnInput = cnn.sharpInput ? ev.sharpGray : ev.gray;
+    const auto cls = ref::classifyPoints(m_models.cnn, cnnInput, cnnSamples);
     HostSteps::classify(bb.samples, cls.scores, cls.classes);
     bb.stages.push_back({"cnn", 0.0, msSince(ts)});
     ts = core::monotonicNs();
@@ -285,7 +287,7 @@ class CpuPipeline final : public VisionPipeline {
       taps->patches.clear();
       const size_t n = std::min(cnnSamples.size(), DebugTaps::kMaxTapPatches);
       taps->patches.resize(n * kCnnPatchPixels);
-      for (size_t i = 0; i < n; ++i) ref::extractPatch(ev.gray, cnnSamples[i], taps->patches.data() + i * kCnnPatchPixels);
+      for (size_t i = 0; i < n; ++i) ref::extractPatch(cnnInput, cnnSamples[i], taps->patches.data() + i * kCnnPatchPixels);
     }
     bb.totalWallMs = msSince(t0);
     return bb;

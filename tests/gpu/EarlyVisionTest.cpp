@@ -18,7 +18,7 @@ using saccade::test::ValidationGuard;
 namespace {
 
 struct GpuRun {
-  std::vector<float> working, pyramid, fovea, gray, magnitude;
+  std::vector<float> working, pyramid, fovea, gray, sharpGray, magnitude;
   std::vector<uint32_t> mask;
   uint32_t count = 0;
 };
@@ -36,6 +36,7 @@ GpuRun runGpu(const core::Frame& frame, core::Point2f gaze, const vision::EarlyV
   REQUIRE(ev->readPyramid(r.pyramid).ok());
   REQUIRE(ev->readFovea(r.fovea).ok());
   REQUIRE(ev->readGray(r.gray).ok());
+  REQUIRE(ev->readSharpGray(r.sharpGray).ok());
   REQUIRE(ev->readMagnitude(r.magnitude).ok());
   REQUIRE(ev->readMask(r.mask).ok());
   r.count = ev->edgeCount();
@@ -151,6 +152,7 @@ TEST_CASE("GPU matches the OpenCV reference on random frames of several sizes") 
     }
     const float eFovea = maxAbsDiff(g.fovea.data(), r.fovea, px * 4);
     const float eGray = maxAbsDiff(g.gray.data(), r.gray, px);
+    const float eSharp = maxAbsDiff(g.sharpGray.data(), r.sharpGray, px);  // the CNN's input (cnn.input = sharp)
     const float eMag = maxAbsDiff(g.magnitude.data(), r.edges.magnitude, px);
     size_t maskMismatch = 0;
     for (size_t i = 0; i < px; ++i) {
@@ -158,12 +160,13 @@ TEST_CASE("GPU matches the OpenCV reference on random frames of several sizes") 
       if (g.mask[i] != r.edges.mask.data[i] && std::abs(refMag - s.sobelThreshold) > 1e-4f) ++maskMismatch;
     }
     MESSAGE(c.srcW << "x" << c.srcH << " -> " << c.w << "x" << c.h << ": max error working " << eWork
-                   << ", pyramid " << ePyr << ", fovea " << eFovea << ", gray " << eGray << ", sobel " << eMag
+                   << ", pyramid " << ePyr << ", fovea " << eFovea << ", gray " << eGray << ", sharp gray " << eSharp << ", sobel " << eMag
                    << "; edges gpu " << g.count << " cpu " << r.edges.count);
     CHECK(eWork < 1e-5f);
     CHECK(ePyr < 1e-5f);
     CHECK(eFovea < 1e-5f);
     CHECK(eGray < 1e-5f);
+    CHECK(eSharp < 1e-5f);
     CHECK(eMag < 1e-4f);
     CHECK(maskMismatch == 0);
     CHECK(std::abs(static_cast<int64_t>(g.count) - static_cast<int64_t>(r.edges.count)) <= 2);

@@ -77,6 +77,7 @@ EarlyVisionRef runEarlyVision(const core::Frame& frame, core::Point2f gaze, cons
   r.pyramid = buildPyramid(r.working, s.levels);
   r.fovea = foveate(r.pyramid, gaze, s.radiusPx);
   r.gray = toGray(r.fovea);
+  r.sharpGray = toGray(r.working);
   r.edges = sobelEdges(r.gray, s.sobelThreshold);
   return r;
 }

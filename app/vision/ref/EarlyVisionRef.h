@@ -33,6 +33,7 @@ struct EarlyVisionRef {
   cv::Mat working;
   std::vector<cv::Mat> pyramid;
   cv::Mat fovea, gray;
+  cv::Mat sharpGray;  // gray of `working` (unfoveated): the CNN's input when cnn.input = sharp
   EdgesRef edges;
 };
 EarlyVisionRef runEarlyVision(const core::Frame& frame, core::Point2f gaze, const EarlyVisionSettings& settings);
