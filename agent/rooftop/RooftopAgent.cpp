@@ -13,12 +13,15 @@
 #include <vector>
 
 #include "sdk/Agent.h"
+#include "sdk/CharacterPrime.h"
 #include "sdk/FixationHistory.h"
 #include "sdk/JumpPhysics.h"
 #include "sdk/JumpPlanner.h"
 #include "sdk/NotePad.h"
 #include "sdk/PerceptionLog.h"
 #include "sdk/ScreenDetector.h"
+#include "sdk/ScanLine.h"
+#include "sdk/ScrollShift.h"
 #include "sdk/SpeedEstimator.h"
 #include "sdk/Units.h"
 
@@ -45,6 +48,7 @@ struct Roof {
 struct Obstacle {
   enum Kind { Gap, Crate, Bomb } kind = Gap;
   float x = 0, y = 0;  // object centroid, or the end of the roof for a gap
+  float x0 = 0, x1 = 0, top = 0;  // the object's extent and top (pixel obstacles; 0 width: unknown)
 };
 
 const char* obstacleName(Obstacle::Kind k) { return k == Obstacle::Gap ? "gap" : k == Obstacle::Crate ? "crate" : "bomb"; }
@@ -56,7 +60,9 @@ class RooftopAgent final : public Agent {
   void declareParams(Host& h) override {
     h.declareFloat("runner_max_x", 320, 50, 1024, "px", "Runner detections right of this are ignored (it stays in the left part).");
     h.declareFloat("runner_start_gaze_x", 120, 0, 1024, "px", "Gaze x at the start of a game (primed for the runner on the left).");
-    h.declareFloat("roof_below_max_px", 40, 2, 200, "px", "The current roof is the nearest edge at most this far below the runner centre.");
+    h.declareFloat("roof_below_max_px", 40, 2, 200, "px", "The current roof is the nearest edge at most this far below the runner's feet.");
+    h.declareFloat("roof_above_foot_px", 4, 0, 50, "px", "... or at most this far above them (edge localization).");
+    h.declareFloat("runner_foot_px", 19, 0, 60, "px", "CNN runner detections: the feet are this far below the detected centre.");
     h.declareFloat("roof_min_length_px", 60, 5, 1024, "px", "Shorter horizontal edges are not rooftops.");
     h.declareFloat("next_roof_min_gap_px", 6, 0, 200, "px", "The next roof starts at least this far right of the current one.");
     h.declareFloat("next_roof_max_rise_px", 150, 0, 256, "px", "The next roof can be at most this much higher than the current one.");
@@ -75,6 +81,28 @@ class RooftopAgent final : public Agent {
     h.declareFloat("airborne_timeout_s", 1.6, 0.2, 5.0, "s", "Longest a jump is assumed to last before the runner is searched for again.");
     h.declareFloat("speed_match_tolerance_px", 1.5, 0.2, 10, "px", "Landmark displacements within this agree.");
     h.declareBool("speed_use_objects", true, "Use object centroids as speed landmarks (besides roof ends and walls).");
+    h.declareBool("speed_pixel_shift", true, "Speed from the pixel shift of the building band between frames (else from Hough/CNN landmarks).");
+    h.declareFloat("shift_band_offset_px", 3, 0, 100, "px", "The pixel-shift band starts this far below the lower of the two roofs.");
+    h.declareFloat("shift_band_px", 96, 4, 256, "px", "Height of the pixel-shift band.");
+    h.declareFloat("shift_search_gain", 1.5, 1.0, 4.0, "", "The pixel shift is searched up to this times one game frame of motion at the current speed (+8 px).");
+    h.declareFloat("shift_max_residual", 0.6, 0.05, 2.0, "", "A pixel shift whose profile difference exceeds this fraction of the profile level is no measurement.");
+    h.declareBool("runner_prime_colour", true, "Find the runner by its primed colour in the left part of the frame (else the CNN's runner detections).");
+    h.declareInt("runner_colour", 0x24242c, 0, 0xffffff, "rgb", "The runner's primed colour (0xRRGGBB).");
+    h.declareInt("runner_colour_tolerance", 3, 0, 64, "", "Per-channel tolerance of the primed colour.");
+    h.declareInt("runner_min_pixels", 12, 1, 1000, "px", "Fewer sampled pixels of the primed colour: runner not found.");
+    h.declareBool("roof_from_pixels", true, "Rooftops by scanning the source frame for the roof-edge colours (else the Hough segments).");
+    h.declareInt("roof_colour", 0x74747f, 0, 0xffffff, "rgb", "The colour of a rooftop's top edge (0xRRGGBB).");
+    h.declareInt("crane_colour", 0x3a3a44, 0, 0xffffff, "rgb", "The colour of a crane beam's top (0xRRGGBB).");
+    h.declareInt("roof_colour_tolerance", 2, 0, 64, "", "Per-channel tolerance of the roof colours.");
+    h.declareInt("roof_scan_gap_px", 8, 0, 100, "screen px", "Other pixels up to this wide do not end a roof while scanning right.");
+    h.declareInt("occluder_colour", 0x1d1d23, 0, 0xffffff, "rgb", "Foreground girders (0xRRGGBB): any run of them does not end a roof.");
+    h.declareInt("next_roof_min_run_px", 10, 1, 200, "screen px", "The next roof's edge is a run of roof colour at least this long.");
+    h.declareBool("obstacles_from_pixels", true, "Crates and bombs on the roof by their colours on the source frame (else the CNN's detections).");
+    h.declareInt("crate_colour", 0x6a6a76, 0, 0xffffff, "rgb", "A crate's main colour (0xRRGGBB).");
+    h.declareInt("crate_light_colour", 0x8a8a96, 0, 0xffffff, "rgb", "A crate's light colour (0xRRGGBB).");
+    h.declareInt("bomb_colour", 0x303039, 0, 0xffffff, "rgb", "A bomb's colour (0xRRGGBB).");
+    h.declareInt("object_colour_tolerance", 1, 0, 64, "", "Per-channel tolerance of the object colours.");
+    h.declareInt("object_min_pixels", 3, 1, 100, "screen px", "An object starts at a column with at least this many pixels of its colours.");
     h.declareBool("log_perception", false, "Write the perception log for saccade fit-jumps (file from SACCADE_PERCEPTION_LOG).");
     auto physics = loadJumpPhysics(std::string(SACCADE_ASSET_DIR) + "/rooftop/physics.toml");
     if (physics) m_physics = physics.value();
@@ -83,6 +111,8 @@ class RooftopAgent final : public Agent {
 
   void reset() override {
     m_speed.reset();
+    m_shift.reset();
+    m_shiftPrevNs = 0;
     m_runner.reset();
     m_roof.reset();
     m_nextRoof.reset();
@@ -120,35 +150,68 @@ class RooftopAgent final : public Agent {
       return;
     }
 
-    // 1. The runner: the best-supported runner detection in the left part of the screen.
-    std::optional<saccade_object> runner;
-    for (const auto& o : p.objects())
-      if (o.cls == SACCADE_CLASS_RUNNER && o.x <= m_runnerMaxX && (!runner || o.support > runner->support)) runner = o;
-    if (runner) m_runner = Pt{runner->x, runner->y, nowS};
-
-    // 2. Rooftops: the nearest long horizontal edge just below the runner, and the next one.
-    updateRoofs(p);
-
-    // 3. Speed from landmarks: object centroids, roof edge endpoints away from the borders, walls.
-    std::vector<Landmark> marks;
-    if (host().flag("speed_use_objects", true))
+    // 1. The runner, primed in the left part of the screen (thesis 3.3.3): by its colour on the source
+    // frame, or the best-supported CNN runner detection there.
+    const float sx = p.frameWidth() > 0 ? W / static_cast<float>(p.frameWidth()) : 1.0f;
+    const float sy = p.frameHeight() > 0 ? static_cast<float>(p.workHeight()) / static_cast<float>(p.frameHeight()) : 1.0f;
+    std::optional<Pt> runner;
+    if (m_primeColour && p.frameRgba()) {
+      const PrimeRegion region{0, 0, static_cast<int>(m_runnerMaxX / sx), p.frameHeight()};
+      if (auto blob = primeCharacter(p.frameRgba(), p.frameWidth(), p.frameHeight(), region, m_prime))
+        runner = Pt{blob->cx * sx, blob->cy * sy, nowS, static_cast<float>(blob->y1 + 1) * sy};
+    } else {
+      std::optional<saccade_object> best;
       for (const auto& o : p.objects())
-        if (o.cls != SACCADE_CLASS_RUNNER) marks.push_back({o.x, LandmarkKind::Object});
-    for (const auto& l : p.lines()) {
-      if (l.horizontal) {
-        if (l.x0 > 4) marks.push_back({l.x0, LandmarkKind::EdgeStart});
-        if (l.x1 < W - 5) marks.push_back({l.x1, LandmarkKind::EdgeEnd});
-      } else {
-        marks.push_back({(l.x0 + l.x1) * 0.5f, LandmarkKind::Object});
-      }
+        if (o.cls == SACCADE_CLASS_RUNNER && o.x <= m_runnerMaxX && (!best || o.support > best->support)) best = o;
+      if (best) runner = Pt{best->x, best->y, nowS, best->y + m_runnerFootPx};
     }
-    m_speed.update(p.captureNs(), marks);
+    if (runner) m_runner = runner;
+
+    // 2. Rooftops: the roof under the runner and the next one; scanned on the source frame, or the
+    // nearest long Hough segment just below the runner and the next one.
+    if (m_roofFromPixels && p.frameRgba()) updateRoofsFromPixels(p, sx, sy);
+    else updateRoofs(p);
+
+    // 3. Speed (thesis 3.4.1): landmark displacements with timestamps. The default landmark is the
+    // building band's pixel texture as a whole (ScrollShift); else object centroids, roof edge
+    // endpoints away from the borders and walls from the pipeline, matched between frames.
+    if (m_pixelShift && p.frameRgba() && m_roof) {
+      // The facades under the roofs: columns of the current and the next building only (the gaps
+      // show the slower parallax background), rows below the lower of the two roofs.
+      std::pair<int, int> spans[2] = {{static_cast<int>(m_roof->x0 / sx), static_cast<int>(m_roof->x1 / sx)}, {0, 0}};
+      float lowest = m_roof->y;
+      size_t nSpans = 1;
+      if (m_nextRoof) {
+        spans[nSpans++] = {static_cast<int>(m_nextRoof->x0 / sx), static_cast<int>(m_nextRoof->x1 / sx)};
+        lowest = std::max(lowest, m_nextRoof->y);
+      }
+      const ColourSet occluders{std::span<const uint32_t>(&m_occluderColour, 1), m_roofTolerance};
+      // A capture sees at most one new game frame (v/60 s of motion): search a little beyond it.
+      ScrollShiftParams shp = m_shift.params();
+      shp.maxShiftPx = m_speed.valid() ? std::clamp(m_shiftSearchGain * m_speed.speedPxPerS() / sx / 60.0 + 8.0, 16.0, 80.0) : 80.0;
+      m_shift.setParams(shp);
+      const int top = static_cast<int>((lowest + m_shiftBandOffset) / sy);
+      const auto shift = m_shift.update(p.frameRgba(), p.frameWidth(), p.frameHeight(), top,
+                                        top + static_cast<int>(m_shiftBandPx / sy), std::span(spans, nSpans), &occluders);
+      if (shift && m_shiftPrevNs > 0) m_speed.addDisplacement(p.captureNs(), nsToS(p.captureNs() - m_shiftPrevNs), shift->dxPx * sx);
+      else m_speed.hold();
+      m_shiftPrevNs = p.captureNs();
+    } else if (m_pixelShift) {
+      m_speed.hold();
+      m_shift.reset();
+      m_shiftPrevNs = 0;
+    } else {
+      updateLandmarkSpeed(p, W);
+    }
     const double v = m_speed.valid() ? m_speed.speedPxPerS() : 0.0;
 
     // 4. The first obstacle ahead on this roof (FIFO): an object on the roof, else the roof's end.
     const bool airborne = nowS < m_airborneUntilS;
     std::optional<Obstacle> obstacle;
-    if (m_roof && m_runner) {
+    if (m_roof && m_runner && m_obstaclesFromPixels && p.frameRgba()) {
+      obstacle = findObstacleFromPixels(p, sx, sy);
+      if (!obstacle && m_roof->x1 < W - 4) obstacle = Obstacle{Obstacle::Gap, m_roof->x1, m_roof->y};
+    } else if (m_roof && m_runner) {
       const float front = m_runner->x + m_runnerHalfW;
       for (const auto& o : p.objects()) {
         if (o.cls != SACCADE_CLASS_NON_LETHAL && o.cls != SACCADE_CLASS_LETHAL) continue;
@@ -176,9 +239,12 @@ class RooftopAgent final : public Agent {
         }
       } else {
         const float half = obstacle->kind == Obstacle::Bomb ? m_bombHalfW : m_crateHalfW;
-        t.takeoffEndX = obstacle->x - half;
-        t.landingX = obstacle->x + half;
-        t.heightPx = obstacle->kind == Obstacle::Bomb ? m_bombHeight : 2.0 * (m_roof->y - obstacle->y) + m_crateClearance;
+        const bool box = obstacle->x1 > obstacle->x0;
+        t.takeoffEndX = box ? obstacle->x0 : obstacle->x - half;
+        t.landingX = box ? obstacle->x1 : obstacle->x + half;
+        t.heightPx = obstacle->kind == Obstacle::Bomb ? m_bombHeight
+                     : box ? (m_roof->y - obstacle->top) + m_crateClearance
+                           : 2.0 * (m_roof->y - obstacle->y) + m_crateClearance;
       }
       const JumpPlan plan = m_planner.plan(v, t);
       m_lastPlan = plan;
@@ -221,6 +287,7 @@ class RooftopAgent final : public Agent {
     m_pad.set("speed_px_s", v, 1);
     m_pad.set("speed_valid", m_speed.valid() ? "yes" : "no");
     m_pad.set("runner", m_runner ? fmt("%.0f,%.0f%s", m_runner->x, m_runner->y, runner ? "" : " (remembered)") : "not found");
+    m_pad.set("runner_foot", m_runner ? m_runner->footY : 0.0, 0);
     m_pad.set("roof", m_roof ? fmt("%.0f..%.0f @%.0f", m_roof->x0, m_roof->x1, m_roof->y) : "-");
     m_pad.set("next_roof", m_nextRoof ? fmt("%.0f..%.0f @%.0f", m_nextRoof->x0, m_nextRoof->x1, m_nextRoof->y) : "-");
     m_pad.set("obstacle", obstacle ? fmt("%s at %.0f", obstacleName(obstacle->kind), obstacle->x) : "-");
@@ -246,7 +313,7 @@ class RooftopAgent final : public Agent {
   }
 
  private:
-  struct Pt { float x, y; double tS; };
+  struct Pt { float x, y; double tS; float footY; };  // centre and the lowest pixel row (working px)
   struct LastJump { JumpTarget target; JumpPlan plan; float x, roofY; };
 
   static std::string fmt(const char* f, double a, double b, const char* c = "") {
@@ -270,6 +337,32 @@ class RooftopAgent final : public Agent {
     m_runnerMaxX = static_cast<float>(h.number("runner_max_x", 320));
     m_startGazeX = static_cast<float>(h.number("runner_start_gaze_x", 120));
     m_roofBelowMax = static_cast<float>(h.number("roof_below_max_px", 40));
+    m_roofAboveFoot = static_cast<float>(h.number("roof_above_foot_px", 4));
+    m_runnerFootPx = static_cast<float>(h.number("runner_foot_px", 19));
+    m_pixelShift = h.flag("speed_pixel_shift", true);
+    m_shiftBandOffset = static_cast<float>(h.number("shift_band_offset_px", 3));
+    m_shiftBandPx = static_cast<float>(h.number("shift_band_px", 96));
+    m_shiftSearchGain = h.number("shift_search_gain", 1.5);
+    ScrollShiftParams shp = m_shift.params();
+    shp.maxResidual = h.number("shift_max_residual", 0.6);
+    m_shift.setParams(shp);
+    m_primeColour = h.flag("runner_prime_colour", true);
+    m_roofFromPixels = h.flag("roof_from_pixels", true);
+    m_obstaclesFromPixels = h.flag("obstacles_from_pixels", true);
+    m_crateColours[0] = static_cast<uint32_t>(h.integer("crate_colour", 0x6a6a76));
+    m_crateColours[1] = static_cast<uint32_t>(h.integer("crate_light_colour", 0x8a8a96));
+    m_bombColour = static_cast<uint32_t>(h.integer("bomb_colour", 0x303039));
+    m_objectTolerance = static_cast<int>(h.integer("object_colour_tolerance", 1));
+    m_objectMinPixels = static_cast<int>(h.integer("object_min_pixels", 3));
+    m_roofColours[0] = static_cast<uint32_t>(h.integer("roof_colour", 0x74747f));
+    m_roofColours[1] = static_cast<uint32_t>(h.integer("crane_colour", 0x3a3a44));
+    m_roofTolerance = static_cast<int>(h.integer("roof_colour_tolerance", 2));
+    m_roofScanGap = static_cast<int>(h.integer("roof_scan_gap_px", 8));
+    m_occluderColour = static_cast<uint32_t>(h.integer("occluder_colour", 0x1d1d23));
+    m_nextRoofMinRun = static_cast<int>(h.integer("next_roof_min_run_px", 10));
+    m_prime.rgb = static_cast<uint32_t>(h.integer("runner_colour", 0x24242c));
+    m_prime.tolerance = static_cast<int>(h.integer("runner_colour_tolerance", 3));
+    m_prime.minPixels = static_cast<int>(h.integer("runner_min_pixels", 12));
     m_roofMinLength = static_cast<float>(h.number("roof_min_length_px", 60));
     m_nextRoofMinGap = static_cast<float>(h.number("next_roof_min_gap_px", 6));
     m_nextRoofMaxRise = static_cast<float>(h.number("next_roof_max_rise_px", 150));
@@ -303,6 +396,87 @@ class RooftopAgent final : public Agent {
     }
   }
 
+  // The first crate or bomb standing on the current roof ahead of the runner, by their colours in a
+  // band just above the roof line (FIFO: the leftmost; the nearer of the two kinds wins).
+  std::optional<Obstacle> findObstacleFromPixels(const Percept& p, float sx, float sy) const {
+    const int x0 = static_cast<int>((m_runner->x + m_runnerHalfW) / sx), x1 = static_cast<int>(m_roof->x1 / sx) + 2;
+    const int roofRow = static_cast<int>(m_roof->y / sy), y0 = roofRow - static_cast<int>(m_objectOnRoof / sy);
+    std::optional<Obstacle> best;
+    const ColourSet sets[2] = {{std::span<const uint32_t>(m_crateColours, 2), m_objectTolerance},
+                               {std::span<const uint32_t>(&m_bombColour, 1), m_objectTolerance}};
+    for (int k = 0; k < 2; ++k) {
+      const auto b = findBlobRight(p.frameRgba(), p.frameWidth(), p.frameHeight(), x0, x1, y0, roofRow, sets[k], m_objectMinPixels, 6);
+      if (!b || (best && static_cast<float>(b->x0) * sx >= best->x0)) continue;
+      Obstacle o;
+      o.kind = k == 0 ? Obstacle::Crate : Obstacle::Bomb;
+      o.x0 = static_cast<float>(b->x0) * sx;
+      o.x1 = static_cast<float>(b->x1 + 1) * sx;
+      o.top = static_cast<float>(b->y0) * sy;
+      o.x = 0.5f * (o.x0 + o.x1);
+      o.y = 0.5f * (o.top + static_cast<float>(b->y1) * sy);
+      if (o.kind == Obstacle::Crate && !m_jumpCrates) continue;
+      best = o;
+    }
+    return best;
+  }
+
+  void updateLandmarkSpeed(const Percept& p, float W) {
+    std::vector<Landmark> marks;
+    if (host().flag("speed_use_objects", true))
+      for (const auto& o : p.objects())
+        if (o.cls != SACCADE_CLASS_RUNNER) marks.push_back({o.x, LandmarkKind::Object});
+    for (const auto& l : p.lines()) {
+      if (l.horizontal) {
+        if (l.x0 > 4) marks.push_back({l.x0, LandmarkKind::EdgeStart});
+        if (l.x1 < W - 5) marks.push_back({l.x1, LandmarkKind::EdgeEnd});
+      } else {
+        marks.push_back({(l.x0 + l.x1) * 0.5f, LandmarkKind::Object});
+      }
+    }
+    m_speed.update(p.captureNs(), marks);
+  }
+
+  // Roof colours first, the crane colour only where no roof colour is found: a hallway's ceiling
+  // line and pillars have the crane's colour.
+  void updateRoofsFromPixels(const Percept& p, float sx, float sy) {
+    if (!m_runner) return;
+    const uint8_t* f = p.frameRgba();
+    const int fw = p.frameWidth(), fh = p.frameHeight();
+    const ColourSet sets[2] = {{std::span<const uint32_t>(m_roofColours, 1), m_roofTolerance},
+                               {std::span<const uint32_t>(m_roofColours + 1, 1), m_roofTolerance}};
+    const ColourSet occluders{std::span<const uint32_t>(&m_occluderColour, 1), m_roofTolerance};
+    const int cx = static_cast<int>(m_runner->x / sx), foot = static_cast<int>(m_runner->footY / sy);
+    const int below = static_cast<int>(m_roofBelowMax / sy), above = static_cast<int>(m_roofAboveFoot / sy);
+    std::optional<int> roofY;
+    const ColourSet* roofSet = nullptr;
+    for (const ColourSet& set : sets) {
+      for (int dx : {0, -8, 8}) {  // the middle of the runner, then its back and front
+        roofY = scanDown(f, fw, fh, cx + dx, foot - above, foot + below, set);
+        if (roofY) break;
+      }
+      if (roofY) { roofSet = &set; break; }
+    }
+    if (roofY) {
+      const int end = scanRight(f, fw, fh, cx - 8, *roofY, *roofSet, m_roofScanGap, &occluders);
+      if (end >= cx - 8) m_roof = Roof{0.0f, static_cast<float>(end + 1) * sx, static_cast<float>(*roofY) * sy, 0};
+    } else if (m_roof && m_roof->x1 < m_runner->x - m_runnerHalfW) {
+      m_roof.reset();  // the remembered roof ended behind the runner
+    }
+    m_nextRoof.reset();
+    if (!m_roof || m_roof->x1 >= static_cast<float>(p.workWidth()) - 2) return;
+    const int from = static_cast<int>(m_roof->x1 / sx) + 1;
+    std::optional<RunStart> best;
+    const ColourSet* bestSet = nullptr;
+    for (const ColourSet& set : sets) {
+      auto run = findRunRight(f, fw, fh, from, 0, fh, set, m_nextRoofMinRun, 1);
+      if (run && (!best || run->x < best->x - 2)) { best = run; bestSet = &set; }
+    }
+    if (best) {
+      const int end = scanRight(f, fw, fh, best->x, best->y, *bestSet, m_roofScanGap, &occluders);
+      m_nextRoof = Roof{static_cast<float>(best->x) * sx, static_cast<float>(end + 1) * sx, static_cast<float>(best->y) * sy, 0};
+    }
+  }
+
   void updateRoofs(const Percept& p) {
     if (!m_runner) return;
     std::optional<Roof> roof;
@@ -310,7 +484,7 @@ class RooftopAgent final : public Agent {
       if (!l.horizontal || static_cast<float>(l.length_px) < m_roofMinLength) continue;
       const float y = (l.y0 + l.y1) * 0.5f;
       const bool under = l.x0 <= m_runner->x + 4 && l.x1 >= m_runner->x - 4;
-      const bool below = y >= m_runner->y - 2 && y <= m_runner->y + m_roofBelowMax;
+      const bool below = y >= m_runner->footY - m_roofAboveFoot && y <= m_runner->footY + m_roofBelowMax;
       if (under && below && (!roof || y < roof->y)) roof = Roof{l.x0, l.x1, y, l.length_px};
     }
     if (roof) m_roof = roof;
@@ -345,13 +519,22 @@ class RooftopAgent final : public Agent {
   // Parameters (read each frame: the host applies edits between frames).
   float m_runnerMaxX = 320, m_startGazeX = 120, m_roofBelowMax = 40, m_roofMinLength = 60, m_nextRoofMinGap = 6,
         m_nextRoofMaxRise = 150, m_runnerHalfW = 12, m_objectOnRoof = 70, m_crateHalfW = 20, m_bombHalfW = 24,
-        m_crateClearance = 10, m_bombHeight = 90, m_scanStep = 60;
-  bool m_jumpCrates = true;
+        m_crateClearance = 10, m_bombHeight = 90, m_scanStep = 60, m_roofAboveFoot = 4, m_runnerFootPx = 19,
+        m_shiftBandOffset = 3, m_shiftBandPx = 96;
+  double m_shiftSearchGain = 1.5;
+  bool m_jumpCrates = true, m_pixelShift = true, m_primeColour = true, m_roofFromPixels = true;
+  uint32_t m_roofColours[2] = {0x74747f, 0x3a3a44};
+  int m_roofTolerance = 2, m_roofScanGap = 8, m_nextRoofMinRun = 10, m_objectTolerance = 1, m_objectMinPixels = 3;
+  bool m_obstaclesFromPixels = true;
+  uint32_t m_crateColours[2] = {0x6a6a76, 0x8a8a96}, m_bombColour = 0x303039, m_occluderColour = 0x1d1d23;
+  PrimeParams m_prime;
   double m_airborneTimeout = 1.6;
 
   JumpPhysics m_physics = defaultRooftopPhysics();
   JumpPlanner m_planner;
   SpeedEstimator m_speed;
+  ScrollShift m_shift;
+  int64_t m_shiftPrevNs = 0;
   ScreenDetectorParams m_screenParams;
   GameStatsTracker m_stats;
   NotePad m_pad;

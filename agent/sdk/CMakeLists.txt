@@ -5,6 +5,9 @@
 # (not built position-independent; a plugin logs through saccade_host::log instead).
 add_library(saccade_agent_sdk STATIC
   SpeedEstimator.cpp
+  ScrollShift.cpp
+  CharacterPrime.cpp
+  ScanLine.cpp
   RansacParabola.cpp
   JumpPhysics.cpp
   JumpPlanner.cpp

@@ -38,9 +38,6 @@ static void trimmedMean(const std::vector<SpeedEstimatorInstant>& xs, double sig
   t = sumT / n;
 }
 
-namespace {
-}  // namespace
-
 void SpeedEstimator::reset() {
   m_prev.clear();
   m_havePrev = false;
@@ -99,8 +96,7 @@ int SpeedEstimator::matchDisplacement(std::span<const Landmark> previous, std::s
 
 void SpeedEstimator::update(int64_t tNs, std::span<const Landmark> landmarks) {
   if (landmarks.empty()) {  // nothing to measure: hold the speed (thesis: an empty rooftop)
-    m_lastSupport = 0;
-    m_smoothed.clear();      // the lag term's slope must not span a hold
+    hold();
     return;
   }
   const double dt = static_cast<double>(tNs - m_prevT) * 1e-9;
@@ -112,53 +108,71 @@ void SpeedEstimator::update(int64_t tNs, std::span<const Landmark> landmarks) {
     const double gate = m_params.gatePx + std::abs(m_speed) * m_params.gameFrameS;
     const int support = matchDisplacement(m_prev, landmarks, m_params.maxSpeedPxPerS * dt,
                                           valid() ? &predicted : nullptr, dx, gated ? gate : -1.0);
-    m_lastSupport = support;
-    m_misses = support > 0 ? 0 : m_misses + 1;
-    if (support == 0) m_smoothed.clear();
-    if (support > 0) {
-      m_lastDx = dx;
-      const double now = static_cast<double>(tNs) * 1e-9;
-      const double instant = -dx / dt;
-      pushBounded(m_instant, SpeedEstimatorInstant{instant, dx, dt, now - 0.5 * dt},
-                  static_cast<size_t>(std::max(1, m_params.meanWindow)));
-      double mean = 0, meanT = 0;
-      const double floorPx = m_params.outlierFloorPx + std::abs(m_speed) * m_params.gameFrameS;
-      trimmedMean(m_instant, m_params.outlierSigmas, floorPx, m_params.weightByDt, mean, meanT);
-      pushBounded(m_means, SpeedEstimatorMean{mean, meanT}, static_cast<size_t>(std::max(1, m_params.smoothWindow)));
-      double s = 0, st = 0;
-      for (const auto& m : m_means) { s += m.v; st += m.t; }
-      const double smooth = s / static_cast<double>(m_means.size());
-      const double smoothT = st / static_cast<double>(m_means.size());
-      m_speed = smooth;
-      m_accel = 0;
-      if (m_params.compensateLag) {
-        m_smoothed.push_back(SpeedEstimatorMean{smooth, smoothT});
-        while (!m_smoothed.empty() && m_smoothed.front().t < smoothT - m_params.accelWindowS)
-          m_smoothed.erase(m_smoothed.begin());
-        // Only with full windows and a history spanning half the acceleration window: a slope
-        // through a few early values extrapolates wildly.
-        const bool full = m_instant.size() >= static_cast<size_t>(std::max(1, m_params.meanWindow)) &&
-                          m_means.size() >= static_cast<size_t>(std::max(1, m_params.smoothWindow));
-        const double span = m_smoothed.empty() ? 0.0 : m_smoothed.back().t - m_smoothed.front().t;
-        if (full && m_smoothed.size() >= 8 && span >= 0.5 * m_params.accelWindowS) {
-          // Least-squares slope of the step-2 values over time.
-          double mt = 0, mv = 0;
-          for (const auto& m : m_smoothed) { mt += m.t; mv += m.v; }
-          mt /= static_cast<double>(m_smoothed.size());
-          mv /= static_cast<double>(m_smoothed.size());
-          double sxy = 0, sxx = 0;
-          for (const auto& m : m_smoothed) { sxy += (m.t - mt) * (m.v - mv); sxx += (m.t - mt) * (m.t - mt); }
-          if (sxx > 1e-6) m_accel = std::clamp(sxy / sxx, -m_params.maxAccelPxPerS2, m_params.maxAccelPxPerS2);
-          m_speed = std::max(0.0, smooth + m_accel * (now - smoothT));
-        }
-      }
-      pushBounded(m_history, SpeedSample{tNs, dt, dx, support, instant, mean, smooth, m_speed},
-                  std::max<size_t>(1, m_params.historyCapacity));
-    }
+    addSample(tNs, dt, dx, support);
   }
   m_prev.assign(landmarks.begin(), landmarks.end());
   m_prevT = tNs;
   m_havePrev = true;
+}
+
+void SpeedEstimator::hold() {
+  m_lastSupport = 0;
+  m_smoothed.clear();  // the lag term's slope must not span a hold
+}
+
+void SpeedEstimator::addDisplacement(int64_t tNs, double dtS, double dxPx, int support) {
+  const bool inRange = dtS > 0 && dtS <= m_params.maxGapS && dxPx <= m_params.rightwardTolerancePx &&
+                       dxPx >= -m_params.maxSpeedPxPerS * dtS;
+  addSample(tNs, dtS, dxPx, inRange ? std::max(1, support) : 0);
+  m_prev.clear();
+  m_havePrev = false;  // a landmark update after this one starts a new match
+}
+
+void SpeedEstimator::addSample(int64_t tNs, double dt, double dx, int support) {
+  m_lastSupport = support;
+  m_misses = support > 0 ? 0 : m_misses + 1;
+  if (support == 0) {
+    m_smoothed.clear();
+    return;
+  }
+  m_lastDx = dx;
+  const double now = static_cast<double>(tNs) * 1e-9;
+  const double instant = -dx / dt;
+  pushBounded(m_instant, SpeedEstimatorInstant{instant, dx, dt, now - 0.5 * dt},
+              static_cast<size_t>(std::max(1, m_params.meanWindow)));
+  double mean = 0, meanT = 0;
+  const double floorPx = m_params.outlierFloorPx + std::abs(m_speed) * m_params.gameFrameS;
+  trimmedMean(m_instant, m_params.outlierSigmas, floorPx, m_params.weightByDt, mean, meanT);
+  pushBounded(m_means, SpeedEstimatorMean{mean, meanT}, static_cast<size_t>(std::max(1, m_params.smoothWindow)));
+  double s = 0, st = 0;
+  for (const auto& m : m_means) { s += m.v; st += m.t; }
+  const double smooth = s / static_cast<double>(m_means.size());
+  const double smoothT = st / static_cast<double>(m_means.size());
+  m_speed = smooth;
+  m_accel = 0;
+  if (m_params.compensateLag) {
+    m_smoothed.push_back(SpeedEstimatorMean{smooth, smoothT});
+    while (!m_smoothed.empty() && m_smoothed.front().t < smoothT - m_params.accelWindowS)
+      m_smoothed.erase(m_smoothed.begin());
+    // Only with full windows and a history spanning half the acceleration window: a slope
+    // through a few early values extrapolates wildly.
+    const bool full = m_instant.size() >= static_cast<size_t>(std::max(1, m_params.meanWindow)) &&
+                      m_means.size() >= static_cast<size_t>(std::max(1, m_params.smoothWindow));
+    const double span = m_smoothed.empty() ? 0.0 : m_smoothed.back().t - m_smoothed.front().t;
+    if (full && m_smoothed.size() >= 8 && span >= 0.5 * m_params.accelWindowS) {
+      // Least-squares slope of the step-2 values over time.
+      double mt = 0, mv = 0;
+      for (const auto& m : m_smoothed) { mt += m.t; mv += m.v; }
+      mt /= static_cast<double>(m_smoothed.size());
+      mv /= static_cast<double>(m_smoothed.size());
+      double sxy = 0, sxx = 0;
+      for (const auto& m : m_smoothed) { sxy += (m.t - mt) * (m.v - mv); sxx += (m.t - mt) * (m.t - mt); }
+      if (sxx > 1e-6) m_accel = std::clamp(sxy / sxx, -m_params.maxAccelPxPerS2, m_params.maxAccelPxPerS2);
+      m_speed = std::max(0.0, smooth + m_accel * (now - smoothT));
+    }
+  }
+  pushBounded(m_history, SpeedSample{tNs, dt, dx, support, instant, mean, smooth, m_speed},
+              std::max<size_t>(1, m_params.historyCapacity));
 }
 
 }  // namespace saccade::agent::sdk

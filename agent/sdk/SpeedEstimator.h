@@ -78,6 +78,12 @@ class SpeedEstimator {
   void reset();
   // One processed frame. An empty span (nothing visible, e.g. a bare rooftop) holds the speed.
   void update(int64_t tNs, std::span<const Landmark> landmarks);
+  // One displacement measured by other means (ScrollShift: the pixels of the whole band as one
+  // landmark), dtS after the previous measurement; the same range check (right-to-left, maxSpeed)
+  // and the same filtering as matched landmarks. Do not mix with update() in one estimator.
+  void addDisplacement(int64_t tNs, double dtS, double dxPx, int support = 1);
+  // Nothing measurable this frame: keep the speed.
+  void hold();
   // The smoothed speed in working px/s (0 until valid()).
   double speedPxPerS() const { return m_speed; }
   // The acceleration used for the lag term (working px/s^2; 0 when compensation is off).
@@ -96,6 +102,8 @@ class SpeedEstimator {
 
  private:
   SpeedEstimatorParams m_params;
+  void addSample(int64_t tNs, double dtS, double dxPx, int support);
+
   std::vector<Landmark> m_prev;
   int64_t m_prevT = 0;
   bool m_havePrev = false;

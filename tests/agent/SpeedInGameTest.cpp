@@ -1,14 +1,21 @@
-// SpeedEstimator on the rooftop game's own motion: landmarks are the truth's rooftop-edge endpoints
-// and crate centres as the vision would see them (the frame's whole-pixel camera, resized to working
-// px and rounded), sampled asynchronously (10-15 ms captures of a 60 Hz game). The runner is kept
-// alive by the planner (PlannerPlay). Ground truth is allowed here: this is a test.
+// SpeedEstimator on the rooftop game's own motion, sampled asynchronously (10-15 ms captures of a
+// 60 Hz game): landmarks are the truth's rooftop-edge endpoints and crate centres as the vision would
+// see them (the frame's whole-pixel camera, resized to working px and rounded), or the rendered
+// frames' pixel shift (ScrollShift). The same frames check CharacterPrime against the runner's
+// sprite. The runner is kept alive by the planner (PlannerPlay). Ground truth is allowed: a test.
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <optional>
+#include <utility>
 #include <vector>
 
 #include "PlannerPlay.h"
 #include "core/Rng.h"
+#include "sdk/CharacterPrime.h"
+#include "sdk/ScanLine.h"
+#include "sdk/ScrollShift.h"
 #include "sdk/SpeedEstimator.h"
 
 using namespace saccade::agent::sdk;
@@ -19,11 +26,18 @@ namespace {
 struct InGameResult {
   int checked = 0, holds = 0;  // holds: frames without a match
   double worst = 0, meanAbs = 0;
+  int runnerFrames = 0, runnerFound = 0;  // pixel mode: frames with a live runner, primed within 5 px
 };
 
-InGameResult runInGame(const SpeedEstimatorParams& params, uint64_t seed) {
+enum class Source { Landmarks, Pixels };
+
+InGameResult runInGame(const SpeedEstimatorParams& params, uint64_t seed, Source source = Source::Landmarks) {
   InGameResult res;
-  rt::RooftopGame g(rt::RenderOptions::none());
+  const bool pixels = source == Source::Pixels;
+  rt::RooftopGame g(pixels ? rt::RenderOptions{} : rt::RenderOptions::none());
+  std::vector<uint8_t> frame(pixels ? saccade::games::kFrameBytes : 0);
+  ScrollShift shift;
+  double lastShiftT = -1;
   g.reset(seed);
   saccade::core::Rng rng(seed * 31);
   SpeedEstimator est(params);
@@ -64,7 +78,44 @@ InGameResult runInGame(const SpeedEstimatorParams& params, uint64_t seed) {
     for (const auto& e : t.edges) { add(e.x0, LandmarkKind::EdgeStart); add(e.x1, LandmarkKind::EdgeEnd); }
     for (const auto& o : t.objects)
       if (!o.hit) add(o.box.x + o.box.w / 2, LandmarkKind::Object);
-    est.update(static_cast<int64_t>(std::llround(agentT * 1e9)), lm);
+    const int64_t tNs = static_cast<int64_t>(std::llround(agentT * 1e9));
+    if (pixels) {
+      // As the rooftop plugin does: the runner primed by colour, the roof under it and the next one
+      // scanned by the roof colour, the shift measured on those buildings' facades only.
+      g.render(frame);
+      const int w = saccade::games::kFrameWidth, h = saccade::games::kFrameHeight;
+      const auto blob = primeCharacter(frame.data(), w, h, PrimeRegion{0, 0, 300, h}, PrimeParams{});
+      if (!g.world().dead()) {
+        ++res.runnerFrames;
+        const double mx = (t.runnerSprite.x + t.runnerSprite.w / 2) * 2, my = (t.runnerSprite.y + t.runnerSprite.h / 2) * 2;
+        if (blob && std::hypot(blob->cx - mx, blob->cy - my) <= 5.0) ++res.runnerFound;
+      }
+      static constexpr uint32_t kRoof[1] = {0x74747f}, kGirder[1] = {0x1d1d23};
+      const ColourSet roof{kRoof, 2}, girder{kGirder, 2};
+      const auto roofY = blob ? scanDown(frame.data(), w, h, static_cast<int>(blob->cx), blob->y1 - 4, h, roof) : std::nullopt;
+      std::optional<ScrollShiftResult> s;
+      if (roofY) {
+        const int end = scanRight(frame.data(), w, h, static_cast<int>(blob->cx) - 8, *roofY, roof, 8, &girder);
+        std::vector<std::pair<int, int>> spans{{0, end + 1}};
+        int lowest = *roofY;
+        if (auto next = findRunRight(frame.data(), w, h, end + 1, 0, h, roof, 10)) {
+          spans.emplace_back(next->x, scanRight(frame.data(), w, h, next->x, next->y, roof, 8, &girder) + 1);
+          lowest = std::max(lowest, next->y);
+        }
+        ScrollShiftParams sp;
+        sp.maxShiftPx = est.valid() ? std::clamp(1.5 * est.speedPxPerS() / kWorkPerScreenX / 60.0 + 8.0, 16.0, 80.0) : 80.0;
+        shift.setParams(sp);
+        s = shift.update(frame.data(), w, h, lowest + 4, lowest + 124, spans, &girder);
+      } else {
+        shift.reset();
+        lastShiftT = -1;
+      }
+      if (s && lastShiftT > 0) est.addDisplacement(tNs, agentT - lastShiftT, s->dxPx * kWorkPerScreenX);
+      else est.hold();
+      if (roofY) lastShiftT = agentT;
+    } else {
+      est.update(tNs, lm);
+    }
     // Score when the scene is in steady motion: 3 s in, no crate slowdown in the last second (the
     // camera lerps behind a sudden change), something was matched.
     const double truthV = t.speed * kWorkPerLogicalX;
@@ -99,5 +150,20 @@ TEST_CASE("speed from the game's own rendering, sampled asynchronously, is withi
     CHECK(r.meanAbs < 0.015);
     CHECK(r.worst < 0.10);  // right after crate slowdowns and holds the averages still lag
     CHECK(p.meanAbs > 3 * r.meanAbs);  // the allowance is what makes asynchronous sampling work
+  }
+}
+
+TEST_CASE("speed from the pixel shift of the rendered building band is within a few percent; the runner is primed by colour") {
+  for (uint64_t seed : {1ull, 2ull}) {
+    const InGameResult r = runInGame(SpeedEstimatorParams{}, seed, Source::Pixels);
+    const double runnerRate = static_cast<double>(r.runnerFound) / std::max(1, r.runnerFrames);
+    MESSAGE("seed " << seed << ": " << r.checked << " frames scored (" << r.holds << " unmeasured), mean error " << r.meanAbs
+                    << ", worst " << r.worst << "; runner primed within 5 px in " << runnerRate * 100 << "% of " << r.runnerFrames << " frames");
+    // Measured (2026-12-14): mean 0.9-1.3%, worst 4.7-12%, runner 87-89% (the centroid of the dark
+    // pixels, not the sprite's middle, during jump poses).
+    CHECK(r.checked > 300);
+    CHECK(r.meanAbs < 0.04);
+    CHECK(r.worst < 0.25);
+    CHECK(runnerRate > 0.85);
   }
 }

@@ -1,0 +1,60 @@
+// CharacterPrime implementation (CharacterPrime.h): one sampled pass over the window, then the
+// cluster around the leftmost column of matches.
+#include "sdk/CharacterPrime.h"
+
+#include <algorithm>
+#include <cstdlib>
+#include <vector>
+
+namespace saccade::agent::sdk {
+
+std::optional<PrimedBlob> primeCharacter(const uint8_t* rgba, int width, int height, PrimeRegion region,
+                                         const PrimeParams& params, int maxGapPx) {
+  if (!rgba || width <= 0 || height <= 0) return std::nullopt;
+  const int x0 = std::clamp(region.x0, 0, width), x1 = std::clamp(region.x1, x0, width);
+  const int y0 = std::clamp(region.y0, 0, height), y1 = std::clamp(region.y1, y0, height);
+  const int step = std::max(1, params.step);
+  const int r = static_cast<int>((params.rgb >> 16) & 0xff), g = static_cast<int>((params.rgb >> 8) & 0xff),
+            b = static_cast<int>(params.rgb & 0xff);
+  // Matches per sampled column (count, sum of y, min y, max y).
+  struct Col { int n = 0; long sumY = 0; int minY = 0, maxY = 0; };
+  std::vector<Col> cols(static_cast<size_t>((x1 - x0 + step - 1) / step));
+  for (int y = y0; y < y1; y += step) {
+    const uint8_t* row = rgba + static_cast<size_t>(y) * static_cast<size_t>(width) * 4;
+    for (int x = x0, i = 0; x < x1; x += step, ++i) {
+      const uint8_t* p = row + static_cast<size_t>(x) * 4;
+      if (std::abs(p[0] - r) > params.tolerance || std::abs(p[1] - g) > params.tolerance || std::abs(p[2] - b) > params.tolerance)
+        continue;
+      Col& c = cols[static_cast<size_t>(i)];
+      if (c.n == 0) c.minY = c.maxY = y;
+      ++c.n;
+      c.sumY += y;
+      c.minY = std::min(c.minY, y);
+      c.maxY = std::max(c.maxY, y);
+    }
+  }
+  // The cluster: from the first column with matches, columns until a gap wider than maxGapPx.
+  PrimedBlob blob;
+  double sumX = 0, sumY = 0;
+  int lastX = -1;
+  for (size_t i = 0; i < cols.size(); ++i) {
+    const Col& c = cols[i];
+    if (c.n == 0) continue;
+    const int x = x0 + static_cast<int>(i) * step;
+    if (lastX >= 0 && x - lastX > maxGapPx) break;
+    if (blob.pixels == 0) { blob.x0 = x; blob.y0 = c.minY; blob.y1 = c.maxY; }
+    blob.x1 = x;
+    blob.y0 = std::min(blob.y0, c.minY);
+    blob.y1 = std::max(blob.y1, c.maxY);
+    blob.pixels += c.n;
+    sumX += static_cast<double>(x) * c.n;
+    sumY += static_cast<double>(c.sumY);
+    lastX = x;
+  }
+  if (blob.pixels < params.minPixels) return std::nullopt;
+  blob.cx = static_cast<float>(sumX / blob.pixels);
+  blob.cy = static_cast<float>(sumY / blob.pixels);
+  return blob;
+}
+
+}  // namespace saccade::agent::sdk

@@ -1,0 +1,47 @@
+// ScanLine (thesis 3.3.3 "scan right along the rooftop"): walks the source frame along a row or down
+// a column looking for a primed colour (a rooftop's top edge). Pixel-level CPs methods the rules
+// use to find where the current roof ends and where the next one starts. Units: source-frame px.
+// Pure functions of the frame: deterministic.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <span>
+
+namespace saccade::agent::sdk {
+
+struct ColourSet {
+  std::span<const uint32_t> rgb;  // 0xRRGGBB colours that count as the line
+  int tolerance = 2;              // per channel
+  bool matches(const uint8_t* px) const;
+};
+
+// The first row in [y0, y1) of column x whose pixel is in the set (nothing if none).
+std::optional<int> scanDown(const uint8_t* rgba, int width, int height, int x, int y0, int y1, const ColourSet& c);
+
+// From (x0, y), right along the row while the pixels are in the set, bridging runs of at most
+// maxGapPx other pixels and any run of `occluders` pixels (foreground drawn over the line). Returns
+// the last matching x (x0 - 1 if nothing matches before the scan stops).
+int scanRight(const uint8_t* rgba, int width, int height, int x0, int y, const ColourSet& c, int maxGapPx,
+              const ColourSet* occluders = nullptr);
+
+struct RunStart {
+  int x = 0, y = 0;  // the leftmost column of the run and its top row
+};
+
+// The first column >= x0 (stepping xStep) holding, in rows [y0, y1), a pixel of the set that starts a
+// horizontal run of at least minRunPx matching pixels; the topmost such row of that column.
+std::optional<RunStart> findRunRight(const uint8_t* rgba, int width, int height, int x0, int y0, int y1,
+                                     const ColourSet& c, int minRunPx, int xStep = 1);
+
+struct BlobBox {
+  int x0 = 0, y0 = 0, x1 = 0, y1 = 0;  // inclusive, screen px
+};
+
+// The leftmost object of the set's colours in [x0, x1) x [y0, y1): from the first column with at
+// least minPerColumn matching pixels, right while columns keep matching (gaps up to maxGapPx); the
+// box of those matches. Finds "the first obstacle on the roof" (FIFO) for the rules.
+std::optional<BlobBox> findBlobRight(const uint8_t* rgba, int width, int height, int x0, int x1, int y0, int y1,
+                                     const ColourSet& c, int minPerColumn, int maxGapPx);
+
+}  // namespace saccade::agent::sdk
