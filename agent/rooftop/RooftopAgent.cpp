@@ -75,10 +75,13 @@ class RooftopAgent final : public Agent {
     h.declareBool("jump_crates", true, "Jump over crates (a hit costs 30% of the speed).");
     h.declareFloat("clearance_px", 6, 0, 60, "px", "Extra height over the next roof's edge.");
     h.declareFloat("landing_margin_px", 14, 0, 200, "px", "Aim this far past the start of the next roof.");
-    h.declareFloat("latency_s", 0.0, 0, 0.2, "s", "Time from capture to the press taking effect.");
+    h.declareFloat("latency_s", 0.0, 0, 0.2, "s", "Extra time from capture to the press taking effect (the frame's own processing time, now - capture, is always added).");
+    h.declareBool("unseen_max_jump", true, "No next roof in view at a gap: the biggest jump at the last moment (else plan for a level roof unseen_landing_px past the edge).");
+    h.declareFloat("unseen_landing_px", 40, 0, 1024, "px", "With unseen_max_jump off: the assumed landing distance past the edge.");
     h.declareFloat("max_lead_s", 0.30, 0.02, 2.0, "s", "Plan a jump only this close (in time) to the take-off edge.");
     h.declareFloat("scan_step_px", 60, 5, 400, "px", "How far the gaze moves right per frame while scanning the roof.");
     h.declareFloat("airborne_timeout_s", 1.6, 0.2, 5.0, "s", "Longest a jump is assumed to last before the runner is searched for again.");
+    h.declareFloat("ground_tolerance_px", 3, 0, 30, "px", "Feet this close to the roof line under the runner: landed (pixel roofs).");
     h.declareFloat("speed_match_tolerance_px", 1.5, 0.2, 10, "px", "Landmark displacements within this agree.");
     h.declareBool("speed_use_objects", true, "Use object centroids as speed landmarks (besides roof ends and walls).");
     h.declareBool("speed_pixel_shift", true, "Speed from the pixel shift of the building band between frames (else from Hough/CNN landmarks).");
@@ -117,6 +120,8 @@ class RooftopAgent final : public Agent {
     m_roof.reset();
     m_nextRoof.reset();
     m_airborneUntilS = -1;
+    m_pressEndS = -1;
+    m_roofUnderNow = false;
     m_scanX = 0;
     m_gameOverSent = false;
     m_history.clear();
@@ -126,6 +131,7 @@ class RooftopAgent final : public Agent {
 
   void tick(const Percept& p, Action& a) override {
     const double nowS = nsToS(p.nowNs());
+    m_frameLatencyS = std::max(0.0, nsToS(p.nowNs() - p.captureNs()));
     readParams();
     const float W = static_cast<float>(p.workWidth());
 
@@ -206,6 +212,10 @@ class RooftopAgent final : public Agent {
     const double v = m_speed.valid() ? m_speed.speedPxPerS() : 0.0;
 
     // 4. The first obstacle ahead on this roof (FIFO): an object on the roof, else the roof's end.
+    // Landed: the runner's feet on the roof line under it (after the press is over) end the airborne
+    // guess early; a wrong "still airborne" skips the next edge.
+    if (m_roofUnderNow && m_roof && runner && std::abs(runner->footY - m_roof->y) <= m_groundTolPx && nowS > m_pressEndS + 0.05)
+      m_airborneUntilS = -1;
     const bool airborne = nowS < m_airborneUntilS;
     std::optional<Obstacle> obstacle;
     if (m_roof && m_runner && m_obstaclesFromPixels && p.frameRgba()) {
@@ -233,8 +243,8 @@ class RooftopAgent final : public Agent {
         if (m_nextRoof) {
           t.landingX = m_nextRoof->x0;
           t.heightPx = m_roof->y - m_nextRoof->y;
-        } else {  // the next roof is not visible yet: plan for a level roof just past the edge
-          t.landingX = m_roof->x1 + 40;
+        } else {  // the next roof is not visible (far below the screen or beyond its right edge)
+          t.landingX = m_roof->x1 + m_unseenLandingPx;
           t.heightPx = 0;
         }
       } else {
@@ -246,13 +256,24 @@ class RooftopAgent final : public Agent {
                      : box ? (m_roof->y - obstacle->top) + m_crateClearance
                            : 2.0 * (m_roof->y - obstacle->y) + m_crateClearance;
       }
-      const JumpPlan plan = m_planner.plan(v, t);
+      JumpPlan plan = m_planner.plan(v, t);
+      if (obstacle->kind == Obstacle::Gap && !m_nextRoof && m_unseenMaxJump) {
+        // Nothing to aim at: the biggest jump, as late as possible (the last decision before the edge).
+        const double x0 = t.runnerFrontX + v * m_planner.params().latencyS;
+        plan = JumpPlan{};
+        plan.speedPxPerS = v;
+        if ((t.takeoffEndX - x0) / v <= m_planner.params().framePeriodS) {
+          plan.decision = JumpDecision::MaxJump;
+          plan.pressS = m_physics.maxPress(v);
+        }
+      }
       m_lastPlan = plan;
       if (plan.decision != JumpDecision::NotYet && plan.pressS > 0) {
         a.holdSeconds(plan.pressS);
         pressNs = static_cast<int64_t>(std::llround(plan.pressS * 1e9));
         m_stats.onJump(plan.pressS);
         m_airborneUntilS = nowS + std::min(m_airborneTimeout, plan.targetT + 0.4);
+        m_pressEndS = nowS + plan.pressS;
         m_lastJump = {t, plan, m_runner->x, m_roof->y};
         m_scanX = 0;  // look right again: the next obstacle
       }
@@ -375,10 +396,13 @@ class RooftopAgent final : public Agent {
     m_jumpCrates = h.flag("jump_crates", true);
     m_scanStep = static_cast<float>(h.number("scan_step_px", 60));
     m_airborneTimeout = h.number("airborne_timeout_s", 1.6);
+    m_groundTolPx = static_cast<float>(h.number("ground_tolerance_px", 3));
     JumpPlannerParams jp;
     jp.clearancePx = h.number("clearance_px", 6);
     jp.landingMarginPx = h.number("landing_margin_px", 14);
-    jp.latencyS = h.number("latency_s", 0.0);
+    jp.latencyS = h.number("latency_s", 0.0) + m_frameLatencyS;
+    m_unseenMaxJump = h.flag("unseen_max_jump", true);
+    m_unseenLandingPx = static_cast<float>(h.number("unseen_landing_px", 40));
     jp.maxLeadS = h.number("max_lead_s", 0.30);
     m_planner.setPhysics(m_physics);
     m_planner.setParams(jp);
@@ -439,6 +463,7 @@ class RooftopAgent final : public Agent {
   // Roof colours first, the crane colour only where no roof colour is found: a hallway's ceiling
   // line and pillars have the crane's colour.
   void updateRoofsFromPixels(const Percept& p, float sx, float sy) {
+    m_roofUnderNow = false;
     if (!m_runner) return;
     const uint8_t* f = p.frameRgba();
     const int fw = p.frameWidth(), fh = p.frameHeight();
@@ -458,7 +483,10 @@ class RooftopAgent final : public Agent {
     }
     if (roofY) {
       const int end = scanRight(f, fw, fh, cx - 8, *roofY, *roofSet, m_roofScanGap, &occluders);
-      if (end >= cx - 8) m_roof = Roof{0.0f, static_cast<float>(end + 1) * sx, static_cast<float>(*roofY) * sy, 0};
+      if (end >= cx - 8) {
+        m_roof = Roof{0.0f, static_cast<float>(end + 1) * sx, static_cast<float>(*roofY) * sy, 0};
+        m_roofUnderNow = true;
+      }
     } else if (m_roof && m_roof->x1 < m_runner->x - m_runnerHalfW) {
       m_roof.reset();  // the remembered roof ended behind the runner
     }
@@ -521,7 +549,11 @@ class RooftopAgent final : public Agent {
         m_nextRoofMaxRise = 150, m_runnerHalfW = 12, m_objectOnRoof = 70, m_crateHalfW = 20, m_bombHalfW = 24,
         m_crateClearance = 10, m_bombHeight = 90, m_scanStep = 60, m_roofAboveFoot = 4, m_runnerFootPx = 19,
         m_shiftBandOffset = 3, m_shiftBandPx = 96;
-  double m_shiftSearchGain = 1.5;
+  double m_shiftSearchGain = 1.5, m_frameLatencyS = 0, m_pressEndS = -1;
+  bool m_roofUnderNow = false;
+  float m_groundTolPx = 3;
+  bool m_unseenMaxJump = true;
+  float m_unseenLandingPx = 40;
   bool m_jumpCrates = true, m_pixelShift = true, m_primeColour = true, m_roofFromPixels = true;
   uint32_t m_roofColours[2] = {0x74747f, 0x3a3a44};
   int m_roofTolerance = 2, m_roofScanGap = 8, m_nextRoofMinRun = 10, m_objectTolerance = 1, m_objectMinPixels = 3;
