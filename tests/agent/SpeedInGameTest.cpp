@@ -153,7 +153,7 @@ TEST_CASE("speed from the game's own rendering, sampled asynchronously, is withi
   }
 }
 
-TEST_CASE("speed from the pixel shift of the rendered building band is within a few percent; the runner is primed by colour") {
+TEST_CASE("speed from the pixel shift of the rendered building band is within a few percent, and the runner is primed by colour") {
   for (uint64_t seed : {1ull, 2ull}) {
     const InGameResult r = runInGame(SpeedEstimatorParams{}, seed, Source::Pixels);
     const double runnerRate = static_cast<double>(r.runnerFound) / std::max(1, r.runnerFrames);
