@@ -73,8 +73,8 @@ class RooftopAgent final : public Agent {
     h.declareFloat("crate_clearance_px", 10, 0, 100, "px", "Height cleared over a crate's top.");
     h.declareFloat("bomb_height_px", 90, 10, 200, "px", "Height to clear over a bomb (its hitbox stands high above the roof).");
     h.declareBool("jump_crates", true, "Jump over crates (a hit costs 30% of the speed).");
-    h.declareFloat("clearance_px", 6, 0, 60, "px", "Extra height over the next roof's edge.");
-    h.declareFloat("landing_margin_px", 14, 0, 200, "px", "Aim this far past the start of the next roof.");
+    h.declareFloat("clearance_px", 16, 0, 60, "px", "Extra height over the next roof's edge.");
+    h.declareFloat("landing_margin_px", 40, 0, 200, "px", "Aim this far past the start of the next roof.");
     h.declareFloat("latency_s", 0.0, 0, 0.2, "s", "Extra time from capture to the press taking effect (the frame's own processing time, now - capture, is always added).");
     h.declareBool("unseen_max_jump", true, "No next roof in view at a gap: the biggest jump at the last moment (else plan for a level roof unseen_landing_px past the edge).");
     h.declareFloat("unseen_landing_px", 40, 0, 1024, "px", "With unseen_max_jump off: the assumed landing distance past the edge.");
@@ -398,8 +398,8 @@ class RooftopAgent final : public Agent {
     m_airborneTimeout = h.number("airborne_timeout_s", 1.6);
     m_groundTolPx = static_cast<float>(h.number("ground_tolerance_px", 3));
     JumpPlannerParams jp;
-    jp.clearancePx = h.number("clearance_px", 6);
-    jp.landingMarginPx = h.number("landing_margin_px", 14);
+    jp.clearancePx = h.number("clearance_px", 16);
+    jp.landingMarginPx = h.number("landing_margin_px", 40);
     jp.latencyS = h.number("latency_s", 0.0) + m_frameLatencyS;
     m_unseenMaxJump = h.flag("unseen_max_jump", true);
     m_unseenLandingPx = static_cast<float>(h.number("unseen_landing_px", 40));

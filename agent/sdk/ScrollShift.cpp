@@ -41,6 +41,7 @@ std::optional<ScrollShiftResult> ScrollShift::update(const uint8_t* rgba, int wi
     const int minCols = std::max(4, m_params.minOverlapPx / step);
     double best = std::numeric_limits<double>::max(), bestLevel = 0;
     int bestK = 0;
+    std::vector<double> costs;
     // Content at prev[i] appears at cur[i + k]; k < 0 when the world moved left.
     for (int k = -maxLeft; k <= maxRight; ++k) {
       const int i0 = std::max(0, -k), i1 = std::min(cols, cols - k);
@@ -55,13 +56,20 @@ std::optional<ScrollShiftResult> ScrollShift::update(const uint8_t* rgba, int wi
       }
       if (n < minCols) continue;
       const double cost = sum / n;
+      costs.push_back(cost);
       if (cost < best - 1e-9 || (std::abs(cost - best) <= 1e-9 && std::abs(k) < std::abs(bestK))) {
         best = cost;
         bestK = k;
         bestLevel = level / n;
       }
     }
-    if (best < std::numeric_limits<double>::max() && bestLevel >= m_params.minContrast && best / bestLevel <= m_params.maxResidual)
+    double median = 0;
+    if (!costs.empty()) {
+      std::nth_element(costs.begin(), costs.begin() + static_cast<std::ptrdiff_t>(costs.size() / 2), costs.end());
+      median = costs[costs.size() / 2];
+    }
+    if (best < std::numeric_limits<double>::max() && bestLevel >= m_params.minContrast && best / bestLevel <= m_params.maxResidual &&
+        best <= m_params.maxCostRatio * median)
       out = ScrollShiftResult{static_cast<double>(bestK * step), best / bestLevel};
   }
   m_prev.swap(m_cur);

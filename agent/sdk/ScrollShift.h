@@ -24,6 +24,8 @@ struct ScrollShiftParams {
   int minOverlapPx = 48;          // at least this many screen px of columns must be compared
   double minContrast = 0.3;       // mean |gradient| (R+G+B units) below this: no texture, no estimate
   double maxResidual = 0.6;       // best cost / mean profile level above this: no reliable match
+  double maxCostRatio = 0.6;      // best cost / median cost over all shifts above this: no distinct
+                                  // minimum (a textureless or periodic band), no estimate
 };
 
 struct ScrollShiftResult {
