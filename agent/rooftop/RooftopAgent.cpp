@@ -72,7 +72,7 @@ class RooftopAgent final : public Agent {
     h.declareFloat("bomb_half_width_px", 24, 2, 80, "px", "Half a bomb's width.");
     h.declareFloat("crate_clearance_px", 10, 0, 100, "px", "Height cleared over a crate's top.");
     h.declareFloat("bomb_height_px", 90, 10, 200, "px", "Height to clear over a bomb (its hitbox stands high above the roof).");
-    h.declareBool("jump_crates", true, "Jump over crates (a hit costs 30% of the speed).");
+    h.declareBool("jump_crates", false, "Jump over crates (a hit costs 30% of the speed; off by default: jumps inside the launch hallway hit its ceiling and cost the first gap).");
     h.declareFloat("clearance_px", 16, 0, 60, "px", "Extra height over the next roof's edge.");
     h.declareFloat("landing_margin_px", 40, 0, 200, "px", "Aim this far past the start of the next roof.");
     h.declareFloat("latency_s", 0.0, 0, 0.2, "s", "Extra time from capture to the press taking effect (the frame's own processing time, now - capture, is always added).");
@@ -393,7 +393,7 @@ class RooftopAgent final : public Agent {
     m_bombHalfW = static_cast<float>(h.number("bomb_half_width_px", 24));
     m_crateClearance = static_cast<float>(h.number("crate_clearance_px", 10));
     m_bombHeight = static_cast<float>(h.number("bomb_height_px", 90));
-    m_jumpCrates = h.flag("jump_crates", true);
+    m_jumpCrates = h.flag("jump_crates", false);
     m_scanStep = static_cast<float>(h.number("scan_step_px", 60));
     m_airborneTimeout = h.number("airborne_timeout_s", 1.6);
     m_groundTolPx = static_cast<float>(h.number("ground_tolerance_px", 3));
@@ -554,7 +554,7 @@ class RooftopAgent final : public Agent {
   float m_groundTolPx = 3;
   bool m_unseenMaxJump = true;
   float m_unseenLandingPx = 40;
-  bool m_jumpCrates = true, m_pixelShift = true, m_primeColour = true, m_roofFromPixels = true;
+  bool m_jumpCrates = false, m_pixelShift = true, m_primeColour = true, m_roofFromPixels = true;
   uint32_t m_roofColours[2] = {0x74747f, 0x3a3a44};
   int m_roofTolerance = 2, m_roofScanGap = 8, m_nextRoofMinRun = 10, m_objectTolerance = 1, m_objectMinPixels = 3;
   bool m_obstaclesFromPixels = true;
