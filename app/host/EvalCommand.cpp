@@ -83,7 +83,8 @@ void addEvalCommand(CLI::App& root, CommandList& out) {
     // One pipeline, plugin instance and registry per worker thread; built before any game runs so
     // that bad input is reported once, up front.
     if (o->shards > o->games)
-      return reportError(core::makeError(core::ErrorCode::Usage, "eval: --shard: more shards than games"));
+      return reportError(core::makeError(core::ErrorCode::Usage, "eval: --shard: " + std::to_string(o->shards) +
+                                                                     " shards for only " + std::to_string(o->games) + " games"));
     const int workers = std::min(o->jobs, games::shardSlice(o->games, o->shard, o->shards).count);
     std::vector<Worker> pool(static_cast<size_t>(workers));
     for (int i = 0; i < workers; ++i)
