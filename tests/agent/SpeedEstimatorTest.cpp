@@ -91,7 +91,7 @@ TEST_CASE("speed estimate converges within 2% under rounding and jittered sampli
   CHECK(worst < 0.02);
 }
 
-TEST_CASE("an empty frame holds the speed; reset forgets it") {
+TEST_CASE("an empty frame holds the speed, and reset forgets it") {
   saccade::core::Rng rng(3);
   const Scene scene = makeScene(rng, 20000);
   SpeedEstimator est;

@@ -225,6 +225,7 @@ add_test(NAME cli/live_lost_server COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/live_lost
 add_test(NAME cli/live_focus_panic COMMAND ${XVFB} ${CMAKE_CURRENT_SOURCE_DIR}/live_focus_panic.sh ${SACCADE} ${GAME} ${TEST_WINDOW} ${KEYSTATE})
 set_tests_properties(cli/live_rooftop cli/live_window_closed cli/live_disk_full cli/live_lost_server cli/live_focus_panic PROPERTIES
   LABELS "cli;x11" TIMEOUT 150)
+set_tests_properties(cli/live_rooftop PROPERTIES TIMEOUT 220)  # 40 s of play + up to 90 s for the first game over
 set_tests_properties(cli/live_disk_full PROPERTIES SKIP_RETURN_CODE 77)
 saccade_cli_test(live_help 0 "--hash-log" - ${SACCADE} live --help)
 saccade_cli_test(live_no_target 2 "say what to capture" - ${SACCADE} live --agent rooftop)

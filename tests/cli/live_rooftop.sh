@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # live_rooftop.sh SACCADE SACCADE-GAME KEYSTATE WORK [SECONDS]: (run inside xvfb.sh) the end-to-end
-# live test. Starts `saccade-game rooftop --seed 1 --verbose`, runs `saccade live` with the rooftop
-# agent against its window for SECONDS (default 40), then SIGTERM. Checks:
+# live test. Starts `saccade-game rooftop --seed 8 --verbose`, runs `saccade live` with the rooftop
+# agent against its window for SECONDS (default 40) and, if no game has ended by then, up to 90 s
+# more until the first restart (the agent can outlive SECONDS), then SIGTERM. Checks:
 #   - exit 0 after SIGTERM and no key left down on the X server (saccade_test_keystate);
 #   - keys reached the game (it logged jumps), the agent's restart restarted it (a new seed);
 #   - every distance `live` read from the screen is the one the game itself logged for that game;
@@ -12,7 +13,7 @@ set -u
 saccade="$1"; game="$2"; keystate="$3"; work="$4"; secs="${5:-40}"
 fail() { echo "FAIL: $*"; echo "--- live.log"; cat "$work/live.log" 2>/dev/null; echo "--- game.log (tail)"; tail -n 20 "$work/game.log" 2>/dev/null; exit 1; }
 rm -rf "$work"; mkdir -p "$work"
-"$game" rooftop --seed 1 --verbose 2>"$work/game.log" &
+"$game" rooftop --seed 8 --verbose 2>"$work/game.log" &
 gpid=$!
 trap 'kill $gpid 2>/dev/null; wait $gpid 2>/dev/null' EXIT
 for _ in $(seq 200); do xwininfo -name "Saccade rooftop" >/dev/null 2>&1 && break; sleep 0.05; done
@@ -23,6 +24,8 @@ lpid=$!
 # SIGTERM only once the loop runs (its cooperative handler is installed by then).
 for _ in $(seq 600); do grep -q "^live: window" "$work/live.log" 2>/dev/null && break; kill -0 "$lpid" 2>/dev/null || break; sleep 0.05; done
 sleep "$secs"
+for _ in $(seq 180); do grep -q "rooftop: restart seed=" "$work/game.log" && break; kill -0 "$lpid" 2>/dev/null || break; sleep 0.5; done
+sleep 1  # live reads the game-over screen before it asks for the restart; let it log the game
 kill -TERM "$lpid"
 wait "$lpid"; rc=$?
 [ "$rc" = 0 ] || fail "live exited $rc after SIGTERM"

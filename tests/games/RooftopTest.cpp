@@ -146,7 +146,7 @@ TEST_CASE("generator: each special type appears within 200 buildings") {
   }
 }
 
-TEST_CASE("generator: the first special (index 3..6) is a collapse; the launch is as specified") {
+TEST_CASE("generator: the first special (index 3..6) is a collapse, and the launch is as specified") {
   for (uint64_t seed = 1; seed <= 20; ++seed) {
     RooftopWorld w(seed);
     const Building& launch = w.buildings()[0];
@@ -156,11 +156,19 @@ TEST_CASE("generator: the first special (index 3..6) is a collapse; the launch i
     CHECK(launch.crateCount == 2);
     CHECK(w.buildings()[1].x == 1024);
     CHECK(w.buildings()[1].y == 240);
+    // The first special is drawn at index 3..6 and is a COLLAPSE; when its rule (width/height <=
+    // vx/75) fails the building is a plain roof and the next one retries (spec), so a plain roof at
+    // index 7 or later before the first special must have failed that rule.
+    constexpr double kVx = 400;
     int firstSpecial = -1;
-    for (int n = 2; n < 12 && firstSpecial < 0; ++n) {
-      const Building& b = w.generateNext(w.runner().vx + 100);  // the first special rule needs speed
-      if (b.kind != BuildingKind::Roof) firstSpecial = b.index;
-      if (firstSpecial >= 0) CHECK(std::string(toString(b.kind)) == toString(BuildingKind::Collapse));
+    for (int n = 2; n < 40 && firstSpecial < 0; ++n) {
+      const Building& b = w.generateNext(kVx);
+      if (b.kind != BuildingKind::Roof) {
+        firstSpecial = b.index;
+        CHECK(std::string(toString(b.kind)) == toString(BuildingKind::Collapse));
+      } else if (b.index >= 7) {
+        CHECK(b.w / b.heightPx() > kVx / 75.0);
+      }
     }
     CHECK(firstSpecial >= 3);
   }

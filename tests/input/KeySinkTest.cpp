@@ -49,7 +49,7 @@ template <class Pred> bool eventually(Pred pred) {
 
 }  // namespace
 
-TEST_CASE("keymaps: the game assets parse; bad keymaps are one clear error") {
+TEST_CASE("keymaps: the game assets parse, and bad keymaps are one clear error") {
   auto rooftop = input::Keymap::loadFile(SACCADE_SOURCE_DIR "/assets/keymaps/rooftop.toml");
   REQUIRE(rooftop.ok());
   CHECK(rooftop->game == "rooftop");
@@ -120,7 +120,7 @@ TEST_CASE("a key press reaches the window that has the focus") {
   CHECK_FALSE(sink->autopilotStopped());
 }
 
-TEST_CASE("no key is sent while the target lacks the focus; resume needs the focus back") {
+TEST_CASE("no key is sent while the target lacks the focus, and resume needs the focus back") {
   XvfbServer server;
   TestWindow win("Target", 0, 0, 200, 100), other("Terminal", 300, 0, 200, 100);
   other.focus();
