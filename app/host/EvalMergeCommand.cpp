@@ -4,6 +4,7 @@
 // summary. The shards must describe the same evaluation (game, agent, first seed, games, cap, and
 // for vision agents backend and frame time); every seed must appear exactly once, and all of them
 // must be there unless --allow-partial.
+#include <algorithm>
 #include <fstream>
 #include <iostream>
 #include <map>
@@ -36,8 +37,17 @@ core::Result<Shard> readShard(const std::string& path) {
     if (!s.doc.contains(key))
       return core::makeError(core::ErrorCode::BadInput,
                              path + ": not a saccade eval result (no '" + key + "'; written by an older saccade?)");
-  if (!s.doc["per_game"].is_array() || !s.doc["seed"].is_number_unsigned() || !s.doc["games_total"].is_number_integer())
+  const json& d = s.doc;
+  if (!d["per_game"].is_array() || !d["seed"].is_number_unsigned() || !d["games_total"].is_number_integer() ||
+      d["games_total"].get<int64_t>() < 1 || !d["game"].is_string() || !d["agent"].is_string() || !d["cap_m"].is_number())
     return core::makeError(core::ErrorCode::BadInput, path + ": malformed eval result");
+  if (d.contains("press_histogram_20ms")) {
+    const json& h = d["press_histogram_20ms"];
+    if (!h.is_array() || h.size() != static_cast<size_t>(kPressBins) ||
+        !std::all_of(h.begin(), h.end(), [](const json& v) { return v.is_number_integer(); }))
+      return core::makeError(core::ErrorCode::BadInput,
+                             path + ": press_histogram_20ms needs " + std::to_string(kPressBins) + " integer bins");
+  }
   return s;
 }
 
@@ -104,10 +114,9 @@ int runMerge(const std::vector<std::string>& paths, const std::string& out, bool
       games.push_back(std::move(r.value()));
     }
     if (vision) {
-      const json& h = s.doc.contains("press_histogram_20ms") ? s.doc["press_histogram_20ms"] : json();
-      if (!h.is_array() || h.size() != hist.size())
-        return reportError(core::makeError(core::ErrorCode::BadInput, s.path + ": press_histogram_20ms needs " +
-                                                                          std::to_string(hist.size()) + " bins"));
+      if (!s.doc.contains("press_histogram_20ms"))
+        return reportError(core::makeError(core::ErrorCode::BadInput, s.path + ": no press_histogram_20ms (the other shards have one)"));
+      const json& h = s.doc["press_histogram_20ms"];
       for (size_t i = 0; i < hist.size(); ++i) hist[i] += h[i].get<int>();
     }
   }

@@ -191,6 +191,8 @@ set_tests_properties(cli/eval_shard_merge_random PROPERTIES FIXTURES_SETUP eval_
 set(SHARDS ${WORK}/shard_random)
 file(WRITE ${WORK}/not_json.json "{ this is not json\n")
 file(WRITE ${WORK}/not_eval.json "{\"device\": \"llvmpipe\"}\n")
+file(WRITE ${WORK}/bad_hist.json "{\"game\":\"rooftop\",\"agent\":\"rooftop\",\"seed\":1,\"games_total\":1,\"cap_m\":100,\"per_game\":[],\"press_histogram_20ms\":[1,\"x\"]}\n")
+file(WRITE ${WORK}/bad_cap.json "{\"game\":\"rooftop\",\"agent\":\"rooftop\",\"seed\":1,\"games_total\":1,\"cap_m\":\"big\",\"per_game\":[]}\n")
 saccade_cli_test(eval_shard_bad_syntax 2 "--shard: expected K/N with 1 <= K <= N, got '4/3'" -
   ${SACCADE} eval --agent random --games 5 --shard 4/3)
 saccade_cli_test(eval_shard_not_a_fraction 2 "--shard: expected K/N" - ${SACCADE} eval --agent random --games 5 --shard x)
@@ -199,6 +201,9 @@ saccade_cli_test(eval_shard_more_than_games 2 "3 shards for only 2 games" -
 saccade_cli_test(eval_merge_missing_file 2 "/nonexistent.json: cannot open eval JSON" -
   ${SACCADE} eval-merge /nonexistent.json)
 saccade_cli_test(eval_merge_not_json 2 "not_json.json: not a JSON document" - ${SACCADE} eval-merge ${WORK}/not_json.json)
+saccade_cli_test(eval_merge_bad_histogram 2 "bad_hist.json: press_histogram_20ms needs 20 integer bins" -
+  ${SACCADE} eval-merge ${WORK}/bad_hist.json)
+saccade_cli_test(eval_merge_malformed 2 "bad_cap.json: malformed eval result" - ${SACCADE} eval-merge ${WORK}/bad_cap.json)
 saccade_cli_test(eval_merge_not_eval 2 "not_eval.json: not a saccade eval result" - ${SACCADE} eval-merge ${WORK}/not_eval.json)
 saccade_cli_test(eval_merge_missing_seeds 2 "2 of 7 games missing \\(first: seed 5\\)" -
   ${SACCADE} eval-merge ${SHARDS}/s1.json ${SHARDS}/s3.json)
