@@ -12,14 +12,6 @@ const uint8_t* pixel(const uint8_t* rgba, int width, int x, int y) {
 }
 }  // namespace
 
-bool ColourSet::matches(const uint8_t* px) const {
-  for (uint32_t c : rgb) {
-    const int r = static_cast<int>((c >> 16) & 0xff), g = static_cast<int>((c >> 8) & 0xff), b = static_cast<int>(c & 0xff);
-    if (std::abs(px[0] - r) <= tolerance && std::abs(px[1] - g) <= tolerance && std::abs(px[2] - b) <= tolerance) return true;
-  }
-  return false;
-}
-
 std::optional<int> scanDown(const uint8_t* rgba, int width, int height, int x, int y0, int y1, const ColourSet& c) {
   if (!rgba || x < 0 || x >= width) return std::nullopt;
   for (int y = std::max(0, y0); y < std::min(height, y1); ++y)

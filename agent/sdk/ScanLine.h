@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <cstdlib>
 #include <optional>
 #include <span>
 
@@ -13,7 +14,16 @@ namespace saccade::agent::sdk {
 struct ColourSet {
   std::span<const uint32_t> rgb;  // 0xRRGGBB colours that count as the line
   int tolerance = 2;              // per channel
-  bool matches(const uint8_t* px) const;
+  // Inline: the scans call it once per pixel (an out-of-line call through the plugin's PLT was
+  // half of the agent's tick).
+  bool matches(const uint8_t* px) const {
+    for (uint32_t c : rgb) {
+      const int r = static_cast<int>((c >> 16) & 0xff), g = static_cast<int>((c >> 8) & 0xff), b = static_cast<int>(c & 0xff);
+      if (std::abs(px[0] - r) <= tolerance && std::abs(px[1] - g) <= tolerance && std::abs(px[2] - b) <= tolerance)
+        return true;
+    }
+    return false;
+  }
 };
 
 // The first row in [y0, y1) of column x whose pixel is in the set (nothing if none).

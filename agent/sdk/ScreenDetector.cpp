@@ -5,6 +5,10 @@
 #include <cstdio>
 #include <cstdlib>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 namespace saccade::agent::sdk {
 
 const char* toString(ScreenState s) {
@@ -16,10 +20,70 @@ const char* toString(ScreenState s) {
   return "?";
 }
 
+namespace {
+
+#if defined(__SSE2__)
+// countScreen's step-1 case over one row, 4 pixels per SSE2 vector: the same three tests as the
+// scalar loop (min(R,G,B) >= level as a 32-bit compare; |channel - band| <= tolerance as saturated
+// byte differences). Levels and tolerance must be in [0, 255]. Counts are added to `c`.
+void countRowSse2(const uint8_t* row, int width, int whiteLevel, int paleLevel, uint32_t bandRgb, int tolerance,
+                  ScreenCounts& c) {
+  const __m128i lowByte = _mm_set1_epi32(0xff), rgbMask = _mm_set1_epi32(0x00ffffff);
+  const __m128i white = _mm_set1_epi32(whiteLevel - 1), pale = _mm_set1_epi32(paleLevel - 1);
+  // The band colour as R, G, B bytes of each pixel (memory order), and the tolerance per byte.
+  const uint32_t bandPx = ((bandRgb >> 16) & 0xffu) | (bandRgb & 0xff00u) | ((bandRgb & 0xffu) << 16);
+  const __m128i band = _mm_set1_epi32(static_cast<int>(bandPx));
+  const __m128i tol = _mm_set1_epi8(static_cast<char>(tolerance));
+  __m128i nWhite = _mm_setzero_si128(), nPale = _mm_setzero_si128(), nBand = _mm_setzero_si128();
+  int x = 0;
+  for (; x + 4 <= width; x += 4) {
+    const __m128i v = _mm_loadu_si128(reinterpret_cast<const __m128i*>(row + static_cast<size_t>(x) * 4u));
+    const __m128i lo = _mm_and_si128(_mm_min_epu8(_mm_min_epu8(v, _mm_srli_epi32(v, 8)), _mm_srli_epi32(v, 16)), lowByte);
+    nWhite = _mm_sub_epi32(nWhite, _mm_cmpgt_epi32(lo, white));  // a true lane is -1
+    nPale = _mm_sub_epi32(nPale, _mm_cmpgt_epi32(lo, pale));
+    const __m128i diff = _mm_or_si128(_mm_subs_epu8(v, band), _mm_subs_epu8(band, v));
+    const __m128i over = _mm_and_si128(_mm_subs_epu8(diff, tol), rgbMask);
+    nBand = _mm_sub_epi32(nBand, _mm_cmpeq_epi32(over, _mm_setzero_si128()));
+  }
+  alignas(16) uint32_t lanes[3][4];
+  _mm_store_si128(reinterpret_cast<__m128i*>(lanes[0]), nWhite);
+  _mm_store_si128(reinterpret_cast<__m128i*>(lanes[1]), nPale);
+  _mm_store_si128(reinterpret_cast<__m128i*>(lanes[2]), nBand);
+  for (int i = 0; i < 4; ++i) {
+    c.white += lanes[0][i];
+    c.pale += lanes[1][i];
+    c.band += lanes[2][i];
+  }
+  c.area += static_cast<uint64_t>(x);
+  const int br = static_cast<int>((bandRgb >> 16) & 0xffu), bg = static_cast<int>((bandRgb >> 8) & 0xffu),
+            bb = static_cast<int>(bandRgb & 0xffu);
+  for (; x < width; ++x) {
+    const uint8_t* px = row + static_cast<size_t>(x) * 4u;
+    const int r = px[0], g = px[1], b = px[2];
+    const int lo = std::min(r, std::min(g, b));
+    ++c.area;
+    if (lo >= whiteLevel) ++c.white;
+    if (lo >= paleLevel) ++c.pale;
+    if (std::abs(r - br) <= tolerance && std::abs(g - bg) <= tolerance && std::abs(b - bb) <= tolerance) ++c.band;
+  }
+}
+#endif
+
+}  // namespace
+
 ScreenCounts countScreen(const uint8_t* rgba, int width, int height, const ScreenDetectorParams& p) {
   ScreenCounts c;
   if (!rgba || width <= 0 || height <= 0) return c;
   const int step = std::max(1, p.step);
+#if defined(__SSE2__)
+  auto inByte = [](int v) { return v >= 0 && v <= 255; };
+  if (step == 1 && inByte(p.whiteLevel) && inByte(p.paleLevel) && inByte(p.bandTolerance)) {
+    for (int y = 0; y < height; ++y)
+      countRowSse2(rgba + static_cast<size_t>(y) * static_cast<size_t>(width) * 4u, width, p.whiteLevel, p.paleLevel,
+                   p.bandRgb, p.bandTolerance, c);
+    return c;
+  }
+#endif
   const int br = static_cast<int>((p.bandRgb >> 16) & 0xffu), bg = static_cast<int>((p.bandRgb >> 8) & 0xffu),
             bb = static_cast<int>(p.bandRgb & 0xffu);
   for (int y = 0; y < height; y += step) {

@@ -200,12 +200,14 @@ core::Result<bool> LiveRunner::step() {
   s.stats.pipelineMs.push_back(msSince(c1, p1));
   const int32_t held = (s.sink->isDown(core::Key::Jump) ? 1 : 0) | (s.sink->isDown(core::Key::Dash) ? 2 : 0);
   const saccade_percept& percept = s.percept.build(*bb, s.frame, p1, held);
+  const int64_t b1 = core::monotonicNs();
+  s.stats.perceptMs.push_back(msSince(p1, b1));
   if (auto st = s.plugin->tick(percept, s.action); !st) {
     s.sink->releaseAll();
     return st.error();
   }
   const int64_t a1 = core::monotonicNs();
-  s.stats.agentMs.push_back(msSince(p1, a1));
+  s.stats.agentMs.push_back(msSince(b1, a1));
 
   // Keys: the agent's logical actions; a HOLD is released by the sink's timer at its exact time.
   bool pressed = false;
@@ -237,6 +239,7 @@ core::Result<bool> LiveRunner::step() {
     const int64_t acked = core::monotonicNs();  // the sink XSyncs: the server has the key down
     s.stats.latencyMs.push_back(msSince(s.frame.tCaptureNs, acked));
     s.stats.keyOverheadMs.push_back(msSince(p1, acked));
+    s.stats.keySendMs.push_back(msSince(a1, acked));
   }
   s.stats.keysSent = s.keysDown.load(std::memory_order_relaxed);
 

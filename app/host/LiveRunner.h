@@ -57,9 +57,11 @@ struct LiveStats {
   int64_t recordedFrames = 0, droppedFrames = 0;
   std::vector<double> captureMs;  // FrameSource::next()
   std::vector<double> pipelineMs; // VisionPipeline::run
+  std::vector<double> perceptMs;  // Blackboard + frame -> saccade_percept (PerceptBuilder)
   std::vector<double> agentMs;    // plugin tick
   std::vector<double> latencyMs;  // capture time -> the key-down acknowledged by the server (frames that pressed)
-  std::vector<double> keyOverheadMs;  // of that: pipeline done -> key acknowledged (agent tick + XTest + XSync)
+  std::vector<double> keyOverheadMs;  // of that: pipeline done -> key acknowledged (percept + tick + key send)
+  std::vector<double> keySendMs;  // of that: the sink calls (focus check, XTest event, XSync round trip)
   std::vector<LiveGame> games;    // finished games
   std::optional<LiveGame> current;  // the game on screen when the run ended
   double seconds = 0;             // wall time of the loop

@@ -1,13 +1,32 @@
 // PerceptBuilder.h: Blackboard + frame -> saccade_percept.
 #include "host/PerceptBuilder.h"
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 namespace saccade::host {
 
 uint32_t countWhitePixels(const core::Frame& f) {
   uint32_t n = 0;
   const uint8_t* p = f.rgba.data();
   const size_t px = f.rgba.size() / 4;
-  for (size_t i = 0; i < px; ++i, p += 4) n += (p[0] >= 250) & (p[1] >= 250) & (p[2] >= 250);
+  size_t i = 0;
+#if defined(__SSE2__)
+  // 4 pixels per vector: min(R, G, B) > 249 as a 32-bit compare of the low byte of each lane.
+  // It runs on every live frame before the agent's tick, so it is part of the capture-to-key latency.
+  const __m128i lowByte = _mm_set1_epi32(0xff), level = _mm_set1_epi32(249);
+  __m128i count = _mm_setzero_si128();
+  for (; i + 4 <= px; i += 4, p += 16) {
+    const __m128i v = _mm_loadu_si128(reinterpret_cast<const __m128i*>(p));
+    const __m128i lo = _mm_and_si128(_mm_min_epu8(_mm_min_epu8(v, _mm_srli_epi32(v, 8)), _mm_srli_epi32(v, 16)), lowByte);
+    count = _mm_sub_epi32(count, _mm_cmpgt_epi32(lo, level));  // a true lane is -1
+  }
+  alignas(16) uint32_t lanes[4];
+  _mm_store_si128(reinterpret_cast<__m128i*>(lanes), count);
+  n = lanes[0] + lanes[1] + lanes[2] + lanes[3];
+#endif
+  for (; i < px; ++i, p += 4) n += (p[0] >= 250) & (p[1] >= 250) & (p[2] >= 250);
   return n;
 }
 

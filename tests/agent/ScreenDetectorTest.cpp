@@ -3,9 +3,12 @@
 // Ground truth is used here only to drive and label the game.
 #include <doctest/doctest.h>
 
+#include <algorithm>
+#include <cstdlib>
 #include <string>
 #include <vector>
 
+#include "core/Rng.h"
 #include "rooftop/RooftopGame.h"
 #include "sdk/ScreenDetector.h"
 
@@ -131,4 +134,46 @@ TEST_CASE("from a percept: the frame when attached, else the host's white count"
   CHECK(std::string(toString(classifyScreen(whiteOnly, p))) == "game-over");
   per.white_pixels = 10;
   CHECK(std::string(toString(classifyScreen(countPercept(per, p), p))) == "playing");
+}
+
+TEST_CASE("countScreen at full resolution (vectorised) counts exactly what a per-pixel loop counts") {
+  // Pixels around each threshold (levels, band +- tolerance) and random ones; widths that are not
+  // multiples of the 4-pixel vector; several parameter sets, tolerance and levels at the extremes.
+  saccade::core::Rng rng(20261214);
+  const int widths[] = {1, 3, 4, 7, 13, 960};
+  std::vector<ScreenDetectorParams> sets(4);
+  sets[1].whiteLevel = 0; sets[1].paleLevel = 255; sets[1].bandTolerance = 0;
+  sets[2].bandTolerance = 255; sets[2].bandRgb = 0xff00ff;
+  sets[3].whiteLevel = 200; sets[3].paleLevel = 1; sets[3].bandRgb = 0x000000; sets[3].bandTolerance = 3;
+  for (const auto& p : sets)
+    for (int w : widths) {
+      const int h = 5;
+      std::vector<uint8_t> px(static_cast<size_t>(w) * h * 4);
+      const int band[3] = {static_cast<int>((p.bandRgb >> 16) & 0xff), static_cast<int>((p.bandRgb >> 8) & 0xff),
+                           static_cast<int>(p.bandRgb & 0xff)};
+      for (size_t i = 0; i < px.size(); ++i) {
+        const int ch = static_cast<int>(i % 4);
+        const int kind = static_cast<int>(rng.uniformInt(0, 3));
+        int v = static_cast<int>(rng.uniformInt(0, 255));
+        if (ch < 3 && kind == 0) v = band[ch] + static_cast<int>(rng.uniformInt(-p.bandTolerance - 1, p.bandTolerance + 1));
+        if (ch < 3 && kind == 1) v = p.whiteLevel + static_cast<int>(rng.uniformInt(-1, 1));
+        px[i] = static_cast<uint8_t>(std::clamp(v, 0, 255));
+      }
+      ScreenCounts ref;
+      for (size_t i = 0; i < px.size(); i += 4) {
+        const int r = px[i], g = px[i + 1], b = px[i + 2], lo = std::min({r, g, b});
+        ++ref.area;
+        ref.white += lo >= p.whiteLevel;
+        ref.pale += lo >= p.paleLevel;
+        ref.band += std::abs(r - band[0]) <= p.bandTolerance && std::abs(g - band[1]) <= p.bandTolerance &&
+                    std::abs(b - band[2]) <= p.bandTolerance;
+      }
+      const ScreenCounts c = countScreen(px.data(), w, h, p);
+      CAPTURE(w);
+      CAPTURE(p.bandTolerance);
+      CHECK(c.area == ref.area);
+      CHECK(c.white == ref.white);
+      CHECK(c.pale == ref.pale);
+      CHECK(c.band == ref.band);
+    }
 }
