@@ -4,6 +4,10 @@
 #include <algorithm>
 #include <cstdlib>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 namespace saccade::agent::sdk {
 
 namespace {
@@ -32,18 +36,83 @@ int scanRight(const uint8_t* rgba, int width, int height, int x0, int y, const C
   return last;
 }
 
+namespace {
+
+#if defined(__SSE2__)
+// ColourSet::matches for 4 consecutive pixels at once (bit i: pixel i matches), the same rule:
+// |channel - colour| <= tolerance on R, G and B as saturated byte differences. Usable (ok()) for a
+// tolerance in [0, 255] and up to kMax colours; the scans fall back to the scalar test otherwise.
+class Matcher4 {
+ public:
+  explicit Matcher4(const ColourSet& c) {
+    m_ok = c.tolerance >= 0 && c.tolerance <= 255 && c.rgb.size() <= kMax;
+    if (!m_ok) return;
+    m_tol = _mm_set1_epi8(static_cast<char>(c.tolerance));
+    for (uint32_t rgb : c.rgb) {  // 0xRRGGBB -> the pixel's bytes R, G, B in memory order
+      const uint32_t px = ((rgb >> 16) & 0xffu) | (rgb & 0xff00u) | ((rgb & 0xffu) << 16);
+      m_col[m_n++] = _mm_set1_epi32(static_cast<int>(px));
+    }
+  }
+  bool ok() const { return m_ok; }
+  int mask(const uint8_t* px) const {
+    const __m128i v = _mm_loadu_si128(reinterpret_cast<const __m128i*>(px));
+    const __m128i rgbMask = _mm_set1_epi32(0x00ffffff), zero = _mm_setzero_si128();
+    __m128i any = zero;
+    for (size_t k = 0; k < m_n; ++k) {
+      const __m128i diff = _mm_or_si128(_mm_subs_epu8(v, m_col[k]), _mm_subs_epu8(m_col[k], v));
+      any = _mm_or_si128(any, _mm_cmpeq_epi32(_mm_and_si128(_mm_subs_epu8(diff, m_tol), rgbMask), zero));
+    }
+    return _mm_movemask_ps(_mm_castsi128_ps(any));
+  }
+
+ private:
+  static constexpr size_t kMax = 8;
+  __m128i m_col[kMax];
+  __m128i m_tol;
+  size_t m_n = 0;
+  bool m_ok = false;
+};
+#endif
+
+// findRunRight's test at one pixel that matches: a run of minRunPx, or one cut by the right border.
+bool startsRun(const uint8_t* rgba, int width, int x, int y, const ColourSet& c, int minRunPx) {
+  int run = 1;
+  while (run < minRunPx && x + run < width && c.matches(pixel(rgba, width, x + run, y))) ++run;
+  return run >= minRunPx || x + run >= width;
+}
+
+}  // namespace
+
 std::optional<RunStart> findRunRight(const uint8_t* rgba, int width, int height, int x0, int y0, int y1,
                                      const ColourSet& c, int minRunPx, int xStep) {
   if (!rgba) return std::nullopt;
   y0 = std::max(0, y0);
   y1 = std::min(height, y1);
-  for (int x = std::max(0, x0); x < width; x += std::max(1, xStep))
-    for (int y = y0; y < y1; ++y) {
-      if (!c.matches(pixel(rgba, width, x, y))) continue;
-      int run = 1;
-      while (run < minRunPx && x + run < width && c.matches(pixel(rgba, width, x + run, y))) ++run;
-      if (run >= minRunPx || x + run >= width) return RunStart{x, y};
+  int x = std::max(0, x0);
+#if defined(__SSE2__)
+  // Four columns at a time (xStep 1): the leftmost column with a run start, and its topmost row.
+  // The lanes still in play at a row are those left of the best found so far, so the result is the
+  // scalar loop's (first column, then first row).
+  const Matcher4 m4(c);
+  if (xStep <= 1 && m4.ok()) {
+    for (; x + 4 <= width; x += 4) {
+      int bestLane = 4, bestY = 0;
+      for (int y = y0; y < y1 && bestLane > 0; ++y)
+        for (int m = m4.mask(pixel(rgba, width, x, y)) & ((1 << bestLane) - 1); m; m &= m - 1) {
+          const int lane = __builtin_ctz(static_cast<unsigned>(m));
+          if (startsRun(rgba, width, x + lane, y, c, minRunPx)) {
+            bestLane = lane;
+            bestY = y;
+            break;
+          }
+        }
+      if (bestLane < 4) return RunStart{x + bestLane, bestY};
     }
+  }
+#endif
+  for (; x < width; x += std::max(1, xStep))
+    for (int y = y0; y < y1; ++y)
+      if (c.matches(pixel(rgba, width, x, y)) && startsRun(rgba, width, x, y, c, minRunPx)) return RunStart{x, y};
   return std::nullopt;
 }
 
@@ -56,10 +125,8 @@ std::optional<BlobBox> findBlobRight(const uint8_t* rgba, int width, int height,
   y1 = std::min(height, y1);
   std::optional<BlobBox> box;
   int last = -1;
-  for (int x = x0; x < x1; ++x) {
-    int n = 0, top = y1, bottom = -1;
-    for (int y = y0; y < y1; ++y)
-      if (c.matches(pixel(rgba, width, x, y))) { ++n; top = std::min(top, y); bottom = std::max(bottom, y); }
+  // One column's matches (count, top and bottom row) into the box; false: the blob has ended.
+  auto column = [&](int x, int n, int top, int bottom) {
     if (n >= (box ? 1 : minPerColumn)) {
       if (!box) box = BlobBox{x, top, x, bottom};
       box->x1 = x;
@@ -67,8 +134,33 @@ std::optional<BlobBox> findBlobRight(const uint8_t* rgba, int width, int height,
       box->y1 = std::max(box->y1, bottom);
       last = x;
     } else if (box && x - last > maxGapPx) {
-      break;
+      return false;
     }
+    return true;
+  };
+  int x = x0;
+#if defined(__SSE2__)
+  // Four columns counted together, then taken in order: a blob that ends inside a group costs at
+  // most three extra columns of counting, never a different box.
+  const Matcher4 m4(c);
+  if (m4.ok())
+    for (; x + 4 <= x1; x += 4) {
+      int n[4] = {0, 0, 0, 0}, top[4] = {y1, y1, y1, y1}, bottom[4] = {-1, -1, -1, -1};
+      for (int y = y0; y < y1; ++y)
+        for (int m = m4.mask(pixel(rgba, width, x, y)); m; m &= m - 1) {
+          const int lane = __builtin_ctz(static_cast<unsigned>(m));
+          if (n[lane]++ == 0) top[lane] = y;
+          bottom[lane] = y;
+        }
+      for (int i = 0; i < 4; ++i)
+        if (!column(x + i, n[i], top[i], bottom[i])) return box;
+    }
+#endif
+  for (; x < x1; ++x) {
+    int n = 0, top = y1, bottom = -1;
+    for (int y = y0; y < y1; ++y)
+      if (c.matches(pixel(rgba, width, x, y))) { ++n; top = std::min(top, y); bottom = std::max(bottom, y); }
+    if (!column(x, n, top, bottom)) break;
   }
   return box;
 }

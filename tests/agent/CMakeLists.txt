@@ -2,7 +2,7 @@
 # tests may use), the plugin loader with tiny test plugins, and fit-jumps.
 saccade_add_test_suite(saccade_tests_agent cpu
   SpeedEstimatorTest.cpp RansacParabolaTest.cpp MemoryTest.cpp ScreenDetectorTest.cpp JumpPlannerTest.cpp
-  JumpFitTest.cpp AgentWrapperTest.cpp SpeedInGameTest.cpp)
+  JumpFitTest.cpp AgentWrapperTest.cpp SpeedInGameTest.cpp ScanLineTest.cpp)
 target_link_libraries(saccade_tests_agent PRIVATE saccade_agent_sdk saccade_game_rooftop)
 
 # Tiny test plugins (MODULE libraries, built only for tests) and the loader tests.
