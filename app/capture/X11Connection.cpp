@@ -91,6 +91,9 @@ core::Result<X11Connection> X11Connection::open(const std::string& displayName) 
 }
 
 Display* X11Connection::display() const { return m_state->display; }
+void X11Connection::sync() const {
+  if (!broken()) XSync(m_state->display, False);
+}
 bool X11Connection::broken() const { return m_state->broken.load(); }
 const std::string& X11Connection::name() const { return m_state->name; }
 

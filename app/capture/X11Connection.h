@@ -26,6 +26,8 @@ class X11Connection {
   // only be closed. Thread-safe.
   bool broken() const;
   const std::string& name() const;  // the display name actually used (":99")
+  // One round trip (XSync) for callers that include no Xlib header (benchmarks).
+  void sync() const;
 
  private:
   struct State;

@@ -62,6 +62,9 @@ struct LiveStats {
   std::vector<double> latencyMs;  // capture time -> the key-down acknowledged by the server (frames that pressed)
   std::vector<double> keyOverheadMs;  // of that: pipeline done -> key acknowledged (percept + tick + key send)
   std::vector<double> keySendMs;  // of that: the sink calls (focus check, XTest event, XSync round trip)
+  // Per frame with a key: its latency minus its own pipeline time (the capture after its timestamp,
+  // percept, tick, key send): what the target "latency <= pipeline + 1 ms" leaves to everything else.
+  std::vector<double> latencyOverPipelineMs;
   std::vector<LiveGame> games;    // finished games
   std::optional<LiveGame> current;  // the game on screen when the run ended
   double seconds = 0;             // wall time of the loop
