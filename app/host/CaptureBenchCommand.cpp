@@ -79,10 +79,13 @@ void addCaptureBenchCommand(CLI::App& root, CommandList& out) {
       }
       std::sort(roundTrip.begin(), roundTrip.end());
       std::sort(copy.begin(), copy.end());
+      char shm[64] = "";
+      if (j.contains("xshm"))
+        std::snprintf(shm, sizeof shm, ", xshm request %.3f ms", j["xshm"]["request_ms_median"].get<double>());
       std::printf("floor     X round trip (XSync) median %.3f ms, memcpy of the %zu bytes median %.3f ms: one capture "
-                  ">= %.3f ms here (target 0.1 ms)\n",
+                  ">= %.3f ms here%s (target 0.1 ms)\n",
                   roundTrip[roundTrip.size() / 2], bytes, copy[copy.size() / 2],
-                  roundTrip[roundTrip.size() / 2] + copy[copy.size() / 2]);
+                  roundTrip[roundTrip.size() / 2] + copy[copy.size() / 2], shm);
       j["floor"] = {{"round_trip_ms_median", roundTrip[roundTrip.size() / 2]}, {"memcpy_ms_median", copy[copy.size() / 2]},
                     {"bytes", bytes}};
     }

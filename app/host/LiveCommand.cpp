@@ -122,17 +122,18 @@ void addLiveCommand(CLI::App& root, CommandList& out) {
       if (g.distanceM) { sum += *g.distanceM; ++read; }
     const double captureMed = median(s.captureMs), pipeMed = median(s.pipelineMs), agentMed = median(s.agentMs),
                  perceptMed = median(s.perceptMs), sendMed = median(s.keySendMs), latencyMed = median(s.latencyMs),
-                 overheadMed = median(s.keyOverheadMs), overPipeMed = median(s.latencyOverPipelineMs);
+                 overheadMed = median(s.keyOverheadMs), overPipeMed = median(s.latencyOverPipelineMs),
+                 keyAgentMed = median(s.keyFrameAgentMs);
     std::printf("live: %zu games finished, mean %.1f m (read from the screen)%s; %lld frames in %.1f s (%.1f fps)\n",
                 s.games.size(), read ? sum / read : 0.0,
                 s.current ? (", game " + std::to_string(s.current->index) + " unfinished at " + metres(s.current->distanceM)).c_str() : "",
                 static_cast<long long>(s.frames), s.seconds, s.seconds > 0 ? double(s.frames) / s.seconds : 0.0);
     std::printf("live: capture median %.3f ms (p90 %.3f), pipeline median %.2f ms, percept %.3f ms, agent %.3f ms, "
                 "capture-to-key latency median %.2f ms (p90 %.2f, %zu frames with a key; pipeline done to key "
-                "acknowledged median %.3f ms, of which key send %.3f ms; latency minus the frame's own pipeline "
+                "acknowledged median %.3f ms, of which percept + tick %.3f ms and key send %.3f ms; latency minus the frame's own pipeline "
                 "time median %.3f ms, target <= 1 ms: %s), %lld keys sent\n",
                 captureMed, p90(s.captureMs), pipeMed, perceptMed, agentMed, latencyMed, p90(s.latencyMs),
-                s.latencyMs.size(), overheadMed, sendMed, overPipeMed,
+                s.latencyMs.size(), overheadMed, keyAgentMed, sendMed, overPipeMed,
                 s.latencyMs.empty() ? "no key" : overPipeMed <= 1.0 ? "met" : "NOT met",
                 static_cast<long long>(s.keysSent));
     if (!o->live.recordPath.empty())
@@ -149,6 +150,7 @@ void addLiveCommand(CLI::App& root, CommandList& out) {
                        {"pipeline_ms_median", pipeMed}, {"agent_ms_median", agentMed},
                        {"latency_ms_median", latencyMed}, {"latency_ms_p90", p90(s.latencyMs)},
                        {"percept_ms_median", perceptMed}, {"key_send_ms_median", sendMed},
+                       {"key_frame_agent_ms_median", keyAgentMed},
                        {"key_overhead_ms_median", overheadMed}, {"latency_over_pipeline_ms_median", overPipeMed},
                        {"keys_sent", s.keysSent}, {"recorded_frames", s.recordedFrames},
                        {"dropped_frames", s.droppedFrames}, {"ended", live.endReason()}};

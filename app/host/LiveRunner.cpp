@@ -240,6 +240,7 @@ core::Result<bool> LiveRunner::step() {
     s.stats.latencyMs.push_back(msSince(s.frame.tCaptureNs, acked));
     s.stats.keyOverheadMs.push_back(msSince(p1, acked));
     s.stats.keySendMs.push_back(msSince(a1, acked));
+    s.stats.keyFrameAgentMs.push_back(msSince(p1, a1));
     s.stats.latencyOverPipelineMs.push_back(msSince(s.frame.tCaptureNs, acked) - msSince(c1, p1));
   }
   s.stats.keysSent = s.keysDown.load(std::memory_order_relaxed);

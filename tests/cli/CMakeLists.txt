@@ -151,7 +151,7 @@ saccade_cli_test(record_window_closed 0 "'Saccade CLI Game' was closed: recordin
   --json ${WORK}/closed.json)
 saccade_cli_test(record_rect 0 "recorded [0-9]+ frames" ${WORK}/rect.srec
   ${XVFB} ${WITH_WINDOW} ${TEST_WINDOW} 5 ${SACCADE} record --rect 20,30,320,120 --frames 20 -o ${WORK}/rect.srec)
-saccade_cli_test(capture_bench 0 "xshm +320x120: capture median" ${WORK}/bench.json
+saccade_cli_test(capture_bench 0 "floor +X round trip \\(XSync\\) median .*, xshm request 0" ${WORK}/bench.json
   ${XVFB} ${WITH_WINDOW} ${TEST_WINDOW} 10 ${SACCADE} capture-bench --window "CLI Game" --frames 50 --json ${WORK}/bench.json)
 saccade_cli_test(export_png 0 "exported [0-9]+ frames" ${WORK}/closed_png/frame_000000.png
   ${SACCADE} export ${WORK}/closed.srec --png ${WORK}/closed_png)
