@@ -8,7 +8,8 @@
 #   - every distance `live` read from the screen is the one the game itself logged for that game;
 #   - the recording replays frame-exact (export --hashes == live --hash-log), and a copy cut at a
 #     random byte and one with corrupted bytes read up to the damage with a clear message.
-# Prints the distances (screen and game log) and the random baseline's mean for comparison.
+# Prints the distances (screen and game log) and the random baseline's mean for comparison (not
+# asserted, see below), and the latency split.
 set -u
 saccade="$1"; game="$2"; keystate="$3"; work="$4"; secs="${5:-40}"
 fail() { echo "FAIL: $*"; echo "--- live.log"; cat "$work/live.log" 2>/dev/null; echo "--- game.log (tail)"; tail -n 20 "$work/game.log" 2>/dev/null; exit 1; }
@@ -50,7 +51,13 @@ done
 mean=$(jq .mean_m "$work/live.json")
 echo "live: $games games, distances read from the screen: $(tr '\n' ' ' <"$work/screen.txt")(mean $mean m; random baseline ~230 m)"
 echo "game log distances: $(tr '\n' ' ' <"$work/truth.txt")"
-if awk "BEGIN{exit !($mean > 230)}"; then echo "beats the random baseline's mean"; else echo "does NOT beat the random baseline's mean (keys arrived and the game restarted)"; fi
+# Printed, not asserted: with one to three games the comparison is not robust on a loaded box. The
+# headless eval on the same seeds (8, 9, 10) is not monotonic in the frame rate: --frame-ms 42 (24 fps)
+# 622/504/659 m, 50-55 (18-20 fps) 419/101/101 (mean 207 < 230), 62 (16 fps) 419/171/294, 83-250
+# (4-12 fps) 235/171/174; this box gave 16-29 fps here depending on the load.
+fps=$(jq '(.frames / .seconds * 10 | round) / 10' "$work/live.json")
+if awk "BEGIN{exit !($mean > 230)}"; then echo "beats the random baseline's mean (at $fps fps)"; else echo "does NOT beat the random baseline's mean at $fps fps (not asserted: see the comment above; keys arrived and the game restarted)"; fi
+echo "latency: $(jq -r '"capture-to-key median \(.latency_ms_median) ms, minus the frame'"'"'s own pipeline \(.latency_over_pipeline_ms_median) ms (target <= 1), pipeline median \(.pipeline_ms_median) ms"' "$work/live.json")"
 
 # Frame-exact replay through the RecordingSource.
 "$saccade" export "$work/live.srec" --hashes "$work/replay.hashes" >"$work/export.log" 2>&1 || fail "export: $(cat "$work/export.log")"
