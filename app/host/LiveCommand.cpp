@@ -123,7 +123,7 @@ void addLiveCommand(CLI::App& root, CommandList& out) {
     const double captureMed = median(s.captureMs), pipeMed = median(s.pipelineMs), agentMed = median(s.agentMs),
                  perceptMed = median(s.perceptMs), sendMed = median(s.keySendMs), latencyMed = median(s.latencyMs),
                  overheadMed = median(s.keyOverheadMs), overPipeMed = median(s.latencyOverPipelineMs),
-                 keyAgentMed = median(s.keyFrameAgentMs);
+                 keyAgentMed = median(s.keyFrameAgentMs), keyTailMed = median(s.keyFrameCaptureTailMs);
     std::printf("live: %zu games finished, mean %.1f m (read from the screen)%s; %lld frames in %.1f s (%.1f fps)\n",
                 s.games.size(), read ? sum / read : 0.0,
                 s.current ? (", game " + std::to_string(s.current->index) + " unfinished at " + metres(s.current->distanceM)).c_str() : "",
@@ -131,10 +131,11 @@ void addLiveCommand(CLI::App& root, CommandList& out) {
     std::printf("live: capture median %.3f ms (p90 %.3f), pipeline median %.2f ms, percept %.3f ms, agent %.3f ms, "
                 "capture-to-key latency median %.2f ms (p90 %.2f, %zu frames with a key; pipeline done to key "
                 "acknowledged median %.3f ms, of which percept + tick %.3f ms and key send %.3f ms; latency minus the frame's own pipeline "
-                "time median %.3f ms, target <= 1 ms: %s), %lld keys sent\n",
+                "time median %.3f ms, target <= 1 ms: %s; capture after its timestamp on those frames %.3f ms), "
+                "%lld keys sent\n",
                 captureMed, p90(s.captureMs), pipeMed, perceptMed, agentMed, latencyMed, p90(s.latencyMs),
                 s.latencyMs.size(), overheadMed, keyAgentMed, sendMed, overPipeMed,
-                s.latencyMs.empty() ? "no key" : overPipeMed <= 1.0 ? "met" : "NOT met",
+                s.latencyMs.empty() ? "no key" : overPipeMed <= 1.0 ? "met" : "NOT met", keyTailMed,
                 static_cast<long long>(s.keysSent));
     if (!o->live.recordPath.empty())
       std::printf("live: recorded %lld frames to %s (%lld dropped)\n", static_cast<long long>(s.recordedFrames),
@@ -152,6 +153,7 @@ void addLiveCommand(CLI::App& root, CommandList& out) {
                        {"percept_ms_median", perceptMed}, {"key_send_ms_median", sendMed},
                        {"key_frame_agent_ms_median", keyAgentMed},
                        {"key_overhead_ms_median", overheadMed}, {"latency_over_pipeline_ms_median", overPipeMed},
+                       {"key_frame_capture_tail_ms_median", keyTailMed},
                        {"keys_sent", s.keysSent}, {"recorded_frames", s.recordedFrames},
                        {"dropped_frames", s.droppedFrames}, {"ended", live.endReason()}};
       if (auto st = writeJsonFile(o->json, j.dump(2)); !st) return reportError(st.error());

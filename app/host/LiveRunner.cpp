@@ -190,6 +190,10 @@ core::Result<bool> LiveRunner::step() {
   }
   const int64_t c1 = core::monotonicNs();
   s.stats.captureMs.push_back(msSince(c0, c1));
+  // The host's white count for the percept, now that the frame is in the cache (after the pipeline
+  // it costs about twice as much); it is in the capture-to-key latency either way.
+  const uint32_t white = countWhitePixels(s.frame);
+  const int64_t w1 = core::monotonicNs();
 
   auto bb = s.pipeline->run(s.frame, s.gaze, s.params);
   if (!bb) {
@@ -197,11 +201,11 @@ core::Result<bool> LiveRunner::step() {
     return bb.error();
   }
   const int64_t p1 = core::monotonicNs();
-  s.stats.pipelineMs.push_back(msSince(c1, p1));
+  s.stats.pipelineMs.push_back(msSince(w1, p1));
   const int32_t held = (s.sink->isDown(core::Key::Jump) ? 1 : 0) | (s.sink->isDown(core::Key::Dash) ? 2 : 0);
-  const saccade_percept& percept = s.percept.build(*bb, s.frame, p1, held);
+  const saccade_percept& percept = s.percept.build(*bb, s.frame, p1, held, white);
   const int64_t b1 = core::monotonicNs();
-  s.stats.perceptMs.push_back(msSince(p1, b1));
+  s.stats.perceptMs.push_back(msSince(c1, w1) + msSince(p1, b1));
   if (auto st = s.plugin->tick(percept, s.action); !st) {
     s.sink->releaseAll();
     return st.error();
@@ -240,8 +244,9 @@ core::Result<bool> LiveRunner::step() {
     s.stats.latencyMs.push_back(msSince(s.frame.tCaptureNs, acked));
     s.stats.keyOverheadMs.push_back(msSince(p1, acked));
     s.stats.keySendMs.push_back(msSince(a1, acked));
-    s.stats.keyFrameAgentMs.push_back(msSince(p1, a1));
-    s.stats.latencyOverPipelineMs.push_back(msSince(s.frame.tCaptureNs, acked) - msSince(c1, p1));
+    s.stats.keyFrameAgentMs.push_back(msSince(c1, w1) + msSince(p1, a1));
+    s.stats.latencyOverPipelineMs.push_back(msSince(s.frame.tCaptureNs, acked) - msSince(w1, p1));
+    s.stats.keyFrameCaptureTailMs.push_back(msSince(s.frame.tCaptureNs, c1));
   }
   s.stats.keysSent = s.keysDown.load(std::memory_order_relaxed);
 

@@ -57,15 +57,19 @@ struct LiveStats {
   int64_t recordedFrames = 0, droppedFrames = 0;
   std::vector<double> captureMs;  // FrameSource::next()
   std::vector<double> pipelineMs; // VisionPipeline::run
-  std::vector<double> perceptMs;  // Blackboard + frame -> saccade_percept (PerceptBuilder)
+  std::vector<double> perceptMs;  // Blackboard + frame -> saccade_percept (the white count after capture + PerceptBuilder)
   std::vector<double> agentMs;    // plugin tick
   std::vector<double> latencyMs;  // capture time -> the key-down acknowledged by the server (frames that pressed)
-  std::vector<double> keyOverheadMs;  // of that: pipeline done -> key acknowledged (percept + tick + key send)
+  std::vector<double> keyOverheadMs;  // of that: pipeline done -> key acknowledged (percept build + tick + key send)
   std::vector<double> keySendMs;  // of that: the sink calls (focus check, XTest event, XSync round trip)
   std::vector<double> keyFrameAgentMs;  // of that: percept + tick on the frames that pressed
   // Per frame with a key: its latency minus its own pipeline time (the capture after its timestamp,
   // percept, tick, key send): what the target "latency <= pipeline + 1 ms" leaves to everything else.
   std::vector<double> latencyOverPipelineMs;
+  // Of that: capture timestamp -> next() returned, on the frames that pressed. The agent presses
+  // when the latency-compensated runner reaches the take-off point, so frames with a slow capture
+  // press more often than their share: these frames are not a random sample of all frames.
+  std::vector<double> keyFrameCaptureTailMs;
   std::vector<LiveGame> games;    // finished games
   std::optional<LiveGame> current;  // the game on screen when the run ended
   double seconds = 0;             // wall time of the loop

@@ -31,7 +31,7 @@ uint32_t countWhitePixels(const core::Frame& f) {
 }
 
 const saccade_percept& PerceptBuilder::build(const core::Blackboard& bb, const core::Frame& frame, int64_t nowNs,
-                                             int32_t keysHeld) {
+                                             int32_t keysHeld, int64_t whitePixels) {
   m_lines.clear();
   for (const auto& l : bb.lines)
     m_lines.push_back({l.x0, l.y0, l.x1, l.y1, l.horizontal ? 1 : 0, l.lengthPx, l.gapPx, l.votes});
@@ -51,7 +51,7 @@ const saccade_percept& PerceptBuilder::build(const core::Blackboard& bb, const c
   m_percept.objects = m_objects.data();
   m_percept.object_count = m_objects.size();
   m_percept.edge_count = bb.edgeCount;
-  m_percept.white_pixels = countWhitePixels(frame);
+  m_percept.white_pixels = whitePixels >= 0 ? static_cast<uint32_t>(whitePixels) : countWhitePixels(frame);
   m_percept.frame_width = frame.width;
   m_percept.frame_height = frame.height;
   m_percept.frame_rgba = frame.rgba.data();

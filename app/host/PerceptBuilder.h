@@ -15,7 +15,10 @@ namespace saccade::host {
 // Builds a percept for the plugin from the pipeline output (arrays owned by the builder).
 class PerceptBuilder {
  public:
-  const saccade_percept& build(const core::Blackboard& bb, const core::Frame& frame, int64_t nowNs, int32_t keysHeld);
+  // whitePixels: countWhitePixels(frame) when the caller already has it (the live loop counts right
+  // after the capture, while the frame is still in the cache); negative: counted here.
+  const saccade_percept& build(const core::Blackboard& bb, const core::Frame& frame, int64_t nowNs, int32_t keysHeld,
+                               int64_t whitePixels = -1);
 
  private:
   std::vector<saccade_line> m_lines;
