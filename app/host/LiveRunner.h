@@ -66,9 +66,10 @@ struct LiveStats {
   // Per frame with a key: its latency minus its own pipeline time (the capture after its timestamp,
   // percept, tick, key send): what the target "latency <= pipeline + 1 ms" leaves to everything else.
   std::vector<double> latencyOverPipelineMs;
-  // Of that: capture timestamp -> next() returned, on the frames that pressed. The agent presses
-  // when the latency-compensated runner reaches the take-off point, so frames with a slow capture
-  // press more often than their share: these frames are not a random sample of all frames.
+  // Of that: capture timestamp -> next() returned, on the frames that pressed. These are not a
+  // random sample: the frame that presses is the first one past the take-off moment, so a frame
+  // after a long interval (a slow capture) is more likely to be it, and the rooftop agent adds each
+  // frame's own latency to its take-off point.
   std::vector<double> keyFrameCaptureTailMs;
   std::vector<LiveGame> games;    // finished games
   std::optional<LiveGame> current;  // the game on screen when the run ended
