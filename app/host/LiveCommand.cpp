@@ -130,7 +130,7 @@ void addLiveCommand(CLI::App& root, CommandList& out) {
                 static_cast<long long>(s.frames), s.seconds, s.seconds > 0 ? double(s.frames) / s.seconds : 0.0);
     std::printf("live: capture median %.3f ms (p90 %.3f), pipeline median %.2f ms, percept %.3f ms, agent %.3f ms, "
                 "capture-to-key latency median %.2f ms (p90 %.2f, %zu frames with a key; pipeline done to key "
-                "acknowledged median %.3f ms, of which percept + tick %.3f ms and key send %.3f ms; latency minus the frame's own pipeline "
+                "acknowledged median %.3f ms; on those frames white count + percept + tick %.3f ms, key send %.3f ms; latency minus the frame's own pipeline "
                 "time median %.3f ms, target <= 1 ms: %s; capture after its timestamp on those frames %.3f ms), "
                 "%lld keys sent\n",
                 captureMed, p90(s.captureMs), pipeMed, perceptMed, agentMed, latencyMed, p90(s.latencyMs),

@@ -62,7 +62,7 @@ struct LiveStats {
   std::vector<double> latencyMs;  // capture time -> the key-down acknowledged by the server (frames that pressed)
   std::vector<double> keyOverheadMs;  // of that: pipeline done -> key acknowledged (percept build + tick + key send)
   std::vector<double> keySendMs;  // of that: the sink calls (focus check, XTest event, XSync round trip)
-  std::vector<double> keyFrameAgentMs;  // of that: percept + tick on the frames that pressed
+  std::vector<double> keyFrameAgentMs;  // white count + percept build + tick on the frames that pressed
   // Per frame with a key: its latency minus its own pipeline time (the capture after its timestamp,
   // percept, tick, key send): what the target "latency <= pipeline + 1 ms" leaves to everything else.
   std::vector<double> latencyOverPipelineMs;
