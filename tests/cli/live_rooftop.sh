@@ -57,7 +57,7 @@ echo "game log distances: $(tr '\n' ' ' <"$work/truth.txt")"
 # (4-12 fps) 235/171/174; this box gave 16-29 fps here depending on the load.
 fps=$(jq '(.frames / .seconds * 10 | round) / 10' "$work/live.json")
 if awk "BEGIN{exit !($mean > 230)}"; then echo "beats the random baseline's mean (at $fps fps)"; else echo "does NOT beat the random baseline's mean at $fps fps (not asserted: see the comment above; keys arrived and the game restarted)"; fi
-echo "latency: $(jq -r '"capture-to-key median \(.latency_ms_median) ms, minus the frame'"'"'s own pipeline \(.latency_over_pipeline_ms_median) ms (target <= 1), pipeline median \(.pipeline_ms_median) ms"' "$work/live.json")"
+echo "latency: $(jq -r '"capture-to-key median \(.latency_ms_median * 100 | round / 100) ms, minus the frame'"'"'s own pipeline \(.latency_over_pipeline_ms_median * 100 | round / 100) ms (target <= 1), pipeline median \(.pipeline_ms_median * 100 | round / 100) ms"' "$work/live.json")"
 
 # Frame-exact replay through the RecordingSource.
 "$saccade" export "$work/live.srec" --hashes "$work/replay.hashes" >"$work/export.log" 2>&1 || fail "export: $(cat "$work/export.log")"
