@@ -185,8 +185,10 @@ core::Result<bool> LiveRunner::step() {
   const std::string& ended = s.source->endReason();
   if (!got.value()) return s.end(ended, ended.find("lost the connection") != std::string::npos);
   if (s.sink->autopilotStopped()) {
+    // A lost server is the same error whichever connection (capture or key sink) noticed it first.
     const std::string why = s.sink->stopReason();
-    return s.end("autopilot stopped: " + why, why.find("lost the connection") != std::string::npos);
+    const bool lost = why.find("lost the connection") != std::string::npos;
+    return s.end(lost ? why : "autopilot stopped: " + why, lost);
   }
   const int64_t c1 = core::monotonicNs();
   s.stats.captureMs.push_back(msSince(c0, c1));
