@@ -2,23 +2,48 @@
 // bandwidth-sized cells, so a frame's 5,000 samples cluster in well under a millisecond.
 #include "vision/MeanShift.h"
 
+#include <algorithm>
 #include <cmath>
 #include <unordered_map>
 
 namespace saccade::vision {
 
 core::Status declareMeanShiftParams(core::ParamRegistry& r) {
-  SACCADE_TRY(r.declareFloat("meanshift.bandwidth_px", 20.0, 2.0, 200.0, "px", "Mean-shift bandwidth (flat kernel radius)."));
+  SACCADE_TRY(r.declareFloat("meanshift.bandwidth_px", 20.0, 2.0, 200.0, "px", "Mean-shift bandwidth (flat kernel radius) of the runner points; also the radius within which 'other' points count against a runner cluster."));
+  SACCADE_TRY(r.declareFloat("meanshift.crate_bandwidth_px", 20.0, 2.0, 200.0, "px", "The same for non-lethal (crate) points."));
+  SACCADE_TRY(r.declareFloat("meanshift.bomb_bandwidth_px", 20.0, 2.0, 200.0, "px", "The same for lethal (bomb) points."));
   SACCADE_TRY(r.declareFloat("meanshift.max_other_fraction", 0.5, 0.0, 1.0, "", "Clusters with more than this share of 'other' points around them are dropped."));
   SACCADE_TRY(r.declareInt("meanshift.min_support", 3, 1, 1000, "", "Clusters with fewer points of their class are dropped."));
+  SACCADE_TRY(r.declareChoice("meanshift.runner_localize", {"centroid", "silhouette"}, "silhouette", "Runner position: the cluster centroid, or the middle of the dark silhouette's bounding box found around it on the sharp gray image (the localize step)."));
+  SACCADE_TRY(r.declareFloat("meanshift.runner_window_px", 32.0, 4.0, 128.0, "px", "Half-side of the window around a runner centroid searched for its silhouette."));
+  SACCADE_TRY(r.declareInt("meanshift.runner_link_px", 4, 1, 16, "px", "Dark pixels this close (Chebyshev, working px) belong to one silhouette (joins the head across the neck)."));
+  SACCADE_TRY(r.declareInt("meanshift.runner_head_px", 6, 1, 64, "px", "Rows at the top of the silhouette that make up the head anchor."));
+  SACCADE_TRY(r.declareFloat("meanshift.runner_head_dx_px", -5.3, -64.0, 64.0, "px", "Runner middle minus head centre, x (working px)."));
+  SACCADE_TRY(r.declareFloat("meanshift.runner_head_dy_px", 17.6, -64.0, 64.0, "px", "Runner middle minus silhouette top, y (working px)."));
+  SACCADE_TRY(r.declareFloat("meanshift.runner_dark_max", 0.16, 0.0, 1.0, "", "Gray (sharp image, [0,1]) at or below which a pixel belongs to a silhouette."));
+  SACCADE_TRY(r.declareInt("meanshift.runner_min_pixels", 40, 1, 100000, "px", "Dark components with fewer pixels are not a silhouette."));
+  SACCADE_TRY(r.declareFloat("meanshift.runner_max_width_px", 50.0, 1.0, 1024.0, "px", "Dark components wider than this are background, not the runner."));
+  SACCADE_TRY(r.declareFloat("meanshift.runner_max_height_px", 44.0, 1.0, 1024.0, "px", "Dark components taller than this are background, not the runner."));
   return {};
 }
 
 MeanShiftSettings MeanShiftSettings::from(const core::ParamRegistry& r) {
   MeanShiftSettings s;
   s.bandwidthPx = r.real("meanshift.bandwidth_px");
+  s.crateBandwidthPx = r.real("meanshift.crate_bandwidth_px");
+  s.bombBandwidthPx = r.real("meanshift.bomb_bandwidth_px");
   s.maxOtherFraction = r.real("meanshift.max_other_fraction");
   s.minSupport = r.integer32("meanshift.min_support");
+  s.runnerSilhouette = r.choice("meanshift.runner_localize") == "silhouette";
+  s.runnerWindowPx = r.real("meanshift.runner_window_px");
+  s.runnerDarkMax = r.real("meanshift.runner_dark_max");
+  s.runnerLinkPx = r.integer32("meanshift.runner_link_px");
+  s.runnerHeadPx = r.integer32("meanshift.runner_head_px");
+  s.runnerHeadDxPx = r.real("meanshift.runner_head_dx_px");
+  s.runnerHeadDyPx = r.real("meanshift.runner_head_dy_px");
+  s.runnerMinPixels = r.integer32("meanshift.runner_min_pixels");
+  s.runnerMaxWidthPx = r.real("meanshift.runner_max_width_px");
+  s.runnerMaxHeightPx = r.real("meanshift.runner_max_height_px");
   return s;
 }
 
@@ -89,19 +114,68 @@ MeanShiftResult meanShift(const std::vector<core::Point2f>& pts, float h, int ma
   return r;
 }
 
+std::optional<core::Point2f> silhouetteMiddle(const GrayView& g, core::Point2f c, const MeanShiftSettings& s) {
+  if (!g.valid()) return std::nullopt;
+  const int r = static_cast<int>(s.runnerWindowPx);
+  const int cx = static_cast<int>(std::lround(c.x)), cy = static_cast<int>(std::lround(c.y));
+  const int x0 = std::max(0, cx - r), x1 = std::min(g.width - 1, cx + r);
+  const int y0 = std::max(0, cy - r), y1 = std::min(g.height - 1, cy + r);
+  if (x0 > x1 || y0 > y1) return std::nullopt;
+  const int ww = x1 - x0 + 1, wh = y1 - y0 + 1, link = s.runnerLinkPx;
+  // 0 = not dark, 1 = dark and not yet reached, 2 = reached.
+  std::vector<uint8_t> m(static_cast<size_t>(ww) * static_cast<size_t>(wh));
+  for (int y = 0; y < wh; ++y)
+    for (int x = 0; x < ww; ++x) m[static_cast<size_t>(y * ww + x)] = g.at(x0 + x, y0 + y) <= s.runnerDarkMax ? 1 : 0;
+  std::vector<int> stack, comp, best;
+  for (int start = 0; start < ww * wh; ++start) {
+    if (m[static_cast<size_t>(start)] != 1) continue;
+    int bx0 = ww, by0 = wh, bx1 = -1, by1 = -1;
+    comp.clear();
+    stack.assign(1, start);
+    m[static_cast<size_t>(start)] = 2;
+    while (!stack.empty()) {  // dark pixels within `link` px of each other (Chebyshev) are one component
+      const int i = stack.back();
+      stack.pop_back();
+      comp.push_back(i);
+      const int x = i % ww, y = i / ww;
+      bx0 = std::min(bx0, x), bx1 = std::max(bx1, x), by0 = std::min(by0, y), by1 = std::max(by1, y);
+      for (int ny = std::max(0, y - link); ny <= std::min(wh - 1, y + link); ++ny)
+        for (int nx = std::max(0, x - link); nx <= std::min(ww - 1, x + link); ++nx) {
+          auto& v = m[static_cast<size_t>(ny * ww + nx)];
+          if (v == 1) v = 2, stack.push_back(ny * ww + nx);
+        }
+    }
+    const bool fits = static_cast<float>(bx1 - bx0 + 1) <= s.runnerMaxWidthPx && static_cast<float>(by1 - by0 + 1) <= s.runnerMaxHeightPx;
+    if (fits && static_cast<int>(comp.size()) >= s.runnerMinPixels && comp.size() > best.size()) best = comp;
+  }
+  if (best.empty()) return std::nullopt;
+  int bx0 = ww, bx1 = -1, by0 = wh, by1 = -1;
+  for (int i : best) bx0 = std::min(bx0, i % ww), bx1 = std::max(bx1, i % ww), by0 = std::min(by0, i / ww), by1 = std::max(by1, i / ww);
+  // A silhouette wider than tall (the runner stumbling, bent forward) has no head on top: its
+  // box centre is the better estimate there.
+  if (bx1 - bx0 > by1 - by0) return core::Point2f{static_cast<float>(x0) + 0.5f * static_cast<float>(bx0 + bx1), static_cast<float>(y0) + 0.5f * static_cast<float>(by0 + by1)};
+  // Otherwise anchor on the head: the top `runnerHeadPx` rows of the silhouette (arms and legs
+  // swing, the head does not); the runner's middle lies at a fixed offset from it.
+  double sx = 0;
+  int n = 0;
+  for (int i : best)
+    if (i / ww < by0 + s.runnerHeadPx) sx += i % ww, ++n;
+  return core::Point2f{static_cast<float>(x0 + sx / n) + s.runnerHeadDxPx, static_cast<float>(y0 + by0) + s.runnerHeadDyPx};
+}
+
 std::vector<core::DetectedObject> localizeObjects(const std::vector<core::SamplePoint>& samples,
-                                                  const MeanShiftSettings& s) {
+                                                  const MeanShiftSettings& s, const GrayView& gray) {
   std::vector<core::Point2f> others;
   for (const auto& p : samples)
     if (p.cls == core::ObjectClass::Other) others.push_back({p.x, p.y});
-  const Grid otherGrid(others, s.bandwidthPx);
-  const float h2 = s.bandwidthPx * s.bandwidthPx;
   std::vector<core::DetectedObject> out;
   for (auto cls : {core::ObjectClass::Runner, core::ObjectClass::NonLethal, core::ObjectClass::Lethal}) {
+    const float h = s.bandwidthFor(cls), h2 = h * h;
+    const Grid otherGrid(others, h);
     std::vector<core::Point2f> pts;
     for (const auto& p : samples)
       if (p.cls == cls) pts.push_back({p.x, p.y});
-    const MeanShiftResult ms = meanShift(pts, s.bandwidthPx, s.maxIterations);
+    const MeanShiftResult ms = meanShift(pts, h, s.maxIterations);
     std::vector<double> sx(ms.modes.size(), 0), sy(ms.modes.size(), 0);
     std::vector<int> count(ms.modes.size(), 0);
     for (size_t i = 0; i < pts.size(); ++i) {
@@ -123,6 +197,8 @@ std::vector<core::DetectedObject> localizeObjects(const std::vector<core::Sample
       });
       o.clusterSize = o.support + otherNear;
       if (static_cast<float>(otherNear) > s.maxOtherFraction * static_cast<float>(o.clusterSize)) continue;
+      if (cls == core::ObjectClass::Runner && s.runnerSilhouette)
+        if (const auto m = silhouetteMiddle(gray, {o.x, o.y}, s)) o.x = m->x, o.y = m->y;
       out.push_back(o);
     }
   }

@@ -4,6 +4,7 @@
 // CPU only (the thesis did it on the CPU too); shared by both backends.
 #pragma once
 
+#include <optional>
 #include <vector>
 
 #include "core/Blackboard.h"
@@ -14,11 +15,36 @@ namespace saccade::vision {
 core::Status declareMeanShiftParams(core::ParamRegistry& registry);
 
 struct MeanShiftSettings {
-  float bandwidthPx = 20.0f;       // flat-kernel radius, working px
-  float maxOtherFraction = 0.5f;   // drop a cluster if other points exceed this share around it
+  float bandwidthPx = 20.0f;       // flat-kernel radius, working px (runner; the default)
+  float crateBandwidthPx = 20.0f;  // the same for non-lethal (crate) and lethal (bomb) points
+  float bombBandwidthPx = 20.0f;
+  float maxOtherFraction = 0.5f;   // drop a cluster if other points exceed this share within its bandwidth
   int minSupport = 3;              // clusters with fewer points of their class are noise
   int maxIterations = 30;
+  // The runner's "localize" step (thesis 3.3.3): the runner centroid is moved to the middle of the
+  // bounding box of the dark silhouette found inside a window around it on the sharp gray image.
+  bool runnerSilhouette = true;
+  float runnerWindowPx = 32.0f;    // half-side of the search window, working px
+  float runnerDarkMax = 0.16f;     // gray at or below which a pixel belongs to a silhouette
+  int runnerLinkPx = 4;            // dark pixels this close are one component
+  int runnerHeadPx = 6;            // top rows of the silhouette = the head
+  float runnerHeadDxPx = -5.3f;    // runner middle - head centre, working px
+  float runnerHeadDyPx = 17.6f;    // runner middle - silhouette top, working px
+  int runnerMinPixels = 40;        // smaller dark components are noise
+  float runnerMaxWidthPx = 50.0f;  // larger components are background (girders, interiors), working px
+  float runnerMaxHeightPx = 44.0f;
+  float bandwidthFor(core::ObjectClass c) const {
+    return c == core::ObjectClass::NonLethal ? crateBandwidthPx : c == core::ObjectClass::Lethal ? bombBandwidthPx : bandwidthPx;
+  }
   static MeanShiftSettings from(const core::ParamRegistry& registry);
+};
+
+// A gray image in working px (row-major, [0,1]): the sharp gray the CNN reads.
+struct GrayView {
+  const float* data = nullptr;
+  int width = 0, height = 0;
+  bool valid() const { return data && width > 0 && height > 0; }
+  float at(int x, int y) const { return data[static_cast<size_t>(y) * static_cast<size_t>(width) + static_cast<size_t>(x)]; }
 };
 
 // Modes of `points` (flat kernel) and, per point, the index of the mode it converged to.
@@ -28,7 +54,12 @@ struct MeanShiftResult {
 };
 MeanShiftResult meanShift(const std::vector<core::Point2f>& points, float bandwidth, int maxIterations);
 
+// `gray` is needed only for the runner's silhouette step (ignored when invalid).
 std::vector<core::DetectedObject> localizeObjects(const std::vector<core::SamplePoint>& samples,
-                                                  const MeanShiftSettings& settings);
+                                                  const MeanShiftSettings& settings, const GrayView& gray = {});
+
+// The middle of the bounding box of the largest dark component (gray <= darkMax, 8-connected)
+// inside the window around `around` whose box fits the size limits; nothing if none qualifies.
+std::optional<core::Point2f> silhouetteMiddle(const GrayView& gray, core::Point2f around, const MeanShiftSettings& s);
 
 }  // namespace saccade::vision

@@ -167,7 +167,12 @@ class GpuPipeline final : public VisionPipeline {
       bb.samples.clear();
     }
     th = core::monotonicNs();
-    bb.objects = localizeObjects(bb.samples, meanShift);
+    GrayView sharp;
+    if (meanShift.runnerSilhouette) {  // the localize step reads the sharp gray on the host
+      SACCADE_TRY(m_earlyStage->readSharpGray(m_sharpGray));
+      sharp = {m_sharpGray.data(), W, H};
+    }
+    bb.objects = localizeObjects(bb.samples, meanShift, sharp);
     bb.stages.push_back({"meanshift", 0.0, msSince(th)});
 
     if (taps) SACCADE_TRY(fillTaps(*taps));
@@ -215,6 +220,7 @@ class GpuPipeline final : public VisionPipeline {
   std::unique_ptr<SalientPeaks> m_salientStage;
   std::unique_ptr<CnnStage> m_cnnStage;
   std::unique_ptr<gpu::ComputeBatch> m_batch;
+  std::vector<float> m_sharpGray;  // host copy of the sharp gray, read only for the localize step
   uint64_t m_builtRevision = ~0ull;
 };
 
@@ -269,7 +275,7 @@ class CpuPipeline final : public VisionPipeline {
     HostSteps::classify(bb.samples, cls.scores, cls.classes);
     bb.stages.push_back({"cnn", 0.0, msSince(ts)});
     ts = core::monotonicNs();
-    bb.objects = localizeObjects(bb.samples, meanShift);
+    bb.objects = localizeObjects(bb.samples, meanShift, {ev.sharpGray.ptr<float>(), W, H});
     bb.stages.push_back({"meanshift", 0.0, msSince(ts)});
 
     if (taps) {

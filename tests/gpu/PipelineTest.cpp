@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "rooftop/RooftopBaselines.h"
 #include "rooftop/RooftopGame.h"
 #include "vision/VisionParams.h"
 #include "vision/VisionPipeline.h"
@@ -102,6 +103,55 @@ TEST_CASE("a shape parameter change rebuilds the stages on the next frame") {
   REQUIRE(b.ok());
   CHECK(b->workWidth == 512);
   CHECK(b->workHeight == 128);
+}
+
+TEST_CASE("with the shipped models both backends localize the same runner on its silhouette") {
+  ValidationGuard guard;
+  core::ParamRegistry params;
+  REQUIRE(vision::declareVisionParams(params).ok());
+  REQUIRE(params.applyOverride("salient.max_points=30").ok());  // the eval preset's sampling: fast on lavapipe
+  REQUIRE(params.applyOverride("salient.samples_per_point=20").ok());
+  auto gm = vision::loadPipelineModels(), cm = vision::loadPipelineModels();
+  REQUIRE(gm.ok());
+  REQUIRE(cm.ok());
+  auto gpuP = vision::VisionPipeline::create(vision::Backend::Vulkan, &gpuContext(), std::move(gm.value()), params, 4);
+  auto cpuP = vision::VisionPipeline::create(vision::Backend::Cpu, nullptr, std::move(cm.value()), params, 4);
+  REQUIRE(gpuP.ok());
+  REQUIRE(cpuP.ok());
+  // Oracle play on seed 1 out of the launch hallway, onto the roofs.
+  games::rooftop::RooftopGame game;
+  games::rooftop::OraclePolicy oracle;
+  game.reset(1);
+  oracle.reset(1);
+  core::Frame f;
+  f.width = games::kFrameWidth;
+  f.height = games::kFrameHeight;
+  f.rgba.resize(games::kFrameBytes);
+  int compared = 0;
+  for (int tick = 1; tick <= 900; ++tick) {
+    game.step(oracle.act(game.world()));
+    if (tick % 150 != 0) continue;
+    game.render(f.rgba);
+    f.index = tick;
+    const core::Point2f gaze{300, 128};
+    auto g = gpuP.value()->run(f, gaze, params);
+    auto c = cpuP.value()->run(f, gaze, params);
+    REQUIRE(g.ok());
+    REQUIRE(c.ok());
+    for (const auto& co : c->objects) {
+      if (co.cls != core::ObjectClass::Runner) continue;
+      float best = 1e9f;
+      for (const auto& go : g->objects)
+        if (go.cls == core::ObjectClass::Runner) best = std::min(best, std::hypot(go.x - co.x, go.y - co.y));
+      CAPTURE(tick);
+      CAPTURE(co.x);
+      CAPTURE(co.y);
+      CHECK(best <= 1.0f);  // the silhouette anchor is a pixel position: both land on the same one
+      ++compared;
+    }
+  }
+  MESSAGE("runner objects compared: " << compared);
+  CHECK(compared >= 3);
 }
 
 }  // TEST_SUITE

@@ -63,3 +63,87 @@ TEST_CASE("mean-shift modes merge points within the bandwidth") {
   CHECK(r.label[3] == r.label[4]);
   CHECK(r.label[0] != r.label[3]);
 }
+
+namespace {
+// A light image with a dark stick figure: a head disk (radius 3) whose top row is `top`, centred at
+// x = headX, a 6 px wide torso and legs below it down to top + 36 (about the runner in working px).
+std::vector<float> figureImage(int W, int H, float headX, int top, int legSpread) {
+  std::vector<float> img(static_cast<size_t>(W) * static_cast<size_t>(H), 0.7f);
+  auto set = [&](int x, int y) {
+    if (x >= 0 && y >= 0 && x < W && y < H) img[static_cast<size_t>(y * W + x)] = 0.14f;
+  };
+  const int hx = static_cast<int>(std::lround(headX));
+  for (int dy = -3; dy <= 3; ++dy)
+    for (int dx = -3; dx <= 3; ++dx)
+      if (dx * dx + dy * dy <= 9) set(hx + dx, top + 3 + dy);
+  for (int y = top + 9; y < top + 22; ++y)  // torso, after a 2 px neck gap
+    for (int x = hx - 6; x < hx; ++x) set(x, y);
+  for (int y = top + 22; y <= top + 36; ++y) {  // legs spread apart
+    const int d = (y - top - 22) * legSpread / 14;
+    for (int w = 0; w < 3; ++w) set(hx - 6 - d + w, y), set(hx - 3 + d + w, y);
+  }
+  return img;
+}
+}  // namespace
+
+TEST_CASE("the runner's localize step moves the centroid onto the silhouette's head anchor") {
+  const int W = 200, H = 100;
+  const auto img = figureImage(W, H, 100.0f, 30, 8);
+  const vision::GrayView gray{img.data(), W, H};
+  vision::MeanShiftSettings s;
+  // Runner samples biased up and right of the figure, as the salient points put them.
+  core::Rng rng(5);
+  std::vector<core::SamplePoint> samples;
+  addCluster(samples, 104, 42, ObjectClass::Runner, 40, rng, 3);
+  const auto plain = vision::localizeObjects(samples, s);  // no image: the centroid stays
+  REQUIRE(plain.size() == 1);
+  CHECK(std::abs(plain[0].x - 104) < 2);
+  const auto objs = vision::localizeObjects(samples, s, gray);
+  REQUIRE(objs.size() == 1);
+  // Head centre x = 100, silhouette top = 30: middle = (100 + dx, 30 + dy).
+  CHECK(std::abs(objs[0].x - (100.0f + s.runnerHeadDxPx)) < 0.01f);
+  CHECK(std::abs(objs[0].y - (30.0f + s.runnerHeadDyPx)) < 0.01f);
+  CHECK(objs[0].support == 40);
+
+  // Turned off by the parameter: the centroid again.
+  s.runnerSilhouette = false;
+  CHECK(std::abs(vision::localizeObjects(samples, s, gray)[0].x - plain[0].x) < 1e-4f);
+}
+
+TEST_CASE("the localize step keeps the centroid when the dark region is background, and uses the box when lying") {
+  const int W = 200, H = 100;
+  vision::MeanShiftSettings s;
+  core::Rng rng(6);
+  std::vector<core::SamplePoint> samples;
+  addCluster(samples, 100, 50, ObjectClass::Runner, 30, rng, 3);
+  const auto centroid = vision::localizeObjects(samples, s)[0];
+  // A dark girder wider than any runner: not a silhouette.
+  std::vector<float> girder(static_cast<size_t>(W) * H, 0.7f);
+  for (int y = 0; y < H; ++y)
+    for (int x = 70; x < 130; ++x) girder[static_cast<size_t>(y * W + x)] = 0.1f;
+  const auto g = vision::localizeObjects(samples, s, {girder.data(), W, H});
+  REQUIRE(g.size() == 1);
+  CHECK(g[0].x == doctest::Approx(centroid.x));
+  CHECK(g[0].y == doctest::Approx(centroid.y));
+  // A blob wider than tall (20 x 12 at x 90..109, y 45..56): its box centre.
+  std::vector<float> lying(static_cast<size_t>(W) * H, 0.7f);
+  for (int y = 45; y <= 56; ++y)
+    for (int x = 90; x <= 109; ++x) lying[static_cast<size_t>(y * W + x)] = 0.1f;
+  const auto l = vision::localizeObjects(samples, s, {lying.data(), W, H});
+  REQUIRE(l.size() == 1);
+  CHECK(l[0].x == doctest::Approx(99.5f));
+  CHECK(l[0].y == doctest::Approx(50.5f));
+}
+
+TEST_CASE("per-class bandwidths: a crate cluster beside clutter splits only with the smaller crate bandwidth") {
+  core::Rng rng(7);
+  std::vector<core::SamplePoint> s;
+  addCluster(s, 300, 100, ObjectClass::NonLethal, 30, rng, 2);
+  addCluster(s, 318, 100, ObjectClass::NonLethal, 30, rng, 2);
+  vision::MeanShiftSettings wide;
+  wide.runnerSilhouette = false;
+  CHECK(vision::localizeObjects(s, wide).size() == 1);
+  vision::MeanShiftSettings narrow = wide;
+  narrow.crateBandwidthPx = 8;
+  CHECK(vision::localizeObjects(s, narrow).size() == 2);
+}
