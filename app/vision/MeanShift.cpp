@@ -14,12 +14,12 @@ core::Status declareMeanShiftParams(core::ParamRegistry& r) {
   SACCADE_TRY(r.declareFloat("meanshift.bomb_bandwidth_px", 20.0, 2.0, 200.0, "px", "The same for lethal (bomb) points."));
   SACCADE_TRY(r.declareFloat("meanshift.max_other_fraction", 0.5, 0.0, 1.0, "", "Clusters with more than this share of 'other' points around them are dropped."));
   SACCADE_TRY(r.declareInt("meanshift.min_support", 3, 1, 1000, "", "Clusters with fewer points of their class are dropped."));
-  SACCADE_TRY(r.declareChoice("meanshift.runner_localize", {"centroid", "silhouette"}, "silhouette", "Runner position: the cluster centroid, or the middle of the dark silhouette's bounding box found around it on the sharp gray image (the localize step)."));
+  SACCADE_TRY(r.declareChoice("meanshift.runner_localize", {"centroid", "silhouette"}, "silhouette", "Runner position: the cluster centroid, or (the localize step) a fixed offset from the head of the dark silhouette found around it on the sharp gray image."));
   SACCADE_TRY(r.declareFloat("meanshift.runner_window_px", 32.0, 4.0, 128.0, "px", "Half-side of the window around a runner centroid searched for its silhouette."));
   SACCADE_TRY(r.declareInt("meanshift.runner_link_px", 4, 1, 16, "px", "Dark pixels this close (Chebyshev, working px) belong to one silhouette (joins the head across the neck)."));
   SACCADE_TRY(r.declareInt("meanshift.runner_head_px", 6, 1, 64, "px", "Rows at the top of the silhouette that make up the head anchor."));
-  SACCADE_TRY(r.declareFloat("meanshift.runner_head_dx_px", -5.3, -64.0, 64.0, "px", "Runner middle minus head centre, x (working px)."));
-  SACCADE_TRY(r.declareFloat("meanshift.runner_head_dy_px", 17.6, -64.0, 64.0, "px", "Runner middle minus silhouette top, y (working px)."));
+  SACCADE_TRY(r.declareFloat("meanshift.runner_head_dx_px", -5.3, -64.0, 64.0, "px", "Runner middle minus head centre, x (working px; the rooftop sprite: 2.5 logical px = 5.3 working px)."));
+  SACCADE_TRY(r.declareFloat("meanshift.runner_head_dy_px", 17.6, -64.0, 64.0, "px", "Runner middle minus silhouette top, y (working px; the rooftop sprite: 11 logical px = 17.6 working px)."));
   SACCADE_TRY(r.declareFloat("meanshift.runner_dark_max", 0.16, 0.0, 1.0, "", "Gray (sharp image, [0,1]) at or below which a pixel belongs to a silhouette."));
   SACCADE_TRY(r.declareInt("meanshift.runner_min_pixels", 40, 1, 100000, "px", "Dark components with fewer pixels are not a silhouette."));
   SACCADE_TRY(r.declareFloat("meanshift.runner_max_width_px", 50.0, 1.0, 1024.0, "px", "Dark components wider than this are background, not the runner."));

@@ -1,7 +1,9 @@
 // Localization by mean-shift (thesis 3.3.3): the classified sample points of each object class are
-// clustered separately with a flat kernel (bandwidth 20 px); a cluster is dropped when "other"
-// points make up more than half of the points around it. Centroids become Blackboard objects.
-// CPU only (the thesis did it on the CPU too); shared by both backends.
+// clustered separately with a flat kernel (bandwidth 20 px, one parameter per class); a cluster is
+// dropped when "other" points make up more than half of the points around it. Centroids become
+// Blackboard objects; a runner centroid is then refined on the pixels (the localize step: the
+// head anchor of its dark silhouette in the sharp gray image). CPU only (the thesis did it on the
+// CPU too); shared by both backends, which both hand it the sharp gray.
 #pragma once
 
 #include <optional>
@@ -21,8 +23,9 @@ struct MeanShiftSettings {
   float maxOtherFraction = 0.5f;   // drop a cluster if other points exceed this share within its bandwidth
   int minSupport = 3;              // clusters with fewer points of their class are noise
   int maxIterations = 30;
-  // The runner's "localize" step (thesis 3.3.3): the runner centroid is moved to the middle of the
-  // bounding box of the dark silhouette found inside a window around it on the sharp gray image.
+  // The runner's localize step: the runner centroid moves to the point `runnerHeadDx/Dy` from the
+  // head of the dark silhouette found inside a window around it on the sharp gray image (samples
+  // follow saliency, which sits on the head and torso, so the plain centroid is biased up-right).
   bool runnerSilhouette = true;
   float runnerWindowPx = 32.0f;    // half-side of the search window, working px
   float runnerDarkMax = 0.16f;     // gray at or below which a pixel belongs to a silhouette
@@ -58,8 +61,10 @@ MeanShiftResult meanShift(const std::vector<core::Point2f>& points, float bandwi
 std::vector<core::DetectedObject> localizeObjects(const std::vector<core::SamplePoint>& samples,
                                                   const MeanShiftSettings& settings, const GrayView& gray = {});
 
-// The middle of the bounding box of the largest dark component (gray <= darkMax, 8-connected)
-// inside the window around `around` whose box fits the size limits; nothing if none qualifies.
+// The runner's middle from the largest dark component (gray <= runnerDarkMax; pixels within
+// runnerLinkPx of each other are one component) inside the window around `around` whose box fits
+// the size limits: head centre x + runnerHeadDxPx, silhouette top + runnerHeadDyPx, or the box
+// centre for a component wider than tall. Nothing if no component qualifies. Working px.
 std::optional<core::Point2f> silhouetteMiddle(const GrayView& gray, core::Point2f around, const MeanShiftSettings& s);
 
 }  // namespace saccade::vision
