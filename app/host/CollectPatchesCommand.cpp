@@ -21,7 +21,7 @@
 // pipeline samples) and 2 around each object (its box grown by 30 px: the hard negatives).
 // Gaze: the runner (p 0.5), an object (0.25) or a uniform point (0.25), so the patches span the
 // blur levels of the foveated image. Classes are balanced at the end: n = min(count of the rarest
-// object class, max-per-class) seeded random patches of each object class and --other-ratio x n
+// object class that occurs, max-per-class) seeded random patches of each object class and --other-ratio x n
 // (default 3, the thesis's 15,000 other : 5,000 per object class) of "other": the pipeline's
 // samples are mostly background, so "other" must be recognised best.
 #include <algorithm>
@@ -171,11 +171,14 @@ void addCollectPatchesCommand(CLI::App& root, CommandList& out) {
     const auto counts = all.classCounts();
     std::printf("collect-patches: %zu frames from %d games; raw counts runner %zu, non-lethal %zu, lethal %zu, other %zu\n",
                 framesUsed, o->games, counts[0], counts[1], counts[2], counts[3]);
+    // Balanced over the object classes that occur (short games, e.g. only the launch hallway, have
+    // no bombs: that class then stays empty instead of emptying the file).
     size_t keep = static_cast<size_t>(o->maxPerClass);
-    for (uint32_t cls = 0; cls < 3; ++cls) keep = std::min(keep, counts[cls]);
+    for (uint32_t cls = 0; cls < 3; ++cls)
+      if (counts[cls] > 0) keep = std::min(keep, counts[cls]);
     keep = std::min(keep, static_cast<size_t>(static_cast<double>(counts[3]) / o->otherRatio));
-    if (keep == 0)
-      return reportError(core::makeError(core::ErrorCode::Runtime, "collect-patches: a class got no patches; play more games"));
+    if (keep == 0 || counts[0] + counts[1] + counts[2] == 0)
+      return reportError(core::makeError(core::ErrorCode::Runtime, "collect-patches: no object or no 'other' patches; play more games"));
     vision::PatchSet balanced;
     for (uint32_t cls = 0; cls < vision::kCnnClasses; ++cls) {
       std::vector<size_t> idx;
@@ -183,7 +186,7 @@ void addCollectPatchesCommand(CLI::App& root, CommandList& out) {
         if (all.labels[i] == cls) idx.push_back(i);
       for (size_t i = idx.size(); i > 1; --i)
         std::swap(idx[i - 1], idx[static_cast<size_t>(rng.uniformInt(0, static_cast<int64_t>(i - 1)))]);
-      idx.resize(cls == 3 ? static_cast<size_t>(o->otherRatio * static_cast<double>(keep)) : keep);
+      idx.resize(std::min(idx.size(), cls == 3 ? static_cast<size_t>(o->otherRatio * static_cast<double>(keep)) : keep));
       std::sort(idx.begin(), idx.end());
       for (size_t i : idx) balanced.add(all.patch(i), cls, all.origins[i]);
     }

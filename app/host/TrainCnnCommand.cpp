@@ -16,7 +16,8 @@ namespace saccade::host {
 void addTrainCnnCommand(CLI::App& root, CommandList& out) {
   auto* cmd = root.add_subcommand("train-cnn", "Train the recognition CNN on a patch file (from collect-patches)");
   struct Opts {
-    std::string patches, output, init;
+    std::vector<std::string> patches;
+    std::string output, init;
     vision::CnnTrainOptions train;
     double testFraction = 0.2;
     int reportEvery = 10;
@@ -28,7 +29,7 @@ void addTrainCnnCommand(CLI::App& root, CommandList& out) {
     bool evalOnly = false;
   };
   auto o = std::make_shared<Opts>();
-  cmd->add_option("patches", o->patches, "Patch file written by `saccade collect-patches`")->required();
+  cmd->add_option("patches", o->patches, "Patch file(s) written by `saccade collect-patches` (several are joined)")->required();
   cmd->add_option("-o,--output", o->output, "Weights file to write (e.g. assets/rooftop/cnn.bin); required unless --eval-only");
   cmd->add_option("--epochs", o->train.epochs, "Epochs (default 400, the thesis)")->check(CLI::Range(1, 100000));
   cmd->add_option("--batch", o->train.batch, "Mini-batch size (default 50, the thesis)")->check(CLI::Range(1, 100000));
@@ -54,8 +55,13 @@ void addTrainCnnCommand(CLI::App& root, CommandList& out) {
     o->train.loss = o->loss == "logistic" ? vision::CnnLoss::Logistic
                     : o->loss == "softmax"  ? vision::CnnLoss::Softmax
                                             : vision::CnnLoss::Mse;
-    auto set = vision::loadPatchSet(o->patches);
+    auto set = vision::loadPatchSet(o->patches.front());
     if (!set) return reportError(set.error());
+    for (size_t f = 1; f < o->patches.size(); ++f) {
+      auto more = vision::loadPatchSet(o->patches[f]);
+      if (!more) return reportError(more.error());
+      for (size_t i = 0; i < more->size(); ++i) set->add(more->patch(i), more->labels[i], more->origins[i]);
+    }
     if (o->output.empty() && !o->evalOnly)
       return reportError(core::makeError(core::ErrorCode::Usage, "train-cnn: -o/--output is required"));
     if (!o->evalOnly) {  // Fail on an unwritable output before hours of training.
