@@ -18,6 +18,19 @@ TEST_CASE("the default preset is exactly the registry's defaults") {
   core::ParamRegistry declared, loaded;
   REQUIRE(vision::declareVisionParams(declared).ok());
   REQUIRE(vision::declareVisionParams(loaded).ok());
+  // Move every parameter off its default first, so one the file leaves out shows as a difference.
+  for (const core::Param& p : declared.params()) {
+    const core::ParamSpec& spec = p.spec;
+    double other = spec.defaultValue;
+    switch (spec.type) {
+      case core::ParamType::Bool: other = 1.0 - spec.defaultValue; break;
+      case core::ParamType::Choice: other = spec.defaultValue == 0.0 ? 1.0 : 0.0; break;
+      default: other = spec.defaultValue == spec.minValue ? spec.maxValue : spec.minValue; break;
+    }
+    if (spec.type == core::ParamType::Choice && spec.choices.size() < 2) continue;
+    if (other == spec.defaultValue) continue;
+    REQUIRE(loaded.setNumber(spec.name, other).ok());
+  }
   const auto st = loaded.loadTomlFile(presetFile("default"));
   REQUIRE_MESSAGE(st.ok(), st.error().message);
   CHECK(loaded.toToml() == declared.toToml());
