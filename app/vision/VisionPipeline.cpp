@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <chrono>
 
+#include <opencv2/core/utility.hpp>
+
 #include "core/Assets.h"
 #include "core/Clock.h"
 #include "gpu/ComputeBatch.h"
@@ -244,25 +246,45 @@ class CpuPipeline final : public VisionPipeline {
     startBlackboard(bb, frame, gaze, W, H);
 
     int64_t ts = core::monotonicNs();
-    const auto ev = ref::runEarlyVision(frame, gaze, early);
+    ref::EarlyVisionRef& ev = m_ev;
+    ref::runEarlyVision(frame, gaze, early, ev);
     bb.stages.push_back({"early", 0.0, msSince(ts)});
-    ts = core::monotonicNs();
-    std::vector<uint32_t> mask(static_cast<size_t>(W) * static_cast<size_t>(H));
-    std::copy(ev.edges.mask.datastart, ev.edges.mask.dataend, mask.begin());
     bb.edgeCount = ev.edges.count;
-    const auto lines = ref::houghLines(mask, W, H, hough);
-    bb.lines = lines.segments;
-    bb.stages.push_back({"hough", 0.0, msSince(ts)});
-    ts = core::monotonicNs();
-    const auto& aim = m_aim->run(ev.fovea, aimSettings);
-    bb.stages.push_back({"aim", 0.0, msSince(ts)});
-    ts = core::monotonicNs();
+    // Hough (edge mask) and AIM + salient points (fovea) are independent: one task each, on two
+    // threads (nested parallel loops inside a task run on its thread).
+    double houghMs = 0, aimMs = 0, salientMs = 0;
+    ref::HoughRef lines;
+    const ref::AimRefResult* aimResult = nullptr;
     float maxValue = 0;
+    std::vector<SalientCandidate> candidates;
+    cv::parallel_for_(cv::Range(0, 2), [&](const cv::Range& range) {
+      for (int task = range.start; task < range.end; ++task) {
+        const int64_t t = core::monotonicNs();
+        if (task == 0) {
+          m_mask.resize(static_cast<size_t>(W) * static_cast<size_t>(H));
+          std::copy(ev.edges.mask.datastart, ev.edges.mask.dataend, m_mask.begin());
+          lines = ref::houghLines(m_mask, W, H, hough);
+          houghMs = msSince(t);
+        } else {
+          aimResult = &m_aim->run(ev.fovea, aimSettings);
+          aimMs = msSince(t);
+          const int64_t t2 = core::monotonicNs();
+          const std::span<const float> sal(reinterpret_cast<const float*>(aimResult->working.data), aimResult->working.total());
+          candidates = ref::salientCandidatesRef(sal, W, H, salient.fraction, maxValue);
+          salientMs = msSince(t2);
+        }
+      }
+    }, 2);
+    bb.lines = lines.segments;
+    bb.stages.push_back({"hough", 0.0, houghMs});
+    bb.stages.push_back({"aim", 0.0, aimMs});
+    ts = core::monotonicNs();
+    const auto& aim = *aimResult;
     const std::span<const float> sal(reinterpret_cast<const float*>(aim.working.data), aim.working.total());
-    auto candidates = ref::salientCandidatesRef(sal, W, H, salient.fraction, maxValue);
     bb.samples = m_host.sample(std::move(candidates), maxValue, frame.index, W, H, salient, bb);
     const auto cnnSamples = HostSteps::cnnSamples(bb.samples, cnn.maxSamples);
-    bb.stages.push_back({"salient", 0.0, msSince(ts)});
+    salientMs += msSince(ts);
+    bb.stages.push_back({"salient", 0.0, salientMs});
     ts = core::monotonicNs();
     const cv::Mat& cnnInput = cnn.sharpInput ? ev.sharpGray : ev.gray;
     const auto cls = ref::classifyPoints(m_models.cnn, cnnInput, cnnSamples);
@@ -298,6 +320,8 @@ class CpuPipeline final : public VisionPipeline {
   PipelineModels m_models;
   HostSteps m_host;
   std::unique_ptr<ref::AimRef> m_aim;
+  ref::EarlyVisionRef m_ev;          // images reused from frame to frame
+  std::vector<uint32_t> m_mask;      // the edge mask as the Hough code reads it (W*H, 0/1)
   uint64_t m_builtRevision = ~0ull;
 };
 

@@ -6,6 +6,8 @@
 #include <cmath>
 #include <cstring>
 
+#include <immintrin.h>
+
 #include <opencv2/core/utility.hpp>
 
 namespace saccade::vision::ref {
@@ -235,6 +237,91 @@ void conv2Row(const float* p1, int Rw, size_t plane, const float* w, const float
   }
 }
 
+// Register-blocked AVX versions of conv1Row / conv2Row: every output map of 8 (conv1) or 16
+// (conv2) neighbouring pixels accumulates in registers over the taps, in the oracle's tap order
+// with separate multiplies and adds, so each value is bit-identical to the loops above. Blocks may
+// read up to 16 floats past a run (the buffers carry kCnnPad floats of slack) and write their
+// sums to `acc` (maps x accStride); only the run's own pixels reach the output maps.
+constexpr int kCnnPad = 64;
+
+__attribute__((target("avx2"))) void conv1RowAvx(const float* region, int Rw, const float* w, const float* b,
+                                                 std::span<const Run> runs, float* acc, size_t accStride,
+                                                 float* s1, size_t plane) {
+  for (const Run& r : runs) {
+    for (int x0 = r.x0; x0 < r.x1; x0 += 8) {
+      __m256 a0 = _mm256_setzero_ps(), a1 = a0, a2 = a0, a3 = a0, a4 = a0;
+      for (int u = 0; u < kCnnK1; ++u) {
+        const float* src = region + static_cast<ptrdiff_t>(u) * Rw + x0;
+        for (int v = 0; v < kCnnK1; ++v) {
+          const __m256 sv = _mm256_loadu_ps(src + v);
+          const int t = u * kCnnK1 + v;
+          constexpr int kM = kCnnK1 * kCnnK1;
+          a0 = _mm256_add_ps(a0, _mm256_mul_ps(sv, _mm256_broadcast_ss(w + 0 * kM + t)));
+          a1 = _mm256_add_ps(a1, _mm256_mul_ps(sv, _mm256_broadcast_ss(w + 1 * kM + t)));
+          a2 = _mm256_add_ps(a2, _mm256_mul_ps(sv, _mm256_broadcast_ss(w + 2 * kM + t)));
+          a3 = _mm256_add_ps(a3, _mm256_mul_ps(sv, _mm256_broadcast_ss(w + 3 * kM + t)));
+          a4 = _mm256_add_ps(a4, _mm256_mul_ps(sv, _mm256_broadcast_ss(w + 4 * kM + t)));
+        }
+      }
+      _mm256_storeu_ps(acc + 0 * accStride + x0, a0);
+      _mm256_storeu_ps(acc + 1 * accStride + x0, a1);
+      _mm256_storeu_ps(acc + 2 * accStride + x0, a2);
+      _mm256_storeu_ps(acc + 3 * accStride + x0, a3);
+      _mm256_storeu_ps(acc + 4 * accStride + x0, a4);
+    }
+    for (int m = 0; m < kCnnMaps1; ++m)
+      sigmoidRow(acc + static_cast<size_t>(m) * accStride + r.x0, b[m], s1 + plane * static_cast<size_t>(m) + r.x0, r.x1 - r.x0);
+  }
+}
+
+__attribute__((target("avx2"))) void conv2RowAvx(const float* p1, int Rw, size_t plane, const float* w, const float* b,
+                                                 std::span<const Run> runs, float* acc, size_t accStride, float* t2) {
+  static_assert(kCnnMaps2 == 4, "conv2RowAvx keeps 4 output maps in registers");
+  constexpr int kTaps = kCnnK2 * kCnnK2, kPerMap = kCnnMaps1 * kTaps;
+  for (const Run& r : runs) {
+    for (int x0 = r.x0; x0 < r.x1; x0 += 16) {
+      __m256 a0 = _mm256_setzero_ps(), a1 = a0, a2 = a0, a3 = a0, c0 = a0, c1 = a0, c2 = a0, c3 = a0;
+      for (int m = 0; m < kCnnMaps1; ++m) {
+        const float* pm = p1 + plane * static_cast<size_t>(m) + x0;
+        for (int u = 0; u < kCnnK2; ++u) {
+          const float* src = pm + static_cast<ptrdiff_t>(2 * u) * Rw;
+          for (int v = 0; v < kCnnK2; ++v) {
+            const __m256 s0 = _mm256_loadu_ps(src + 2 * v), s1 = _mm256_loadu_ps(src + 2 * v + 8);
+            const int t = m * kTaps + u * kCnnK2 + v;
+            __m256 k = _mm256_broadcast_ss(w + 0 * kPerMap + t);
+            a0 = _mm256_add_ps(a0, _mm256_mul_ps(s0, k));
+            c0 = _mm256_add_ps(c0, _mm256_mul_ps(s1, k));
+            k = _mm256_broadcast_ss(w + 1 * kPerMap + t);
+            a1 = _mm256_add_ps(a1, _mm256_mul_ps(s0, k));
+            c1 = _mm256_add_ps(c1, _mm256_mul_ps(s1, k));
+            k = _mm256_broadcast_ss(w + 2 * kPerMap + t);
+            a2 = _mm256_add_ps(a2, _mm256_mul_ps(s0, k));
+            c2 = _mm256_add_ps(c2, _mm256_mul_ps(s1, k));
+            k = _mm256_broadcast_ss(w + 3 * kPerMap + t);
+            a3 = _mm256_add_ps(a3, _mm256_mul_ps(s0, k));
+            c3 = _mm256_add_ps(c3, _mm256_mul_ps(s1, k));
+          }
+        }
+      }
+      _mm256_storeu_ps(acc + 0 * accStride + x0, a0);
+      _mm256_storeu_ps(acc + 0 * accStride + x0 + 8, c0);
+      _mm256_storeu_ps(acc + 1 * accStride + x0, a1);
+      _mm256_storeu_ps(acc + 1 * accStride + x0 + 8, c1);
+      _mm256_storeu_ps(acc + 2 * accStride + x0, a2);
+      _mm256_storeu_ps(acc + 2 * accStride + x0 + 8, c2);
+      _mm256_storeu_ps(acc + 3 * accStride + x0, a3);
+      _mm256_storeu_ps(acc + 3 * accStride + x0 + 8, c3);
+    }
+    for (int n = 0; n < kCnnMaps2; ++n)
+      sigmoidRow(acc + static_cast<size_t>(n) * accStride + r.x0, b[n], t2 + plane * static_cast<size_t>(n) + r.x0, r.x1 - r.x0);
+  }
+}
+
+bool hasAvx2() {
+  static const bool has = __builtin_cpu_supports("avx2");
+  return has;
+}
+
 // Row y of `dst` = OR of rows y-k of `src`, k in [kLo, kHi) (rows outside [0, srcRows) are empty).
 void orRows(const std::vector<uint64_t>& src, int srcRows, int words, int rows, int kLo, int kHi,
             std::vector<uint64_t>& dst, bool accumulate) {
@@ -276,7 +363,7 @@ CnnClassification classifyPoints(const CnnWeights& w, const cv::Mat& gray, std::
   // Region of the padded image every patch lies in, origin (y0, x0) in padded coordinates.
   const int Rw = x1 - x0 + kCnnPatch, Rh = y1 - y0 + kCnnPatch;
   const size_t plane = static_cast<size_t>(Rw) * static_cast<size_t>(Rh);
-  sc.region.resize(plane);
+  sc.region.resize(plane + kCnnPad);
   for (int y = 0; y < Rh; ++y) {
     const float* row = g + static_cast<size_t>(clampi(y0 + y - kHalf, 0, H - 1)) * static_cast<size_t>(W);
     float* dst = sc.region.data() + static_cast<size_t>(y) * static_cast<size_t>(Rw);
@@ -302,15 +389,21 @@ CnnClassification classifyPoints(const CnnWeights& w, const cv::Mat& gray, std::
   sc.runsT.build(sc.dT, words, Ch, kSpanT, Cw);
   sc.runsQ.build(sc.dQ, words, Ph, kSpanQ, Pw);
   sc.runsS.build(sc.dS, words, Sh, kSpanS, Sw);
-  sc.s1.resize(plane * kCnnMaps1);
-  sc.p1.resize(plane * kCnnMaps1);
-  sc.t2.resize(plane * kCnnMaps2);
+  sc.s1.resize(plane * kCnnMaps1 + kCnnPad);
+  sc.p1.resize(plane * kCnnMaps1 + kCnnPad);
+  sc.t2.resize(plane * kCnnMaps2 + kCnnPad);
+  const bool avx = hasAvx2();
+  const size_t accStride = static_cast<size_t>(Rw) + kCnnPad;
   const int stripes = std::max(1, cv::getNumThreads()) * 4;
   cv::parallel_for_(cv::Range(0, Sh), [&](const cv::Range& r) {
     thread_local std::vector<float> acc;
-    acc.resize(static_cast<size_t>(Rw));
+    acc.resize(accStride * kCnnMaps1);
     for (int y = r.start; y < r.end; ++y)
-      conv1Row(sc.region.data() + static_cast<size_t>(y) * static_cast<size_t>(Rw), Rw, w.w1(), w.b1(),
+      if (avx)
+        conv1RowAvx(sc.region.data() + static_cast<size_t>(y) * static_cast<size_t>(Rw), Rw, w.w1(), w.b1(),
+                    sc.runsS.row(y), acc.data(), accStride, sc.s1.data() + static_cast<size_t>(y) * static_cast<size_t>(Rw), plane);
+      else
+        conv1Row(sc.region.data() + static_cast<size_t>(y) * static_cast<size_t>(Rw), Rw, w.w1(), w.b1(),
                sc.runsS.row(y), acc.data(), sc.s1.data() + static_cast<size_t>(y) * static_cast<size_t>(Rw), plane);
   }, stripes);
   cv::parallel_for_(cv::Range(0, Ph), [&](const cv::Range& r) {
@@ -320,9 +413,13 @@ CnnClassification classifyPoints(const CnnWeights& w, const cv::Mat& gray, std::
   }, stripes);
   cv::parallel_for_(cv::Range(0, Ch), [&](const cv::Range& r) {
     thread_local std::vector<float> acc;
-    acc.resize(static_cast<size_t>(Rw));
+    acc.resize(accStride * kCnnMaps2);
     for (int y = r.start; y < r.end; ++y)
-      conv2Row(sc.p1.data() + static_cast<size_t>(y) * static_cast<size_t>(Rw), Rw, plane, w.w2(), w.b2(),
+      if (avx)
+        conv2RowAvx(sc.p1.data() + static_cast<size_t>(y) * static_cast<size_t>(Rw), Rw, plane, w.w2(), w.b2(),
+                    sc.runsT.row(y), acc.data(), accStride, sc.t2.data() + static_cast<size_t>(y) * static_cast<size_t>(Rw));
+      else
+        conv2Row(sc.p1.data() + static_cast<size_t>(y) * static_cast<size_t>(Rw), Rw, plane, w.w2(), w.b2(),
                sc.runsT.row(y), acc.data(), sc.t2.data() + static_cast<size_t>(y) * static_cast<size_t>(Rw));
   }, stripes);
   // Per sample: pool2 at stride 4 (taps 2 apart) into the features, then the FC layer.
