@@ -70,6 +70,17 @@ std::vector<HoughPeak> orderPeaks(std::span<const uint32_t> words, uint32_t coun
 
 namespace {
 
+// std::lround for the walk's coordinates without the libm call: half away from zero (exact: the
+// fraction v - trunc(v) is representable); far-off values clamp (they hit nothing anyway).
+int roundHalfAway(float v) {
+  v = std::clamp(v, -1e8f, 1e8f);
+  int i = static_cast<int>(v);
+  const float frac = v - static_cast<float>(i);
+  if (frac >= 0.5f) ++i;
+  else if (frac <= -0.5f) --i;
+  return i;
+}
+
 bool duplicates(const core::LineSegment& a, const core::LineSegment& b, int tolerance) {
   if (a.horizontal != b.horizontal) return false;
   // Perpendicular offset between the lines at the middle of a, and overlap along the walk axis.
@@ -106,7 +117,7 @@ std::vector<core::LineSegment> extractSegments(const std::vector<HoughPeak>& pea
       return horizontal ? (rho - static_cast<float>(t) * c) / sn : (rho - static_cast<float>(t) * sn) / c;
     };
     auto hit = [&](int t) {
-      const int a = static_cast<int>(std::lround(across(t)));
+      const int a = roundHalfAway(across(t));
       for (int d = -s.tolerancePx; d <= s.tolerancePx; ++d)
         if (horizontal ? edgeAt(t, a + d) : edgeAt(a + d, t)) return true;
       return false;

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstring>
 
+#include <emmintrin.h>
+
 namespace saccade::vision {
 
 core::Status declareSalientParams(core::ParamRegistry& r) {
@@ -64,14 +66,30 @@ std::vector<core::SamplePoint> drawSamples(const std::vector<core::SalientPoint>
 
 std::vector<SalientCandidate> ref::salientCandidatesRef(std::span<const float> sal, int W, int H, float fraction,
                                                    float& maxValue) {
-  maxValue = 0;
-  for (float v : sal) maxValue = std::max(maxValue, v);
+  // Max and the threshold test 4 pixels at a time; the 8-neighbour test only where a pixel passes.
+  const size_t n = static_cast<size_t>(W) * static_cast<size_t>(H);
+  __m128 m4 = _mm_setzero_ps();
+  size_t i4 = 0;
+  for (; i4 + 4 <= n; i4 += 4) m4 = _mm_max_ps(m4, _mm_loadu_ps(sal.data() + i4));
+  alignas(16) float mv[4];
+  _mm_store_ps(mv, m4);
+  maxValue = std::max({0.0f, mv[0], mv[1], mv[2], mv[3]});
+  for (; i4 < n; ++i4) maxValue = std::max(maxValue, sal[i4]);
+  const float threshold = fraction * maxValue;
+  const __m128 thr4 = _mm_set1_ps(threshold), zero = _mm_setzero_ps();
   std::vector<SalientCandidate> out;
   for (int y = 0; y < H; ++y)
     for (int x = 0; x < W; ++x) {
       const size_t i = static_cast<size_t>(y) * static_cast<size_t>(W) + static_cast<size_t>(x);
+      if (x + 4 <= W) {
+        const __m128 v4 = _mm_loadu_ps(sal.data() + i);
+        if (_mm_movemask_ps(_mm_and_ps(_mm_cmpgt_ps(v4, zero), _mm_cmpge_ps(v4, thr4))) == 0) {
+          x += 3;
+          continue;
+        }
+      }
       const float v = sal[i];
-      if (v <= 0.0f || v < fraction * maxValue) continue;
+      if (v <= 0.0f || v < threshold) continue;
       bool peak = true;
       for (int dy = -1; dy <= 1 && peak; ++dy)
         for (int dx = -1; dx <= 1; ++dx) {

@@ -13,7 +13,7 @@
 #include "core/Rng.h"
 #include "vision/AimBasis.h"
 #include "vision/AimLearn.h"
-#include "vision/ref/AimGemm.h"
+#include "vision/ref/AimCorrelate.h"
 #include "vision/ref/AimRef.h"
 
 using namespace saccade;
@@ -145,22 +145,43 @@ TEST_CASE("AIM basis files round-trip and reject missing, truncated, corrupt or 
   expectError(std::vector<uint8_t>(100, 0), "bad magic");
 }
 
-TEST_CASE("the projection product matches a naive loop on both kernels") {
-  const int K = 8, dims = 27, cols = 48;
-  core::Rng rng(12);
-  std::vector<float> B(K * dims), P(dims * cols), a(K * cols), b(K * cols);
-  for (auto& v : B) v = static_cast<float>(rng.normal());
-  for (auto& v : P) v = static_cast<float>(rng.uniform());
-  vision::ref::aimGemm(B.data(), K, dims, P.data(), cols, a.data());
-  vision::ref::aimGemmPortable(B.data(), K, dims, P.data(), cols, b.data());
-  MESSAGE("dispatched kernel: " << vision::ref::aimGemmKernel());
-  for (int n = 0; n < K; ++n)
-    for (int c = 0; c < cols; ++c) {
-      double want = 0;
-      for (int d = 0; d < dims; ++d) want += static_cast<double>(B[static_cast<size_t>(n * dims + d)]) * P[static_cast<size_t>(d * cols + c)];
-      CHECK(a[static_cast<size_t>(n * cols + c)] == doctest::Approx(want).epsilon(1e-4).scale(10));
-      CHECK(b[static_cast<size_t>(n * cols + c)] == doctest::Approx(want).epsilon(1e-4).scale(10));
-    }
+TEST_CASE("the projection correlation matches a naive loop on both kernels") {
+  // Widths below, at and above the AVX2 block of 16 (the shifted last block), K not a multiple of 6.
+  for (const int w : {12, 24, 37, 60}) {
+    CAPTURE(w);
+    const int K = 7, kPad = 12, p = 5, h = 9, vw = w - p + 1, vh = h - p + 1, taps = 3 * p * p;
+    core::Rng rng(static_cast<uint64_t>(12 + w));
+    std::vector<float> weights(static_cast<size_t>(taps * kPad), 0.0f), planes(static_cast<size_t>(3 * w * h));
+    for (int t = 0; t < taps; ++t)
+      for (int n = 0; n < K; ++n) weights[static_cast<size_t>(t * kPad + n)] = static_cast<float>(rng.normal());
+    for (auto& v : planes) v = static_cast<float>(rng.uniform());
+    vision::ref::AimCorrelation a;
+    a.weights = weights.data();
+    a.kPad = kPad;
+    a.p = p;
+    for (int c = 0; c < 3; ++c) a.planes[c] = planes.data() + c * w * h;
+    a.w = w;
+    a.vw = vw;
+    std::vector<std::vector<float>> fast(K, std::vector<float>(static_cast<size_t>(vw * vh), -1.0f)), slow = fast;
+    std::vector<float*> fo, so;
+    for (int n = 0; n < K; ++n) fo.push_back(fast[static_cast<size_t>(n)].data()), so.push_back(slow[static_cast<size_t>(n)].data());
+    vision::ref::aimCorrelate(a, K, 0, vh, fo.data());
+    vision::ref::aimCorrelatePortable(a, K, 0, vh, so.data());
+    MESSAGE("dispatched kernel: " << vision::ref::aimCorrelateKernel());
+    for (int n = 0; n < K; ++n)
+      for (int y = 0; y < vh; ++y)
+        for (int x = 0; x < vw; ++x) {
+          double want = 0;
+          for (int c = 0; c < 3; ++c)
+            for (int dx = 0; dx < p; ++dx)
+              for (int dy = 0; dy < p; ++dy)
+                want += static_cast<double>(weights[static_cast<size_t>((dy + p * dx + p * p * c) * kPad + n)]) *
+                        planes[static_cast<size_t>(c * w * h + (y + dy) * w + x + dx)];
+          const size_t i = static_cast<size_t>(y * vw + x);
+          CHECK(fast[static_cast<size_t>(n)][i] == doctest::Approx(want).epsilon(1e-4).scale(10));
+          CHECK(slow[static_cast<size_t>(n)][i] == doctest::Approx(want).epsilon(1e-4).scale(10));
+        }
+  }
 }
 
 TEST_CASE("area taps partition each source pixel and the bin rule rounds half up") {

@@ -4,12 +4,11 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstring>
 
 #include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "vision/ref/AimGemm.h"
+#include "vision/ref/AimCorrelate.h"
 
 namespace saccade::vision::ref {
 
@@ -56,9 +55,11 @@ std::vector<float> gaussianTaps(float sigma, int radius) {
 
 AimRef::AimRef(const AimBasis& basis, int width, int height, float scale)
     : m_geometry(aimGeometry(width, height, scale, basis.patch)), m_features(basis.features) {
-  m_featuresPad = (basis.features + kAimGemmRows - 1) / kAimGemmRows * kAimGemmRows;
-  m_basis.assign(static_cast<size_t>(m_featuresPad) * static_cast<size_t>(basis.dims()), 0.0f);
-  std::copy(basis.rows.begin(), basis.rows.end(), m_basis.begin());
+  m_featuresPad = (basis.features + kAimCorrRows - 1) / kAimCorrRows * kAimCorrRows;
+  const size_t dims = static_cast<size_t>(basis.dims()), kPad = static_cast<size_t>(m_featuresPad);
+  m_basis.assign(kPad * dims, 0.0f);  // tap-major
+  for (size_t n = 0; n < static_cast<size_t>(basis.features); ++n)
+    for (size_t t = 0; t < dims; ++t) m_basis[t * kPad + n] = basis.rows[n * dims + t];
   m_tapsX = areaTaps(m_geometry.W, m_geometry.w);
   m_tapsY = areaTaps(m_geometry.H, m_geometry.h);
 }
@@ -101,36 +102,22 @@ const AimRefResult& AimRef::run(const cv::Mat& rgba, const AimSettings& s) {
   }
   r.times.downscaleMs = msSince(t0);
 
-  // 2. Projection: for a block of output rows, im2col (one memcpy per patch element and row) and a
-  //    K x dims by dims x cols product.
+  // 2. Projection: the valid correlation with every feature, straight from the planes; blocks of
+  //    output rows split over threads.
   t0 = std::chrono::steady_clock::now();
   r.features.resize(static_cast<size_t>(K));
   for (auto& f : r.features) f.create(g.vh, g.vw, CV_32FC1);
-  const int dims = 3 * p * p;
-  const int rowsPerBlock = std::max(1, std::min(g.vh, 2048 / std::max(1, g.vw) + 1));
-  const int blocks = (g.vh + rowsPerBlock - 1) / rowsPerBlock;
-  cv::parallel_for_(cv::Range(0, blocks), [&](const cv::Range& range) {
-    std::vector<float> patches, out;
-    for (int blk = range.start; blk < range.end; ++blk) {
-      const int y0 = blk * rowsPerBlock, y1 = std::min(g.vh, y0 + rowsPerBlock);
-      const int cols = (y1 - y0) * g.vw;
-      const int colsPad = (cols + kAimGemmCols - 1) / kAimGemmCols * kAimGemmCols;  // tail: finite filler
-      patches.resize(static_cast<size_t>(dims) * static_cast<size_t>(colsPad));
-      out.resize(static_cast<size_t>(m_featuresPad) * static_cast<size_t>(colsPad));
-      for (int c = 0; c < 3; ++c)
-        for (int dx = 0; dx < p; ++dx)
-          for (int dy = 0; dy < p; ++dy) {
-            float* dst = patches.data() + static_cast<ptrdiff_t>(dy + p * dx + p * p * c) * colsPad;
-            for (int y = y0; y < y1; ++y)
-              std::memcpy(dst + (y - y0) * g.vw, r.planes[static_cast<size_t>(c)].ptr<float>(y + dy) + dx,
-                          sizeof(float) * static_cast<size_t>(g.vw));
-          }
-      aimGemm(m_basis.data(), m_featuresPad, dims, patches.data(), colsPad, out.data());
-      for (int n = 0; n < K; ++n)
-        for (int y = y0; y < y1; ++y)
-          std::memcpy(r.features[static_cast<size_t>(n)].ptr<float>(y), out.data() + static_cast<ptrdiff_t>(n) * colsPad + (y - y0) * g.vw,
-                      sizeof(float) * static_cast<size_t>(g.vw));
-    }
+  AimCorrelation corr;
+  corr.weights = m_basis.data();
+  corr.kPad = m_featuresPad;
+  corr.p = p;
+  for (int c = 0; c < 3; ++c) corr.planes[c] = r.planes[static_cast<size_t>(c)].ptr<float>(0);
+  corr.w = g.w;
+  corr.vw = g.vw;
+  std::vector<float*> outs(static_cast<size_t>(K));
+  for (int n = 0; n < K; ++n) outs[static_cast<size_t>(n)] = r.features[static_cast<size_t>(n)].ptr<float>(0);
+  cv::parallel_for_(cv::Range(0, g.vh), [&](const cv::Range& range) {
+    aimCorrelate(corr, K, range.start, range.end, outs.data());
   });
   r.times.projectMs = msSince(t0);
 

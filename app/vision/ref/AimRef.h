@@ -1,7 +1,7 @@
 // CPU reference of the AIM saliency stage (Aim.h): the oracle the GPU kernels are tested against
 // and the cpu backend's AIM. Same steps and rules as the kernels: area downscale -> projection onto
-// the basis (valid correlation, as a matrix product over patches: B x im2col columns with a
-// register-tiled AVX2/FMA kernel, ref/AimGemm.h; blocks of rows split over threads) -> min/max scaling -> 256-bin histograms, bin = round(v*255) ->
+// the basis (valid correlation straight from the planes with a register-blocked AVX2/FMA kernel,
+// ref/AimCorrelate.h; rows split over threads) -> min/max scaling -> 256-bin histograms, bin = round(v*255) ->
 // self-information sum_n -ln(p + 1e-6) -> optional Gaussian blur (BORDER_REFLECT_101) ->
 // normalization to [0,1] -> padding to w x h with the minimum (0) -> bilinear resample to W x H.
 #pragma once
@@ -62,8 +62,8 @@ class AimRef {
  private:
   AimGeometry m_geometry;
   int m_features = 0;
-  int m_featuresPad = 0;             // K rounded up to kAimGemmRows
-  std::vector<float> m_basis;        // m_featuresPad x 3p^2, row-major, zero rows after K
+  int m_featuresPad = 0;             // K rounded up to kAimCorrRows
+  std::vector<float> m_basis;        // 3p^2 x m_featuresPad, tap-major, zero after K
   std::vector<std::vector<AreaTap>> m_tapsX, m_tapsY;
   AimRefResult m_result;
 };

@@ -239,14 +239,48 @@ void conv2Row(const float* p1, int Rw, size_t plane, const float* w, const float
 
 // Register-blocked AVX versions of conv1Row / conv2Row: every output map of 8 (conv1) or 16
 // (conv2) neighbouring pixels accumulates in registers over the taps, in the oracle's tap order
-// with separate multiplies and adds, so each value is bit-identical to the loops above. Blocks may
-// read up to 16 floats past a run (the buffers carry kCnnPad floats of slack) and write their
-// sums to `acc` (maps x accStride); only the run's own pixels reach the output maps.
+// with separate multiplies and adds and the sigmoid on 8 lanes, so each value is bit-identical to
+// the loops above. Blocks may read up to 24 floats past a run (the buffers carry kCnnPad floats of
+// slack); only the run's own pixels are written.
 constexpr int kCnnPad = 64;
 
+// sigmoidRow's arithmetic on 8 lanes (the same IEEE operations in the same order: bit-identical).
+__attribute__((target("avx2"))) inline __m256 sigmoid8(__m256 z, float bias) {
+  __m256 x = _mm256_xor_ps(_mm256_add_ps(z, _mm256_set1_ps(bias)), _mm256_set1_ps(-0.0f));  // -(z + b)
+  x = _mm256_min_ps(_mm256_max_ps(x, _mm256_set1_ps(-87.0f)), _mm256_set1_ps(87.0f));
+  const __m256 t = _mm256_add_ps(_mm256_mul_ps(x, _mm256_set1_ps(1.44269504088896341f)), _mm256_set1_ps(0.5f));
+  __m256i k = _mm256_cvttps_epi32(t);
+  const __m256 gt = _mm256_cmp_ps(_mm256_cvtepi32_ps(k), t, _CMP_GT_OQ);
+  k = _mm256_add_epi32(k, _mm256_castps_si256(gt));  // -1 where float(k) > t: floor
+  const __m256 fk = _mm256_cvtepi32_ps(k);
+  __m256 r = _mm256_sub_ps(x, _mm256_mul_ps(fk, _mm256_set1_ps(0.693359375f)));
+  r = _mm256_sub_ps(r, _mm256_mul_ps(fk, _mm256_set1_ps(-2.12194440e-4f)));
+  __m256 p = _mm256_set1_ps(1.9875691500e-4f);
+  p = _mm256_add_ps(_mm256_mul_ps(p, r), _mm256_set1_ps(1.3981999507e-3f));
+  p = _mm256_add_ps(_mm256_mul_ps(p, r), _mm256_set1_ps(8.3334519073e-3f));
+  p = _mm256_add_ps(_mm256_mul_ps(p, r), _mm256_set1_ps(4.1665795894e-2f));
+  p = _mm256_add_ps(_mm256_mul_ps(p, r), _mm256_set1_ps(1.6666665459e-1f));
+  p = _mm256_add_ps(_mm256_mul_ps(p, r), _mm256_set1_ps(5.0000001201e-1f));
+  const __m256 e = _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(_mm256_mul_ps(p, r), r), r), _mm256_set1_ps(1.0f));
+  const __m256 scale = _mm256_castsi256_ps(_mm256_slli_epi32(_mm256_add_epi32(k, _mm256_set1_epi32(127)), 23));
+  const __m256 one = _mm256_set1_ps(1.0f);
+  return _mm256_div_ps(one, _mm256_add_ps(one, _mm256_mul_ps(e, scale)));
+}
+
+// The sigmoids of a block of 8 sums at x0 into dst, only the lanes before x1.
+__attribute__((target("avx2"))) inline void storeSigmoid8(__m256 z, float bias, float* dst, int x0, int x1) {
+  const __m256 v = sigmoid8(z, bias);
+  if (x0 + 8 <= x1) {
+    _mm256_storeu_ps(dst + x0, v);
+  } else {
+    alignas(32) float t[8];
+    _mm256_store_ps(t, v);
+    for (int i = 0; i < x1 - x0; ++i) dst[x0 + i] = t[i];
+  }
+}
+
 __attribute__((target("avx2"))) void conv1RowAvx(const float* region, int Rw, const float* w, const float* b,
-                                                 std::span<const Run> runs, float* acc, size_t accStride,
-                                                 float* s1, size_t plane) {
+                                                 std::span<const Run> runs, float* s1, size_t plane) {
   for (const Run& r : runs) {
     for (int x0 = r.x0; x0 < r.x1; x0 += 8) {
       __m256 a0 = _mm256_setzero_ps(), a1 = a0, a2 = a0, a3 = a0, a4 = a0;
@@ -263,19 +297,17 @@ __attribute__((target("avx2"))) void conv1RowAvx(const float* region, int Rw, co
           a4 = _mm256_add_ps(a4, _mm256_mul_ps(sv, _mm256_broadcast_ss(w + 4 * kM + t)));
         }
       }
-      _mm256_storeu_ps(acc + 0 * accStride + x0, a0);
-      _mm256_storeu_ps(acc + 1 * accStride + x0, a1);
-      _mm256_storeu_ps(acc + 2 * accStride + x0, a2);
-      _mm256_storeu_ps(acc + 3 * accStride + x0, a3);
-      _mm256_storeu_ps(acc + 4 * accStride + x0, a4);
+      storeSigmoid8(a0, b[0], s1 + plane * 0, x0, r.x1);
+      storeSigmoid8(a1, b[1], s1 + plane * 1, x0, r.x1);
+      storeSigmoid8(a2, b[2], s1 + plane * 2, x0, r.x1);
+      storeSigmoid8(a3, b[3], s1 + plane * 3, x0, r.x1);
+      storeSigmoid8(a4, b[4], s1 + plane * 4, x0, r.x1);
     }
-    for (int m = 0; m < kCnnMaps1; ++m)
-      sigmoidRow(acc + static_cast<size_t>(m) * accStride + r.x0, b[m], s1 + plane * static_cast<size_t>(m) + r.x0, r.x1 - r.x0);
   }
 }
 
 __attribute__((target("avx2"))) void conv2RowAvx(const float* p1, int Rw, size_t plane, const float* w, const float* b,
-                                                 std::span<const Run> runs, float* acc, size_t accStride, float* t2) {
+                                                 std::span<const Run> runs, float* t2) {
   static_assert(kCnnMaps2 == 4, "conv2RowAvx keeps 4 output maps in registers");
   constexpr int kTaps = kCnnK2 * kCnnK2, kPerMap = kCnnMaps1 * kTaps;
   for (const Run& r : runs) {
@@ -303,17 +335,11 @@ __attribute__((target("avx2"))) void conv2RowAvx(const float* p1, int Rw, size_t
           }
         }
       }
-      _mm256_storeu_ps(acc + 0 * accStride + x0, a0);
-      _mm256_storeu_ps(acc + 0 * accStride + x0 + 8, c0);
-      _mm256_storeu_ps(acc + 1 * accStride + x0, a1);
-      _mm256_storeu_ps(acc + 1 * accStride + x0 + 8, c1);
-      _mm256_storeu_ps(acc + 2 * accStride + x0, a2);
-      _mm256_storeu_ps(acc + 2 * accStride + x0 + 8, c2);
-      _mm256_storeu_ps(acc + 3 * accStride + x0, a3);
-      _mm256_storeu_ps(acc + 3 * accStride + x0 + 8, c3);
+      const __m256 sums[2][kCnnMaps2] = {{a0, a1, a2, a3}, {c0, c1, c2, c3}};
+      for (int half = 0; half < 2 && x0 + 8 * half < r.x1; ++half)
+        for (int n = 0; n < kCnnMaps2; ++n)
+          storeSigmoid8(sums[half][n], b[n], t2 + plane * static_cast<size_t>(n), x0 + 8 * half, r.x1);
     }
-    for (int n = 0; n < kCnnMaps2; ++n)
-      sigmoidRow(acc + static_cast<size_t>(n) * accStride + r.x0, b[n], t2 + plane * static_cast<size_t>(n) + r.x0, r.x1 - r.x0);
   }
 }
 
@@ -393,15 +419,14 @@ CnnClassification classifyPoints(const CnnWeights& w, const cv::Mat& gray, std::
   sc.p1.resize(plane * kCnnMaps1 + kCnnPad);
   sc.t2.resize(plane * kCnnMaps2 + kCnnPad);
   const bool avx = hasAvx2();
-  const size_t accStride = static_cast<size_t>(Rw) + kCnnPad;
   const int stripes = std::max(1, cv::getNumThreads()) * 4;
   cv::parallel_for_(cv::Range(0, Sh), [&](const cv::Range& r) {
     thread_local std::vector<float> acc;
-    acc.resize(accStride * kCnnMaps1);
+    acc.resize(static_cast<size_t>(Rw));
     for (int y = r.start; y < r.end; ++y)
       if (avx)
         conv1RowAvx(sc.region.data() + static_cast<size_t>(y) * static_cast<size_t>(Rw), Rw, w.w1(), w.b1(),
-                    sc.runsS.row(y), acc.data(), accStride, sc.s1.data() + static_cast<size_t>(y) * static_cast<size_t>(Rw), plane);
+                    sc.runsS.row(y), sc.s1.data() + static_cast<size_t>(y) * static_cast<size_t>(Rw), plane);
       else
         conv1Row(sc.region.data() + static_cast<size_t>(y) * static_cast<size_t>(Rw), Rw, w.w1(), w.b1(),
                sc.runsS.row(y), acc.data(), sc.s1.data() + static_cast<size_t>(y) * static_cast<size_t>(Rw), plane);
@@ -413,11 +438,11 @@ CnnClassification classifyPoints(const CnnWeights& w, const cv::Mat& gray, std::
   }, stripes);
   cv::parallel_for_(cv::Range(0, Ch), [&](const cv::Range& r) {
     thread_local std::vector<float> acc;
-    acc.resize(accStride * kCnnMaps2);
+    acc.resize(static_cast<size_t>(Rw));
     for (int y = r.start; y < r.end; ++y)
       if (avx)
         conv2RowAvx(sc.p1.data() + static_cast<size_t>(y) * static_cast<size_t>(Rw), Rw, plane, w.w2(), w.b2(),
-                    sc.runsT.row(y), acc.data(), accStride, sc.t2.data() + static_cast<size_t>(y) * static_cast<size_t>(Rw));
+                    sc.runsT.row(y), sc.t2.data() + static_cast<size_t>(y) * static_cast<size_t>(Rw));
       else
         conv2Row(sc.p1.data() + static_cast<size_t>(y) * static_cast<size_t>(Rw), Rw, plane, w.w2(), w.b2(),
                sc.runsT.row(y), acc.data(), sc.t2.data() + static_cast<size_t>(y) * static_cast<size_t>(Rw));

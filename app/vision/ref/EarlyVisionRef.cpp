@@ -35,11 +35,12 @@ std::vector<LinearTap> linearTaps(int nSrc, int nDst) {
   return taps;
 }
 
-// cv::COLOR_RGBA2GRAY's weights, in its order (edges_gray.comp uses the same).
+// cv::COLOR_RGBA2GRAY's weights, in its order (edges_gray.comp uses the same):
+// (0.299 R + 0.587 G) + 0.114 B with separate multiplies and adds.
 inline float grayOf(__m128 rgba) {
-  alignas(16) float c[4];
-  _mm_store_ps(c, rgba);
-  return c[0] * 0.299f + c[1] * 0.587f + c[2] * 0.114f;
+  const __m128 m = _mm_mul_ps(rgba, _mm_set_ps(0.0f, 0.114f, 0.587f, 0.299f));
+  const __m128 rg = _mm_add_ss(m, _mm_shuffle_ps(m, m, _MM_SHUFFLE(1, 1, 1, 1)));
+  return _mm_cvtss_f32(_mm_add_ss(rg, _mm_shuffle_ps(m, m, _MM_SHUFFLE(2, 2, 2, 2))));
 }
 
 // a * (1 - w) + b * w per channel (separate multiplies and adds, as the kernels round).
@@ -155,9 +156,14 @@ void foveateInto(const std::vector<cv::Mat>& pyramid, core::Point2f gaze, float 
   // sampling each level bilinearly at the pixel (foveate_blend.comp), within float rounding.
   const int W = pyramid[0].cols, H = pyramid[0].rows;
   const int L = static_cast<int>(pyramid.size());
-  std::vector<std::vector<LinearTap>> tx(static_cast<size_t>(L)), ty(static_cast<size_t>(L));
+  // Horizontal taps of every level, flat: level l's tap for pixel x at [l * W + x], indices in floats.
+  struct Tap { int o0, o1; float w; };
+  std::vector<Tap> tx(static_cast<size_t>(L) * static_cast<size_t>(W));
+  std::vector<std::vector<LinearTap>> ty(static_cast<size_t>(L));
   for (int l = 0; l < L; ++l) {
-    tx[static_cast<size_t>(l)] = linearTaps(pyramid[static_cast<size_t>(l)].cols, W);
+    const auto t = linearTaps(pyramid[static_cast<size_t>(l)].cols, W);
+    for (int x = 0; x < W; ++x)
+      tx[static_cast<size_t>(l * W + x)] = {4 * t[static_cast<size_t>(x)].i0, 4 * t[static_cast<size_t>(x)].i1, t[static_cast<size_t>(x)].w};
     ty[static_cast<size_t>(l)] = linearTaps(pyramid[static_cast<size_t>(l)].rows, H);
   }
   const float maxLod = static_cast<float>(L - 1);
@@ -208,11 +214,12 @@ void foveateInto(const std::vector<cv::Mat>& pyramid, core::Point2f gaze, float 
       const float* base = pyramid[0].ptr<float>(y);
       float* dst = out.ptr<float>(y);
       float* g = gray ? gray->ptr<float>(y) : nullptr;
+      const float* vr[8] = {};
+      for (int l = 1; l < L && l < 8; ++l) vr[l] = vrow[static_cast<size_t>(l)].data();
       auto sample = [&](int l, int x) {
         if (l == 0) return _mm_loadu_ps(base + 4 * x);
-        const LinearTap& a = tx[static_cast<size_t>(l)][static_cast<size_t>(x)];
-        const float* v = vrow[static_cast<size_t>(l)].data();
-        return lerp4(_mm_loadu_ps(v + 4 * a.i0), _mm_loadu_ps(v + 4 * a.i1), a.w);
+        const Tap& a = tx[static_cast<size_t>(l * W + x)];
+        return lerp4(_mm_loadu_ps(vr[l] + a.o0), _mm_loadu_ps(vr[l] + a.o1), a.w);
       };
       for (int x = 0; x < W; ++x) {
         const float v = lod[static_cast<size_t>(x)];
