@@ -5,6 +5,8 @@
 #include <chrono>
 #include <cmath>
 
+#include <emmintrin.h>
+
 #include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -86,16 +88,16 @@ const AimRefResult& AimRef::run(const cv::Mat& rgba, const AimSettings& s) {
         const auto& ty = m_tapsY[static_cast<size_t>(y)];
         for (int x = 0; x < g.w; ++x) {
           const auto& tx = m_tapsX[static_cast<size_t>(x)];
-          float acc[3] = {0, 0, 0};
+          // RGBA in one SSE register: per channel the same multiply and add as the scalar sum.
+          __m128 acc = _mm_setzero_ps();
           for (const auto& a : ty) {
-            const auto* row = rgba.ptr<cv::Vec4f>(a.index);
-            for (const auto& b : tx) {
-              const float wgt = a.weight * b.weight;
-              const cv::Vec4f& px = row[b.index];
-              for (int c = 0; c < 3; ++c) acc[c] += wgt * px[c];
-            }
+            const float* row = rgba.ptr<float>(a.index);
+            for (const auto& b : tx)
+              acc = _mm_add_ps(acc, _mm_mul_ps(_mm_set1_ps(a.weight * b.weight), _mm_loadu_ps(row + 4 * b.index)));
           }
-          for (int c = 0; c < 3; ++c) r.planes[static_cast<size_t>(c)].at<float>(y, x) = acc[c];
+          alignas(16) float px[4];
+          _mm_store_ps(px, acc);
+          for (int c = 0; c < 3; ++c) r.planes[static_cast<size_t>(c)].at<float>(y, x) = px[c];
         }
       }
     });

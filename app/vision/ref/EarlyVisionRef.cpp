@@ -98,8 +98,21 @@ void resizeFrameInto(const core::Frame& frame, int width, int height, cv::Mat& o
       const LinearTap& b = ty[static_cast<size_t>(y)];
       const uint8_t* r0 = frame.rgba.data() + static_cast<size_t>(b.i0) * static_cast<size_t>(sw) * 4;
       const uint8_t* r1 = frame.rgba.data() + static_cast<size_t>(b.i1) * static_cast<size_t>(sw) * 4;
-      for (int x = 0; x < sw; ++x)
-        _mm_storeu_ps(row.data() + 4 * x, lerp4(loadRgba8(r0 + 4 * x, scale), loadRgba8(r1 + 4 * x, scale), b.w));
+      int sx = 0;
+      const __m128i z = _mm_setzero_si128();
+      for (; sx + 4 <= sw; sx += 4) {  // 4 pixels (16 bytes) per step
+        const __m128i p0 = _mm_loadu_si128(reinterpret_cast<const __m128i*>(r0 + 4 * sx));
+        const __m128i p1 = _mm_loadu_si128(reinterpret_cast<const __m128i*>(r1 + 4 * sx));
+        const __m128i lo0 = _mm_unpacklo_epi8(p0, z), hi0 = _mm_unpackhi_epi8(p0, z);
+        const __m128i lo1 = _mm_unpacklo_epi8(p1, z), hi1 = _mm_unpackhi_epi8(p1, z);
+        const __m128i a0[4] = {_mm_unpacklo_epi16(lo0, z), _mm_unpackhi_epi16(lo0, z), _mm_unpacklo_epi16(hi0, z), _mm_unpackhi_epi16(hi0, z)};
+        const __m128i a1[4] = {_mm_unpacklo_epi16(lo1, z), _mm_unpackhi_epi16(lo1, z), _mm_unpacklo_epi16(hi1, z), _mm_unpackhi_epi16(hi1, z)};
+        for (int k = 0; k < 4; ++k)
+          _mm_storeu_ps(row.data() + 4 * (sx + k), lerp4(_mm_mul_ps(_mm_cvtepi32_ps(a0[k]), scale),
+                                                        _mm_mul_ps(_mm_cvtepi32_ps(a1[k]), scale), b.w));
+      }
+      for (; sx < sw; ++sx)
+        _mm_storeu_ps(row.data() + 4 * sx, lerp4(loadRgba8(r0 + 4 * sx, scale), loadRgba8(r1 + 4 * sx, scale), b.w));
       float* dst = out.ptr<float>(y);
       float* g = gray ? gray->ptr<float>(y) : nullptr;
       for (int x = 0; x < width; ++x) {
@@ -255,11 +268,11 @@ void sobelEdgesInto(const cv::Mat& gray, float threshold, EdgesRef& e) {
   std::vector<uint32_t> counts(static_cast<size_t>(H), 0);
   cv::parallel_for_(cv::Range(0, H), [&](const cv::Range& range) {
     for (int y = range.start; y < range.end; ++y) {
-      const float* a = gray.ptr<float>(reflect101(y - 1, H));
-      const float* b = gray.ptr<float>(y);
-      const float* c = gray.ptr<float>(reflect101(y + 1, H));
-      float* mag = e.magnitude.ptr<float>(y);
-      uint8_t* mask = e.mask.ptr<uint8_t>(y);
+      const float* __restrict a = gray.ptr<float>(reflect101(y - 1, H));
+      const float* __restrict b = gray.ptr<float>(y);
+      const float* __restrict c = gray.ptr<float>(reflect101(y + 1, H));
+      float* __restrict mag = e.magnitude.ptr<float>(y);
+      uint8_t* __restrict mask = e.mask.ptr<uint8_t>(y);
       auto at = [&](int x) {
         const int xl = reflect101(x - 1, W), xr = reflect101(x + 1, W);
         const float gx = (a[xr] - a[xl]) + 2.0f * (b[xr] - b[xl]) + (c[xr] - c[xl]);
@@ -267,14 +280,28 @@ void sobelEdgesInto(const cv::Mat& gray, float threshold, EdgesRef& e) {
         mag[x] = std::sqrt(gx * gx + gy * gy);
       };
       at(0);
-      for (int x = 1; x < W - 1; ++x) {
-        const float gx = (a[x + 1] - a[x - 1]) + 2.0f * (b[x + 1] - b[x - 1]) + (c[x + 1] - c[x - 1]);
-        const float gy = (c[x - 1] - a[x - 1]) + 2.0f * (c[x] - a[x]) + (c[x + 1] - a[x + 1]);
-        mag[x] = std::sqrt(gx * gx + gy * gy);
+      // Interior 4 pixels per step (explicit SSE: std::sqrt's errno path keeps the compiler scalar).
+      int x = 1;
+      const __m128 two = _mm_set1_ps(2.0f);
+      for (; x + 4 <= W - 1; x += 4) {
+        const __m128 al = _mm_loadu_ps(a + x - 1), am = _mm_loadu_ps(a + x), ar = _mm_loadu_ps(a + x + 1);
+        const __m128 bl = _mm_loadu_ps(b + x - 1), br = _mm_loadu_ps(b + x + 1);
+        const __m128 cl = _mm_loadu_ps(c + x - 1), cm = _mm_loadu_ps(c + x), cr = _mm_loadu_ps(c + x + 1);
+        const __m128 gx = _mm_add_ps(_mm_add_ps(_mm_sub_ps(ar, al), _mm_mul_ps(two, _mm_sub_ps(br, bl))), _mm_sub_ps(cr, cl));
+        const __m128 gy = _mm_add_ps(_mm_add_ps(_mm_sub_ps(cl, al), _mm_mul_ps(two, _mm_sub_ps(cm, am))), _mm_sub_ps(cr, ar));
+        _mm_storeu_ps(mag + x, _mm_sqrt_ps(_mm_add_ps(_mm_mul_ps(gx, gx), _mm_mul_ps(gy, gy))));
       }
+      for (; x < W - 1; ++x) at(x);
       if (W > 1) at(W - 1);
       uint32_t n = 0;
-      for (int x = 0; x < W; ++x) {
+      const __m128 thr = _mm_set1_ps(threshold);
+      x = 0;
+      for (; x + 4 <= W; x += 4) {
+        const int bits = _mm_movemask_ps(_mm_cmpgt_ps(_mm_loadu_ps(mag + x), thr));
+        for (int k = 0; k < 4; ++k) mask[x + k] = static_cast<uint8_t>((bits >> k) & 1);
+        n += static_cast<uint32_t>(__builtin_popcount(static_cast<unsigned>(bits)));
+      }
+      for (; x < W; ++x) {
         const uint8_t m = mag[x] > threshold ? 1 : 0;
         mask[x] = m;
         n += m;
