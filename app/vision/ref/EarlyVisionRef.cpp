@@ -229,20 +229,28 @@ void foveateInto(const std::vector<cv::Mat>& pyramid, core::Point2f gaze, float 
       float* g = gray ? gray->ptr<float>(y) : nullptr;
       const float* vr[8] = {};
       for (int l = 1; l < L && l < 8; ++l) vr[l] = vrow[static_cast<size_t>(l)].data();
-      auto sample = [&](int l, int x) {
-        if (l == 0) return _mm_loadu_ps(base + 4 * x);
-        const Tap& a = tx[static_cast<size_t>(l * W + x)];
-        return lerp4(_mm_loadu_ps(vr[l] + a.o0), _mm_loadu_ps(vr[l] + a.o1), a.w);
+      auto sample = [&](const Tap* t, const float* v, int x) {
+        return lerp4(_mm_loadu_ps(v + t[x].o0), _mm_loadu_ps(v + t[x].o1), t[x].w);
       };
-      for (int x = 0; x < W; ++x) {
-        const float v = lod[static_cast<size_t>(x)];
-        const int l1 = static_cast<int>(v);
+      // Spans of pixels with the same lower level (lod grows with the distance from the gaze, so a
+      // row has few): no per-pixel level dispatch.
+      for (int x = 0; x < W;) {
+        const int l1 = static_cast<int>(lod[static_cast<size_t>(x)]);
+        int xe = x + 1;
+        while (xe < W && static_cast<int>(lod[static_cast<size_t>(xe)]) == l1) ++xe;
         const int l2 = std::min(l1 + 1, L - 1);
-        const float m = v - static_cast<float>(l1);
-        __m128 pix = sample(l1, x);
-        if (m > 0.0f) pix = lerp4(pix, sample(l2, x), m);
-        _mm_storeu_ps(dst + 4 * x, pix);
-        if (g) g[x] = grayOf(pix);
+        const Tap* t1 = tx.data() + static_cast<size_t>(l1 * W);
+        const Tap* t2 = tx.data() + static_cast<size_t>(l2 * W);
+        const float* v1 = vr[l1];
+        const float* v2 = l2 == 0 ? base : vr[l2];
+        const float f1 = static_cast<float>(l1);
+        for (; x < xe; ++x) {
+          const float m = lod[static_cast<size_t>(x)] - f1;
+          __m128 pix = l1 == 0 ? _mm_loadu_ps(base + 4 * x) : sample(t1, v1, x);
+          if (m > 0.0f) pix = lerp4(pix, sample(t2, v2, x), m);
+          _mm_storeu_ps(dst + 4 * x, pix);
+          if (g) g[x] = grayOf(pix);
+        }
       }
     }
   });
