@@ -390,10 +390,14 @@ CnnClassification classifyPoints(const CnnWeights& w, const cv::Mat& gray, std::
   const int Rw = x1 - x0 + kCnnPatch, Rh = y1 - y0 + kCnnPatch;
   const size_t plane = static_cast<size_t>(Rw) * static_cast<size_t>(Rh);
   sc.region.resize(plane + kCnnPad);
+  // Columns inside the image are one copy per row; only the padding columns clamp.
+  const int inLo = std::clamp(kHalf - x0, 0, Rw), inHi = std::clamp(W + kHalf - x0, inLo, Rw);
   for (int y = 0; y < Rh; ++y) {
     const float* row = g + static_cast<size_t>(clampi(y0 + y - kHalf, 0, H - 1)) * static_cast<size_t>(W);
     float* dst = sc.region.data() + static_cast<size_t>(y) * static_cast<size_t>(Rw);
-    for (int x = 0; x < Rw; ++x) dst[x] = row[clampi(x0 + x - kHalf, 0, W - 1)];
+    for (int x = 0; x < inLo; ++x) dst[x] = row[clampi(x0 + x - kHalf, 0, W - 1)];
+    std::memcpy(dst + inLo, row + (x0 + inLo - kHalf), sizeof(float) * static_cast<size_t>(inHi - inLo));
+    for (int x = inHi; x < Rw; ++x) dst[x] = row[clampi(x0 + x - kHalf, 0, W - 1)];
   }
   // Dense maps over the region; every map keeps the region's row stride Rw (unused columns at the
   // right are never read). conv1+sigmoid: Rh-4 rows; pool1 (2x2 box, stride 1): Rh-5 rows;

@@ -141,16 +141,18 @@ void buildPyramidInto(const cv::Mat& level0, int levels, std::vector<cv::Mat>& p
     if (prev.cols == 2 * w && prev.rows == 2 * h) {
       // Exact halving: cv::resize INTER_LINEAR's taps are the 2x2 block with weights 1/2.
       next.create(h, w, CV_32FC4);
-      for (int y = 0; y < h; ++y) {
-        const float* a = prev.ptr<float>(2 * y);
-        const float* c = prev.ptr<float>(2 * y + 1);
-        float* d = next.ptr<float>(y);
-        for (int x = 0; x < w; ++x) {
-          const __m128 top = lerp4(_mm_loadu_ps(a + 8 * x), _mm_loadu_ps(a + 8 * x + 4), 0.5f);
-          const __m128 bottom = lerp4(_mm_loadu_ps(c + 8 * x), _mm_loadu_ps(c + 8 * x + 4), 0.5f);
-          _mm_storeu_ps(d + 4 * x, lerp4(top, bottom, 0.5f));
+      cv::parallel_for_(cv::Range(0, h), [&](const cv::Range& range) {
+        for (int y = range.start; y < range.end; ++y) {
+          const float* a = prev.ptr<float>(2 * y);
+          const float* c = prev.ptr<float>(2 * y + 1);
+          float* d = next.ptr<float>(y);
+          for (int x = 0; x < w; ++x) {
+            const __m128 top = lerp4(_mm_loadu_ps(a + 8 * x), _mm_loadu_ps(a + 8 * x + 4), 0.5f);
+            const __m128 bottom = lerp4(_mm_loadu_ps(c + 8 * x), _mm_loadu_ps(c + 8 * x + 4), 0.5f);
+            _mm_storeu_ps(d + 4 * x, lerp4(top, bottom, 0.5f));
+          }
         }
-      }
+      }, h >= 64 ? 4 : 1);
     } else {
       cv::resize(prev, next, cv::Size(w, h), 0, 0, cv::INTER_LINEAR);
     }
