@@ -309,7 +309,7 @@ void sobelEdgesInto(const cv::Mat& gray, float threshold, EdgesRef& e) {
       for (; x + 4 <= W; x += 4) {
         const int bits = _mm_movemask_ps(_mm_cmpgt_ps(_mm_loadu_ps(mag + x), thr));
         for (int k = 0; k < 4; ++k) mask[x + k] = static_cast<uint8_t>((bits >> k) & 1);
-        n += static_cast<uint32_t>(__builtin_popcount(static_cast<unsigned>(bits)));
+        n += static_cast<uint32_t>((0x4332322132212110ull >> (4 * bits)) & 0xfu);  // popcount of 4 bits (no popcnt in baseline x86-64)
       }
       for (; x < W; ++x) {
         const uint8_t m = mag[x] > threshold ? 1 : 0;
