@@ -143,7 +143,24 @@ const AimRefResult& AimRef::run(const cv::Mat& rgba, const AimSettings& s) {
       const cv::Mat& f = r.features[static_cast<size_t>(n)];
       for (int y = 0; y < g.vh; ++y) {
         const float* row = f.ptr<float>(y);
-        for (int x = 0; x < g.vw; ++x) {
+        int x = 0;
+        if (range1 > 0.0f) {
+          // aimBin on 4 values: the same division, multiply and add; truncation equals floor
+          // wherever the clamp to [0, 255] does not decide anyway.
+          const __m128 lo4 = _mm_set1_ps(lo), r4 = _mm_set1_ps(range1);
+          const __m128 top = _mm_set1_ps(static_cast<float>(kAimBins - 1)), half = _mm_set1_ps(0.5f);
+          alignas(16) int32_t k4[4];
+          for (; x + 4 <= g.vw; x += 4) {
+            const __m128 v = _mm_div_ps(_mm_sub_ps(_mm_loadu_ps(row + x), lo4), r4);
+            const __m128 t = _mm_min_ps(_mm_max_ps(_mm_add_ps(_mm_mul_ps(v, top), half), _mm_setzero_ps()), top);
+            _mm_store_si128(reinterpret_cast<__m128i*>(k4), _mm_cvttps_epi32(t));
+            for (int k = 0; k < 4; ++k) {
+              hist[k4[k]]++;
+              b[y * g.vw + x + k] = static_cast<uint8_t>(k4[k]);
+            }
+          }
+        }
+        for (; x < g.vw; ++x) {
           const float v = range1 > 0.0f ? (row[x] - lo) / range1 : 0.0f;
           const int bin = aimBin(v);
           hist[bin]++;
