@@ -159,12 +159,6 @@ void buildPyramidInto(const cv::Mat& level0, int levels, std::vector<cv::Mat>& p
   }
 }
 
-std::vector<cv::Mat> buildPyramid(const cv::Mat& level0, int levels) {
-  std::vector<cv::Mat> pyr;
-  buildPyramidInto(level0, levels, pyr);
-  return pyr;
-}
-
 void foveateInto(const std::vector<cv::Mat>& pyramid, core::Point2f gaze, float radiusPx, cv::Mat& out, cv::Mat* gray) {
   // Per row, each level the row blends is first interpolated vertically (one row of the level),
   // so a pixel's bilinear sample of that level is one horizontal lerp: the same weights as
@@ -258,18 +252,6 @@ void foveateInto(const std::vector<cv::Mat>& pyramid, core::Point2f gaze, float 
   });
 }
 
-cv::Mat foveate(const std::vector<cv::Mat>& pyramid, core::Point2f gaze, float radiusPx) {
-  cv::Mat out;
-  foveateInto(pyramid, gaze, radiusPx, out, nullptr);
-  return out;
-}
-
-cv::Mat toGray(const cv::Mat& rgba) {
-  cv::Mat g;
-  cv::cvtColor(rgba, g, cv::COLOR_RGBA2GRAY);
-  return g;
-}
-
 void sobelEdgesInto(const cv::Mat& gray, float threshold, EdgesRef& e) {
   // One pass: the 3x3 Sobel of edges_sobel.comp (BORDER_REFLECT_101), magnitude, mask, count.
   const int W = gray.cols, H = gray.rows;
@@ -321,12 +303,6 @@ void sobelEdgesInto(const cv::Mat& gray, float threshold, EdgesRef& e) {
   });
   e.count = 0;
   for (uint32_t n : counts) e.count += n;
-}
-
-EdgesRef sobelEdges(const cv::Mat& gray, float threshold) {
-  EdgesRef e;
-  sobelEdgesInto(gray, threshold, e);
-  return e;
 }
 
 void runEarlyVision(const core::Frame& frame, core::Point2f gaze, const EarlyVisionSettings& s, EarlyVisionRef& r) {

@@ -13,27 +13,25 @@
 
 namespace saccade::vision::ref {
 
-// The frame resized to width x height (cv::resize INTER_LINEAR on floats).
+// The frame resized to width x height: cv::resize INTER_LINEAR's weights on the frame's floats
+// (tests/vision/EarlyVisionCpuTest.cpp checks it, the gray, the pyramid and Sobel against OpenCV).
 cv::Mat resizeFrame(const core::Frame& frame, int width, int height);
 // Same into `out` (reused when it has the size), and the gray of the result into `gray` if given.
 void resizeFrameInto(const core::Frame& frame, int width, int height, cv::Mat& out, cv::Mat* gray);
 // Levels 0..levels-1; level l+1 is level l resized to max(1, W>>(l+1)) x max(1, H>>(l+1)).
-std::vector<cv::Mat> buildPyramid(const cv::Mat& level0, int levels);
 void buildPyramidInto(const cv::Mat& level0, int levels, std::vector<cv::Mat>& pyramid);
 // Foveated image: per pixel, lod = clamp(log2(dist/r), 0, levels-1) blends the two nearest levels,
 // each sampled bilinearly at the pixel (cv::resize INTER_LINEAR's mapping, clamp-to-edge); rows
 // split over cv::parallel_for_, log2 by a polynomial (~1 ulp).
-cv::Mat foveate(const std::vector<cv::Mat>& pyramid, core::Point2f gaze, float radiusPx);
-// Same into `out`, and its gray (toGray's weights) into `gray` if given, in the same pass.
+// Into `out`, and its gray (cv::COLOR_RGBA2GRAY's weights) into `gray` if given, in the same pass.
 void foveateInto(const std::vector<cv::Mat>& pyramid, core::Point2f gaze, float radiusPx, cv::Mat& out, cv::Mat* gray);
-cv::Mat toGray(const cv::Mat& rgba);
 
 struct EdgesRef {
   cv::Mat magnitude;  // CV_32FC1
   cv::Mat mask;       // CV_8UC1, 0 or 1
   uint32_t count = 0;
 };
-EdgesRef sobelEdges(const cv::Mat& gray, float threshold);
+// 3x3 Sobel (BORDER_REFLECT_101), magnitude, mask = magnitude > threshold, count; one pass.
 void sobelEdgesInto(const cv::Mat& gray, float threshold, EdgesRef& edges);
 
 struct EarlyVisionRef {
