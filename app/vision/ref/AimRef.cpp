@@ -4,12 +4,13 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstring>
+
+#include <emmintrin.h>
 
 #include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "vision/ref/AimGemm.h"
+#include "vision/ref/AimCorrelate.h"
 
 namespace saccade::vision::ref {
 
@@ -56,9 +57,11 @@ std::vector<float> gaussianTaps(float sigma, int radius) {
 
 AimRef::AimRef(const AimBasis& basis, int width, int height, float scale)
     : m_geometry(aimGeometry(width, height, scale, basis.patch)), m_features(basis.features) {
-  m_featuresPad = (basis.features + kAimGemmRows - 1) / kAimGemmRows * kAimGemmRows;
-  m_basis.assign(static_cast<size_t>(m_featuresPad) * static_cast<size_t>(basis.dims()), 0.0f);
-  std::copy(basis.rows.begin(), basis.rows.end(), m_basis.begin());
+  m_featuresPad = (basis.features + kAimCorrRows - 1) / kAimCorrRows * kAimCorrRows;
+  const size_t dims = static_cast<size_t>(basis.dims()), kPad = static_cast<size_t>(m_featuresPad);
+  m_basis.assign(kPad * dims, 0.0f);  // tap-major
+  for (size_t n = 0; n < static_cast<size_t>(basis.features); ++n)
+    for (size_t t = 0; t < dims; ++t) m_basis[t * kPad + n] = basis.rows[n * dims + t];
   m_tapsX = areaTaps(m_geometry.W, m_geometry.w);
   m_tapsY = areaTaps(m_geometry.H, m_geometry.h);
 }
@@ -85,52 +88,38 @@ const AimRefResult& AimRef::run(const cv::Mat& rgba, const AimSettings& s) {
         const auto& ty = m_tapsY[static_cast<size_t>(y)];
         for (int x = 0; x < g.w; ++x) {
           const auto& tx = m_tapsX[static_cast<size_t>(x)];
-          float acc[3] = {0, 0, 0};
+          // RGBA in one SSE register: per channel the same multiply and add as the scalar sum.
+          __m128 acc = _mm_setzero_ps();
           for (const auto& a : ty) {
-            const auto* row = rgba.ptr<cv::Vec4f>(a.index);
-            for (const auto& b : tx) {
-              const float wgt = a.weight * b.weight;
-              const cv::Vec4f& px = row[b.index];
-              for (int c = 0; c < 3; ++c) acc[c] += wgt * px[c];
-            }
+            const float* row = rgba.ptr<float>(a.index);
+            for (const auto& b : tx)
+              acc = _mm_add_ps(acc, _mm_mul_ps(_mm_set1_ps(a.weight * b.weight), _mm_loadu_ps(row + 4 * b.index)));
           }
-          for (int c = 0; c < 3; ++c) r.planes[static_cast<size_t>(c)].at<float>(y, x) = acc[c];
+          alignas(16) float px[4];
+          _mm_store_ps(px, acc);
+          for (int c = 0; c < 3; ++c) r.planes[static_cast<size_t>(c)].at<float>(y, x) = px[c];
         }
       }
     });
   }
   r.times.downscaleMs = msSince(t0);
 
-  // 2. Projection: for a block of output rows, im2col (one memcpy per patch element and row) and a
-  //    K x dims by dims x cols product.
+  // 2. Projection: the valid correlation with every feature, straight from the planes; blocks of
+  //    output rows split over threads.
   t0 = std::chrono::steady_clock::now();
   r.features.resize(static_cast<size_t>(K));
   for (auto& f : r.features) f.create(g.vh, g.vw, CV_32FC1);
-  const int dims = 3 * p * p;
-  const int rowsPerBlock = std::max(1, std::min(g.vh, 2048 / std::max(1, g.vw) + 1));
-  const int blocks = (g.vh + rowsPerBlock - 1) / rowsPerBlock;
-  cv::parallel_for_(cv::Range(0, blocks), [&](const cv::Range& range) {
-    std::vector<float> patches, out;
-    for (int blk = range.start; blk < range.end; ++blk) {
-      const int y0 = blk * rowsPerBlock, y1 = std::min(g.vh, y0 + rowsPerBlock);
-      const int cols = (y1 - y0) * g.vw;
-      const int colsPad = (cols + kAimGemmCols - 1) / kAimGemmCols * kAimGemmCols;  // tail: finite filler
-      patches.resize(static_cast<size_t>(dims) * static_cast<size_t>(colsPad));
-      out.resize(static_cast<size_t>(m_featuresPad) * static_cast<size_t>(colsPad));
-      for (int c = 0; c < 3; ++c)
-        for (int dx = 0; dx < p; ++dx)
-          for (int dy = 0; dy < p; ++dy) {
-            float* dst = patches.data() + static_cast<ptrdiff_t>(dy + p * dx + p * p * c) * colsPad;
-            for (int y = y0; y < y1; ++y)
-              std::memcpy(dst + (y - y0) * g.vw, r.planes[static_cast<size_t>(c)].ptr<float>(y + dy) + dx,
-                          sizeof(float) * static_cast<size_t>(g.vw));
-          }
-      aimGemm(m_basis.data(), m_featuresPad, dims, patches.data(), colsPad, out.data());
-      for (int n = 0; n < K; ++n)
-        for (int y = y0; y < y1; ++y)
-          std::memcpy(r.features[static_cast<size_t>(n)].ptr<float>(y), out.data() + static_cast<ptrdiff_t>(n) * colsPad + (y - y0) * g.vw,
-                      sizeof(float) * static_cast<size_t>(g.vw));
-    }
+  AimCorrelation corr;
+  corr.weights = m_basis.data();
+  corr.kPad = m_featuresPad;
+  corr.p = p;
+  for (int c = 0; c < 3; ++c) corr.planes[c] = r.planes[static_cast<size_t>(c)].ptr<float>(0);
+  corr.w = g.w;
+  corr.vw = g.vw;
+  std::vector<float*> outs(static_cast<size_t>(K));
+  for (int n = 0; n < K; ++n) outs[static_cast<size_t>(n)] = r.features[static_cast<size_t>(n)].ptr<float>(0);
+  cv::parallel_for_(cv::Range(0, g.vh), [&](const cv::Range& range) {
+    aimCorrelate(corr, K, range.start, range.end, outs.data());
   });
   r.times.projectMs = msSince(t0);
 
@@ -154,7 +143,24 @@ const AimRefResult& AimRef::run(const cv::Mat& rgba, const AimSettings& s) {
       const cv::Mat& f = r.features[static_cast<size_t>(n)];
       for (int y = 0; y < g.vh; ++y) {
         const float* row = f.ptr<float>(y);
-        for (int x = 0; x < g.vw; ++x) {
+        int x = 0;
+        if (range1 > 0.0f) {
+          // aimBin on 4 values: the same division, multiply and add; truncation equals floor
+          // wherever the clamp to [0, 255] does not decide anyway.
+          const __m128 lo4 = _mm_set1_ps(lo), r4 = _mm_set1_ps(range1);
+          const __m128 top = _mm_set1_ps(static_cast<float>(kAimBins - 1)), half = _mm_set1_ps(0.5f);
+          alignas(16) int32_t k4[4];
+          for (; x + 4 <= g.vw; x += 4) {
+            const __m128 v = _mm_div_ps(_mm_sub_ps(_mm_loadu_ps(row + x), lo4), r4);
+            const __m128 t = _mm_min_ps(_mm_max_ps(_mm_add_ps(_mm_mul_ps(v, top), half), _mm_setzero_ps()), top);
+            _mm_store_si128(reinterpret_cast<__m128i*>(k4), _mm_cvttps_epi32(t));
+            for (int k = 0; k < 4; ++k) {
+              hist[k4[k]]++;
+              b[y * g.vw + x + k] = static_cast<uint8_t>(k4[k]);
+            }
+          }
+        }
+        for (; x < g.vw; ++x) {
           const float v = range1 > 0.0f ? (row[x] - lo) / range1 : 0.0f;
           const int bin = aimBin(v);
           hist[bin]++;

@@ -6,6 +6,8 @@
 #include <cmath>
 #include <cstring>
 
+#include <immintrin.h>
+
 #include <opencv2/core/utility.hpp>
 
 namespace saccade::vision::ref {
@@ -235,6 +237,117 @@ void conv2Row(const float* p1, int Rw, size_t plane, const float* w, const float
   }
 }
 
+// Register-blocked AVX versions of conv1Row / conv2Row: every output map of 8 (conv1) or 16
+// (conv2) neighbouring pixels accumulates in registers over the taps, in the oracle's tap order
+// with separate multiplies and adds and the sigmoid on 8 lanes, so each value is bit-identical to
+// the loops above. Blocks may read up to 24 floats past a run (the buffers carry kCnnPad floats of
+// slack); only the run's own pixels are written.
+constexpr int kCnnPad = 64;
+
+// sigmoidRow's arithmetic on 8 lanes (the same IEEE operations in the same order: bit-identical).
+__attribute__((target("avx2"))) inline __m256 sigmoid8(__m256 z, float bias) {
+  __m256 x = _mm256_xor_ps(_mm256_add_ps(z, _mm256_set1_ps(bias)), _mm256_set1_ps(-0.0f));  // -(z + b)
+  x = _mm256_min_ps(_mm256_max_ps(x, _mm256_set1_ps(-87.0f)), _mm256_set1_ps(87.0f));
+  const __m256 t = _mm256_add_ps(_mm256_mul_ps(x, _mm256_set1_ps(1.44269504088896341f)), _mm256_set1_ps(0.5f));
+  __m256i k = _mm256_cvttps_epi32(t);
+  const __m256 gt = _mm256_cmp_ps(_mm256_cvtepi32_ps(k), t, _CMP_GT_OQ);
+  k = _mm256_add_epi32(k, _mm256_castps_si256(gt));  // -1 where float(k) > t: floor
+  const __m256 fk = _mm256_cvtepi32_ps(k);
+  __m256 r = _mm256_sub_ps(x, _mm256_mul_ps(fk, _mm256_set1_ps(0.693359375f)));
+  r = _mm256_sub_ps(r, _mm256_mul_ps(fk, _mm256_set1_ps(-2.12194440e-4f)));
+  __m256 p = _mm256_set1_ps(1.9875691500e-4f);
+  p = _mm256_add_ps(_mm256_mul_ps(p, r), _mm256_set1_ps(1.3981999507e-3f));
+  p = _mm256_add_ps(_mm256_mul_ps(p, r), _mm256_set1_ps(8.3334519073e-3f));
+  p = _mm256_add_ps(_mm256_mul_ps(p, r), _mm256_set1_ps(4.1665795894e-2f));
+  p = _mm256_add_ps(_mm256_mul_ps(p, r), _mm256_set1_ps(1.6666665459e-1f));
+  p = _mm256_add_ps(_mm256_mul_ps(p, r), _mm256_set1_ps(5.0000001201e-1f));
+  const __m256 e = _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(_mm256_mul_ps(p, r), r), r), _mm256_set1_ps(1.0f));
+  const __m256 scale = _mm256_castsi256_ps(_mm256_slli_epi32(_mm256_add_epi32(k, _mm256_set1_epi32(127)), 23));
+  const __m256 one = _mm256_set1_ps(1.0f);
+  return _mm256_div_ps(one, _mm256_add_ps(one, _mm256_mul_ps(e, scale)));
+}
+
+// The sigmoids of a block of 8 sums at x0 into dst, only the lanes before x1.
+__attribute__((target("avx2"))) inline void storeSigmoid8(__m256 z, float bias, float* dst, int x0, int x1) {
+  const __m256 v = sigmoid8(z, bias);
+  if (x0 + 8 <= x1) {
+    _mm256_storeu_ps(dst + x0, v);
+  } else {
+    alignas(32) float t[8];
+    _mm256_store_ps(t, v);
+    for (int i = 0; i < x1 - x0; ++i) dst[x0 + i] = t[i];
+  }
+}
+
+__attribute__((target("avx2"))) void conv1RowAvx(const float* region, int Rw, const float* w, const float* b,
+                                                 std::span<const Run> runs, float* s1, size_t plane) {
+  for (const Run& r : runs) {
+    for (int x0 = r.x0; x0 < r.x1; x0 += 8) {
+      __m256 a0 = _mm256_setzero_ps(), a1 = a0, a2 = a0, a3 = a0, a4 = a0;
+      for (int u = 0; u < kCnnK1; ++u) {
+        const float* src = region + static_cast<ptrdiff_t>(u) * Rw + x0;
+        for (int v = 0; v < kCnnK1; ++v) {
+          const __m256 sv = _mm256_loadu_ps(src + v);
+          const int t = u * kCnnK1 + v;
+          constexpr int kM = kCnnK1 * kCnnK1;
+          a0 = _mm256_add_ps(a0, _mm256_mul_ps(sv, _mm256_broadcast_ss(w + 0 * kM + t)));
+          a1 = _mm256_add_ps(a1, _mm256_mul_ps(sv, _mm256_broadcast_ss(w + 1 * kM + t)));
+          a2 = _mm256_add_ps(a2, _mm256_mul_ps(sv, _mm256_broadcast_ss(w + 2 * kM + t)));
+          a3 = _mm256_add_ps(a3, _mm256_mul_ps(sv, _mm256_broadcast_ss(w + 3 * kM + t)));
+          a4 = _mm256_add_ps(a4, _mm256_mul_ps(sv, _mm256_broadcast_ss(w + 4 * kM + t)));
+        }
+      }
+      storeSigmoid8(a0, b[0], s1 + plane * 0, x0, r.x1);
+      storeSigmoid8(a1, b[1], s1 + plane * 1, x0, r.x1);
+      storeSigmoid8(a2, b[2], s1 + plane * 2, x0, r.x1);
+      storeSigmoid8(a3, b[3], s1 + plane * 3, x0, r.x1);
+      storeSigmoid8(a4, b[4], s1 + plane * 4, x0, r.x1);
+    }
+  }
+}
+
+__attribute__((target("avx2"))) void conv2RowAvx(const float* p1, int Rw, size_t plane, const float* w, const float* b,
+                                                 std::span<const Run> runs, float* t2) {
+  static_assert(kCnnMaps2 == 4, "conv2RowAvx keeps 4 output maps in registers");
+  constexpr int kTaps = kCnnK2 * kCnnK2, kPerMap = kCnnMaps1 * kTaps;
+  for (const Run& r : runs) {
+    for (int x0 = r.x0; x0 < r.x1; x0 += 16) {
+      __m256 a0 = _mm256_setzero_ps(), a1 = a0, a2 = a0, a3 = a0, c0 = a0, c1 = a0, c2 = a0, c3 = a0;
+      for (int m = 0; m < kCnnMaps1; ++m) {
+        const float* pm = p1 + plane * static_cast<size_t>(m) + x0;
+        for (int u = 0; u < kCnnK2; ++u) {
+          const float* src = pm + static_cast<ptrdiff_t>(2 * u) * Rw;
+          for (int v = 0; v < kCnnK2; ++v) {
+            const __m256 s0 = _mm256_loadu_ps(src + 2 * v), s1 = _mm256_loadu_ps(src + 2 * v + 8);
+            const int t = m * kTaps + u * kCnnK2 + v;
+            __m256 k = _mm256_broadcast_ss(w + 0 * kPerMap + t);
+            a0 = _mm256_add_ps(a0, _mm256_mul_ps(s0, k));
+            c0 = _mm256_add_ps(c0, _mm256_mul_ps(s1, k));
+            k = _mm256_broadcast_ss(w + 1 * kPerMap + t);
+            a1 = _mm256_add_ps(a1, _mm256_mul_ps(s0, k));
+            c1 = _mm256_add_ps(c1, _mm256_mul_ps(s1, k));
+            k = _mm256_broadcast_ss(w + 2 * kPerMap + t);
+            a2 = _mm256_add_ps(a2, _mm256_mul_ps(s0, k));
+            c2 = _mm256_add_ps(c2, _mm256_mul_ps(s1, k));
+            k = _mm256_broadcast_ss(w + 3 * kPerMap + t);
+            a3 = _mm256_add_ps(a3, _mm256_mul_ps(s0, k));
+            c3 = _mm256_add_ps(c3, _mm256_mul_ps(s1, k));
+          }
+        }
+      }
+      const __m256 sums[2][kCnnMaps2] = {{a0, a1, a2, a3}, {c0, c1, c2, c3}};
+      for (int half = 0; half < 2 && x0 + 8 * half < r.x1; ++half)
+        for (int n = 0; n < kCnnMaps2; ++n)
+          storeSigmoid8(sums[half][n], b[n], t2 + plane * static_cast<size_t>(n), x0 + 8 * half, r.x1);
+    }
+  }
+}
+
+bool hasAvx2() {
+  static const bool has = __builtin_cpu_supports("avx2");
+  return has;
+}
+
 // Row y of `dst` = OR of rows y-k of `src`, k in [kLo, kHi) (rows outside [0, srcRows) are empty).
 void orRows(const std::vector<uint64_t>& src, int srcRows, int words, int rows, int kLo, int kHi,
             std::vector<uint64_t>& dst, bool accumulate) {
@@ -276,11 +389,15 @@ CnnClassification classifyPoints(const CnnWeights& w, const cv::Mat& gray, std::
   // Region of the padded image every patch lies in, origin (y0, x0) in padded coordinates.
   const int Rw = x1 - x0 + kCnnPatch, Rh = y1 - y0 + kCnnPatch;
   const size_t plane = static_cast<size_t>(Rw) * static_cast<size_t>(Rh);
-  sc.region.resize(plane);
+  sc.region.resize(plane + kCnnPad);
+  // Columns inside the image are one copy per row; only the padding columns clamp.
+  const int inLo = std::clamp(kHalf - x0, 0, Rw), inHi = std::clamp(W + kHalf - x0, inLo, Rw);
   for (int y = 0; y < Rh; ++y) {
     const float* row = g + static_cast<size_t>(clampi(y0 + y - kHalf, 0, H - 1)) * static_cast<size_t>(W);
     float* dst = sc.region.data() + static_cast<size_t>(y) * static_cast<size_t>(Rw);
-    for (int x = 0; x < Rw; ++x) dst[x] = row[clampi(x0 + x - kHalf, 0, W - 1)];
+    for (int x = 0; x < inLo; ++x) dst[x] = row[clampi(x0 + x - kHalf, 0, W - 1)];
+    std::memcpy(dst + inLo, row + (x0 + inLo - kHalf), sizeof(float) * static_cast<size_t>(inHi - inLo));
+    for (int x = inHi; x < Rw; ++x) dst[x] = row[clampi(x0 + x - kHalf, 0, W - 1)];
   }
   // Dense maps over the region; every map keeps the region's row stride Rw (unused columns at the
   // right are never read). conv1+sigmoid: Rh-4 rows; pool1 (2x2 box, stride 1): Rh-5 rows;
@@ -302,15 +419,20 @@ CnnClassification classifyPoints(const CnnWeights& w, const cv::Mat& gray, std::
   sc.runsT.build(sc.dT, words, Ch, kSpanT, Cw);
   sc.runsQ.build(sc.dQ, words, Ph, kSpanQ, Pw);
   sc.runsS.build(sc.dS, words, Sh, kSpanS, Sw);
-  sc.s1.resize(plane * kCnnMaps1);
-  sc.p1.resize(plane * kCnnMaps1);
-  sc.t2.resize(plane * kCnnMaps2);
+  sc.s1.resize(plane * kCnnMaps1 + kCnnPad);
+  sc.p1.resize(plane * kCnnMaps1 + kCnnPad);
+  sc.t2.resize(plane * kCnnMaps2 + kCnnPad);
+  const bool avx = hasAvx2();
   const int stripes = std::max(1, cv::getNumThreads()) * 4;
   cv::parallel_for_(cv::Range(0, Sh), [&](const cv::Range& r) {
     thread_local std::vector<float> acc;
     acc.resize(static_cast<size_t>(Rw));
     for (int y = r.start; y < r.end; ++y)
-      conv1Row(sc.region.data() + static_cast<size_t>(y) * static_cast<size_t>(Rw), Rw, w.w1(), w.b1(),
+      if (avx)
+        conv1RowAvx(sc.region.data() + static_cast<size_t>(y) * static_cast<size_t>(Rw), Rw, w.w1(), w.b1(),
+                    sc.runsS.row(y), sc.s1.data() + static_cast<size_t>(y) * static_cast<size_t>(Rw), plane);
+      else
+        conv1Row(sc.region.data() + static_cast<size_t>(y) * static_cast<size_t>(Rw), Rw, w.w1(), w.b1(),
                sc.runsS.row(y), acc.data(), sc.s1.data() + static_cast<size_t>(y) * static_cast<size_t>(Rw), plane);
   }, stripes);
   cv::parallel_for_(cv::Range(0, Ph), [&](const cv::Range& r) {
@@ -322,7 +444,11 @@ CnnClassification classifyPoints(const CnnWeights& w, const cv::Mat& gray, std::
     thread_local std::vector<float> acc;
     acc.resize(static_cast<size_t>(Rw));
     for (int y = r.start; y < r.end; ++y)
-      conv2Row(sc.p1.data() + static_cast<size_t>(y) * static_cast<size_t>(Rw), Rw, plane, w.w2(), w.b2(),
+      if (avx)
+        conv2RowAvx(sc.p1.data() + static_cast<size_t>(y) * static_cast<size_t>(Rw), Rw, plane, w.w2(), w.b2(),
+                    sc.runsT.row(y), sc.t2.data() + static_cast<size_t>(y) * static_cast<size_t>(Rw));
+      else
+        conv2Row(sc.p1.data() + static_cast<size_t>(y) * static_cast<size_t>(Rw), Rw, plane, w.w2(), w.b2(),
                sc.runsT.row(y), acc.data(), sc.t2.data() + static_cast<size_t>(y) * static_cast<size_t>(Rw));
   }, stripes);
   // Per sample: pool2 at stride 4 (taps 2 apart) into the features, then the FC layer.
