@@ -106,6 +106,7 @@ class RooftopAgent final : public Agent {
     h.declareInt("bomb_colour", 0x303039, 0, 0xffffff, "rgb", "A bomb's colour (0xRRGGBB).");
     h.declareInt("object_colour_tolerance", 1, 0, 64, "", "Per-channel tolerance of the object colours.");
     h.declareInt("object_min_pixels", 3, 1, 100, "screen px", "An object starts at a column with at least this many pixels of its colours.");
+    h.declareFloat("scroll_match_px", 12, 1, 100, "px", "Vertical scroll: a roof edge matches the previous frame's within this (+ a quarter of the scroll).");
     h.declareBool("log_perception", false, "Write the perception log for saccade fit-jumps (file from SACCADE_PERCEPTION_LOG).");
     auto physics = loadJumpPhysics(std::string(SACCADE_ASSET_DIR) + "/rooftop/physics.toml");
     if (physics) m_physics = physics.value();
@@ -127,6 +128,9 @@ class RooftopAgent final : public Agent {
     m_history.clear();
     m_pad.clear();
     m_lastPlan = JumpPlan{};
+    m_scrollY = 0;
+    m_edgesPrev.clear();
+    m_edgesPrevNs = 0;
   }
 
   void tick(const Percept& p, Action& a) override {
@@ -210,6 +214,7 @@ class RooftopAgent final : public Agent {
       updateLandmarkSpeed(p, W);
     }
     const double v = m_speed.valid() ? m_speed.speedPxPerS() : 0.0;
+    updateScroll(p, v);
 
     // 4. The first obstacle ahead on this roof (FIFO): an object on the roof, else the roof's end.
     // Landed: the runner's feet on the roof line under it (after the press is over) end the airborne
@@ -325,7 +330,7 @@ class RooftopAgent final : public Agent {
       r.runnerFound = runner.has_value();
       r.runnerX = runner ? runner->x : 0;
       r.runnerY = runner ? runner->y : 0;
-      r.scrollY = 0;
+      r.scrollY = m_scrollY;
       r.speedPxPerS = v;
       r.jumpHeld = p.keyHeld(SACCADE_ACTION_JUMP);
       r.pressNs = pressNs;
@@ -336,6 +341,7 @@ class RooftopAgent final : public Agent {
  private:
   struct Pt { float x, y; double tS; float footY; };  // centre and the lowest pixel row (working px)
   struct LastJump { JumpTarget target; JumpPlan plan; float x, roofY; };
+  struct EdgeMark { float x, y; bool end; };  // a roof's start or end, working px
 
   static std::string fmt(const char* f, double a, double b, const char* c = "") {
     char buf[96];
@@ -397,6 +403,7 @@ class RooftopAgent final : public Agent {
     m_scanStep = static_cast<float>(h.number("scan_step_px", 60));
     m_airborneTimeout = h.number("airborne_timeout_s", 1.6);
     m_groundTolPx = static_cast<float>(h.number("ground_tolerance_px", 3));
+    m_scrollMatchPx = h.number("scroll_match_px", 12);
     JumpPlannerParams jp;
     jp.clearancePx = h.number("clearance_px", 16);
     jp.landingMarginPx = h.number("landing_margin_px", 40);
@@ -442,6 +449,35 @@ class RooftopAgent final : public Agent {
       best = o;
     }
     return best;
+  }
+
+  // Vertical scroll (thesis 3.4.3 needs heights in the world: the camera follows the runner up and
+  // down, lagging ~0.07 s, and shakes): the change of the roof edges' screen y between two frames,
+  // matched by x after the scroll at the estimated speed. world y = screen y + m_scrollY (working
+  // px, up to a constant); no match: the scroll is held.
+  void updateScroll(const Percept& p, double v) {
+    std::vector<EdgeMark> now;
+    const float W = static_cast<float>(p.workWidth());
+    if (m_roofUnderNow && m_roof && m_roof->x1 < W - 2) now.push_back({m_roof->x1, m_roof->y, true});
+    if (m_nextRoof) {
+      now.push_back({m_nextRoof->x0, m_nextRoof->y, false});
+      if (m_nextRoof->x1 < W - 2) now.push_back({m_nextRoof->x1, m_nextRoof->y, true});
+    }
+    const double dt = m_edgesPrevNs > 0 ? nsToS(p.captureNs() - m_edgesPrevNs) : 0.0;
+    double sum = 0;
+    int n = 0;
+    for (const EdgeMark& e : now) {
+      for (const EdgeMark& q : m_edgesPrev) {
+        const double predicted = q.x - v * dt;
+        if (q.end != e.end || std::abs(e.x - predicted) > m_scrollMatchPx + 0.25 * v * dt) continue;
+        sum += q.y - e.y;
+        ++n;
+        break;
+      }
+    }
+    if (n > 0) m_scrollY += sum / n;
+    m_edgesPrev = std::move(now);
+    m_edgesPrevNs = p.captureNs();
   }
 
   void updateLandmarkSpeed(const Percept& p, float W) {
@@ -580,6 +616,10 @@ class RooftopAgent final : public Agent {
   bool m_gameOverSent = false;
   JumpPlan m_lastPlan;
   LastJump m_lastJump{};
+  double m_scrollY = 0;               // perceived vertical scroll, working px
+  std::vector<EdgeMark> m_edgesPrev;  // the previous frame's roof edges (scroll matching)
+  int64_t m_edgesPrevNs = 0;
+  double m_scrollMatchPx = 12;
 };
 
 }  // namespace saccade::agent::rooftop

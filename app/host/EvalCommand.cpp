@@ -23,6 +23,7 @@ struct VisionEvalOptions {
   std::string backend = "cpu";
   std::string frameMs = "12";
   std::string aimBasis, cnnWeights, trace;
+  std::string vision = "full";
   ParamOptions params;
 };
 
@@ -44,6 +45,7 @@ core::Status makeWorker(Worker& w, const games::EvalOptions& eo, const VisionEva
   HeadlessOptions ho;
   ho.capM = eo.capM;
   ho.tracePath = vo.trace;
+  ho.runPipeline = vo.vision == "full";
   ho.frameMs = vo.frameMs == "measured" ? 0.0 : std::stod(vo.frameMs);
   w.agent = std::make_unique<HeadlessAgent>(std::move(pipeline.value()), std::move(plugin.value()), w.params, ho);
   return {};
@@ -70,6 +72,10 @@ void addEvalCommand(CLI::App& root, CommandList& out) {
           return "must be a number of ms in (0, 1000) or 'measured'";
         }
       });
+  cmd->add_option("--vision", v->vision,
+                  "full (default): run the vision pipeline every agent frame; off: skip it (the agent gets the frame "
+                  "and no lines/objects; same games for an agent deciding on pixels, e.g. rooftop's defaults; no perception figures)")
+      ->check(CLI::IsMember({"full", "off"}));
   cmd->add_option("--aim-basis", v->aimBasis, "AIM basis file (default: the shipped rooftop basis)");
   cmd->add_option("--cnn-weights", v->cnnWeights, "CNN weights file (default: the shipped rooftop weights)");
   cmd->add_option("--trace", v->trace, "Append one JSON line per agent frame (truth vs perception) to FILE");

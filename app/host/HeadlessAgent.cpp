@@ -65,8 +65,18 @@ core::Result<games::GameResult> HeadlessAgent::play(uint64_t seed) {
     game.render(frame.rgba);
     frame.index = ticks;
     frame.tCaptureNs = t;
-    auto bb = m_pipeline->run(frame, gaze, m_params);
-    if (!bb) return bb.error();
+    core::Result<core::Blackboard> bb = core::Blackboard{};
+    if (m_options.runPipeline) {
+      bb = m_pipeline->run(frame, gaze, m_params);
+      if (!bb) return bb.error();
+    } else {  // no vision stages: only what the percept needs besides their output
+      bb->frameIndex = frame.index;
+      bb->tCaptureNs = frame.tCaptureNs;
+      vision::VisionPipeline::workingSize(m_params, bb->workWidth, bb->workHeight);
+      bb->frameWidth = frame.width;
+      bb->frameHeight = frame.height;
+      bb->gaze = gaze;
+    }
     const double costMs = m_options.frameMs > 0 ? m_options.frameMs : bb->totalWallMs;
     const int64_t now = t + static_cast<int64_t>(std::llround(costMs * 1e6));
     ++frames;

@@ -26,6 +26,8 @@ struct HeadlessOptions {
   double capM = 50000;       // a game reaching this distance ends, counted as capped
   double maxGameS = 3600;    // guard: a game longer than this ends as capped
   std::string tracePath;     // if set: one JSON line per agent frame (truth vs perception, notes)
+  bool runPipeline = true;   // false (eval --vision off): the agent gets the frame and an empty
+                             // Blackboard; for agents deciding on frame pixels only (fast sweeps)
 };
 
 class HeadlessAgent {
