@@ -88,6 +88,13 @@ class RooftopAgent final : public Agent {
     h.declareFloat("shift_band_offset_px", 3, 0, 100, "px", "The pixel-shift band starts this far below the lower of the two roofs.");
     h.declareFloat("shift_band_px", 96, 4, 256, "px", "Height of the pixel-shift band.");
     h.declareFloat("shift_search_gain", 1.5, 1.0, 4.0, "", "The pixel shift is searched up to this times one game frame of motion at the current speed (+8 px).");
+    h.declareBool("shift_skip_repeats", true, "A picture identical to the previous one (the capture outran the game) is no measurement; the shift of the next new one is searched from shift_min_frac of a game frame of motion.");
+    h.declareFloat("shift_min_frac", 0.5, 0.0, 1.0, "", "With shift_skip_repeats: the smallest shift searched, as a fraction of one game frame of motion at the current speed (0: from no motion).");
+    h.declareFloat("speed_cue_gain", 19.5, 0, 100, "1/s", "Camera-lag cue: the runner's screen x predicts the speed as gain * x + offset (0: off); the pixel shift is searched around it.");
+    h.declareFloat("speed_cue_offset", -251, -2000, 2000, "px/s", "Camera-lag cue: the offset of the prediction.");
+    h.declareFloat("speed_cue_trust", 0.2, 0.0, 10.0, "", "The speed used is the pixel-shift estimate within this fraction of the camera-lag cue, else the cue.");
+    h.declareFloat("speed_cue_low", 0.6, 0.0, 1.0, "", "Camera-lag cue: the smallest shift searched, as a fraction of the predicted one.");
+    h.declareFloat("speed_cue_high", 1.5, 1.0, 4.0, "", "Camera-lag cue: the largest shift searched, as a multiple of the predicted one (+4 px).");
     h.declareFloat("shift_max_residual", 0.6, 0.05, 2.0, "", "A pixel shift whose profile difference exceeds this fraction of the profile level is no measurement.");
     h.declareBool("runner_prime_colour", true, "Find the runner by its primed colour in the left part of the frame (else the CNN's runner detections).");
     h.declareInt("runner_colour", 0x24242c, 0, 0xffffff, "rgb", "The runner's primed colour (0xRRGGBB).");
@@ -199,13 +206,29 @@ class RooftopAgent final : public Agent {
       // A capture sees at most one new game frame (v/60 s of motion): search a little beyond it.
       ScrollShiftParams shp = m_shift.params();
       shp.maxShiftPx = m_speed.valid() ? std::clamp(m_shiftSearchGain * m_speed.speedPxPerS() / sx / 60.0 + 8.0, 16.0, 80.0) : 80.0;
+      // A repeated picture is skipped, so a new one moved by one game frame: search from a fraction
+      // of it (the periodic window grid of a hallway facade otherwise matches at 0 and the estimate
+      // decays to 0; a crate hit only slows to 0.7).
+      shp.minShiftPx = m_speed.valid() ? m_shiftMinFrac * m_speed.speedPxPerS() / sx / 60.0 : 0.0;
+      // The camera's lag as a second cue: the camera chases the runner, so its screen x grows with
+      // the speed (v ~ gain x + offset). It bounds the search around its prediction, which the
+      // facade's own texture cannot do (a periodic window grid matches at several shifts).
+      if (m_cueGain > 0 && runner && m_skipRepeats) {
+        const double cue = m_cueGain * runner->x + m_cueOffset;
+        if (cue > 0) {
+          shp.minShiftPx = m_cueLow * cue / sx / 60.0;
+          shp.maxShiftPx = m_cueHigh * cue / sx / 60.0 + 4.0;
+        }
+      }
       m_shift.setParams(shp);
       const int top = static_cast<int>((lowest + m_shiftBandOffset) / sy);
       const auto shift = m_shift.update(p.frameRgba(), p.frameWidth(), p.frameHeight(), top,
                                         top + static_cast<int>(m_shiftBandPx / sy), std::span(spans, nSpans), &occluders);
-      if (shift && m_shiftPrevNs > 0) m_speed.addDisplacement(p.captureNs(), nsToS(p.captureNs() - m_shiftPrevNs), shift->dxPx * sx);
-      else m_speed.hold();
-      m_shiftPrevNs = p.captureNs();
+      if (!(m_shift.lastWasRepeat() && m_skipRepeats)) {  // a repeat: keep the earlier capture as the reference time
+        if (shift && m_shiftPrevNs > 0) m_speed.addDisplacement(p.captureNs(), nsToS(p.captureNs() - m_shiftPrevNs), shift->dxPx * sx);
+        else m_speed.hold();
+        m_shiftPrevNs = p.captureNs();
+      }
     } else if (m_pixelShift) {
       m_speed.hold();
       m_shift.reset();
@@ -213,7 +236,13 @@ class RooftopAgent final : public Agent {
     } else {
       updateLandmarkSpeed(p, W);
     }
-    const double v = m_speed.valid() ? m_speed.speedPxPerS() : 0.0;
+    double v = m_speed.valid() ? m_speed.speedPxPerS() : 0.0;
+    // The camera-lag cue stands in where the shift estimate is missing or far from it (the launch
+    // hallway's blank facade; the averages lagging a crate hit's 30% slowdown).
+    if (m_cueGain > 0 && m_runner) {
+      const double cue = m_cueGain * m_runner->x + m_cueOffset;
+      if (cue > 0 && !(std::abs(v - cue) <= m_cueTrust * cue)) v = cue;
+    }
     updateScroll(p, v);
 
     // 4. The first obstacle ahead on this roof (FIFO): an object on the roof, else the roof's end.
@@ -370,6 +399,13 @@ class RooftopAgent final : public Agent {
     m_shiftBandOffset = static_cast<float>(h.number("shift_band_offset_px", 3));
     m_shiftBandPx = static_cast<float>(h.number("shift_band_px", 96));
     m_shiftSearchGain = h.number("shift_search_gain", 1.5);
+    m_skipRepeats = h.flag("shift_skip_repeats", true);
+    m_cueGain = h.number("speed_cue_gain", 19.5);
+    m_cueOffset = h.number("speed_cue_offset", -251);
+    m_cueLow = h.number("speed_cue_low", 0.6);
+    m_cueTrust = h.number("speed_cue_trust", 0.2);
+    m_cueHigh = h.number("speed_cue_high", 1.5);
+    m_shiftMinFrac = m_skipRepeats ? h.number("shift_min_frac", 0.5) : 0.0;
     ScrollShiftParams shp = m_shift.params();
     shp.maxResidual = h.number("shift_max_residual", 0.6);
     m_shift.setParams(shp);
@@ -585,7 +621,9 @@ class RooftopAgent final : public Agent {
         m_nextRoofMaxRise = 150, m_runnerHalfW = 12, m_objectOnRoof = 70, m_crateHalfW = 20, m_bombHalfW = 24,
         m_crateClearance = 10, m_bombHeight = 90, m_scanStep = 60, m_roofAboveFoot = 4, m_runnerFootPx = 19,
         m_shiftBandOffset = 3, m_shiftBandPx = 96;
-  double m_shiftSearchGain = 1.5, m_frameLatencyS = 0, m_pressEndS = -1;
+  double m_shiftSearchGain = 1.5, m_frameLatencyS = 0, m_pressEndS = -1, m_shiftMinFrac = 0.5;
+  bool m_skipRepeats = true;
+  double m_cueGain = 19.5, m_cueOffset = -251, m_cueLow = 0.6, m_cueHigh = 1.5, m_cueTrust = 0.2;
   bool m_roofUnderNow = false;
   float m_groundTolPx = 3;
   bool m_unseenMaxJump = true;

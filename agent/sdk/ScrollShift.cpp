@@ -35,9 +35,15 @@ std::optional<ScrollShiftResult> ScrollShift::update(const uint8_t* rgba, int wi
   for (float& v : m_cur) v /= static_cast<float>(rows);
 
   std::optional<ScrollShiftResult> out;
+  // The same picture again: identical profiles with texture (a blank band is identical while moving).
+  double total = 0;
+  for (float v : m_cur) total += v;
+  m_repeat = !m_prev.empty() && m_prev == m_cur && m_prevValid == m_curValid &&
+             total >= m_params.minContrast * static_cast<double>(m_cur.size());
   if (m_prev.size() == m_cur.size()) {
     const int maxLeft = static_cast<int>(std::floor(m_params.maxShiftPx / step));
-    const int maxRight = static_cast<int>(std::floor(m_params.rightwardPx / step));
+    const int maxRight = m_params.minShiftPx > 0 ? -static_cast<int>(std::ceil(m_params.minShiftPx / step))
+                                                 : static_cast<int>(std::floor(m_params.rightwardPx / step));
     const int minCols = std::max(4, m_params.minOverlapPx / step);
     double best = std::numeric_limits<double>::max(), bestLevel = 0;
     int bestK = 0;

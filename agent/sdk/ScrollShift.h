@@ -21,6 +21,9 @@ struct ScrollShiftParams {
   int step = 2;                   // sample every step-th column and row (the rooftop frame is 2x logical)
   double maxShiftPx = 80;         // largest leftward displacement searched (screen px per frame pair)
   double rightwardPx = 2;         // largest rightward displacement searched (the world scrolls left)
+  double minShiftPx = 0;          // > 0: only leftward displacements of at least this are searched
+                                  // (rightwardPx is then ignored); callers that skip repeated frames
+                                  // know every new frame moved (a periodic facade otherwise aliases to 0)
   int minOverlapPx = 48;          // at least this many screen px of columns must be compared
   double minContrast = 0.3;       // mean |gradient| (R+G+B units) below this: no texture, no estimate
   double maxResidual = 0.6;       // best cost / mean profile level above this: no reliable match
@@ -38,7 +41,7 @@ class ScrollShift {
   explicit ScrollShift(ScrollShiftParams params = {}) : m_params(params) {}
   void setParams(const ScrollShiftParams& p) { m_params = p; }
   const ScrollShiftParams& params() const { return m_params; }
-  void reset() { m_prev.clear(); m_prevValid.clear(); }
+  void reset() { m_prev.clear(); m_prevValid.clear(); m_repeat = false; }
   // One frame: rows [rowTop, rowBottom) of an RGBA8 image of width x height, columns inside `spans`
   // ([x0, x1) screen px; all columns when empty). Only columns inside the spans of both frames are
   // compared: the caller limits them to what moves with the world (the buildings, not the parallax
@@ -50,11 +53,16 @@ class ScrollShift {
                                           const ColourSet* occluders = nullptr);
   // The profile of the last call (one value per sampled column), for plots and tests.
   const std::vector<float>& profile() const { return m_prev; }
+  // The last call saw exactly the previous call's profile and columns: the same picture again (a
+  // capture faster than the game draws: 84 fps of a 60 Hz game repeats ~30% of the frames). It
+  // carries no motion (the caller skips it; update() measured it like any other frame).
+  bool lastWasRepeat() const { return m_repeat; }
 
  private:
   ScrollShiftParams m_params;
   std::vector<float> m_prev, m_cur;
   std::vector<uint8_t> m_prevValid, m_curValid;  // per sampled column: inside a span
+  bool m_repeat = false;
 };
 
 }  // namespace saccade::agent::sdk
