@@ -114,6 +114,8 @@ class RooftopAgent final : public Agent {
     h.declareInt("object_colour_tolerance", 1, 0, 64, "", "Per-channel tolerance of the object colours.");
     h.declareInt("object_min_pixels", 3, 1, 100, "screen px", "An object starts at a column with at least this many pixels of its colours.");
     h.declareFloat("scroll_match_px", 12, 1, 100, "px", "Vertical scroll: a roof edge matches the previous frame's within this (+ a quarter of the scroll).");
+    h.declareInt("roof_occlusion_px", 48, 0, 400, "screen px", "A roof's line that reappears on the same row within this is the same roof (clutter hid it).");
+    h.declareBool("require_ground", true, "Plan a jump only with the runner's feet on the roof line under it (within ground_tolerance_px).");
     h.declareBool("log_perception", false, "Write the perception log for saccade fit-jumps (file from SACCADE_PERCEPTION_LOG).");
     auto physics = loadJumpPhysics(std::string(SACCADE_ASSET_DIR) + "/rooftop/physics.toml");
     if (physics) m_physics = physics.value();
@@ -269,7 +271,10 @@ class RooftopAgent final : public Agent {
 
     // 5. Jump decision (thesis 3.4.2).
     int64_t pressNs = 0;
-    if (obstacle && m_runner && m_roof && !airborne && !p.keyHeld(SACCADE_ACTION_JUMP) && v > 1.0) {
+    // On the ground: the runner's feet on the roof line found under it this frame (a press in the air
+    // does nothing and the airborne guess that follows it skips the real take-off).
+    const bool grounded = !m_requireGround || (runner && m_roofUnderNow && m_roof && std::abs(runner->footY - m_roof->y) <= m_groundTolPx);
+    if (obstacle && m_runner && m_roof && !airborne && grounded && !p.keyHeld(SACCADE_ACTION_JUMP) && v > 1.0) {
       JumpTarget t;
       t.runnerFrontX = m_runner->x + m_runnerHalfW;
       if (obstacle->kind == Obstacle::Gap) {
@@ -440,6 +445,8 @@ class RooftopAgent final : public Agent {
     m_airborneTimeout = h.number("airborne_timeout_s", 1.6);
     m_groundTolPx = static_cast<float>(h.number("ground_tolerance_px", 3));
     m_scrollMatchPx = h.number("scroll_match_px", 12);
+    m_roofOcclusionPx = static_cast<int>(h.integer("roof_occlusion_px", 48));
+    m_requireGround = h.flag("require_ground", true);
     JumpPlannerParams jp;
     jp.clearancePx = h.number("clearance_px", 16);
     jp.landingMarginPx = h.number("landing_margin_px", 40);
@@ -554,7 +561,14 @@ class RooftopAgent final : public Agent {
       if (roofY) { roofSet = &set; break; }
     }
     if (roofY) {
-      const int end = scanRight(f, fw, fh, cx - 8, *roofY, *roofSet, m_roofScanGap, &occluders);
+      int end = scanRight(f, fw, fh, cx - 8, *roofY, *roofSet, m_roofScanGap, &occluders);
+      // Clutter standing on the edge (a hut, an AC unit) hides the line for a while: the roof goes
+      // on if its line reappears on the same row within roof_occlusion_px.
+      for (int k = 0; k < 4 && end >= cx - 8 && end + 1 < fw; ++k) {
+        const auto more = findRunRight(f, fw, fh, end + 1, *roofY - 1, *roofY + 2, *roofSet, m_nextRoofMinRun, 1);
+        if (!more || more->x - end > m_roofOcclusionPx) break;
+        end = scanRight(f, fw, fh, more->x, more->y, *roofSet, m_roofScanGap, &occluders);
+      }
       if (end >= cx - 8) {
         m_roof = Roof{0.0f, static_cast<float>(end + 1) * sx, static_cast<float>(*roofY) * sy, 0};
         m_roofUnderNow = true;
@@ -658,6 +672,8 @@ class RooftopAgent final : public Agent {
   std::vector<EdgeMark> m_edgesPrev;  // the previous frame's roof edges (scroll matching)
   int64_t m_edgesPrevNs = 0;
   double m_scrollMatchPx = 12;
+  int m_roofOcclusionPx = 48;
+  bool m_requireGround = true;
 };
 
 }  // namespace saccade::agent::rooftop
