@@ -114,7 +114,11 @@ class RooftopAgent final : public Agent {
     h.declareInt("object_colour_tolerance", 1, 0, 64, "", "Per-channel tolerance of the object colours.");
     h.declareInt("object_min_pixels", 3, 1, 100, "screen px", "An object starts at a column with at least this many pixels of its colours.");
     h.declareFloat("scroll_match_px", 12, 1, 100, "px", "Vertical scroll: a roof edge matches the previous frame's within this (+ a quarter of the scroll).");
-    h.declareInt("roof_occlusion_px", 48, 0, 400, "screen px", "A roof's line that reappears on the same row within this is the same roof (clutter hid it).");
+    h.declareInt("roof_occlusion_px", 200, 0, 1000, "screen px", "A roof's line that reappears on the same row within this, over an unbroken facade, is the same roof (clutter hid it).");
+    h.declareFloat("roof_end_jump_px", 24, 0, 1024, "px", "A roof end this far left of its predicted place is held at the prediction (0: off) ...");
+    h.declareInt("roof_end_hold_frames", 3, 0, 100, "frames", "... for at most this many frames in a row.");
+    h.declareInt("facade_probe_px", 6, 1, 40, "screen px", "The facade is compared this far below the roof line.");
+    h.declareInt("facade_tolerance", 12, 0, 128, "", "Per-channel tolerance of the facade comparison.");
     h.declareBool("require_ground", true, "Plan a jump only with the runner's feet on the roof line under it (within ground_tolerance_px).");
     h.declareBool("log_perception", false, "Write the perception log for saccade fit-jumps (file from SACCADE_PERCEPTION_LOG).");
     auto physics = loadJumpPhysics(std::string(SACCADE_ASSET_DIR) + "/rooftop/physics.toml");
@@ -140,6 +144,9 @@ class RooftopAgent final : public Agent {
     m_scrollY = 0;
     m_edgesPrev.clear();
     m_edgesPrevNs = 0;
+    m_roofPrevNs = 0;
+    m_roofEndHeld = 0;
+    m_lastSpeed = 0;
   }
 
   void tick(const Percept& p, Action& a) override {
@@ -246,6 +253,7 @@ class RooftopAgent final : public Agent {
       if (cue > 0 && !(std::abs(v - cue) <= m_cueTrust * cue)) v = cue;
     }
     updateScroll(p, v);
+    m_lastSpeed = v;
 
     // 4. The first obstacle ahead on this roof (FIFO): an object on the roof, else the roof's end.
     // Landed: the runner's feet on the roof line under it (after the press is over) end the airborne
@@ -445,7 +453,11 @@ class RooftopAgent final : public Agent {
     m_airborneTimeout = h.number("airborne_timeout_s", 1.6);
     m_groundTolPx = static_cast<float>(h.number("ground_tolerance_px", 3));
     m_scrollMatchPx = h.number("scroll_match_px", 12);
-    m_roofOcclusionPx = static_cast<int>(h.integer("roof_occlusion_px", 48));
+    m_roofOcclusionPx = static_cast<int>(h.integer("roof_occlusion_px", 200));
+    m_facadeProbePx = static_cast<int>(h.integer("facade_probe_px", 6));
+    m_roofEndJumpPx = static_cast<float>(h.number("roof_end_jump_px", 24));
+    m_roofEndHoldFrames = static_cast<int>(h.integer("roof_end_hold_frames", 3));
+    m_facadeTolerance = static_cast<int>(h.integer("facade_tolerance", 12));
     m_requireGround = h.flag("require_ground", true);
     JumpPlannerParams jp;
     jp.clearancePx = h.number("clearance_px", 16);
@@ -542,6 +554,7 @@ class RooftopAgent final : public Agent {
   // Roof colours first, the crane colour only where no roof colour is found: a hallway's ceiling
   // line and pillars have the crane's colour.
   void updateRoofsFromPixels(const Percept& p, float sx, float sy) {
+    const bool wasUnder = m_roofUnderNow;
     m_roofUnderNow = false;
     if (!m_runner) return;
     const uint8_t* f = p.frameRgba();
@@ -564,14 +577,31 @@ class RooftopAgent final : public Agent {
       int end = scanRight(f, fw, fh, cx - 8, *roofY, *roofSet, m_roofScanGap, &occluders);
       // Clutter standing on the edge (a hut, an AC unit) hides the line for a while: the roof goes
       // on if its line reappears on the same row within roof_occlusion_px.
+      // A real gap shows the background under the roof line; under clutter the facade goes on.
       for (int k = 0; k < 4 && end >= cx - 8 && end + 1 < fw; ++k) {
         const auto more = findRunRight(f, fw, fh, end + 1, *roofY - 1, *roofY + 2, *roofSet, m_nextRoofMinRun, 1);
-        if (!more || more->x - end > m_roofOcclusionPx) break;
+        if (!more || more->x - end > m_roofOcclusionPx || !facadeContinues(f, fw, fh, end, more->x, *roofY + m_facadeProbePx)) break;
         end = scanRight(f, fw, fh, more->x, more->y, *roofSet, m_roofScanGap, &occluders);
       }
       if (end >= cx - 8) {
-        m_roof = Roof{0.0f, static_cast<float>(end + 1) * sx, static_cast<float>(*roofY) * sy, 0};
+        float x1 = static_cast<float>(end + 1) * sx;
+        // The end of the roof under the runner scrolls left at the speed; one that jumps far left of
+        // where it was predicted (something drawn over the line for a frame) is held for a few frames.
+        const float y = static_cast<float>(*roofY) * sy;
+        if (m_roof && wasUnder && std::abs(m_roof->y - y) <= 2 && m_roofPrevNs > 0 && m_roofEndJumpPx > 0) {
+          const float predicted = m_roof->x1 - static_cast<float>(m_lastSpeed * nsToS(p.captureNs() - m_roofPrevNs));
+          if (x1 < predicted - m_roofEndJumpPx && m_roofEndHeld < m_roofEndHoldFrames) {
+            x1 = predicted;
+            ++m_roofEndHeld;
+          } else {
+            m_roofEndHeld = 0;
+          }
+        } else {
+          m_roofEndHeld = 0;
+        }
+        m_roof = Roof{0.0f, x1, y, 0};
         m_roofUnderNow = true;
+        m_roofPrevNs = p.captureNs();
       }
     } else if (m_roof && m_roof->x1 < m_runner->x - m_runnerHalfW) {
       m_roof.reset();  // the remembered roof ended behind the runner
@@ -589,6 +619,20 @@ class RooftopAgent final : public Agent {
       const int end = scanRight(f, fw, fh, best->x, best->y, *bestSet, m_roofScanGap, &occluders);
       m_nextRoof = Roof{static_cast<float>(best->x) * sx, static_cast<float>(end + 1) * sx, static_cast<float>(best->y) * sy, 0};
     }
+  }
+
+  // Row y between columns x0 and x1 (screen px) keeps the colour found at x0 - 2 (the facade just
+  // under the roof line) in at least 80% of the sampled columns.
+  bool facadeContinues(const uint8_t* f, int fw, int fh, int x0, int x1, int y) const {
+    if (y < 0 || y >= fh || x0 < 2 || x1 > fw) return false;
+    const uint8_t* ref = f + (static_cast<size_t>(y) * static_cast<size_t>(fw) + static_cast<size_t>(x0 - 2)) * 4;
+    int n = 0, same = 0;
+    for (int x = x0 + 1; x < x1; x += 2, ++n) {
+      const uint8_t* q = f + (static_cast<size_t>(y) * static_cast<size_t>(fw) + static_cast<size_t>(x)) * 4;
+      same += std::abs(q[0] - ref[0]) <= m_facadeTolerance && std::abs(q[1] - ref[1]) <= m_facadeTolerance &&
+              std::abs(q[2] - ref[2]) <= m_facadeTolerance;
+    }
+    return n > 0 && same * 5 >= n * 4;
   }
 
   void updateRoofs(const Percept& p) {
@@ -672,7 +716,10 @@ class RooftopAgent final : public Agent {
   std::vector<EdgeMark> m_edgesPrev;  // the previous frame's roof edges (scroll matching)
   int64_t m_edgesPrevNs = 0;
   double m_scrollMatchPx = 12;
-  int m_roofOcclusionPx = 48;
+  int m_roofOcclusionPx = 200, m_facadeProbePx = 6, m_facadeTolerance = 12, m_roofEndHoldFrames = 3, m_roofEndHeld = 0;
+  float m_roofEndJumpPx = 24;
+  int64_t m_roofPrevNs = 0;
+  double m_lastSpeed = 0;
   bool m_requireGround = true;
 };
 
