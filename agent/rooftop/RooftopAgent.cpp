@@ -368,7 +368,11 @@ class RooftopAgent final : public Agent {
     m_pad.appendTo(a.raw());
     if (m_log.isOpen()) {
       PerceptionRecord r;
-      r.tNs = p.captureNs();
+      // One clock across games (the headless clock restarts at 0 with each game; fit-jumps wants
+      // increasing times): a new game continues 10 s after the last record.
+      if (p.captureNs() + m_logOffsetNs < m_logLastNs) m_logOffsetNs = m_logLastNs + 10'000'000'000 - p.captureNs();
+      r.tNs = p.captureNs() + m_logOffsetNs;
+      m_logLastNs = r.tNs;
       r.runnerFound = runner.has_value();
       r.runnerX = runner ? runner->x : 0;
       r.runnerY = runner ? runner->y : 0;
@@ -719,6 +723,7 @@ class RooftopAgent final : public Agent {
   int m_roofOcclusionPx = 200, m_facadeProbePx = 6, m_facadeTolerance = 12, m_roofEndHoldFrames = 3, m_roofEndHeld = 0;
   float m_roofEndJumpPx = 24;
   int64_t m_roofPrevNs = 0;
+  int64_t m_logOffsetNs = 0, m_logLastNs = 0;  // perception log clock (kept across games)
   double m_lastSpeed = 0;
   bool m_requireGround = true;
 };

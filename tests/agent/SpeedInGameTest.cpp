@@ -167,3 +167,43 @@ TEST_CASE("speed from the pixel shift of the rendered building band is within a 
     CHECK(runnerRate > 0.85);
   }
 }
+
+// A periodic facade (a hallway's window grid) matches at every whole period: with something that
+// stays put on screen (the runner, a HUD) as much as something that moves, the tie goes to the
+// smallest shift, 0, when the world moved by one period. Repeated pictures are flagged, and a
+// search that starts at minShiftPx (callers that skip repeats know every new picture moved) finds
+// the motion.
+TEST_CASE("ScrollShift flags repeated pictures, and minShiftPx resolves a periodic band") {
+  const int w = 240, h = 20, period = 12;
+  auto band = [&](int offset) {
+    std::vector<uint8_t> img(static_cast<size_t>(w * h * 4), 0);
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) {
+        uint8_t v = ((x + offset) % period + period) % period < 4 ? 200 : 40;
+        if (x >= 40 && x < 46) v = 120;                              // stays on screen
+        if (x + offset >= 100 && x + offset < 106) v = 120;          // moves with the world
+        uint8_t* p = &img[static_cast<size_t>((y * w + x) * 4)];
+        p[0] = p[1] = p[2] = v;
+        p[3] = 255;
+      }
+    return img;
+  };
+  const auto a = band(0), b = band(period);  // the content moved left by one period
+  ScrollShiftParams near;
+  near.maxShiftPx = period * 1.5;  // the search window around one frame of motion, as the agent sets it
+  ScrollShift plain(near);
+  plain.update(a.data(), w, h, 0, h);
+  plain.update(a.data(), w, h, 0, h);
+  CHECK(plain.lastWasRepeat());
+  const auto zero = plain.update(b.data(), w, h, 0, h);
+  CHECK_FALSE(plain.lastWasRepeat());
+  REQUIRE(zero.has_value());
+  CHECK(zero->dxPx == doctest::Approx(0));  // aliased: the tie goes to the smallest shift
+  ScrollShiftParams sp = near;
+  sp.minShiftPx = period / 2.0;
+  ScrollShift bounded(sp);
+  bounded.update(a.data(), w, h, 0, h);
+  const auto moved = bounded.update(b.data(), w, h, 0, h);
+  REQUIRE(moved.has_value());
+  CHECK(moved->dxPx == doctest::Approx(-period));
+}

@@ -187,6 +187,9 @@ add_test(NAME cli/eval_shard_merge_random COMMAND ${SHARD_MERGE} ${SACCADE} ${WO
 # The vision agent: two games that must jump out of the launch hallway (~90 m) to reach the cap.
 add_test(NAME cli/eval_shard_merge_rooftop COMMAND ${SHARD_MERGE} ${SACCADE} ${WORK} rooftop 2 2 100 --backend cpu)
 set_tests_properties(cli/eval_shard_merge_random cli/eval_shard_merge_rooftop PROPERTIES LABELS cli)
+# eval --vision off (no pipeline) plays the same rooftop games as the full pipeline.
+add_test(NAME cli/eval_vision_off_same_games COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/eval_vision_off.sh ${SACCADE} 1 100)
+set_tests_properties(cli/eval_vision_off_same_games PROPERTIES LABELS cli)
 set_tests_properties(cli/eval_shard_merge_random PROPERTIES FIXTURES_SETUP eval_shards)
 set(SHARDS ${WORK}/shard_random)
 file(WRITE ${WORK}/not_json.json "{ this is not json\n")
