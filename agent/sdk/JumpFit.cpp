@@ -140,8 +140,8 @@ core::Result<JumpFitResult> fitJumps(std::span<const PerceptionRecord> log, cons
   std::vector<double> c;
   const double vMin = *std::min_element(v.begin(), v.end()), vMax = *std::max_element(v.begin(), v.end());
   const bool spread = vMax - vMin > 0.2 * std::max(1.0, vMax);
-  if (n >= 8 && spread && polyFit(v, a, 3, c)) { ph.a3 = c[0]; ph.a2 = c[1]; ph.a1 = c[2]; }
-  else if (n >= 4 && spread && polyFit(v, a, 2, c)) { ph.a3 = c[0]; ph.a2 = c[1]; ph.a1 = 0; }
+  if (params.curvatureOrder >= 2 && n >= 8 && spread && polyFit(v, a, 3, c)) { ph.a3 = c[0]; ph.a2 = c[1]; ph.a1 = c[2]; }
+  else if (params.curvatureOrder >= 1 && n >= 4 && spread && polyFit(v, a, 2, c)) { ph.a3 = c[0]; ph.a2 = c[1]; ph.a1 = 0; }
   else { double m = 0; for (double x : a) m += x; ph.a3 = m / static_cast<double>(n); ph.a2 = ph.a1 = 0; }
   res.corrSpeedCurvature = pearson(v, a);
   // Apex height vs effective press min(p, max_press, k v): search k over the breakpoints p_i/v_i

@@ -31,6 +31,8 @@ struct JumpFitParams {
   int landedFrames = 3;
   RansacParams ransac{2.5, 200, 0.99, 6};
   uint64_t seed = 1;
+  int curvatureOrder = 2;           // highest power of v in a(v) (2: thesis eq. 3; a quadratic can
+                                    // turn up beyond the logged speeds, 1 cannot)
 };
 
 struct JumpFitResult {

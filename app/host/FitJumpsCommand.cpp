@@ -16,6 +16,7 @@ struct FitJumpsOptions {
   std::string out = "assets/rooftop/physics.toml";
   uint64_t seed = 1;
   int minFrames = 10;
+  int curvatureOrder = 2;
 };
 
 int runFitJumps(const FitJumpsOptions& o) {
@@ -25,6 +26,7 @@ int runFitJumps(const FitJumpsOptions& o) {
   sdk::JumpFitParams params;
   params.seed = o.seed;
   params.minFrames = o.minFrames;
+  params.curvatureOrder = o.curvatureOrder;
   auto fit = sdk::fitJumps(log.value(), params);
   if (!fit) return reportError(core::makeError(fit.error().code, o.log + ": " + fit.error().message));
   const sdk::JumpFitResult& r = fit.value();
@@ -49,6 +51,10 @@ void addFitJumpsCommand(CLI::App& root, CommandList& out) {
   cmd->add_option("log", o->log, "Perception log written by the agent (agent/sdk/PerceptionLog.h)")->required();
   cmd->add_option("--out", o->out, "Physics file to write")->capture_default_str();
   cmd->add_option("--seed", o->seed, "RANSAC seed")->capture_default_str();
+  cmd->add_option("--curvature-order", o->curvatureOrder,
+                  "Highest power of v in a(v): 2 (thesis eq. 3), 1 (a line: safer beyond the logged speeds) or 0")
+      ->check(CLI::Range(0, 2))
+      ->capture_default_str();
   cmd->add_option("--min-frames", o->minFrames, "Discard jump sequences shorter than this")->capture_default_str()
       ->check(CLI::Range(4, 1000));
   out.push_back({cmd, [o]() -> int { return runFitJumps(*o); }});

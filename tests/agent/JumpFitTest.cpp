@@ -52,6 +52,17 @@ TEST_CASE("fit-jumps recovers the rooftop jump physics from a simulated percepti
     CHECK(p.curvature(v) > -1000);
   }
   CHECK(p.curvature(1500) > p.curvature(400));
+  // --curvature-order 1: a line through the same jumps (no v^2 term), in the same range.
+  JumpFitParams linear;
+  linear.curvatureOrder = 1;
+  auto lin = fitJumps(records.value(), linear);
+  REQUIRE(lin.ok());
+  CHECK(lin->physics.a1 == 0.0);
+  CHECK(lin->physics.a2 != 0.0);
+  for (double v : {400.0, 900.0, 1500.0}) {
+    CHECK(lin->physics.curvature(v) < -600);
+    CHECK(lin->physics.curvature(v) > -1000);
+  }
 
   // Round trip through physics.toml, then the planner with the fitted file reproduces apexes.
   const fs::path toml = scratch("physics_fit.toml");
