@@ -72,7 +72,8 @@ class RooftopAgent final : public Agent {
     h.declareFloat("bomb_half_width_px", 24, 2, 80, "px", "Half a bomb's width.");
     h.declareFloat("crate_clearance_px", 10, 0, 100, "px", "Height cleared over a crate's top.");
     h.declareFloat("bomb_height_px", 90, 10, 200, "px", "Height to clear over a bomb (its hitbox stands high above the roof).");
-    h.declareBool("jump_crates", false, "Jump over crates (a hit costs 30% of the speed; off by default: jumps inside the launch hallway hit its ceiling and cost the first gap).");
+    h.declareBool("jump_crates", false, "Jump over crates, never under a ceiling (a hit costs 30% of the speed and the next gap was sized for the old speed, but on: seeds 1-10 at cap 3000 fell from 1995 to 1614 m mean).");
+    h.declareFloat("crate_gap_margin_px", 40, 0, 400, "px", "A crate whose smallest jump would land within this of the roof's end (or past it) is jumped together with the gap.");
     h.declareFloat("clearance_px", 16, 0, 60, "px", "Extra height over the next roof's edge.");
     h.declareFloat("landing_margin_px", 40, 0, 200, "px", "Aim this far past the start of the next roof.");
     h.declareFloat("latency_s", 0.0, 0, 0.2, "s", "Extra time from capture to the press taking effect (the frame's own processing time, now - capture, is always added).");
@@ -120,6 +121,10 @@ class RooftopAgent final : public Agent {
     h.declareInt("facade_probe_px", 6, 1, 40, "screen px", "The facade is compared this far below the roof line.");
     h.declareInt("facade_tolerance", 12, 0, 128, "", "Per-channel tolerance of the facade comparison.");
     h.declareBool("require_ground", true, "Plan a jump only with the runner's feet on the roof line under it (within ground_tolerance_px).");
+    h.declareBool("ceiling_check", true, "Look for sky above the runner; without it (a hallway) jump a gap only at the last moment, and no crates.");
+    h.declareInt("sky_colour", 0xb0b0bf, 0, 0xffffff, "rgb", "The sky's colour (0xRRGGBB).");
+    h.declareInt("sky_colour_tolerance", 6, 0, 64, "", "Per-channel tolerance of the sky colour.");
+    h.declareFloat("ceiling_lead_s", 0.03, 0.0, 0.5, "s", "Under a ceiling: take off at most this long before the roof's end.");
     h.declareBool("log_perception", false, "Write the perception log for saccade fit-jumps (file from SACCADE_PERCEPTION_LOG).");
     auto physics = loadJumpPhysics(std::string(SACCADE_ASSET_DIR) + "/rooftop/physics.toml");
     if (physics) m_physics = physics.value();
@@ -197,6 +202,17 @@ class RooftopAgent final : public Agent {
     // nearest long Hough segment just below the runner and the next one.
     if (m_roofFromPixels && p.frameRgba()) updateRoofsFromPixels(p, sx, sy);
     else updateRoofs(p);
+
+    // A ceiling over the runner (a hallway): no sky in the columns above its head. A jump under it
+    // bumps the head and falls short: take off only at the last moment before the edge.
+    m_underCeiling = false;
+    if (m_ceilingCheck && runner && p.frameRgba()) {
+      const ColourSet sky{std::span<const uint32_t>(&m_skyColour, 1), m_skyTolerance};
+      const int cx = static_cast<int>(runner->x / sx), head = static_cast<int>((2.0f * runner->y - runner->footY) / sy);
+      bool open = false;
+      for (int dx = -8; dx <= 24 && !open; dx += 8) open = scanDown(p.frameRgba(), p.frameWidth(), p.frameHeight(), cx + dx, 0, head, sky).has_value();
+      m_underCeiling = !open && head > 0;
+    }
 
     // 3. Speed (thesis 3.4.1): landmark displacements with timestamps. The default landmark is the
     // building band's pixel texture as a whole (ScrollShift); else object centroids, roof edge
@@ -285,8 +301,19 @@ class RooftopAgent final : public Agent {
     if (obstacle && m_runner && m_roof && !airborne && grounded && !p.keyHeld(SACCADE_ACTION_JUMP) && v > 1.0) {
       JumpTarget t;
       t.runnerFrontX = m_runner->x + m_runnerHalfW;
+      // A crate too close to the roof's end: the smallest jump over it would come down in the gap.
+      // Jump the gap instead, taking off before the crate.
+      float takeoffLimit = m_roof->x1;
+      if (obstacle->kind == Obstacle::Crate && m_roof->x1 < W - 4) {
+        const double curv = std::min(-1.0, m_physics.curvature(v)), h0 = m_physics.heightForPress(m_physics.minPressS, v);
+        const double flight = std::sqrt(-4.0 * curv * h0) / -curv;  // y(t) = a t^2 + b t back at 0
+        if (obstacle->x0 + v * flight + m_crateGapMarginPx > m_roof->x1) {
+          takeoffLimit = obstacle->x0;
+          obstacle = Obstacle{Obstacle::Gap, m_roof->x1, m_roof->y};
+        }
+      }
       if (obstacle->kind == Obstacle::Gap) {
-        t.takeoffEndX = m_roof->x1;
+        t.takeoffEndX = takeoffLimit;
         if (m_nextRoof) {
           t.landingX = m_nextRoof->x0;
           t.heightPx = m_roof->y - m_nextRoof->y;
@@ -304,6 +331,9 @@ class RooftopAgent final : public Agent {
                            : 2.0 * (m_roof->y - obstacle->y) + m_crateClearance;
       }
       JumpPlan plan = m_planner.plan(v, t);
+      if (m_underCeiling && obstacle->kind == Obstacle::Gap &&
+          (t.takeoffEndX - t.runnerFrontX - v * m_planner.params().latencyS) / v > m_ceilingLeadS)
+        plan = JumpPlan{};  // not yet: the ceiling ends with the roof
       if (obstacle->kind == Obstacle::Gap && !m_nextRoof && m_unseenMaxJump) {
         // Nothing to aim at: the biggest jump, as late as possible (the last decision before the edge).
         const double x0 = t.runnerFrontX + v * m_planner.params().latencyS;
@@ -360,6 +390,7 @@ class RooftopAgent final : public Agent {
     m_pad.set("next_roof", m_nextRoof ? fmt("%.0f..%.0f @%.0f", m_nextRoof->x0, m_nextRoof->x1, m_nextRoof->y) : "-");
     m_pad.set("obstacle", obstacle ? fmt("%s at %.0f", obstacleName(obstacle->kind), obstacle->x) : "-");
     m_pad.set("airborne", airborne ? "yes" : "no");
+    m_pad.set("ceiling", m_underCeiling ? "yes" : "no");
     m_pad.set("plan", toString(m_lastPlan.decision));
     m_pad.set("plan_press_s", m_lastPlan.pressS, 3);
     m_pad.set("plan_apex_px", m_lastPlan.apexY, 1);
@@ -453,10 +484,15 @@ class RooftopAgent final : public Agent {
     m_crateClearance = static_cast<float>(h.number("crate_clearance_px", 10));
     m_bombHeight = static_cast<float>(h.number("bomb_height_px", 90));
     m_jumpCrates = h.flag("jump_crates", false);
+    m_crateGapMarginPx = h.number("crate_gap_margin_px", 40);
     m_scanStep = static_cast<float>(h.number("scan_step_px", 60));
     m_airborneTimeout = h.number("airborne_timeout_s", 1.6);
     m_groundTolPx = static_cast<float>(h.number("ground_tolerance_px", 3));
     m_scrollMatchPx = h.number("scroll_match_px", 12);
+    m_ceilingCheck = h.flag("ceiling_check", true);
+    m_skyColour = static_cast<uint32_t>(h.integer("sky_colour", 0xb0b0bf));
+    m_skyTolerance = static_cast<int>(h.integer("sky_colour_tolerance", 6));
+    m_ceilingLeadS = h.number("ceiling_lead_s", 0.03);
     m_roofOcclusionPx = static_cast<int>(h.integer("roof_occlusion_px", 200));
     m_facadeProbePx = static_cast<int>(h.integer("facade_probe_px", 6));
     m_roofEndJumpPx = static_cast<float>(h.number("roof_end_jump_px", 24));
@@ -504,7 +540,7 @@ class RooftopAgent final : public Agent {
       o.top = static_cast<float>(b->y0) * sy;
       o.x = 0.5f * (o.x0 + o.x1);
       o.y = 0.5f * (o.top + static_cast<float>(b->y1) * sy);
-      if (o.kind == Obstacle::Crate && !m_jumpCrates) continue;
+      if (o.kind == Obstacle::Crate && (!m_jumpCrates || m_underCeiling)) continue;  // no crate jumps in a hallway
       best = o;
     }
     return best;
@@ -720,12 +756,17 @@ class RooftopAgent final : public Agent {
   std::vector<EdgeMark> m_edgesPrev;  // the previous frame's roof edges (scroll matching)
   int64_t m_edgesPrevNs = 0;
   double m_scrollMatchPx = 12;
+  bool m_ceilingCheck = true, m_underCeiling = false;
+  uint32_t m_skyColour = 0xb0b0bf;
+  int m_skyTolerance = 6;
+  double m_ceilingLeadS = 0.03;
   int m_roofOcclusionPx = 200, m_facadeProbePx = 6, m_facadeTolerance = 12, m_roofEndHoldFrames = 3, m_roofEndHeld = 0;
   float m_roofEndJumpPx = 24;
   int64_t m_roofPrevNs = 0;
   int64_t m_logOffsetNs = 0, m_logLastNs = 0;  // perception log clock (kept across games)
   double m_lastSpeed = 0;
   bool m_requireGround = true;
+  double m_crateGapMarginPx = 40;
 };
 
 }  // namespace saccade::agent::rooftop
