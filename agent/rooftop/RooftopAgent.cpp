@@ -72,7 +72,8 @@ class RooftopAgent final : public Agent {
     h.declareFloat("bomb_half_width_px", 24, 2, 80, "px", "Half a bomb's width.");
     h.declareFloat("crate_clearance_px", 10, 0, 100, "px", "Height cleared over a crate's top.");
     h.declareFloat("bomb_height_px", 90, 10, 200, "px", "Height to clear over a bomb (its hitbox stands high above the roof).");
-    h.declareBool("jump_crates", false, "Jump over crates (a hit costs 30% of the speed; off by default: jumps inside the launch hallway hit its ceiling and cost the first gap).");
+    h.declareBool("jump_crates", false, "Jump over crates, never under a ceiling (a hit costs 30% of the speed and the next gap was sized for the old speed, but on: seeds 1-10 at cap 3000 fell from 1995 to 1614 m mean).");
+    h.declareFloat("crate_gap_margin_px", 40, 0, 400, "px", "A crate whose smallest jump would land within this of the roof's end (or past it) is jumped together with the gap.");
     h.declareFloat("clearance_px", 16, 0, 60, "px", "Extra height over the next roof's edge.");
     h.declareFloat("landing_margin_px", 40, 0, 200, "px", "Aim this far past the start of the next roof.");
     h.declareFloat("latency_s", 0.0, 0, 0.2, "s", "Extra time from capture to the press taking effect (the frame's own processing time, now - capture, is always added).");
@@ -88,6 +89,13 @@ class RooftopAgent final : public Agent {
     h.declareFloat("shift_band_offset_px", 3, 0, 100, "px", "The pixel-shift band starts this far below the lower of the two roofs.");
     h.declareFloat("shift_band_px", 96, 4, 256, "px", "Height of the pixel-shift band.");
     h.declareFloat("shift_search_gain", 1.5, 1.0, 4.0, "", "The pixel shift is searched up to this times one game frame of motion at the current speed (+8 px).");
+    h.declareBool("shift_skip_repeats", true, "A picture identical to the previous one (the capture outran the game) is no measurement; the shift of the next new one is searched from shift_min_frac of a game frame of motion.");
+    h.declareFloat("shift_min_frac", 0.5, 0.0, 1.0, "", "With shift_skip_repeats: the smallest shift searched, as a fraction of one game frame of motion at the current speed (0: from no motion).");
+    h.declareFloat("speed_cue_gain", 19.5, 0, 100, "1/s", "Camera-lag cue: the runner's screen x predicts the speed as gain * x + offset (0: off); the pixel shift is searched around it.");
+    h.declareFloat("speed_cue_offset", -251, -2000, 2000, "px/s", "Camera-lag cue: the offset of the prediction.");
+    h.declareFloat("speed_cue_trust", 0.2, 0.0, 10.0, "", "The speed used is the pixel-shift estimate within this fraction of the camera-lag cue, else the cue.");
+    h.declareFloat("speed_cue_low", 0.6, 0.0, 1.0, "", "Camera-lag cue: the smallest shift searched, as a fraction of the predicted one.");
+    h.declareFloat("speed_cue_high", 1.5, 1.0, 4.0, "", "Camera-lag cue: the largest shift searched, as a multiple of the predicted one (+4 px).");
     h.declareFloat("shift_max_residual", 0.6, 0.05, 2.0, "", "A pixel shift whose profile difference exceeds this fraction of the profile level is no measurement.");
     h.declareBool("runner_prime_colour", true, "Find the runner by its primed colour in the left part of the frame (else the CNN's runner detections).");
     h.declareInt("runner_colour", 0x24242c, 0, 0xffffff, "rgb", "The runner's primed colour (0xRRGGBB).");
@@ -106,6 +114,17 @@ class RooftopAgent final : public Agent {
     h.declareInt("bomb_colour", 0x303039, 0, 0xffffff, "rgb", "A bomb's colour (0xRRGGBB).");
     h.declareInt("object_colour_tolerance", 1, 0, 64, "", "Per-channel tolerance of the object colours.");
     h.declareInt("object_min_pixels", 3, 1, 100, "screen px", "An object starts at a column with at least this many pixels of its colours.");
+    h.declareFloat("scroll_match_px", 12, 1, 100, "px", "Vertical scroll: a roof edge matches the previous frame's within this (+ a quarter of the scroll).");
+    h.declareInt("roof_occlusion_px", 200, 0, 1000, "screen px", "A roof's line that reappears on the same row within this, over an unbroken facade, is the same roof (clutter hid it).");
+    h.declareFloat("roof_end_jump_px", 24, 0, 1024, "px", "A roof end this far left of its predicted place is held at the prediction (0: off) ...");
+    h.declareInt("roof_end_hold_frames", 3, 0, 100, "frames", "... for at most this many frames in a row.");
+    h.declareInt("facade_probe_px", 6, 1, 40, "screen px", "The facade is compared this far below the roof line.");
+    h.declareInt("facade_tolerance", 12, 0, 128, "", "Per-channel tolerance of the facade comparison.");
+    h.declareBool("require_ground", true, "Plan a jump only with the runner's feet on the roof line under it (within ground_tolerance_px).");
+    h.declareBool("ceiling_check", true, "Look for sky above the runner; without it (a hallway) jump a gap only at the last moment, and no crates.");
+    h.declareInt("sky_colour", 0xb0b0bf, 0, 0xffffff, "rgb", "The sky's colour (0xRRGGBB).");
+    h.declareInt("sky_colour_tolerance", 6, 0, 64, "", "Per-channel tolerance of the sky colour.");
+    h.declareFloat("ceiling_lead_s", 0.03, 0.0, 0.5, "s", "Under a ceiling: take off at most this long before the roof's end.");
     h.declareBool("log_perception", false, "Write the perception log for saccade fit-jumps (file from SACCADE_PERCEPTION_LOG).");
     auto physics = loadJumpPhysics(std::string(SACCADE_ASSET_DIR) + "/rooftop/physics.toml");
     if (physics) m_physics = physics.value();
@@ -127,6 +146,12 @@ class RooftopAgent final : public Agent {
     m_history.clear();
     m_pad.clear();
     m_lastPlan = JumpPlan{};
+    m_scrollY = 0;
+    m_edgesPrev.clear();
+    m_edgesPrevNs = 0;
+    m_roofPrevNs = 0;
+    m_roofEndHeld = 0;
+    m_lastSpeed = 0;
   }
 
   void tick(const Percept& p, Action& a) override {
@@ -178,6 +203,17 @@ class RooftopAgent final : public Agent {
     if (m_roofFromPixels && p.frameRgba()) updateRoofsFromPixels(p, sx, sy);
     else updateRoofs(p);
 
+    // A ceiling over the runner (a hallway): no sky in the columns above its head. A jump under it
+    // bumps the head and falls short: take off only at the last moment before the edge.
+    m_underCeiling = false;
+    if (m_ceilingCheck && runner && p.frameRgba()) {
+      const ColourSet sky{std::span<const uint32_t>(&m_skyColour, 1), m_skyTolerance};
+      const int cx = static_cast<int>(runner->x / sx), head = static_cast<int>((2.0f * runner->y - runner->footY) / sy);
+      bool open = false;
+      for (int dx = -8; dx <= 24 && !open; dx += 8) open = scanDown(p.frameRgba(), p.frameWidth(), p.frameHeight(), cx + dx, 0, head, sky).has_value();
+      m_underCeiling = !open && head > 0;
+    }
+
     // 3. Speed (thesis 3.4.1): landmark displacements with timestamps. The default landmark is the
     // building band's pixel texture as a whole (ScrollShift); else object centroids, roof edge
     // endpoints away from the borders and walls from the pipeline, matched between frames.
@@ -195,13 +231,29 @@ class RooftopAgent final : public Agent {
       // A capture sees at most one new game frame (v/60 s of motion): search a little beyond it.
       ScrollShiftParams shp = m_shift.params();
       shp.maxShiftPx = m_speed.valid() ? std::clamp(m_shiftSearchGain * m_speed.speedPxPerS() / sx / 60.0 + 8.0, 16.0, 80.0) : 80.0;
+      // A repeated picture is skipped, so a new one moved by one game frame: search from a fraction
+      // of it (the periodic window grid of a hallway facade otherwise matches at 0 and the estimate
+      // decays to 0; a crate hit only slows to 0.7).
+      shp.minShiftPx = m_speed.valid() ? m_shiftMinFrac * m_speed.speedPxPerS() / sx / 60.0 : 0.0;
+      // The camera's lag as a second cue: the camera chases the runner, so its screen x grows with
+      // the speed (v ~ gain x + offset). It bounds the search around its prediction, which the
+      // facade's own texture cannot do (a periodic window grid matches at several shifts).
+      if (m_cueGain > 0 && runner && m_skipRepeats) {
+        const double cue = m_cueGain * runner->x + m_cueOffset;
+        if (cue > 0) {
+          shp.minShiftPx = m_cueLow * cue / sx / 60.0;
+          shp.maxShiftPx = m_cueHigh * cue / sx / 60.0 + 4.0;
+        }
+      }
       m_shift.setParams(shp);
       const int top = static_cast<int>((lowest + m_shiftBandOffset) / sy);
       const auto shift = m_shift.update(p.frameRgba(), p.frameWidth(), p.frameHeight(), top,
                                         top + static_cast<int>(m_shiftBandPx / sy), std::span(spans, nSpans), &occluders);
-      if (shift && m_shiftPrevNs > 0) m_speed.addDisplacement(p.captureNs(), nsToS(p.captureNs() - m_shiftPrevNs), shift->dxPx * sx);
-      else m_speed.hold();
-      m_shiftPrevNs = p.captureNs();
+      if (!(m_shift.lastWasRepeat() && m_skipRepeats)) {  // a repeat: keep the earlier capture as the reference time
+        if (shift && m_shiftPrevNs > 0) m_speed.addDisplacement(p.captureNs(), nsToS(p.captureNs() - m_shiftPrevNs), shift->dxPx * sx);
+        else m_speed.hold();
+        m_shiftPrevNs = p.captureNs();
+      }
     } else if (m_pixelShift) {
       m_speed.hold();
       m_shift.reset();
@@ -209,7 +261,15 @@ class RooftopAgent final : public Agent {
     } else {
       updateLandmarkSpeed(p, W);
     }
-    const double v = m_speed.valid() ? m_speed.speedPxPerS() : 0.0;
+    double v = m_speed.valid() ? m_speed.speedPxPerS() : 0.0;
+    // The camera-lag cue stands in where the shift estimate is missing or far from it (the launch
+    // hallway's blank facade; the averages lagging a crate hit's 30% slowdown).
+    if (m_cueGain > 0 && m_runner) {
+      const double cue = m_cueGain * m_runner->x + m_cueOffset;
+      if (cue > 0 && !(std::abs(v - cue) <= m_cueTrust * cue)) v = cue;
+    }
+    updateScroll(p, v);
+    m_lastSpeed = v;
 
     // 4. The first obstacle ahead on this roof (FIFO): an object on the roof, else the roof's end.
     // Landed: the runner's feet on the roof line under it (after the press is over) end the airborne
@@ -235,11 +295,25 @@ class RooftopAgent final : public Agent {
 
     // 5. Jump decision (thesis 3.4.2).
     int64_t pressNs = 0;
-    if (obstacle && m_runner && m_roof && !airborne && !p.keyHeld(SACCADE_ACTION_JUMP) && v > 1.0) {
+    // On the ground: the runner's feet on the roof line found under it this frame (a press in the air
+    // does nothing and the airborne guess that follows it skips the real take-off).
+    const bool grounded = !m_requireGround || (runner && m_roofUnderNow && m_roof && std::abs(runner->footY - m_roof->y) <= m_groundTolPx);
+    if (obstacle && m_runner && m_roof && !airborne && grounded && !p.keyHeld(SACCADE_ACTION_JUMP) && v > 1.0) {
       JumpTarget t;
       t.runnerFrontX = m_runner->x + m_runnerHalfW;
+      // A crate too close to the roof's end: the smallest jump over it would come down in the gap.
+      // Jump the gap instead, taking off before the crate.
+      float takeoffLimit = m_roof->x1;
+      if (obstacle->kind == Obstacle::Crate && m_roof->x1 < W - 4) {
+        const double curv = std::min(-1.0, m_physics.curvature(v)), h0 = m_physics.heightForPress(m_physics.minPressS, v);
+        const double flight = std::sqrt(-4.0 * curv * h0) / -curv;  // y(t) = a t^2 + b t back at 0
+        if (obstacle->x0 + v * flight + m_crateGapMarginPx > m_roof->x1) {
+          takeoffLimit = obstacle->x0;
+          obstacle = Obstacle{Obstacle::Gap, m_roof->x1, m_roof->y};
+        }
+      }
       if (obstacle->kind == Obstacle::Gap) {
-        t.takeoffEndX = m_roof->x1;
+        t.takeoffEndX = takeoffLimit;
         if (m_nextRoof) {
           t.landingX = m_nextRoof->x0;
           t.heightPx = m_roof->y - m_nextRoof->y;
@@ -257,6 +331,9 @@ class RooftopAgent final : public Agent {
                            : 2.0 * (m_roof->y - obstacle->y) + m_crateClearance;
       }
       JumpPlan plan = m_planner.plan(v, t);
+      if (m_underCeiling && obstacle->kind == Obstacle::Gap &&
+          (t.takeoffEndX - t.runnerFrontX - v * m_planner.params().latencyS) / v > m_ceilingLeadS)
+        plan = JumpPlan{};  // not yet: the ceiling ends with the roof
       if (obstacle->kind == Obstacle::Gap && !m_nextRoof && m_unseenMaxJump) {
         // Nothing to aim at: the biggest jump, as late as possible (the last decision before the edge).
         const double x0 = t.runnerFrontX + v * m_planner.params().latencyS;
@@ -313,6 +390,7 @@ class RooftopAgent final : public Agent {
     m_pad.set("next_roof", m_nextRoof ? fmt("%.0f..%.0f @%.0f", m_nextRoof->x0, m_nextRoof->x1, m_nextRoof->y) : "-");
     m_pad.set("obstacle", obstacle ? fmt("%s at %.0f", obstacleName(obstacle->kind), obstacle->x) : "-");
     m_pad.set("airborne", airborne ? "yes" : "no");
+    m_pad.set("ceiling", m_underCeiling ? "yes" : "no");
     m_pad.set("plan", toString(m_lastPlan.decision));
     m_pad.set("plan_press_s", m_lastPlan.pressS, 3);
     m_pad.set("plan_apex_px", m_lastPlan.apexY, 1);
@@ -321,11 +399,15 @@ class RooftopAgent final : public Agent {
     m_pad.appendTo(a.raw());
     if (m_log.isOpen()) {
       PerceptionRecord r;
-      r.tNs = p.captureNs();
+      // One clock across games (the headless clock restarts at 0 with each game; fit-jumps wants
+      // increasing times): a new game continues 10 s after the last record.
+      if (p.captureNs() + m_logOffsetNs < m_logLastNs) m_logOffsetNs = m_logLastNs + 10'000'000'000 - p.captureNs();
+      r.tNs = p.captureNs() + m_logOffsetNs;
+      m_logLastNs = r.tNs;
       r.runnerFound = runner.has_value();
       r.runnerX = runner ? runner->x : 0;
       r.runnerY = runner ? runner->y : 0;
-      r.scrollY = 0;
+      r.scrollY = m_scrollY;
       r.speedPxPerS = v;
       r.jumpHeld = p.keyHeld(SACCADE_ACTION_JUMP);
       r.pressNs = pressNs;
@@ -336,6 +418,7 @@ class RooftopAgent final : public Agent {
  private:
   struct Pt { float x, y; double tS; float footY; };  // centre and the lowest pixel row (working px)
   struct LastJump { JumpTarget target; JumpPlan plan; float x, roofY; };
+  struct EdgeMark { float x, y; bool end; };  // a roof's start or end, working px
 
   static std::string fmt(const char* f, double a, double b, const char* c = "") {
     char buf[96];
@@ -364,6 +447,13 @@ class RooftopAgent final : public Agent {
     m_shiftBandOffset = static_cast<float>(h.number("shift_band_offset_px", 3));
     m_shiftBandPx = static_cast<float>(h.number("shift_band_px", 96));
     m_shiftSearchGain = h.number("shift_search_gain", 1.5);
+    m_skipRepeats = h.flag("shift_skip_repeats", true);
+    m_cueGain = h.number("speed_cue_gain", 19.5);
+    m_cueOffset = h.number("speed_cue_offset", -251);
+    m_cueLow = h.number("speed_cue_low", 0.6);
+    m_cueTrust = h.number("speed_cue_trust", 0.2);
+    m_cueHigh = h.number("speed_cue_high", 1.5);
+    m_shiftMinFrac = m_skipRepeats ? h.number("shift_min_frac", 0.5) : 0.0;
     ScrollShiftParams shp = m_shift.params();
     shp.maxResidual = h.number("shift_max_residual", 0.6);
     m_shift.setParams(shp);
@@ -394,9 +484,21 @@ class RooftopAgent final : public Agent {
     m_crateClearance = static_cast<float>(h.number("crate_clearance_px", 10));
     m_bombHeight = static_cast<float>(h.number("bomb_height_px", 90));
     m_jumpCrates = h.flag("jump_crates", false);
+    m_crateGapMarginPx = h.number("crate_gap_margin_px", 40);
     m_scanStep = static_cast<float>(h.number("scan_step_px", 60));
     m_airborneTimeout = h.number("airborne_timeout_s", 1.6);
     m_groundTolPx = static_cast<float>(h.number("ground_tolerance_px", 3));
+    m_scrollMatchPx = h.number("scroll_match_px", 12);
+    m_ceilingCheck = h.flag("ceiling_check", true);
+    m_skyColour = static_cast<uint32_t>(h.integer("sky_colour", 0xb0b0bf));
+    m_skyTolerance = static_cast<int>(h.integer("sky_colour_tolerance", 6));
+    m_ceilingLeadS = h.number("ceiling_lead_s", 0.03);
+    m_roofOcclusionPx = static_cast<int>(h.integer("roof_occlusion_px", 200));
+    m_facadeProbePx = static_cast<int>(h.integer("facade_probe_px", 6));
+    m_roofEndJumpPx = static_cast<float>(h.number("roof_end_jump_px", 24));
+    m_roofEndHoldFrames = static_cast<int>(h.integer("roof_end_hold_frames", 3));
+    m_facadeTolerance = static_cast<int>(h.integer("facade_tolerance", 12));
+    m_requireGround = h.flag("require_ground", true);
     JumpPlannerParams jp;
     jp.clearancePx = h.number("clearance_px", 16);
     jp.landingMarginPx = h.number("landing_margin_px", 40);
@@ -438,10 +540,39 @@ class RooftopAgent final : public Agent {
       o.top = static_cast<float>(b->y0) * sy;
       o.x = 0.5f * (o.x0 + o.x1);
       o.y = 0.5f * (o.top + static_cast<float>(b->y1) * sy);
-      if (o.kind == Obstacle::Crate && !m_jumpCrates) continue;
+      if (o.kind == Obstacle::Crate && (!m_jumpCrates || m_underCeiling)) continue;  // no crate jumps in a hallway
       best = o;
     }
     return best;
+  }
+
+  // Vertical scroll (thesis 3.4.3 needs heights in the world: the camera follows the runner up and
+  // down, lagging ~0.07 s, and shakes): the change of the roof edges' screen y between two frames,
+  // matched by x after the scroll at the estimated speed. world y = screen y + m_scrollY (working
+  // px, up to a constant); no match: the scroll is held.
+  void updateScroll(const Percept& p, double v) {
+    std::vector<EdgeMark> now;
+    const float W = static_cast<float>(p.workWidth());
+    if (m_roofUnderNow && m_roof && m_roof->x1 < W - 2) now.push_back({m_roof->x1, m_roof->y, true});
+    if (m_nextRoof) {
+      now.push_back({m_nextRoof->x0, m_nextRoof->y, false});
+      if (m_nextRoof->x1 < W - 2) now.push_back({m_nextRoof->x1, m_nextRoof->y, true});
+    }
+    const double dt = m_edgesPrevNs > 0 ? nsToS(p.captureNs() - m_edgesPrevNs) : 0.0;
+    double sum = 0;
+    int n = 0;
+    for (const EdgeMark& e : now) {
+      for (const EdgeMark& q : m_edgesPrev) {
+        const double predicted = q.x - v * dt;
+        if (q.end != e.end || std::abs(e.x - predicted) > m_scrollMatchPx + 0.25 * v * dt) continue;
+        sum += q.y - e.y;
+        ++n;
+        break;
+      }
+    }
+    if (n > 0) m_scrollY += sum / n;
+    m_edgesPrev = std::move(now);
+    m_edgesPrevNs = p.captureNs();
   }
 
   void updateLandmarkSpeed(const Percept& p, float W) {
@@ -463,6 +594,7 @@ class RooftopAgent final : public Agent {
   // Roof colours first, the crane colour only where no roof colour is found: a hallway's ceiling
   // line and pillars have the crane's colour.
   void updateRoofsFromPixels(const Percept& p, float sx, float sy) {
+    const bool wasUnder = m_roofUnderNow;
     m_roofUnderNow = false;
     if (!m_runner) return;
     const uint8_t* f = p.frameRgba();
@@ -482,10 +614,34 @@ class RooftopAgent final : public Agent {
       if (roofY) { roofSet = &set; break; }
     }
     if (roofY) {
-      const int end = scanRight(f, fw, fh, cx - 8, *roofY, *roofSet, m_roofScanGap, &occluders);
+      int end = scanRight(f, fw, fh, cx - 8, *roofY, *roofSet, m_roofScanGap, &occluders);
+      // Clutter standing on the edge (a hut, an AC unit) hides the line for a while: the roof goes
+      // on if its line reappears on the same row within roof_occlusion_px.
+      // A real gap shows the background under the roof line; under clutter the facade goes on.
+      for (int k = 0; k < 4 && end >= cx - 8 && end + 1 < fw; ++k) {
+        const auto more = findRunRight(f, fw, fh, end + 1, *roofY - 1, *roofY + 2, *roofSet, m_nextRoofMinRun, 1);
+        if (!more || more->x - end > m_roofOcclusionPx || !facadeContinues(f, fw, fh, end, more->x, *roofY + m_facadeProbePx)) break;
+        end = scanRight(f, fw, fh, more->x, more->y, *roofSet, m_roofScanGap, &occluders);
+      }
       if (end >= cx - 8) {
-        m_roof = Roof{0.0f, static_cast<float>(end + 1) * sx, static_cast<float>(*roofY) * sy, 0};
+        float x1 = static_cast<float>(end + 1) * sx;
+        // The end of the roof under the runner scrolls left at the speed; one that jumps far left of
+        // where it was predicted (something drawn over the line for a frame) is held for a few frames.
+        const float y = static_cast<float>(*roofY) * sy;
+        if (m_roof && wasUnder && std::abs(m_roof->y - y) <= 2 && m_roofPrevNs > 0 && m_roofEndJumpPx > 0) {
+          const float predicted = m_roof->x1 - static_cast<float>(m_lastSpeed * nsToS(p.captureNs() - m_roofPrevNs));
+          if (x1 < predicted - m_roofEndJumpPx && m_roofEndHeld < m_roofEndHoldFrames) {
+            x1 = predicted;
+            ++m_roofEndHeld;
+          } else {
+            m_roofEndHeld = 0;
+          }
+        } else {
+          m_roofEndHeld = 0;
+        }
+        m_roof = Roof{0.0f, x1, y, 0};
         m_roofUnderNow = true;
+        m_roofPrevNs = p.captureNs();
       }
     } else if (m_roof && m_roof->x1 < m_runner->x - m_runnerHalfW) {
       m_roof.reset();  // the remembered roof ended behind the runner
@@ -503,6 +659,20 @@ class RooftopAgent final : public Agent {
       const int end = scanRight(f, fw, fh, best->x, best->y, *bestSet, m_roofScanGap, &occluders);
       m_nextRoof = Roof{static_cast<float>(best->x) * sx, static_cast<float>(end + 1) * sx, static_cast<float>(best->y) * sy, 0};
     }
+  }
+
+  // Row y between columns x0 and x1 (screen px) keeps the colour found at x0 - 2 (the facade just
+  // under the roof line) in at least 80% of the sampled columns.
+  bool facadeContinues(const uint8_t* f, int fw, int fh, int x0, int x1, int y) const {
+    if (y < 0 || y >= fh || x0 < 2 || x1 > fw) return false;
+    const uint8_t* ref = f + (static_cast<size_t>(y) * static_cast<size_t>(fw) + static_cast<size_t>(x0 - 2)) * 4;
+    int n = 0, same = 0;
+    for (int x = x0 + 1; x < x1; x += 2, ++n) {
+      const uint8_t* q = f + (static_cast<size_t>(y) * static_cast<size_t>(fw) + static_cast<size_t>(x)) * 4;
+      same += std::abs(q[0] - ref[0]) <= m_facadeTolerance && std::abs(q[1] - ref[1]) <= m_facadeTolerance &&
+              std::abs(q[2] - ref[2]) <= m_facadeTolerance;
+    }
+    return n > 0 && same * 5 >= n * 4;
   }
 
   void updateRoofs(const Percept& p) {
@@ -549,7 +719,9 @@ class RooftopAgent final : public Agent {
         m_nextRoofMaxRise = 150, m_runnerHalfW = 12, m_objectOnRoof = 70, m_crateHalfW = 20, m_bombHalfW = 24,
         m_crateClearance = 10, m_bombHeight = 90, m_scanStep = 60, m_roofAboveFoot = 4, m_runnerFootPx = 19,
         m_shiftBandOffset = 3, m_shiftBandPx = 96;
-  double m_shiftSearchGain = 1.5, m_frameLatencyS = 0, m_pressEndS = -1;
+  double m_shiftSearchGain = 1.5, m_frameLatencyS = 0, m_pressEndS = -1, m_shiftMinFrac = 0.5;
+  bool m_skipRepeats = true;
+  double m_cueGain = 19.5, m_cueOffset = -251, m_cueLow = 0.6, m_cueHigh = 1.5, m_cueTrust = 0.2;
   bool m_roofUnderNow = false;
   float m_groundTolPx = 3;
   bool m_unseenMaxJump = true;
@@ -580,6 +752,21 @@ class RooftopAgent final : public Agent {
   bool m_gameOverSent = false;
   JumpPlan m_lastPlan;
   LastJump m_lastJump{};
+  double m_scrollY = 0;               // perceived vertical scroll, working px
+  std::vector<EdgeMark> m_edgesPrev;  // the previous frame's roof edges (scroll matching)
+  int64_t m_edgesPrevNs = 0;
+  double m_scrollMatchPx = 12;
+  bool m_ceilingCheck = true, m_underCeiling = false;
+  uint32_t m_skyColour = 0xb0b0bf;
+  int m_skyTolerance = 6;
+  double m_ceilingLeadS = 0.03;
+  int m_roofOcclusionPx = 200, m_facadeProbePx = 6, m_facadeTolerance = 12, m_roofEndHoldFrames = 3, m_roofEndHeld = 0;
+  float m_roofEndJumpPx = 24;
+  int64_t m_roofPrevNs = 0;
+  int64_t m_logOffsetNs = 0, m_logLastNs = 0;  // perception log clock (kept across games)
+  double m_lastSpeed = 0;
+  bool m_requireGround = true;
+  double m_crateGapMarginPx = 40;
 };
 
 }  // namespace saccade::agent::rooftop
