@@ -132,6 +132,7 @@ class RooftopAgent final : public Agent {
   }
 
   void reset() override {
+    m_stats.closeGame();
     m_speed.reset();
     m_shift.reset();
     m_shiftPrevNs = 0;

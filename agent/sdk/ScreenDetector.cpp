@@ -162,6 +162,12 @@ void GameStatsTracker::onJump(double pressS) {
   m_current.pressS.push_back(pressS);
 }
 
+void GameStatsTracker::closeGame() {
+  if (!m_started) return;
+  m_finished.push_back(m_current);
+  m_started = false;
+}
+
 void GameStatsTracker::clear() {
   m_current = GameStats{};
   m_finished.clear();

@@ -53,7 +53,7 @@ struct GameStats {
   int64_t pausedFrames = 0;
   int jumps = 0;
   std::vector<double> pressS;     // every press duration, s
-  bool finished = false;
+  bool finished = false;          // closed by a game-over screen (false: closed by closeGame())
   double durationS() const { return static_cast<double>(endNs - startNs) * 1e-9; }
   double meanPressS() const;
   std::string summary() const;    // one line: "game 3: 1234 frames, 20.5 s, 14 jumps, mean press 0.18 s"
@@ -65,6 +65,9 @@ class GameStatsTracker {
   // Returns true on the first GAME OVER frame of a game (the agent then requests a restart).
   bool onFrame(int64_t tNs, ScreenState state);
   void onJump(double pressS);
+  // The host started a new game without a game-over screen (a capped evaluation, a restart key):
+  // the open record closes unfinished, so the next game's figures start from zero.
+  void closeGame();
   const GameStats& current() const { return m_current; }
   const std::vector<GameStats>& finished() const { return m_finished; }
   void clear();

@@ -177,3 +177,21 @@ TEST_CASE("countScreen at full resolution (vectorised) counts exactly what a per
       CHECK(c.band == ref.band);
     }
 }
+
+TEST_CASE("GameStatsTracker: closeGame() ends a game the host restarted without a game-over screen") {
+  GameStatsTracker t;
+  for (int i = 0; i < 7; ++i) t.onFrame(i * 1'000'000, ScreenState::Playing);
+  t.onJump(0.1);
+  t.closeGame();
+  t.closeGame();  // nothing open: no empty record
+  for (int i = 0; i < 4; ++i) t.onFrame((10 + i) * 1'000'000, ScreenState::Playing);
+  t.onFrame(20'000'000, ScreenState::GameOver);
+  REQUIRE(t.finished().size() == 2);
+  CHECK_FALSE(t.finished()[0].finished);
+  CHECK(t.finished()[0].frames == 7);
+  CHECK(t.finished()[0].jumps == 1);
+  CHECK(t.finished()[1].finished);
+  CHECK(t.finished()[1].index == 1);
+  CHECK(t.finished()[1].frames == 4);
+  CHECK(t.finished()[1].jumps == 0);
+}
