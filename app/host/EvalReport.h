@@ -14,7 +14,8 @@ namespace saccade::host {
 constexpr int kPressBins = 20;
 size_t pressBin(double pressMs);
 
-// Adds press_ms_mean (over all presses: per-game press_ms_mean weighted by jumps), runner_rate_mean,
+// Adds press_ms_mean (over all presses: per-game press_ms_mean weighted by jumps), runner_rate_mean
+// (over the games that ran the pipeline; absent under --vision off),
 // press_histogram_20ms, backend and frame_ms to the summary JSON text.
 std::string visionEvalJson(const games::EvalSummary& summary, const std::string& json,
                            const std::vector<int>& pressHistogram, const std::string& backend,

@@ -145,10 +145,11 @@ core::Result<games::GameResult> HeadlessAgent::play(uint64_t seed) {
   const double alive = std::max(1.0, static_cast<double>(frames));
   r.metrics = {{"jumps", jumps},
                {"press_ms_mean", jumps ? pressSum / jumps : 0.0},
-               {"runner_rate", static_cast<double>(runnerSeen) / alive},
                {"frames", frames},
                {"agent_fps", world.time() > 0 ? frames / world.time() : 0.0},
                {"game_over_seen", gameOverSeen > 0 ? 1.0 : 0.0}};
+  // Without the pipeline (--vision off) there is no runner detection to score.
+  if (m_options.runPipeline) r.metrics.push_back({"runner_rate", static_cast<double>(runnerSeen) / alive});
   return r;
 }
 
