@@ -42,8 +42,15 @@ int headlessAutoplay(const DebuggerCliOptions& o) {
   if (!backend) return reportError(backend.error());
   auto pipeline = vision::VisionPipeline::open(*backend, std::move(models.value()), params, o.seed);
   if (!pipeline) return reportError(pipeline.error());
-  HeadlessAgent agent(std::move(pipeline.value()), std::move(plugin.value()), params, HeadlessOptions{});
+  HeadlessOptions ho;
+  int game = 0;
+  ho.onProgress = [&game](double distanceM, double gameS) {
+    std::cout << "game " << game << "  ... " << static_cast<int>(distanceM) << " m after " << static_cast<int>(gameS)
+              << " s of play\n" << std::flush;
+  };
+  HeadlessAgent agent(std::move(pipeline.value()), std::move(plugin.value()), params, ho);
   for (int g = 0; g < o.headlessGames; ++g) {
+    game = g + 1;
     const uint64_t seed = o.seed + static_cast<uint64_t>(g);
     auto r = agent.play(seed);
     if (!r) return reportError(r.error());

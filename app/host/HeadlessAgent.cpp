@@ -39,6 +39,7 @@ core::Result<games::GameResult> HeadlessAgent::play(uint64_t seed) {
   core::Point2f gaze{120, 150};
   int frames = 0, runnerSeen = 0, jumps = 0, gameOverSeen = 0;
   double pressSum = 0;
+  double nextProgressS = m_options.progressEveryS;
   const int capM = static_cast<int>(m_options.capM);
   saccade_action action{};
   auto held = [&](int64_t at) { return at >= pressAt && at < releaseAt; };
@@ -61,6 +62,10 @@ core::Result<games::GameResult> HeadlessAgent::play(uint64_t seed) {
     const bool over = world.dead() && game.gameOverShown();
     if (world.distanceM() >= capM || world.time() >= m_options.maxGameS) break;
     if (over && (gameOverSeen > 0 || world.runner().deadTime > 2.0)) break;
+    if (m_options.onProgress && world.time() >= nextProgressS) {
+      m_options.onProgress(world.distanceM(), world.time());
+      nextProgressS += m_options.progressEveryS;
+    }
 
     game.render(frame.rgba);
     frame.index = ticks;

@@ -7,6 +7,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -28,6 +29,10 @@ struct HeadlessOptions {
   std::string tracePath;     // if set: one JSON line per agent frame (truth vs perception, notes)
   bool runPipeline = true;   // false (eval --vision off): the agent gets the frame and an empty
                              // Blackboard; for agents deciding on frame pixels only (fast sweeps)
+  // If set: called with (distance m, game time s) every progressEveryS of game time while a game
+  // runs (a long game under the full pipeline takes minutes of wall time).
+  std::function<void(double, double)> onProgress;
+  double progressEveryS = 30;
 };
 
 class HeadlessAgent {

@@ -248,3 +248,7 @@ saccade_cli_test(live_unknown_agent 2 "libsaccade_agent_nosuch.so not found" - $
 saccade_cli_test(live_bad_hud_font 2 "cannot open HUD font file" - ${SACCADE} live --window game --hud-font /nonexistent/font.txt)
 saccade_cli_test(export_hashes 0 "exported [0-9]+ frames" ${WORK}/closed.hashes ${SACCADE} export ${WORK}/closed.srec --hashes ${WORK}/closed.hashes)
 set_tests_properties(cli/export_hashes PROPERTIES FIXTURES_REQUIRED closed_srec)
+
+# The main job without a display (`./run` on a server): headless autoplay with per-game progress.
+add_test(NAME cli/headless_autoplay_reports_progress COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/headless_autoplay.sh ${SACCADE})
+set_tests_properties(cli/headless_autoplay_reports_progress PROPERTIES LABELS cli TIMEOUT 240)
