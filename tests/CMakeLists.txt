@@ -9,6 +9,7 @@ target_link_libraries(saccade_doctest_main PUBLIC doctest::doctest)
 function(saccade_add_test_suite name label)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE saccade_doctest_main saccade_warnings)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)  # "TestFrames.h"
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
   target_compile_definitions(${name} PRIVATE
     SACCADE_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SACCADE_BINARY_DIR="${PROJECT_BINARY_DIR}")

@@ -7,8 +7,7 @@
 #include <memory>
 #include <vector>
 
-#include "core/Frame.h"
-#include "core/Rng.h"
+#include "TestFrames.h"
 #include "gpu/Context.h"
 
 namespace saccade::test {
@@ -35,23 +34,5 @@ struct ValidationGuard {
     }
   }
 };
-
-inline core::Frame randomFrame(int w, int h, uint64_t seed) {
-  core::Frame f;
-  f.width = w;
-  f.height = h;
-  f.rgba.resize(static_cast<size_t>(w) * static_cast<size_t>(h) * 4);
-  core::Rng rng(seed);
-  for (auto& b : f.rgba) b = static_cast<uint8_t>(rng.uniformInt(0, 255));
-  return f;
-}
-
-inline core::Frame solidFrame(int w, int h, uint8_t r, uint8_t g, uint8_t b) {
-  core::Frame f;
-  f.width = w;
-  f.height = h;
-  for (int i = 0; i < w * h; ++i) f.rgba.insert(f.rgba.end(), {r, g, b, 255});
-  return f;
-}
 
 }  // namespace saccade::test

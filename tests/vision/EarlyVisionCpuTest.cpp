@@ -9,22 +9,13 @@
 
 #include <opencv2/imgproc.hpp>
 
-#include "core/Rng.h"
+#include "TestFrames.h"
 #include "vision/ref/EarlyVisionRef.h"
 
 using namespace saccade;
+using saccade::test::randomFrame;
 
 namespace {
-
-core::Frame randomFrame(int w, int h, uint64_t seed) {
-  core::Frame f;
-  f.width = w;
-  f.height = h;
-  f.rgba.resize(static_cast<size_t>(w) * static_cast<size_t>(h) * 4);
-  core::Rng rng(seed);
-  for (auto& b : f.rgba) b = static_cast<uint8_t>(rng.uniformInt(0, 255));
-  return f;
-}
 
 float maxAbsDiff(const cv::Mat& a, const cv::Mat& b) {
   REQUIRE(a.size() == b.size());
