@@ -3,6 +3,7 @@
 # xvfb.sh): when the disk fills, one clear error line, exit 1, no key left down, and the recording on
 # the full disk reads back up to its last complete frame. Needs root (mount); exits 77 (skipped) else.
 set -u
+. "$(dirname "$0")/wait_window.sh"
 saccade="$1"; game="$2"; keystate="$3"
 dir=$(mktemp -d)
 if ! mount -t tmpfs -o size=256k tmpfs "$dir" 2>/dev/null; then
@@ -13,8 +14,7 @@ log=$(mktemp)
 gpid=$!
 trap 'kill $gpid 2>/dev/null; wait $gpid 2>/dev/null; umount "$dir"; rmdir "$dir"; rm -f "$log"' EXIT
 fail() { echo "FAIL: $*"; cat "$log"; exit 1; }
-for _ in $(seq 200); do xwininfo -name "Saccade rooftop" >/dev/null 2>&1 && break; sleep 0.05; done
-xwininfo -name "Saccade rooftop" >/dev/null 2>&1 || fail "the game window did not appear"
+wait_window "Saccade rooftop" || fail "the game window did not appear"
 timeout 80 "$saccade" live --window "Saccade rooftop" --agent rooftop --seconds 70 --record "$dir/rec.srec" >"$log" 2>&1
 rc=$?
 [ "$rc" = 1 ] || fail "live exited $rc (expected 1: disk full)"

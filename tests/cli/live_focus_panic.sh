@@ -3,6 +3,7 @@
 # stops, with every key released and exit 0, (1) when another window takes the input focus and
 # (2) when the panic key F12 is pressed.
 set -u
+. "$(dirname "$0")/wait_window.sh"
 saccade="$1"; game="$2"; window_program="$3"; keystate="$4"
 log=$(mktemp)
 "$game" rooftop --seed 1 2>/dev/null &
@@ -10,8 +11,7 @@ gpid=$!
 trap 'kill $gpid $tpid 2>/dev/null; wait 2>/dev/null; rm -f "$log"' EXIT
 tpid=
 fail() { echo "FAIL: $*"; cat "$log"; exit 1; }
-for _ in $(seq 200); do xwininfo -name "Saccade rooftop" >/dev/null 2>&1 && break; sleep 0.05; done
-xwininfo -name "Saccade rooftop" >/dev/null 2>&1 || fail "the game window did not appear"
+wait_window "Saccade rooftop" || fail "the game window did not appear"
 # run_until WHAT ACTION...: starts live, waits until it plays, runs ACTION, expects a clean stop naming WHAT.
 run_until() {
   what="$1"; shift

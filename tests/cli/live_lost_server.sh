@@ -3,6 +3,7 @@
 # (SIGKILL: a crashed server) mid-run: one error line naming the lost connection, exit 1, and the
 # recording closed normally (export reads it without a damage message).
 set -u
+. "$(dirname "$0")/wait_window.sh"
 saccade="$1"; game="$2"
 dir=$(mktemp -d)
 fifo="$dir/fifo"; mkfifo "$fifo"
@@ -14,8 +15,7 @@ export DISPLAY=":$number"
 gpid=$!
 trap 'kill $xvfb $gpid 2>/dev/null; wait $xvfb $gpid 2>/dev/null; rm -rf "$dir"' EXIT
 fail() { echo "FAIL: $*"; cat "$dir/live.log"; exit 1; }
-for _ in $(seq 200); do xwininfo -name "Saccade rooftop" >/dev/null 2>&1 && break; sleep 0.05; done
-xwininfo -name "Saccade rooftop" >/dev/null 2>&1 || fail "the game window did not appear"
+wait_window "Saccade rooftop" || fail "the game window did not appear"
 "$saccade" live --window "Saccade rooftop" --record "$dir/rec.srec" >"$dir/live.log" 2>&1 &
 lpid=$!
 for _ in $(seq 600); do grep -q "^live: window" "$dir/live.log" 2>/dev/null && break; kill -0 "$lpid" 2>/dev/null || break; sleep 0.05; done

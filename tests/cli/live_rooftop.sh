@@ -11,14 +11,14 @@
 # Prints the distances (screen and game log) and the random baseline's mean for comparison (not
 # asserted, see below), and the latency split.
 set -u
+. "$(dirname "$0")/wait_window.sh"
 saccade="$1"; game="$2"; keystate="$3"; work="$4"; secs="${5:-40}"
 fail() { echo "FAIL: $*"; echo "--- live.log"; cat "$work/live.log" 2>/dev/null; echo "--- game.log (tail)"; tail -n 20 "$work/game.log" 2>/dev/null; exit 1; }
 rm -rf "$work"; mkdir -p "$work"
 "$game" rooftop --seed 8 --verbose 2>"$work/game.log" &
 gpid=$!
 trap 'kill $gpid 2>/dev/null; wait $gpid 2>/dev/null' EXIT
-for _ in $(seq 200); do xwininfo -name "Saccade rooftop" >/dev/null 2>&1 && break; sleep 0.05; done
-xwininfo -name "Saccade rooftop" >/dev/null 2>&1 || fail "the game window did not appear"
+wait_window "Saccade rooftop" || fail "the game window did not appear"
 "$saccade" live --window "Saccade rooftop" --agent rooftop --seconds 600 --record "$work/live.srec" \
   --hash-log "$work/live.hashes" --json "$work/live.json" >"$work/live.log" 2>&1 &
 lpid=$!

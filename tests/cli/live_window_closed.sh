@@ -3,13 +3,13 @@
 # the rooftop window, the game quits after a few seconds: live says so in one line, exits 0, no key
 # is left down, and its recording is complete (closed normally, no damage message on export).
 set -u
+. "$(dirname "$0")/wait_window.sh"
 saccade="$1"; game="$2"; keystate="$3"; work="$4"
 fail() { echo "FAIL: $*"; cat "$work/live.log" 2>/dev/null; exit 1; }
 rm -rf "$work"; mkdir -p "$work"
 "$game" rooftop --seed 3 2>/dev/null &
 gpid=$!
-for _ in $(seq 200); do xwininfo -name "Saccade rooftop" >/dev/null 2>&1 && break; sleep 0.05; done
-xwininfo -name "Saccade rooftop" >/dev/null 2>&1 || fail "the game window did not appear"
+wait_window "Saccade rooftop" || fail "the game window did not appear"
 "$saccade" live --window "Saccade rooftop" --agent rooftop --seconds 120 --record "$work/closed.srec" >"$work/live.log" 2>&1 &
 lpid=$!
 for _ in $(seq 600); do grep -q "^live: window" "$work/live.log" 2>/dev/null && break; kill -0 "$lpid" 2>/dev/null || break; sleep 0.05; done

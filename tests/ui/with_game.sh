@@ -4,11 +4,11 @@
 # below where the debugger's 1600x900 window opens (no window manager: a covered window captures
 # what covers it), then runs CMD and returns its code; the game is stopped afterwards.
 set -u
+. "$(dirname "$0")/../cli/wait_window.sh"
 game="$1"; shift
 "$game" rooftop >/dev/null 2>&1 &
 pid=$!
-for _ in $(seq 200); do xwininfo -name "Saccade rooftop" >/dev/null 2>&1 && break; sleep 0.05; done
-xwininfo -name "Saccade rooftop" >/dev/null 2>&1 || { echo "with_game.sh: the game window did not appear" >&2; kill "$pid"; exit 1; }
+wait_window "Saccade rooftop" || { echo "with_game.sh: the game window did not appear" >&2; kill "$pid"; exit 1; }
 xdotool search --name "Saccade rooftop" windowmove 0 900
 "$@"
 rc=$?
