@@ -22,7 +22,9 @@ for _ in $(seq 600); do grep -q "^live: window" "$dir/live.log" 2>/dev/null && b
 sleep 2
 kill -KILL "$xvfb"
 wait "$xvfb" 2>/dev/null
-rm -f "/tmp/.X$number-lock" "/tmp/.X11-unix/X$number"  # a killed server leaves them behind
+# The killed server leaves its lock file and socket behind; they are left for the next Xvfb on that
+# number to replace (it checks the lock's pid). Removing them here raced with a parallel test whose
+# new server had just taken the same number (its socket vanished: "cannot open X display").
 wait "$lpid"; rc=$?
 [ "$rc" = 1 ] || fail "live exited $rc after the X server died (expected 1)"
 [ "$(grep -c '^saccade: error:' "$dir/live.log")" = 1 ] || fail "expected one error line"

@@ -3,11 +3,12 @@
 saccade_add_test_suite(saccade_tests_games cpu RooftopTest.cpp)
 target_link_libraries(saccade_tests_games PRIVATE saccade_game_rooftop)
 
-find_program(XVFB_RUN xvfb-run)
+find_program(XVFB Xvfb)
 find_program(XDOTOOL xdotool)
-if(XVFB_RUN AND XDOTOOL)
+if(XVFB AND XDOTOOL)
+  # tests/cli/xvfb.sh rather than `xvfb-run -a`, whose display pick races under ctest -j.
   add_test(NAME x11/rooftop_window
-    COMMAND ${XVFB_RUN} -a -s "-screen 0 1280x720x24"
+    COMMAND env XVFB_SCREEN=1280x720x24 ${PROJECT_SOURCE_DIR}/tests/cli/xvfb.sh
             ${CMAKE_CURRENT_SOURCE_DIR}/x11_rooftop_test.sh $<TARGET_FILE:saccade-game>)
   set_tests_properties(x11/rooftop_window PROPERTIES LABELS x11 TIMEOUT 60)
 endif()

@@ -1,5 +1,5 @@
 #!/bin/sh
-# Under Xvfb (run by xvfb-run from CTest): saccade-game rooftop starts, takes an XTest key (the
+# Under Xvfb (run by tests/cli/xvfb.sh from CTest): saccade-game rooftop starts, takes an XTest key (the
 # runner jumps), and exits with status 0 on SIGTERM. Usage: x11_rooftop_test.sh path/to/saccade-game
 set -u
 GAME="$1"

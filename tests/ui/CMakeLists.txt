@@ -1,5 +1,5 @@
 # tests/ui: the debugger. Session (no window, cpu backend): label cpu. The end-to-end tests run the
-# real `saccade` under Xvfb (xvfb-run or tests/cli/xvfb.sh inside the test; the live-window case
+# real `saccade` under Xvfb (tests/cli/xvfb.sh inside the test; the live-window case
 # also `saccade-game`): label x11.
 saccade_add_test_suite(saccade_tests_session cpu SessionTest.cpp PerceptBuilderTest.cpp)
 target_link_libraries(saccade_tests_session PRIVATE saccade_session saccade_game_rooftop)

@@ -36,7 +36,7 @@ TEST_CASE("debugger: 120 frames under Xvfb, screenshot with overlays at the runn
   std::filesystem::create_directories(dir);
   const std::string png = dir + "/shot.png", json = dir + "/shot.json";
   std::filesystem::remove(png);
-  const std::string cmd = "xvfb-run -a -s '-screen 0 1600x900x24' " SACCADE_BINARY_DIR "/saccade --screenshot " + png +
+  const std::string cmd = "XVFB_SCREEN=1600x900x24 " SACCADE_SOURCE_DIR "/tests/cli/xvfb.sh " SACCADE_BINARY_DIR "/saccade --screenshot " + png +
                           " --frames 120 --backend cpu --seed 2 --set vision.width=512 --set vision.height=128 > " + dir + "/shot.log 2>&1";
   REQUIRE_MESSAGE(std::system(cmd.c_str()) == 0, "see " << dir << "/shot.log");
   auto f = vision::loadFrame(png);

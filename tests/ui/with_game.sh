@@ -6,9 +6,12 @@
 set -u
 . "$(dirname "$0")/../cli/wait_window.sh"
 game="$1"; shift
-"$game" rooftop >/dev/null 2>&1 &
+log=$(mktemp)
+"$game" rooftop >/dev/null 2>"$log" &
 pid=$!
-wait_window "Saccade rooftop" || { echo "with_game.sh: the game window did not appear" >&2; kill "$pid"; exit 1; }
+wait_window "Saccade rooftop" ||
+  { echo "with_game.sh: the game window did not appear; the game said:" >&2; cat "$log" >&2; kill "$pid"; rm -f "$log"; exit 1; }
+rm -f "$log"
 xdotool search --name "Saccade rooftop" windowmove 0 900
 "$@"
 rc=$?
