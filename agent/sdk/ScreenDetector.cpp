@@ -23,7 +23,7 @@ const char* toString(ScreenState s) {
 namespace {
 
 #if defined(__SSE2__)
-// countScreen's step-1 case over one row, 4 pixels per SSE2 vector: the same three tests as the
+// countScreen over one row, 4 pixels per SSE2 vector: the same three tests as the
 // scalar loop (min(R,G,B) >= level as a 32-bit compare; |channel - band| <= tolerance as saturated
 // byte differences). Levels and tolerance must be in [0, 255]. Counts are added to `c`.
 void countRowSse2(const uint8_t* row, int width, int whiteLevel, int paleLevel, uint32_t bandRgb, int tolerance,
@@ -77,8 +77,8 @@ ScreenCounts countScreen(const uint8_t* rgba, int width, int height, const Scree
   const int step = std::max(1, p.step);
 #if defined(__SSE2__)
   auto inByte = [](int v) { return v >= 0 && v <= 255; };
-  if (step == 1 && inByte(p.whiteLevel) && inByte(p.paleLevel) && inByte(p.bandTolerance)) {
-    for (int y = 0; y < height; ++y)
+  if (inByte(p.whiteLevel) && inByte(p.paleLevel) && inByte(p.bandTolerance)) {
+    for (int y = 0; y < height; y += step)
       countRowSse2(rgba + static_cast<size_t>(y) * static_cast<size_t>(width) * 4u, width, p.whiteLevel, p.paleLevel,
                    p.bandRgb, p.bandTolerance, c);
     return c;
@@ -88,7 +88,7 @@ ScreenCounts countScreen(const uint8_t* rgba, int width, int height, const Scree
             bb = static_cast<int>(p.bandRgb & 0xffu);
   for (int y = 0; y < height; y += step) {
     const uint8_t* row = rgba + static_cast<size_t>(y) * static_cast<size_t>(width) * 4u;
-    for (int x = 0; x < width; x += step) {
+    for (int x = 0; x < width; ++x) {
       const uint8_t* px = row + static_cast<size_t>(x) * 4u;
       const int r = px[0], g = px[1], b = px[2];
       const int lo = std::min(r, std::min(g, b));

@@ -1,5 +1,5 @@
 // ScreenDetector (thesis 3.4.4): is this source frame PLAYING, GAME OVER or PAUSED, from pixel
-// counts over the whole frame (cheap: one pass, or the white count the host already computed).
+// counts over the frame (every step-th row; or only the white count the host already computed).
 // Thresholds are fractions of the frame area, so they hold for any capture size (the thesis used
 // absolute counts, 30K / 12K white pixels, for its frame). Also GameStats: one record per game.
 #pragma once
@@ -34,7 +34,11 @@ struct ScreenDetectorParams {
   double gameOverWhiteFraction = 0.008; // GAME OVER text: ~2% of the frame; playing frames < 0.3%
   double gameOverBandFraction = 0.25;   // the band covers 40% of the frame
   double pausePaleFraction = 0.97;      // nearly every pixel pale under the overlay
-  int step = 1;                         // sample every step-th pixel in x and y (1: all)
+  // Count every step-th row, all pixels of it (1: the whole frame). Skipping rows is what saves
+  // memory traffic (skipping columns reads the same cache lines); the fractions above hold for any
+  // step. 4 reads a quarter of the frame: 0.08 instead of 0.3 ms per 960x320 frame here, which is
+  // in the capture-to-key latency of every live frame.
+  int step = 4;
 };
 
 // Counts over an RGBA8 row-major frame (stride = width*4).

@@ -85,7 +85,7 @@ inline bool declareScreenParams(Host& h, const ScreenDetectorParams& d = {}, con
   ok &= h.declareFloat(paramName(prefix, "pause_pale_fraction").c_str(), d.pausePaleFraction, 0.0, 1.0, "",
                        "pale pixels (fraction of the frame) of a pause screen");
   ok &= h.declareInt(paramName(prefix, "pale_level").c_str(), d.paleLevel, 0, 255, "", "min channel of a pale pixel");
-  ok &= h.declareInt(paramName(prefix, "step").c_str(), d.step, 1, 16, "px", "count every step-th pixel");
+  ok &= h.declareInt(paramName(prefix, "step").c_str(), d.step, 1, 16, "rows", "count every step-th row of the frame");
   return ok;
 }
 

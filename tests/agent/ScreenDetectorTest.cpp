@@ -78,14 +78,18 @@ TEST_CASE("playing, game-over and pause frames of the rooftop game are told apar
   CHECK(wrong == 0);
 }
 
-TEST_CASE("thresholds are fractions: a 2x-subsampled count classifies the same") {
+TEST_CASE("thresholds are fractions: every row and every 2nd row classify as the default (every 4th) does") {
   ScreenDetectorParams p;
   std::vector<uint8_t> px(kFrameBytes);
   RooftopGame g;
   g.reset(5);
   for (int i = 0; i < 60 * 60 && !g.gameOverShown(); ++i) g.step(GameKeys{});
-  p.step = 2;
-  CHECK(std::string(toString(classify(g, px, p))) == "game-over");
+  for (int step : {1, 2}) {
+    p.step = step;
+    ScreenCounts c;
+    CHECK(std::string(toString(classify(g, px, p, &c))) == "game-over");
+    CHECK(c.area == static_cast<uint64_t>(kFrameWidth) * static_cast<uint64_t>((kFrameHeight + step - 1) / step));
+  }
 }
 
 TEST_CASE("GameStatsTracker: one record per game, opened on play and closed on the first game-over frame") {
@@ -128,7 +132,9 @@ TEST_CASE("from a percept: the frame when attached, else the host's white count"
   CHECK(full.colour);
   CHECK(std::string(toString(classifyScreen(full, p))) == "game-over");
   per.frame_rgba = nullptr;
-  per.white_pixels = static_cast<uint32_t>(full.white);
+  ScreenDetectorParams everyRow = p;  // the host counts the whole frame
+  everyRow.step = 1;
+  per.white_pixels = static_cast<uint32_t>(countScreen(px.data(), kFrameWidth, kFrameHeight, everyRow).white);
   const ScreenCounts whiteOnly = countPercept(per, p);
   CHECK_FALSE(whiteOnly.colour);
   CHECK(std::string(toString(classifyScreen(whiteOnly, p))) == "game-over");
@@ -136,12 +142,15 @@ TEST_CASE("from a percept: the frame when attached, else the host's white count"
   CHECK(std::string(toString(classifyScreen(countPercept(per, p), p))) == "playing");
 }
 
-TEST_CASE("countScreen at full resolution (vectorised) counts exactly what a per-pixel loop counts") {
+TEST_CASE("countScreen (vectorised) counts exactly what a per-pixel loop counts over the rows it samples") {
   // Pixels around each threshold (levels, band +- tolerance) and random ones; widths that are not
-  // multiples of the 4-pixel vector; several parameter sets, tolerance and levels at the extremes.
+  // multiples of the 4-pixel vector; several parameter sets, tolerance and levels at the extremes;
+  // every row (step 1) and every 3rd row.
   saccade::core::Rng rng(20261214);
   const int widths[] = {1, 3, 4, 7, 13, 960};
-  std::vector<ScreenDetectorParams> sets(4);
+  std::vector<ScreenDetectorParams> sets(5);
+  for (auto& p : sets) p.step = 1;
+  sets[4].step = 3;
   sets[1].whiteLevel = 0; sets[1].paleLevel = 255; sets[1].bandTolerance = 0;
   sets[2].bandTolerance = 255; sets[2].bandRgb = 0xff00ff;
   sets[3].whiteLevel = 200; sets[3].paleLevel = 1; sets[3].bandRgb = 0x000000; sets[3].bandTolerance = 3;
@@ -161,6 +170,7 @@ TEST_CASE("countScreen at full resolution (vectorised) counts exactly what a per
       }
       ScreenCounts ref;
       for (size_t i = 0; i < px.size(); i += 4) {
+        if ((i / 4 / static_cast<size_t>(w)) % static_cast<size_t>(p.step) != 0) continue;
         const int r = px[i], g = px[i + 1], b = px[i + 2], lo = std::min({r, g, b});
         ++ref.area;
         ref.white += lo >= p.whiteLevel;
@@ -170,6 +180,7 @@ TEST_CASE("countScreen at full resolution (vectorised) counts exactly what a per
       }
       const ScreenCounts c = countScreen(px.data(), w, h, p);
       CAPTURE(w);
+      CAPTURE(p.step);
       CAPTURE(p.bandTolerance);
       CHECK(c.area == ref.area);
       CHECK(c.white == ref.white);
