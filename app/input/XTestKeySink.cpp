@@ -38,6 +38,7 @@ struct XTestKeySink::State {
   bool down[core::kKeyCount] = {};
   int64_t deadline[core::kKeyCount] = {};  // 0: no timed release pending
   bool stopped = false;
+  bool focusHeld = false;  // the last focus query found it on the target, and no FocusOut came since
   std::string reason;
   HoldTiming timing;
   std::vector<core::KeyEvent> pending;  // events to report once the lock is released
@@ -54,13 +55,16 @@ struct XTestKeySink::State {
     if (write(wakeFd, &one, sizeof one) < 0) {}
   }
 
-  // Whether the target (or a descendant of it) has the input focus. Locked.
+  // Whether the target (or a descendant of it) has the input focus: asks the server (round trips).
+  // Sets focusHeld when the focus itself is on the target or a descendant. Locked.
   bool hasFocus() {
+    focusHeld = false;
     X11ErrorTrap trap(d());
     Window focus = 0;
     int revert = 0;
     XGetInputFocus(d(), &focus, &revert);
-    if (focus == PointerRoot) {  // keys go to the window under the pointer
+    const bool pointerRoot = focus == PointerRoot;
+    if (pointerRoot) {  // keys go to the window under the pointer
       Window root = 0, child = 0;
       int rx, ry, wx, wy;
       unsigned int mask;
@@ -68,7 +72,10 @@ struct XTestKeySink::State {
       focus = child;
     }
     for (Window w = focus; w != 0 && trap.code() == 0;) {
-      if (w == target) return true;
+      if (w == target) {
+        focusHeld = !pointerRoot;  // under PointerRoot a pointer move changes the focus: ask each time
+        return true;
+      }
       Window root = 0, parent = 0, *children = nullptr;
       unsigned int n = 0;
       if (!XQueryTree(d(), w, &root, &parent, &children, &n)) return false;
@@ -113,14 +120,36 @@ struct XTestKeySink::State {
     releaseAllLocked();
   }
 
-  // Refuses a press unless the sink is live and the target has focus. Locked.
+  // Handles the events the server has already sent (no round trip: XPending reads what is on the
+  // socket): the panic key, the target's destruction, and focus loss (FocusOut on the target or,
+  // as a virtual event, on an ancestor of the focus), which clears focusHeld. Returns whether the
+  // focus may have moved. Locked.
+  bool handleEvents() {
+    bool focusOut = false;
+    while (!conn.broken() && XPending(d()) > 0) {
+      XEvent e;
+      XNextEvent(d(), &e);
+      if (e.type == KeyPress && e.xkey.keycode == panicKeycode) stop("panic key " + options.panicKey + " pressed");
+      if (e.type == FocusOut && e.xfocus.mode != NotifyGrab && e.xfocus.mode != NotifyUngrab) focusOut = true;
+      if (e.type == DestroyNotify && e.xdestroywindow.window == target) stop("target window " + capture::hexId(target) + " was closed");
+    }
+    if (focusOut) focusHeld = false;
+    return focusOut;
+  }
+
+  // Refuses a press unless the sink is live and the target has focus. The focus is asked of the
+  // server only when it is not known to be held: a query found it on the target and no FocusOut
+  // has arrived since (the events already on the socket are read first). The window in which a key
+  // could reach a window that just took the focus is the same as with a query per press: one event
+  // in flight. Locked.
   core::Status checkPress(core::Key key) {
     if (KeyGuard::stopRequested() && !stopped) stop(KeyGuard::stopReason());
     if (conn.broken() && !stopped) stop("lost the connection to X display " + conn.name());
+    if (!stopped) handleEvents();
     if (stopped) return makeError(ErrorCode::Runtime, "autopilot stopped: " + reason);
     if (!keycodes[static_cast<size_t>(key)])
       return makeError(ErrorCode::BadInput, "no key is mapped to " + std::string(core::keyName(key)) + " in this game's keymap");
-    if (!hasFocus()) {
+    if (!focusHeld && !hasFocus()) {
       stop("target window " + capture::hexId(target) + " does not have the input focus");
       return makeError(ErrorCode::Runtime, "autopilot stopped: " + reason);
     }
@@ -169,14 +198,8 @@ struct XTestKeySink::State {
           timing.maxLateNs = std::max(timing.maxLateNs, late);
           send(static_cast<core::Key>(k), false, now);
         }
-      bool checkFocus = (fds[0].revents & POLLIN) == 0;  // periodic
-      while (!conn.broken() && XPending(d()) > 0) {
-        XEvent e;
-        XNextEvent(d(), &e);
-        if (e.type == KeyPress && e.xkey.keycode == panicKeycode) stop("panic key " + options.panicKey + " pressed");
-        if (e.type == FocusOut && e.xfocus.mode != NotifyGrab && e.xfocus.mode != NotifyUngrab) checkFocus = true;
-        if (e.type == DestroyNotify && e.xdestroywindow.window == target) stop("target window " + capture::hexId(target) + " was closed");
-      }
+      const bool periodic = (fds[0].revents & POLLIN) == 0;
+      const bool checkFocus = handleEvents() || periodic;
       if (!conn.broken() && KeyGuard::stopRequested()) stop(KeyGuard::stopReason());
       if (!conn.broken() && checkFocus && !stopped && !hasFocus())
         stop("target window " + capture::hexId(target) + " lost the input focus");

@@ -1,6 +1,8 @@
 // XTestKeySink: sends a game's keys to a live X11 window with XTest, under the safety rules:
-// keys go out only while the target window has input focus (checked before every press and every
-// 20 ms by the timer thread; on loss everything is released and the autopilot stops); a panic hotkey
+// keys go out only while the target window has input focus (before every press: the FocusOut events
+// already sent by the server, and a query unless one found the focus on the target since the last
+// FocusOut; and every 20 ms by the timer thread; on loss everything is released and the autopilot
+// stops); a panic hotkey
 // (XGrabKey on the root, default F12) stops the autopilot and releases keys; the KeyGuard releases
 // keys on signals, crashes, exit() and a lost X connection; the destructor releases everything.
 // Threads: key calls from any one thread (the frame loop); a timer thread owned by the sink releases

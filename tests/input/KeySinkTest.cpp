@@ -140,6 +140,27 @@ TEST_CASE("no key is sent while the target lacks the focus, and resume needs the
   CHECK(win.presses() == 1);
 }
 
+TEST_CASE("a press right after the focus moved away is refused, though the last press found the focus") {
+  // The sink skips the focus query while it knows the focus is held; a FocusOut already sent by the
+  // server must still refuse the next press (whichever of the sink's threads reads it first).
+  XvfbServer server;
+  TestWindow win("Target", 0, 0, 200, 100), other("Terminal", 300, 0, 200, 100);
+  win.focus();
+  auto sink = input::XTestKeySink::create(testKeymap(), {.targetWindow = win.id(), .focusPollNs = 60'000'000'000});
+  REQUIRE(sink.ok());
+  for (int i = 0; i < 3; ++i) {
+    REQUIRE(sink.value()->press(core::Key::Jump).ok());
+    REQUIRE(sink.value()->release(core::Key::Jump).ok());
+  }
+  other.focus();  // XSync'd on the test's connection: the FocusOut is on its way to the sink
+  const auto st = sink.value()->press(core::Key::Jump);
+  REQUIRE_FALSE(st.ok());
+  CHECK(st.error().message.find("input focus") != std::string::npos);
+  CHECK(other.presses() == 0);
+  CHECK(win.presses() == 3);
+  CHECK_FALSE(win.keyDown(kXKeysym));
+}
+
 TEST_CASE("hold(duration) is released by the sink's timer, not by the next call") {
   XvfbServer server;
   TestWindow win("Target", 0, 0, 200, 100);
