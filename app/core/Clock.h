@@ -12,6 +12,8 @@ int64_t monotonicNs();
 // machine the fairer cost of a benchmark than wall time.
 int64_t processCpuNs();
 inline double processCpuMs() { return static_cast<double>(processCpuNs()) * 1e-6; }
+// CPU time of the calling thread in ns: the cost of one thread's work, whatever else shares the cores.
+int64_t threadCpuNs();
 
 class Clock {
  public:

@@ -2,6 +2,7 @@
 // seeded games, one line per game and a summary (games/Evaluate.h). The baselines play from game
 // state; any other agent is a plugin that plays from pixels through the vision pipeline under the
 // headless timing model (HeadlessAgent.h).
+#include <cstdio>
 #include <iostream>
 #include <mutex>
 
@@ -98,18 +99,25 @@ void addEvalCommand(CLI::App& root, CommandList& out) {
         return reportError(st.error());
     std::mutex pressMutex;
     std::vector<double> pressMs;
+    int64_t agentFrames = 0, agentCpuNs = 0;
     auto play = [&](uint64_t seed, int worker) -> core::Result<games::GameResult> {
       Worker& w = pool[static_cast<size_t>(worker)];
       const size_t before = w.agent->pressMs().size();
+      const int64_t frames0 = w.agent->agentFrames(), cpu0 = w.agent->agentCpuNs();
       auto r = w.agent->play(seed);
       std::lock_guard lock(pressMutex);
+      agentFrames += w.agent->agentFrames() - frames0;
+      agentCpuNs += w.agent->agentCpuNs() - cpu0;
       pressMs.insert(pressMs.end(), w.agent->pressMs().begin() + static_cast<std::ptrdiff_t>(before), w.agent->pressMs().end());
       return r;
     };
+    auto agentCpuMs = [&] { return agentFrames > 0 ? static_cast<double>(agentCpuNs) * 1e-6 / static_cast<double>(agentFrames) : 0.0; };
     auto extend = [&](const games::EvalSummary& s, const std::string& json) {
       std::vector<int> hist(kPressBins, 0);
       for (double p : pressMs) hist[pressBin(p)]++;
-      return visionEvalJson(s, json, hist, v->backend, v->frameMs);
+      auto j = nlohmann::json::parse(visionEvalJson(s, json, hist, v->backend, v->frameMs));
+      j["agent_cpu_ms_mean"] = agentCpuMs();  // this run's timing: eval-merge does not carry it
+      return j.dump(2);
     };
     const int rc = games::runEvalCli(*o, std::cout, std::cerr, play, extend);
     if (rc == 0 && !pressMs.empty()) {
@@ -117,6 +125,7 @@ void addEvalCommand(CLI::App& root, CommandList& out) {
       for (double p : pressMs) sum += p;
       std::cout << "presses " << pressMs.size() << "  mean " << sum / static_cast<double>(pressMs.size()) << " ms\n";
     }
+    if (rc == 0) std::printf("agent CPU per frame (percept + tick) %.3f ms\n", agentCpuMs());
     return rc;
   }});
 }

@@ -9,6 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/Clock.h"
 #include "rooftop/RooftopGame.h"
 
 namespace saccade::host {
@@ -99,8 +100,11 @@ core::Result<games::GameResult> HeadlessAgent::play(uint64_t seed) {
       }
     }
 
+    const int64_t cpu0 = core::threadCpuNs();  // the agent's share: what the live loop pays after the pipeline
     const saccade_percept& percept = m_percept.build(*bb, frame, now, held(now) ? 1 : 0);
     if (auto st = m_plugin->tick(percept, action); !st) return st.error();
+    m_agentCpuNs += core::threadCpuNs() - cpu0;
+    ++m_agentFrames;
     for (uint32_t i = 0; i < action.key_count && i < SACCADE_MAX_KEY_EVENTS; ++i) {
       const auto& k = action.keys[i];
       if (k.action != SACCADE_ACTION_JUMP) continue;

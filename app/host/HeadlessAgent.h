@@ -44,6 +44,11 @@ class HeadlessAgent {
   core::Result<games::GameResult> play(uint64_t seed);
   // Every press duration (ms) of the games played so far.
   const std::vector<double>& pressMs() const { return m_pressMs; }
+  // The agent's share of the games played so far: frames, and the calling thread's CPU time spent
+  // on the percept build and the plugin's tick (what the live loop adds after the pipeline). A
+  // timing, so not in the per-game metrics (those are the same on every run).
+  int64_t agentFrames() const { return m_agentFrames; }
+  int64_t agentCpuNs() const { return m_agentCpuNs; }
 
  private:
   std::unique_ptr<vision::VisionPipeline> m_pipeline;
@@ -52,6 +57,7 @@ class HeadlessAgent {
   HeadlessOptions m_options;
   PerceptBuilder m_percept;
   std::vector<double> m_pressMs;
+  int64_t m_agentFrames = 0, m_agentCpuNs = 0;
 };
 
 }  // namespace saccade::host

@@ -2,7 +2,7 @@
 # eval_shard_merge.sh SACCADE WORKDIR AGENT GAMES SHARDS CAP [EXTRA...]: the same evaluation two
 # ways — one run with --jobs 2 (games spread over two workers) and SHARDS runs with --jobs 1 joined
 # by eval-merge — must give the same per-game lines, summary and JSON (results do not depend on how
-# games are spread). Leaves WORKDIR/shard_AGENT/{ref.json,s1.json,...} for the eval-merge error tests.
+# games are spread; timings aside). Leaves WORKDIR/shard_AGENT/{ref.json,s1.json,...} for the eval-merge error tests.
 set -eu
 saccade="$1"; work="$2"; agent="$3"; games="$4"; shards="$5"; cap="$6"; shift 6
 dir="$work/shard_$agent"; rm -rf "$dir"; mkdir -p "$dir"
@@ -21,6 +21,7 @@ summary_of() { grep -E '^(games|deaths)' "$1"; }
 diff <(games_of "$dir/ref.out") <(for k in $(seq "$shards"); do games_of "$dir/s$k.out"; done) \
   || fail "the shards' games differ from the --jobs 2 run"
 diff <(summary_of "$dir/ref.out") <(summary_of "$dir/merged.out") || fail "merged summary differs"
-diff "$dir/ref.json" "$dir/merged.json" || fail "the merged JSON differs from the unsharded run's"
+# agent_cpu_ms_mean is the run's own timing, not a result: eval-merge does not carry it.
+diff <(jq 'del(.agent_cpu_ms_mean)' "$dir/ref.json") <(jq . "$dir/merged.json") || fail "the merged JSON differs from the unsharded run's"
 echo "ok: $games games of $agent agree between --jobs 2 and $shards shards + eval-merge"
 cat "$dir/ref.out"
