@@ -88,32 +88,45 @@ std::optional<RunStart> findRunRight(const uint8_t* rgba, int width, int height,
   if (!rgba) return std::nullopt;
   y0 = std::max(0, y0);
   y1 = std::min(height, y1);
-  int x = std::max(0, x0);
+  x0 = std::max(0, x0);
+  xStep = std::max(1, xStep);
+  // Row by row (each row is contiguous in memory; a column-first scan read one cache line per pixel
+  // tested): the leftmost run start of each row, searched only left of the best so far, so the
+  // result is the column-first answer (the first column, then its topmost row).
+  int bestX = width, bestY = 0;
 #if defined(__SSE2__)
-  // Four columns at a time (xStep 1): the leftmost column with a run start, and its topmost row.
-  // The lanes still in play at a row are those left of the best found so far, so the result is the
-  // scalar loop's (first column, then first row).
   const Matcher4 m4(c);
-  if (xStep <= 1 && m4.ok()) {
-    for (; x + 4 <= width; x += 4) {
-      int bestLane = 4, bestY = 0;
-      for (int y = y0; y < y1 && bestLane > 0; ++y)
-        for (int m = m4.mask(pixel(rgba, width, x, y)) & ((1 << bestLane) - 1); m; m &= m - 1) {
+  const bool simd = xStep == 1 && m4.ok();
+#else
+  const bool simd = false;
+#endif
+  for (int y = y0; y < y1 && bestX > x0; ++y) {
+    int x = x0;
+#if defined(__SSE2__)
+    if (simd) {
+      bool found = false;
+      for (; x + 4 <= bestX && !found; x += 4)
+        for (int m = m4.mask(pixel(rgba, width, x, y)); m; m &= m - 1) {
           const int lane = __builtin_ctz(static_cast<unsigned>(m));
           if (startsRun(rgba, width, x + lane, y, c, minRunPx)) {
-            bestLane = lane;
+            bestX = x + lane;
             bestY = y;
+            found = true;
             break;
           }
         }
-      if (bestLane < 4) return RunStart{x + bestLane, bestY};
+      if (found) continue;
     }
-  }
 #endif
-  for (; x < width; x += std::max(1, xStep))
-    for (int y = y0; y < y1; ++y)
-      if (c.matches(pixel(rgba, width, x, y)) && startsRun(rgba, width, x, y, c, minRunPx)) return RunStart{x, y};
-  return std::nullopt;
+    for (; x < bestX; x += xStep)
+      if (c.matches(pixel(rgba, width, x, y)) && startsRun(rgba, width, x, y, c, minRunPx)) {
+        bestX = x;
+        bestY = y;
+        break;
+      }
+  }
+  if (bestX >= width) return std::nullopt;
+  return RunStart{bestX, bestY};
 }
 
 std::optional<BlobBox> findBlobRight(const uint8_t* rgba, int width, int height, int x0, int x1, int y0, int y1,

@@ -23,16 +23,25 @@ std::optional<ScrollShiftResult> ScrollShift::update(const uint8_t* rgba, int wi
   m_curValid.assign(static_cast<size_t>(cols), spans.empty() ? 1 : 0);
   for (const auto& [x0, x1] : spans)
     for (int i = std::max(0, x0 / step); i < cols && i * step + step < x1; ++i) m_curValid[static_cast<size_t>(i)] = 1;
+  // Integer sums per column (exact: at most 765 per row), in simple loops the compiler vectorises;
+  // the same profile as summing in float, which is exact below 2^24.
+  m_luma.resize(static_cast<size_t>(cols) + 1);
+  m_sum.assign(static_cast<size_t>(cols), 0);
+  int32_t* luma = m_luma.data();
+  int32_t* colSum = m_sum.data();
   int rows = 0;
   for (int y = rowTop; y < rowBottom; y += step, ++rows) {
     const uint8_t* row = rgba + static_cast<size_t>(y) * static_cast<size_t>(width) * 4;
-    auto luma = [&](int x) { const uint8_t* p = row + static_cast<size_t>(x) * 4; return p[0] + p[1] + p[2]; };
-    for (int i = 0; i < cols; ++i) {
-      m_cur[static_cast<size_t>(i)] += static_cast<float>(std::abs(luma((i + 1) * step) - luma(i * step)));
-      if (occluders && occluders->matches(row + static_cast<size_t>(i * step) * 4)) m_curValid[static_cast<size_t>(i)] = 0;
+    for (int i = 0; i <= cols; ++i) {
+      const uint8_t* p = row + static_cast<size_t>(i) * static_cast<size_t>(step) * 4;
+      luma[i] = p[0] + p[1] + p[2];
     }
+    for (int i = 0; i < cols; ++i) colSum[i] += std::abs(luma[i + 1] - luma[i]);
+    if (occluders)
+      for (int i = 0; i < cols; ++i)
+        if (occluders->matches(row + static_cast<size_t>(i) * static_cast<size_t>(step) * 4)) m_curValid[static_cast<size_t>(i)] = 0;
   }
-  for (float& v : m_cur) v /= static_cast<float>(rows);
+  for (int i = 0; i < cols; ++i) m_cur[static_cast<size_t>(i)] = static_cast<float>(colSum[i]) / static_cast<float>(rows);
 
   std::optional<ScrollShiftResult> out;
   // The same picture again: identical profiles with texture (a blank band is identical while moving).

@@ -62,6 +62,7 @@ class ScrollShift {
   ScrollShiftParams m_params;
   std::vector<float> m_prev, m_cur;
   std::vector<uint8_t> m_prevValid, m_curValid;  // per sampled column: inside a span
+  std::vector<int32_t> m_luma, m_sum;             // one row's R+G+B per sampled column; the row sums
   bool m_repeat = false;
 };
 
