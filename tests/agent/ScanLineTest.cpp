@@ -1,8 +1,8 @@
 // ScanLine (agent/sdk/ScanLine.h): the vectorised findRunRight (row by row, four pixels at a time)
 // and findBlobRight (four columns at a time) return exactly what the plain per-pixel loops below
-// return, on random frames of a few
-// colours (so runs, blobs and gaps occur), widths that are not multiples of 4, and parameters at
-// their edges (tolerance 0, negative, above 255; xStep > 1; windows past the borders).
+// return, on random frames of a few colours (so runs, blobs and gaps occur), widths that are not
+// multiples of 4, and parameters at their edges (tolerance 0, negative, above 255; xStep > 1;
+// windows past the borders).
 #include <doctest/doctest.h>
 
 #include <algorithm>
