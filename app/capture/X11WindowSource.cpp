@@ -100,8 +100,11 @@ Window findByTitle(Display* d, Window root, const std::string& needle, int& matc
   return found;
 }
 
-// RGBA8 from 32-bit little-endian BGRX pixels (0x00RRGGBB), `stride` bytes per source row.
-void bgrxToRgbaScalar(const uint8_t* src, int stride, int width, int height, uint8_t* dst) {
+// RGBA8 from 32-bit little-endian BGRX pixels (0x00RRGGBB), `stride` bytes per source row. Returns
+// the pixels with all of R, G, B >= 250 (saccade_percept::white_pixels), counted in the same pass:
+// the live loop needs that count on every frame, and a second pass over 1.2 MB cost ~0.1 ms.
+uint32_t bgrxToRgbaScalar(const uint8_t* src, int stride, int width, int height, uint8_t* dst) {
+  uint32_t white = 0;
   for (int y = 0; y < height; ++y) {
     const uint8_t* s = src + static_cast<size_t>(y) * static_cast<size_t>(stride);
     uint8_t* o = dst + static_cast<size_t>(y) * static_cast<size_t>(width) * 4u;
@@ -110,35 +113,47 @@ void bgrxToRgbaScalar(const uint8_t* src, int stride, int width, int height, uin
       std::memcpy(&p, s + 4 * x, 4);
       const uint32_t q = 0xFF000000u | ((p & 0xFFu) << 16) | (p & 0xFF00u) | ((p >> 16) & 0xFFu);
       std::memcpy(o + 4 * x, &q, 4);
+      white += (p & 0xFFu) >= 250 && ((p >> 8) & 0xFFu) >= 250 && ((p >> 16) & 0xFFu) >= 250;
     }
   }
+  return white;
 }
 
 #if defined(__x86_64__)
 // The same with one byte shuffle per 4 pixels: 0.074 ms vs 0.092 ms (-O3) for 960x320 here.
-__attribute__((target("ssse3"))) void bgrxToRgbaSsse3(const uint8_t* src, int stride, int width, int height,
-                                                       uint8_t* dst) {
+// The white count as min(B, G, R) > 249 on the low byte of each 32-bit lane (the X byte left out).
+__attribute__((target("ssse3"))) uint32_t bgrxToRgbaSsse3(const uint8_t* src, int stride, int width, int height,
+                                                           uint8_t* dst) {
   const __m128i order = _mm_setr_epi8(2, 1, 0, 3, 6, 5, 4, 7, 10, 9, 8, 11, 14, 13, 12, 15);
   const __m128i alpha = _mm_set1_epi32(static_cast<int>(0xFF000000u));
+  const __m128i lowByte = _mm_set1_epi32(0xff), level = _mm_set1_epi32(249);
+  uint32_t white = 0;
   for (int y = 0; y < height; ++y) {
     const uint8_t* s = src + static_cast<size_t>(y) * static_cast<size_t>(stride);
     uint8_t* o = dst + static_cast<size_t>(y) * static_cast<size_t>(width) * 4u;
+    __m128i count = _mm_setzero_si128();
     int x = 0;
     for (; x + 4 <= width; x += 4) {
       const __m128i v = _mm_loadu_si128(reinterpret_cast<const __m128i*>(s + 4 * x));
       _mm_storeu_si128(reinterpret_cast<__m128i*>(o + 4 * x), _mm_or_si128(_mm_shuffle_epi8(v, order), alpha));
+      const __m128i lo = _mm_and_si128(_mm_min_epu8(_mm_min_epu8(v, _mm_srli_epi32(v, 8)), _mm_srli_epi32(v, 16)), lowByte);
+      count = _mm_sub_epi32(count, _mm_cmpgt_epi32(lo, level));  // a true lane is -1
     }
-    if (x < width) bgrxToRgbaScalar(s + 4 * x, stride, width - x, 1, o + 4 * x);
+    alignas(16) uint32_t lanes[4];
+    _mm_store_si128(reinterpret_cast<__m128i*>(lanes), count);
+    white += lanes[0] + lanes[1] + lanes[2] + lanes[3];
+    if (x < width) white += bgrxToRgbaScalar(s + 4 * x, stride, width - x, 1, o + 4 * x);
   }
+  return white;
 }
 #endif
 
-void bgrxToRgba(const uint8_t* src, int stride, int width, int height, uint8_t* dst) {
+uint32_t bgrxToRgba(const uint8_t* src, int stride, int width, int height, uint8_t* dst) {
 #if defined(__x86_64__)
   static const bool ssse3 = __builtin_cpu_supports("ssse3");
   if (ssse3) return bgrxToRgbaSsse3(src, stride, width, height, dst);
 #endif
-  bgrxToRgbaScalar(src, stride, width, height, dst);
+  return bgrxToRgbaScalar(src, stride, width, height, dst);
 }
 
 }  // namespace
@@ -161,6 +176,7 @@ struct X11WindowSource::State {
   int64_t nextIndex = 0;
   std::string endText;
   X11WindowSource::Timing timing;
+  uint32_t whitePixels = 0;  // of the last frame
 
   explicit State(X11Connection c) : conn(std::move(c)) {}
   Display* d() const { return conn.display(); }
@@ -333,8 +349,8 @@ core::Result<bool> X11WindowSource::next(core::Frame& out) {
   out.rgba.resize(static_cast<size_t>(s.width) * static_cast<size_t>(s.height) * 4u);
   const bool supported = image->bits_per_pixel == 32;
   if (supported)
-    bgrxToRgba(reinterpret_cast<const uint8_t*>(image->data), image->bytes_per_line, s.width, s.height,
-               out.rgba.data());
+    s.whitePixels = bgrxToRgba(reinterpret_cast<const uint8_t*>(image->data), image->bytes_per_line, s.width, s.height,
+                               out.rgba.data());
   s.timing = {t1 - t0, core::monotonicNs() - t1};
   if (image != s.shmImage) XDestroyImage(image);
   if (!supported) {
@@ -353,6 +369,7 @@ std::string X11WindowSource::describe() const {
 
 bool X11WindowSource::usingShm() const { return m_state->shm; }
 X11WindowSource::Timing X11WindowSource::lastTiming() const { return m_state->timing; }
+uint32_t X11WindowSource::lastWhitePixels() const { return m_state->whitePixels; }
 unsigned long X11WindowSource::windowId() const { return m_state->drawable; }
 
 }  // namespace saccade::capture

@@ -45,6 +45,9 @@ class X11WindowSource final : public FrameSource {
   // BGRX -> RGBA conversion, in ns.
   struct Timing { int64_t requestNs = 0, convertNs = 0; };
   Timing lastTiming() const;
+  // Pixels of the last frame with all of R, G, B >= 250 (host::countWhitePixels of it), counted
+  // during the conversion at no extra pass.
+  uint32_t lastWhitePixels() const;
   unsigned long windowId() const;  // the window captured (the root for a rectangle)
 
  private:

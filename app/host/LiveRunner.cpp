@@ -192,9 +192,8 @@ core::Result<bool> LiveRunner::step() {
   }
   const int64_t c1 = core::monotonicNs();
   s.stats.captureMs.push_back(msSince(c0, c1));
-  // The host's white count for the percept, now that the frame is in the cache (after the pipeline
-  // it costs about twice as much); it is in the capture-to-key latency either way.
-  const uint32_t white = countWhitePixels(s.frame);
+  // The host's white count for the percept: counted by the capture's conversion pass.
+  const uint32_t white = s.source->lastWhitePixels();
   const int64_t w1 = core::monotonicNs();
 
   auto bb = s.pipeline->run(s.frame, s.gaze, s.params);

@@ -85,6 +85,23 @@ TEST_CASE("capture matches the drawn pixels exactly, XShm and XGetImage, by titl
   CHECK(mismatches(captureSized(*rsrc.value(), win), win) == 0);
 }
 
+TEST_CASE("the white count of the conversion pass equals a count over the captured frame") {
+  // saccade_percept::white_pixels in live mode: all of R, G, B >= 250. A width that is not a multiple
+  // of the 4-pixel vector; the test pattern has one such pixel.
+  XvfbServer server;
+  TestWindow win("White count", 0, 0, 323, 120);
+  for (bool shm : {true, false}) {
+    CAPTURE(shm);
+    auto src = openByName("White count", shm);
+    const core::Frame f = captureSized(*src, win);
+    REQUIRE(mismatches(f, win) == 0);
+    uint32_t white = 0;
+    for (size_t i = 0; i < f.rgba.size(); i += 4) white += f.rgba[i] >= 250 && f.rgba[i + 1] >= 250 && f.rgba[i + 2] >= 250;
+    CHECK(white >= 1);
+    CHECK(src->lastWhitePixels() == white);
+  }
+}
+
 TEST_CASE("capture follows a move and a resize") {
   XvfbServer server;
   TestWindow win("Mover", 10, 10, 200, 100);
