@@ -6,6 +6,8 @@
 #include <cmath>
 #include <limits>
 
+#include "sdk/Matcher4.h"
+
 namespace saccade::agent::sdk {
 
 std::optional<ScrollShiftResult> ScrollShift::update(const uint8_t* rgba, int width, int height, int rowTop, int rowBottom,
@@ -29,17 +31,49 @@ std::optional<ScrollShiftResult> ScrollShift::update(const uint8_t* rgba, int wi
   m_sum.assign(static_cast<size_t>(cols), 0);
   int32_t* luma = m_luma.data();
   int32_t* colSum = m_sum.data();
+  uint8_t* valid = m_curValid.data();
+#if defined(__SSE2__)
+  const Matcher4 occ4(occluders ? *occluders : ColourSet{});
+  const bool simd = step == 2 && (!occluders || occ4.ok());
+#endif
   int rows = 0;
   for (int y = rowTop; y < rowBottom; y += step, ++rows) {
     const uint8_t* row = rgba + static_cast<size_t>(y) * static_cast<size_t>(width) * 4;
-    for (int i = 0; i <= cols; ++i) {
+    int i = 0;
+#if defined(__SSE2__)
+    // step 2 (the default): 8 pixels per iteration, the even ones are the sampled columns i..i+3
+    // (the last pixel read, 2i + 7, is inside the row since 2 * cols <= width - 2).
+    if (simd) {
+      const __m128i low = _mm_set1_epi32(0xff);
+      auto luma4 = [&](__m128i v) {
+        return _mm_add_epi32(_mm_and_si128(v, low),
+                             _mm_add_epi32(_mm_and_si128(_mm_srli_epi32(v, 8), low), _mm_and_si128(_mm_srli_epi32(v, 16), low)));
+      };
+      for (; i + 4 <= cols; i += 4) {
+        const uint8_t* p = row + static_cast<size_t>(i) * 8u;
+        const __m128i a = _mm_loadu_si128(reinterpret_cast<const __m128i*>(p));
+        const __m128i b = _mm_loadu_si128(reinterpret_cast<const __m128i*>(p + 16));
+        const __m128 even = _mm_shuffle_ps(_mm_castsi128_ps(luma4(a)), _mm_castsi128_ps(luma4(b)), _MM_SHUFFLE(2, 0, 2, 0));
+        _mm_storeu_si128(reinterpret_cast<__m128i*>(luma + i), _mm_castps_si128(even));
+        if (occluders) {
+          const int ma = occ4.mask(p), mb = occ4.mask(p + 16);
+          if (ma & 1) valid[i] = 0;
+          if (ma & 4) valid[i + 1] = 0;
+          if (mb & 1) valid[i + 2] = 0;
+          if (mb & 4) valid[i + 3] = 0;
+        }
+      }
+    }
+#endif
+    const int tail = i;
+    for (; i <= cols; ++i) {
       const uint8_t* p = row + static_cast<size_t>(i) * static_cast<size_t>(step) * 4;
       luma[i] = p[0] + p[1] + p[2];
     }
-    for (int i = 0; i < cols; ++i) colSum[i] += std::abs(luma[i + 1] - luma[i]);
+    for (int k = 0; k < cols; ++k) colSum[k] += std::abs(luma[k + 1] - luma[k]);
     if (occluders)
-      for (int i = 0; i < cols; ++i)
-        if (occluders->matches(row + static_cast<size_t>(i) * static_cast<size_t>(step) * 4)) m_curValid[static_cast<size_t>(i)] = 0;
+      for (int k = tail; k < cols; ++k)
+        if (occluders->matches(row + static_cast<size_t>(k) * static_cast<size_t>(step) * 4)) valid[k] = 0;
   }
   for (int i = 0; i < cols; ++i) m_cur[static_cast<size_t>(i)] = static_cast<float>(colSum[i]) / static_cast<float>(rows);
 

@@ -53,6 +53,8 @@ class ScrollShift {
                                           const ColourSet* occluders = nullptr);
   // The profile of the last call (one value per sampled column), for plots and tests.
   const std::vector<float>& profile() const { return m_prev; }
+  // Which of those columns the last call compares (1: inside a span and no occluder pixel).
+  const std::vector<uint8_t>& columnsUsed() const { return m_prevValid; }
   // The last call saw exactly the previous call's profile and columns: the same picture again (a
   // capture faster than the game draws: 84 fps of a 60 Hz game repeats ~30% of the frames). It
   // carries no motion (the caller skips it; update() measured it like any other frame).

@@ -12,6 +12,7 @@
 
 #include "core/Rng.h"
 #include "sdk/ScanLine.h"
+#include "sdk/ScrollShift.h"
 
 using namespace saccade::agent::sdk;
 
@@ -107,4 +108,51 @@ TEST_CASE("findRunRight and findBlobRight (vectorised) equal the per-pixel loops
   CHECK(runsFound > cases / 5);
   CHECK(blobsFound > cases / 5);
   CHECK(runsFound < cases);
+}
+
+TEST_CASE("ScrollShift's profile and columns (vectorised at step 2) equal the per-pixel loop") {
+  saccade::core::Rng rng(11);
+  const uint32_t occluder[1] = {0x101010};
+  int occluded = 0;
+  for (int iter = 0; iter < 300; ++iter) {
+    const int w = static_cast<int>(rng.uniformInt(10, 90)), h = static_cast<int>(rng.uniformInt(2, 20));
+    std::vector<uint8_t> f(size_t(w) * size_t(h) * 4);
+    for (size_t i = 0; i < f.size(); i += 4) {
+      const bool occ = rng.uniformInt(0, 30) == 0;
+      for (int k = 0; k < 3; ++k) f[i + size_t(k)] = occ ? 0x10 : static_cast<uint8_t>(rng.uniformInt(0, 255));
+      f[i + 3] = static_cast<uint8_t>(rng.uniformInt(0, 255));
+    }
+    ScrollShiftParams p;
+    p.step = rng.uniformInt(0, 3) == 0 ? 3 : 2;
+    const int top = static_cast<int>(rng.uniformInt(0, h - 1)), bottom = static_cast<int>(rng.uniformInt(top + 1, h));
+    const ColourSet occ{std::span<const uint32_t>(occluder, 1), 0};
+    const bool withOcc = rng.uniformInt(0, 1) == 1;
+    const std::pair<int, int> span{static_cast<int>(rng.uniformInt(0, w / 2)), static_cast<int>(rng.uniformInt(w / 2, w))};
+    const bool withSpan = rng.uniformInt(0, 1) == 1;
+    ScrollShift shift(p);
+    shift.update(f.data(), w, h, top, bottom, withSpan ? std::span<const std::pair<int, int>>(&span, 1) : std::span<const std::pair<int, int>>{},
+                 withOcc ? &occ : nullptr);
+    // The reference: the loop as it was before vectorising.
+    const int step = p.step, cols = (w - step) / step;
+    if (cols < 4 || bottom - top < step) {
+      CHECK(shift.profile().empty());
+      continue;
+    }
+    std::vector<float> ref(size_t(cols), 0.0f);
+    std::vector<uint8_t> used(size_t(cols), withSpan ? 0 : 1);
+    if (withSpan)
+      for (int i = std::max(0, span.first / step); i < cols && i * step + step < span.second; ++i) used[size_t(i)] = 1;
+    int rows = 0;
+    for (int y = top; y < bottom; y += step, ++rows)
+      for (int i = 0; i < cols; ++i) {
+        auto luma = [&](int x) { const uint8_t* q = at(f, w, x, y); return q[0] + q[1] + q[2]; };
+        ref[size_t(i)] += static_cast<float>(std::abs(luma((i + 1) * step) - luma(i * step)));
+        if (withOcc && occ.matches(at(f, w, i * step, y)) && used[size_t(i)]) { used[size_t(i)] = 0; ++occluded; }
+      }
+    for (float& v : ref) v /= static_cast<float>(rows);
+    CAPTURE(iter);
+    CHECK(shift.profile() == ref);
+    CHECK(shift.columnsUsed() == used);
+  }
+  CHECK(occluded > 50);  // the occluder test is exercised
 }
