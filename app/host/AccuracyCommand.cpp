@@ -11,6 +11,7 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <tuple>
 
 #include <nlohmann/json.hpp>
@@ -35,6 +36,9 @@ struct Counts {
   // Diagnostics. Runner misses: no sample on the sprite / samples but no runner centroid within
   // 24 px / a centroid within 24 px but more than 5 px off.
   int runnerNoSamples = 0, runnerNoCluster = 0, runnerOffset = 0;
+  // The no-cluster misses by how many of the sprite's samples the CNN called runner: none, fewer
+  // than meanshift.min_support, enough (then mean-shift merged or dropped the cluster).
+  std::array<int, 3> noClusterByRunnerSamples{};
   int64_t runnerSamples = 0, runnerSamplesAsRunner = 0;  // samples inside the sprite box, and of them classified runner
   double nearDx = 0, nearDy = 0, nearDist = 0;          // nearest runner centroid within 24 px - middle (frame px), summed
   int nearCount = 0;
@@ -55,7 +59,7 @@ bool inside(core::Point2f p, const games::rooftop::TruthBox& b, float pad) {
 void addAccuracyCommand(CLI::App& root, CommandList& out) {
   auto* cmd = root.add_subcommand("accuracy", "Score the vision pipeline against ground truth on played frames");
   struct Opts {
-    std::string game = "rooftop", backend = "cpu", json, aimBasis, cnnWeights;
+    std::string game = "rooftop", backend = "cpu", json, misses, aimBasis, cnnWeights;
     int frames = 500, every = 7;
     uint64_t seed = 1;
     ParamOptions params;
@@ -69,6 +73,7 @@ void addAccuracyCommand(CLI::App& root, CommandList& out) {
   cmd->add_option("--aim-basis", o->aimBasis, "AIM basis file (default: shipped)");
   cmd->add_option("--cnn-weights", o->cnnWeights, "CNN weights file (default: shipped)");
   cmd->add_option("--json", o->json, "Write the rates as JSON to FILE");
+  cmd->add_option("--misses", o->misses, "Write one JSON line per frame whose runner was missed to FILE: seed, tick, runner middle, state (0 running, 1 jumping, 2 falling, 3 stumbling), samples on the sprite and of them classified runner, runner centroids, salient points within 60 px (frame px)");
   o->params.addTo(*cmd);
   out.push_back({cmd, [o]() -> int {
     core::ParamRegistry params;
@@ -91,6 +96,10 @@ void addAccuracyCommand(CLI::App& root, CommandList& out) {
     frame.height = games::kFrameHeight;
     frame.rgba.resize(games::kFrameBytes);
     Counts c;
+    const int minSupport = params.integer32("meanshift.min_support");
+    std::unique_ptr<std::FILE, int (*)(std::FILE*)> misses(nullptr, &std::fclose);
+    if (!o->misses.empty() && !(misses.reset(std::fopen(o->misses.c_str(), "w")), misses))
+      return reportError(core::makeError(core::ErrorCode::BadInput, "--misses: cannot write '" + o->misses + "'"));
     for (int64_t tick = 0; c.frames < o->frames; ++tick) {
       game.step(oracle.act(game.world()));
       if (game.isOver()) {
@@ -155,8 +164,18 @@ void addAccuracyCommand(CLI::App& root, CommandList& out) {
         }
         if (hit) ++c.runnerHits;
         else if (on == 0) ++c.runnerNoSamples;
-        else if (!nearest) ++c.runnerNoCluster;
+        else if (!nearest) ++c.runnerNoCluster, ++c.noClusterByRunnerSamples[asRunner == 0 ? 0 : asRunner < minSupport ? 1 : 2];
         else ++c.runnerOffset;
+        if (!hit && misses) {
+          nlohmann::json runnerCentroids = nlohmann::json::array(), salient = nlohmann::json::array();
+          for (const auto& p : runners) runnerCentroids.push_back({std::lround(p.x), std::lround(p.y)});
+          for (const auto& sp : bb->salient)
+            if (const auto p = bb->toFrame({sp.x, sp.y}); std::hypot(p.x - rx, p.y - ry) <= 60.0f) salient.push_back({std::lround(p.x), std::lround(p.y)});
+          const nlohmann::json line{{"seed", seed}, {"tick", tick}, {"runner", {rx, ry}}, {"state", static_cast<int>(truth.state)},
+                                    {"sprite_samples", on}, {"sprite_as_runner", asRunner}, {"runner_centroids", runnerCentroids},
+                                    {"salient_within_60", salient}};
+          std::fprintf(misses.get(), "%s\n", line.dump().c_str());
+        }
       }
       for (const auto& ob : truth.objects) {
         const bool onScreen = ob.box.x * 2 >= 0 && (ob.box.x + ob.box.w) * 2 <= 960 && ob.box.y * 2 >= 0 && (ob.box.y + ob.box.h) * 2 <= 320;
@@ -213,6 +232,8 @@ void addAccuracyCommand(CLI::App& root, CommandList& out) {
     std::printf("diagnostics:\n");
     std::printf("  runner misses: %d no sample on the sprite, %d samples but no runner centroid within 24 px, %d centroid 5-24 px off\n",
                 c.runnerNoSamples, c.runnerNoCluster, c.runnerOffset);
+    std::printf("  runner no-cluster misses by sprite samples classified runner: %d none, %d fewer than min_support, %d enough (merged or dropped)\n",
+                c.noClusterByRunnerSamples[0], c.noClusterByRunnerSamples[1], c.noClusterByRunnerSamples[2]);
     std::printf("  runner samples: %.1f per frame on the sprite, %.1f%% of them classified runner\n",
                 c.runnerFrames ? static_cast<double>(c.runnerSamples) / c.runnerFrames : 0.0,
                 share(c.runnerSamplesAsRunner, c.runnerSamples));

@@ -24,6 +24,7 @@ core::Status declareMeanShiftParams(core::ParamRegistry& r) {
   SACCADE_TRY(r.declareInt("meanshift.runner_min_pixels", 40, 1, 100000, "px", "Dark components with fewer pixels are not a silhouette."));
   SACCADE_TRY(r.declareFloat("meanshift.runner_max_width_px", 50.0, 1.0, 1024.0, "px", "Dark components wider than this are background, not the runner."));
   SACCADE_TRY(r.declareFloat("meanshift.runner_max_height_px", 44.0, 1.0, 1024.0, "px", "Dark components taller than this are background, not the runner."));
+  SACCADE_TRY(r.declareFloat("meanshift.runner_prime_x_px", 256.0, 0.0, 8192.0, "px", "The runner prime: runner objects lie left of this x (working px; 0 = anywhere). Runner clusters beyond it are dropped; with no runner left of it, the silhouette is searched around the salient points there (needs runner_localize = silhouette)."));
   return {};
 }
 
@@ -44,6 +45,7 @@ MeanShiftSettings MeanShiftSettings::from(const core::ParamRegistry& r) {
   s.runnerMinPixels = r.integer32("meanshift.runner_min_pixels");
   s.runnerMaxWidthPx = r.real("meanshift.runner_max_width_px");
   s.runnerMaxHeightPx = r.real("meanshift.runner_max_height_px");
+  s.runnerPrimeXPx = r.real("meanshift.runner_prime_x_px");
   return s;
 }
 
@@ -163,8 +165,23 @@ std::optional<core::Point2f> silhouetteMiddle(const GrayView& g, core::Point2f c
   return core::Point2f{static_cast<float>(x0 + sx / n) + s.runnerHeadDxPx, static_cast<float>(y0 + by0) + s.runnerHeadDyPx};
 }
 
+namespace {
+// The silhouette found around `around`, searched again around the middle it gives: the first
+// window (around a cluster centroid or a salient point, often on the torso, the feet or the floor
+// edge) can cut off the head, the second one holds the whole figure.
+std::optional<core::Point2f> runnerMiddle(const GrayView& gray, core::Point2f around, const MeanShiftSettings& s) {
+  auto m = silhouetteMiddle(gray, around, s);
+  if (m)
+    if (const auto again = silhouetteMiddle(gray, *m, s)) m = again;
+  return m;
+}
+}  // namespace
+
 std::vector<core::DetectedObject> localizeObjects(const std::vector<core::SamplePoint>& samples,
-                                                  const MeanShiftSettings& s, const GrayView& gray) {
+                                                  const MeanShiftSettings& s, const GrayView& gray,
+                                                  const std::vector<core::SalientPoint>& salient) {
+  const bool primed = s.runnerPrimeXPx > 0;
+  const auto inPrime = [&](core::Point2f p) { return !primed || p.x < s.runnerPrimeXPx; };
   std::vector<core::Point2f> others;
   for (const auto& p : samples)
     if (p.cls == core::ObjectClass::Other) others.push_back({p.x, p.y});
@@ -198,10 +215,28 @@ std::vector<core::DetectedObject> localizeObjects(const std::vector<core::Sample
       o.clusterSize = o.support + otherNear;
       if (static_cast<float>(otherNear) > s.maxOtherFraction * static_cast<float>(o.clusterSize)) continue;
       if (cls == core::ObjectClass::Runner && s.runnerSilhouette)
-        if (const auto m = silhouetteMiddle(gray, {o.x, o.y}, s)) o.x = m->x, o.y = m->y;
+        if (const auto m = runnerMiddle(gray, {o.x, o.y}, s)) o.x = m->x, o.y = m->y;
+      if (cls == core::ObjectClass::Runner && !inPrime({o.x, o.y})) continue;
       out.push_back(o);
     }
   }
+  // The runner prime's search: no runner cluster in the primed region, so look for the silhouette
+  // around its salient points. Support = the samples (any class) within the runner bandwidth.
+  const bool haveRunner = std::any_of(out.begin(), out.end(), [](const auto& o) { return o.cls == core::ObjectClass::Runner; });
+  if (primed && s.runnerSilhouette && gray.valid() && !haveRunner)
+    for (const auto& sp : salient) {
+      if (!inPrime({sp.x, sp.y})) continue;
+      const auto m = runnerMiddle(gray, {sp.x, sp.y}, s);
+      if (!m || !inPrime(*m)) continue;
+      core::DetectedObject o;
+      o.cls = core::ObjectClass::Runner;
+      o.x = m->x, o.y = m->y;
+      const float h2 = s.bandwidthPx * s.bandwidthPx;
+      o.support = static_cast<int>(std::count_if(samples.begin(), samples.end(), [&](const auto& p) { return dist2({p.x, p.y}, *m) <= h2; }));
+      o.clusterSize = o.support;
+      out.push_back(o);
+      break;
+    }
   return out;
 }
 

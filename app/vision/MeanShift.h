@@ -36,6 +36,12 @@ struct MeanShiftSettings {
   int runnerMinPixels = 40;        // smaller dark components are noise
   float runnerMaxWidthPx = 50.0f;  // larger components are background (girders, interiors), working px
   float runnerMaxHeightPx = 44.0f;
+  // The runner prime (thesis 3.3.3: the hierarchy is primed to look for the character on the left):
+  // runner objects lie at x < runnerPrimeXPx (working px; 0 = anywhere). Runner clusters beyond it
+  // are dropped; when the CNN leaves no runner there, the silhouette is searched around the
+  // salient points inside it, most salient first (the launch hallway's dark-on-dark runner, which
+  // the CNN does not recognise). Needs runnerSilhouette and the gray image.
+  float runnerPrimeXPx = 256.0f;
   float bandwidthFor(core::ObjectClass c) const {
     return c == core::ObjectClass::NonLethal ? crateBandwidthPx : c == core::ObjectClass::Lethal ? bombBandwidthPx : bandwidthPx;
   }
@@ -57,9 +63,11 @@ struct MeanShiftResult {
 };
 MeanShiftResult meanShift(const std::vector<core::Point2f>& points, float bandwidth, int maxIterations);
 
-// `gray` is needed only for the runner's silhouette step (ignored when invalid).
+// `gray` is needed only for the runner's silhouette step (ignored when invalid), `salient` (most
+// salient first, as selectSalientPoints orders them) only for the runner prime's search.
 std::vector<core::DetectedObject> localizeObjects(const std::vector<core::SamplePoint>& samples,
-                                                  const MeanShiftSettings& settings, const GrayView& gray = {});
+                                                  const MeanShiftSettings& settings, const GrayView& gray = {},
+                                                  const std::vector<core::SalientPoint>& salient = {});
 
 // The runner's middle from the largest dark component (gray <= runnerDarkMax; pixels within
 // runnerLinkPx of each other are one component) inside the window around `around` whose box fits

@@ -174,7 +174,7 @@ class GpuPipeline final : public VisionPipeline {
       SACCADE_TRY(m_earlyStage->readSharpGray(m_sharpGray));
       sharp = {m_sharpGray.data(), W, H};
     }
-    bb.objects = localizeObjects(bb.samples, meanShift, sharp);
+    bb.objects = localizeObjects(bb.samples, meanShift, sharp, bb.salient);
     bb.stages.push_back({"meanshift", 0.0, msSince(th)});
 
     if (taps) SACCADE_TRY(fillTaps(*taps));
@@ -297,7 +297,7 @@ class CpuPipeline final : public VisionPipeline {
     HostSteps::classify(bb.samples, cls.scores, cls.classes);
     bb.stages.push_back({"cnn", 0.0, msSince(ts)});
     ts = core::monotonicNs();
-    bb.objects = localizeObjects(bb.samples, meanShift, {ev.sharpGray.ptr<float>(), W, H});
+    bb.objects = localizeObjects(bb.samples, meanShift, {ev.sharpGray.ptr<float>(), W, H}, bb.salient);
     bb.stages.push_back({"meanshift", 0.0, msSince(ts)});
 
     if (taps) {

@@ -48,7 +48,7 @@ TEST_CASE("a cluster drowned in other points is dropped, and stray points are no
   std::vector<core::SamplePoint> s;
   addCluster(s, 300, 100, ObjectClass::NonLethal, 10, rng);
   addCluster(s, 300, 100, ObjectClass::Other, 40, rng);
-  addCluster(s, 700, 100, ObjectClass::Runner, 30, rng);
+  addCluster(s, 100, 100, ObjectClass::Runner, 30, rng);
   s.push_back({900, 30, ObjectClass::Lethal, 0.9f});  // a lone point: support 1 < min_support
   const auto objs = vision::localizeObjects(s, vision::MeanShiftSettings{});
   REQUIRE(objs.size() == 1);
@@ -146,4 +146,41 @@ TEST_CASE("per-class bandwidths: a crate cluster beside clutter splits only with
   vision::MeanShiftSettings narrow = wide;
   narrow.crateBandwidthPx = 8;
   CHECK(vision::localizeObjects(s, narrow).size() == 2);
+}
+
+TEST_CASE("the runner prime drops runner clusters right of it and finds the silhouette the CNN missed inside it") {
+  const int W = 600, H = 100;
+  const auto img = figureImage(W, H, 60.0f, 30, 8);
+  const vision::GrayView gray{img.data(), W, H};
+  vision::MeanShiftSettings s;
+  REQUIRE(s.runnerPrimeXPx == doctest::Approx(256.0f));
+  core::Rng rng(8);
+  // The CNN calls the figure's samples crates and puts a runner cluster far right (x 400).
+  std::vector<core::SamplePoint> samples;
+  addCluster(samples, 62, 50, ObjectClass::NonLethal, 2, rng, 3);
+  addCluster(samples, 400, 50, ObjectClass::Runner, 30, rng, 3);
+  // Salient points, most salient first: one right of the prime, one on the figure's feet (its
+  // window, +-32 px, cuts off the head 40 px above), one on an empty spot inside the prime.
+  const std::vector<core::SalientPoint> salient = {{400, 50, 1.0f}, {58, 70, 0.8f}, {200, 50, 0.7f}};
+  const auto objs = vision::localizeObjects(samples, s, gray, salient);
+  auto runners = std::count_if(objs.begin(), objs.end(), [](const auto& o) { return o.cls == ObjectClass::Runner; });
+  REQUIRE(runners == 1);
+  const auto runner = *std::find_if(objs.begin(), objs.end(), [](const auto& o) { return o.cls == ObjectClass::Runner; });
+  // Searched again around the first estimate: the whole figure, head centre x 60, top 30.
+  CHECK(runner.x == doctest::Approx(60.0f + s.runnerHeadDxPx));
+  CHECK(runner.y == doctest::Approx(30.0f + s.runnerHeadDyPx));
+  CHECK(runner.support == 2);  // the samples within the runner bandwidth, any class
+
+  // Without the image there is nothing to search: no runner at all (the far cluster stays dropped).
+  const auto blind = vision::localizeObjects(samples, s, {}, salient);
+  CHECK(std::none_of(blind.begin(), blind.end(), [](const auto& o) { return o.cls == ObjectClass::Runner; }));
+  // The prime off (0): the far cluster is the runner again and nothing is searched.
+  s.runnerPrimeXPx = 0;
+  const auto off = vision::localizeObjects(samples, s, gray, salient);
+  REQUIRE(std::count_if(off.begin(), off.end(), [](const auto& o) { return o.cls == ObjectClass::Runner; }) == 1);
+  CHECK(std::find_if(off.begin(), off.end(), [](const auto& o) { return o.cls == ObjectClass::Runner; })->x > 380.0f);
+  // A prime left of the figure: the silhouette's middle lies outside it, no runner.
+  s.runnerPrimeXPx = 40;
+  const auto left = vision::localizeObjects(samples, s, gray, salient);
+  CHECK(std::none_of(left.begin(), left.end(), [](const auto& o) { return o.cls == ObjectClass::Runner; }));
 }
