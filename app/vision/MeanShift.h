@@ -2,8 +2,10 @@
 // clustered separately with a flat kernel (bandwidth 20 px, one parameter per class); a cluster is
 // dropped when "other" points make up more than half of the points around it. Centroids become
 // Blackboard objects; a runner centroid is then refined on the pixels (the localize step: the
-// head anchor of its dark silhouette in the sharp gray image). CPU only (the thesis did it on the
-// CPU too); shared by both backends, which both hand it the sharp gray.
+// head anchor of its dark silhouette in the sharp gray image), and the runner prime keeps runner
+// objects in the left part of the image, searching the silhouette there when the CNN found none.
+// CPU only (the thesis did it on the CPU too); shared by both backends, which both hand it the
+// sharp gray and the salient points.
 #pragma once
 
 #include <optional>
