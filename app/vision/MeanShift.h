@@ -2,8 +2,10 @@
 // clustered separately with a flat kernel (bandwidth 20 px, one parameter per class); a cluster is
 // dropped when "other" points make up more than half of the points around it. Centroids become
 // Blackboard objects; a runner centroid is then refined on the pixels (the localize step: the
-// head anchor of its dark silhouette in the sharp gray image). CPU only (the thesis did it on the
-// CPU too); shared by both backends, which both hand it the sharp gray.
+// head anchor of its dark silhouette in the sharp gray image), and the runner prime keeps runner
+// objects in the left part of the image, searching the silhouette there when the CNN found none.
+// CPU only (the thesis did it on the CPU too); shared by both backends, which both hand it the
+// sharp gray and the salient points.
 #pragma once
 
 #include <optional>
@@ -36,6 +38,12 @@ struct MeanShiftSettings {
   int runnerMinPixels = 40;        // smaller dark components are noise
   float runnerMaxWidthPx = 50.0f;  // larger components are background (girders, interiors), working px
   float runnerMaxHeightPx = 44.0f;
+  // The runner prime (thesis 3.3.3: the hierarchy is primed to look for the character on the left):
+  // runner objects lie at x < runnerPrimeXPx (working px; 0 = anywhere). Runner clusters beyond it
+  // are dropped; when the CNN leaves no runner there, the silhouette is searched around the
+  // salient points inside it, most salient first (the launch hallway's dark-on-dark runner, which
+  // the CNN does not recognise). Needs runnerSilhouette and the gray image.
+  float runnerPrimeXPx = 256.0f;
   float bandwidthFor(core::ObjectClass c) const {
     return c == core::ObjectClass::NonLethal ? crateBandwidthPx : c == core::ObjectClass::Lethal ? bombBandwidthPx : bandwidthPx;
   }
@@ -57,9 +65,11 @@ struct MeanShiftResult {
 };
 MeanShiftResult meanShift(const std::vector<core::Point2f>& points, float bandwidth, int maxIterations);
 
-// `gray` is needed only for the runner's silhouette step (ignored when invalid).
+// `gray` is needed only for the runner's silhouette step (ignored when invalid), `salient` (most
+// salient first, as selectSalientPoints orders them) only for the runner prime's search.
 std::vector<core::DetectedObject> localizeObjects(const std::vector<core::SamplePoint>& samples,
-                                                  const MeanShiftSettings& settings, const GrayView& gray = {});
+                                                  const MeanShiftSettings& settings, const GrayView& gray = {},
+                                                  const std::vector<core::SalientPoint>& salient = {});
 
 // The runner's middle from the largest dark component (gray <= runnerDarkMax; pixels within
 // runnerLinkPx of each other are one component) inside the window around `around` whose box fits
