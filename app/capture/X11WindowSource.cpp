@@ -367,6 +367,7 @@ std::string X11WindowSource::describe() const {
   return s.name() + " " + std::to_string(s.width) + "x" + std::to_string(s.height) + (s.shm ? " (XShm)" : " (XGetImage)");
 }
 
+std::string X11WindowSource::name() const { return m_state->name(); }
 bool X11WindowSource::usingShm() const { return m_state->shm; }
 X11WindowSource::Timing X11WindowSource::lastTiming() const { return m_state->timing; }
 uint32_t X11WindowSource::lastWhitePixels() const { return m_state->whitePixels; }

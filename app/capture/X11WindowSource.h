@@ -39,6 +39,8 @@ class X11WindowSource final : public FrameSource {
   core::Result<bool> next(core::Frame& out) override;
   const std::string& endReason() const override;
   std::string describe() const override;
+  // "window 0x... 'Title'" or "screen rectangle": how end reasons name the source.
+  std::string name() const;
 
   bool usingShm() const;
   // Cost of the last successful next(): the X request (server copy + round trip) and the

@@ -185,10 +185,12 @@ core::Result<bool> LiveRunner::step() {
   const std::string& ended = s.source->endReason();
   if (!got.value()) return s.end(ended, ended.find("lost the connection") != std::string::npos);
   if (s.sink->autopilotStopped()) {
-    // A lost server is the same error whichever connection (capture or key sink) noticed it first.
+    // A lost server or a closed window ends the run with the same line whichever connection
+    // (capture or key sink) noticed it first.
     const std::string why = s.sink->stopReason();
-    const bool lost = why.find("lost the connection") != std::string::npos;
-    return s.end(lost ? why : "autopilot stopped: " + why, lost);
+    if (why.find("lost the connection") != std::string::npos) return s.end(why, true);
+    if (why.find(" was closed") != std::string::npos) return s.end(s.source->name() + " was closed", false);
+    return s.end("autopilot stopped: " + why, false);
   }
   const int64_t c1 = core::monotonicNs();
   s.stats.captureMs.push_back(msSince(c0, c1));
