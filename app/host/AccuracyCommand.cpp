@@ -21,6 +21,7 @@
 #include "host/PatchLabels.h"
 #include "rooftop/RooftopBaselines.h"
 #include "rooftop/RooftopGame.h"
+#include "vision/MeanShift.h"
 #include "vision/VisionParams.h"
 #include "vision/VisionPipeline.h"
 
@@ -73,7 +74,7 @@ void addAccuracyCommand(CLI::App& root, CommandList& out) {
   cmd->add_option("--aim-basis", o->aimBasis, "AIM basis file (default: shipped)");
   cmd->add_option("--cnn-weights", o->cnnWeights, "CNN weights file (default: shipped)");
   cmd->add_option("--json", o->json, "Write the rates as JSON to FILE");
-  cmd->add_option("--misses", o->misses, "Write one JSON line per frame whose runner was missed to FILE: seed, tick, runner middle, state (0 running, 1 jumping, 2 falling, 3 stumbling), samples on the sprite and of them classified runner, runner centroids, salient points within 60 px (frame px)");
+  cmd->add_option("--misses", o->misses, "Write one JSON line per missed runner frame and per missed crate to FILE. Runner (kind runner): seed, tick, runner middle, state (0 running, 1 jumping, 2 falling, 3 stumbling), samples on the sprite and of them classified runner, runner centroids, salient points within 60 px (frame px). Crate (kind crate): seed, tick, look, box, samples inside the box and within 20 px of it by CNN class (runner, non-lethal, lethal, other), objects within 60 px (class, x, y, support, cluster size), salient points within 12 px of the box, and whether mean-shift without its drop rules puts a crate centroid inside");
   o->params.addTo(*cmd);
   out.push_back({cmd, [o]() -> int {
     core::ParamRegistry params;
@@ -171,7 +172,7 @@ void addAccuracyCommand(CLI::App& root, CommandList& out) {
           for (const auto& p : runners) runnerCentroids.push_back({std::lround(p.x), std::lround(p.y)});
           for (const auto& sp : bb->salient)
             if (const auto p = bb->toFrame({sp.x, sp.y}); std::hypot(p.x - rx, p.y - ry) <= 60.0f) salient.push_back({std::lround(p.x), std::lround(p.y)});
-          const nlohmann::json line{{"seed", seed}, {"tick", tick}, {"runner", {rx, ry}}, {"state", static_cast<int>(truth.state)},
+          const nlohmann::json line{{"kind", "runner"}, {"seed", seed}, {"tick", tick}, {"runner", {rx, ry}}, {"state", static_cast<int>(truth.state)},
                                     {"sprite_samples", on}, {"sprite_as_runner", asRunner}, {"runner_centroids", runnerCentroids},
                                     {"salient_within_60", salient}};
           std::fprintf(misses.get(), "%s\n", line.dump().c_str());
@@ -192,6 +193,34 @@ void addAccuracyCommand(CLI::App& root, CommandList& out) {
         c.objSamples[k] += on;
         c.objSamplesAsClass[k] += asClass;
         if (!hit) ++(on == 0 ? c.objNoSamples[k] : c.objNoCluster[k]);
+        if (!hit && isCrate && misses) {
+          // Why this crate was missed: the samples in and around its box by CNN class, the
+          // centroids near it, the salient points near it, and whether mean-shift without its
+          // drop rules (other fraction, min support) would have put a crate centroid inside.
+          std::array<int, 4> inBox{}, nearBox{};
+          for (const auto& [p, cls] : samples) {
+            if (inside(p, ob.box, 0)) ++inBox[static_cast<size_t>(std::clamp(cls, 0, 3))];
+            if (inside(p, ob.box, 20.0f)) ++nearBox[static_cast<size_t>(std::clamp(cls, 0, 3))];
+          }
+          const float bx = (ob.box.x + ob.box.w * 0.5f) * 2, by = (ob.box.y + ob.box.h * 0.5f) * 2;
+          nlohmann::json centroids = nlohmann::json::array(), salient = nlohmann::json::array();
+          for (const auto& obj : bb->objects)
+            if (const auto p = bb->toFrame({obj.x, obj.y}); std::hypot(p.x - bx, p.y - by) <= 60.0f)
+              centroids.push_back({static_cast<int>(obj.cls), std::lround(p.x), std::lround(p.y), obj.support, obj.clusterSize});
+          for (const auto& sp : bb->salient)
+            if (const auto p = bb->toFrame({sp.x, sp.y}); inside(p, ob.box, 12.0f)) salient.push_back({std::lround(p.x), std::lround(p.y)});
+          auto loose = vision::MeanShiftSettings::from(params);
+          loose.maxOtherFraction = 1.0f, loose.minSupport = 1;
+          const auto all = vision::localizeObjects(bb->samples, loose);
+          const bool undropped = std::any_of(all.begin(), all.end(), [&](const core::DetectedObject& obj) {
+            return obj.cls == core::ObjectClass::NonLethal && inside(bb->toFrame({obj.x, obj.y}), ob.box, 0);
+          });
+          const nlohmann::json line{{"kind", "crate"}, {"seed", seed}, {"tick", tick}, {"look", ob.look},
+                                    {"box", {ob.box.x * 2, ob.box.y * 2, (ob.box.x + ob.box.w) * 2, (ob.box.y + ob.box.h) * 2}},
+                                    {"in_box", inBox}, {"near_box", nearBox}, {"centroids_within_60", centroids},
+                                    {"salient_near", salient}, {"inside_without_drop_rules", undropped}};
+          std::fprintf(misses.get(), "%s\n", line.dump().c_str());
+        }
       }
       // False positives: detections of a class near no true object of that class.
       for (const auto& p : runners) c.fpByClass[0] += std::hypot(p.x - rx, p.y - ry) > 24.0f;

@@ -25,6 +25,8 @@ core::Status declareMeanShiftParams(core::ParamRegistry& r) {
   SACCADE_TRY(r.declareFloat("meanshift.runner_max_width_px", 50.0, 1.0, 1024.0, "px", "Dark components wider than this are background, not the runner."));
   SACCADE_TRY(r.declareFloat("meanshift.runner_max_height_px", 44.0, 1.0, 1024.0, "px", "Dark components taller than this are background, not the runner."));
   SACCADE_TRY(r.declareFloat("meanshift.runner_prime_x_px", 256.0, 0.0, 8192.0, "px", "The runner prime: runner objects lie left of this x (working px; 0 = anywhere). Runner clusters beyond it are dropped; with no runner left of it, the silhouette is searched around the salient points there (needs runner_localize = silhouette)."));
+  SACCADE_TRY(r.declareInt("meanshift.crate_recheck_samples", 50, 0, 200, "", "The crate recheck: a non-lethal cluster that the other-fraction rule drops gets this many more samples drawn around its centroid (salient.sample_sigma_px), classified by a second CNN pass; then every class is clustered again (0 = off)."));
+  SACCADE_TRY(r.declareFloat("meanshift.crate_recheck_min_fraction", 0.6, 0.0, 1.0, "", "A rechecked cluster's new samples join the clustering only if at least this share of them is classified non-lethal (the second look confirms the crate); otherwise they are discarded and the cluster stays dropped."));
   return {};
 }
 
@@ -46,6 +48,8 @@ MeanShiftSettings MeanShiftSettings::from(const core::ParamRegistry& r) {
   s.runnerMaxWidthPx = r.real("meanshift.runner_max_width_px");
   s.runnerMaxHeightPx = r.real("meanshift.runner_max_height_px");
   s.runnerPrimeXPx = r.real("meanshift.runner_prime_x_px");
+  s.crateRecheckSamples = r.integer32("meanshift.crate_recheck_samples");
+  s.crateRecheckMinFraction = r.real("meanshift.crate_recheck_min_fraction");
   return s;
 }
 
@@ -177,49 +181,95 @@ std::optional<core::Point2f> runnerMiddle(const GrayView& gray, core::Point2f ar
 }
 }  // namespace
 
+namespace {
+// The clusters of one class: centroid, support (its points), cluster size (+ the other points
+// within the class bandwidth of the centroid); `dropped` by the other-fraction rule. Clusters
+// below min_support are left out.
+struct ClassCluster {
+  core::DetectedObject object;
+  bool dropped = false;
+};
+std::vector<ClassCluster> classClusters(const std::vector<core::SamplePoint>& samples, const std::vector<core::Point2f>& others,
+                                        core::ObjectClass cls, const MeanShiftSettings& s) {
+  const float h = s.bandwidthFor(cls), h2 = h * h;
+  const Grid otherGrid(others, h);
+  std::vector<core::Point2f> pts;
+  for (const auto& p : samples)
+    if (p.cls == cls) pts.push_back({p.x, p.y});
+  const MeanShiftResult ms = meanShift(pts, h, s.maxIterations);
+  std::vector<double> sx(ms.modes.size(), 0), sy(ms.modes.size(), 0);
+  std::vector<int> count(ms.modes.size(), 0);
+  for (size_t i = 0; i < pts.size(); ++i) {
+    const auto k = static_cast<size_t>(ms.label[i]);
+    sx[k] += pts[i].x;
+    sy[k] += pts[i].y;
+    ++count[k];
+  }
+  std::vector<ClassCluster> out;
+  for (size_t k = 0; k < ms.modes.size(); ++k) {
+    if (count[k] < s.minSupport) continue;
+    ClassCluster c;
+    core::DetectedObject& o = c.object;
+    o.cls = cls;
+    o.x = static_cast<float>(sx[k] / count[k]);
+    o.y = static_cast<float>(sy[k] / count[k]);
+    o.support = count[k];
+    int otherNear = 0;
+    otherGrid.near({o.x, o.y}, [&](int j) {
+      if (dist2(others[static_cast<size_t>(j)], {o.x, o.y}) <= h2) ++otherNear;
+    });
+    o.clusterSize = o.support + otherNear;
+    c.dropped = static_cast<float>(otherNear) > s.maxOtherFraction * static_cast<float>(o.clusterSize);
+    out.push_back(c);
+  }
+  return out;
+}
+
+std::vector<core::Point2f> otherPoints(const std::vector<core::SamplePoint>& samples) {
+  std::vector<core::Point2f> others;
+  for (const auto& p : samples)
+    if (p.cls == core::ObjectClass::Other) others.push_back({p.x, p.y});
+  return others;
+}
+}  // namespace
+
+std::vector<core::Point2f> crateRecheckTargets(const std::vector<core::SamplePoint>& samples, const MeanShiftSettings& s) {
+  std::vector<core::Point2f> out;
+  if (s.crateRecheckSamples <= 0) return out;
+  for (const auto& c : classClusters(samples, otherPoints(samples), core::ObjectClass::NonLethal, s))
+    if (c.dropped) out.push_back({c.object.x, c.object.y});
+  return out;
+}
+
+void keepConfirmedRechecks(std::vector<core::SamplePoint>& samples, size_t firstRecheck, int perTarget, const MeanShiftSettings& s) {
+  if (perTarget <= 0 || firstRecheck >= samples.size()) return;
+  size_t out = firstRecheck;
+  for (size_t t = firstRecheck; t < samples.size(); t += static_cast<size_t>(perTarget)) {
+    const size_t end = std::min(samples.size(), t + static_cast<size_t>(perTarget));
+    const auto crates = std::count_if(samples.begin() + static_cast<std::ptrdiff_t>(t), samples.begin() + static_cast<std::ptrdiff_t>(end),
+                                      [](const core::SamplePoint& p) { return p.cls == core::ObjectClass::NonLethal; });
+    if (static_cast<float>(crates) < s.crateRecheckMinFraction * static_cast<float>(end - t)) continue;
+    for (size_t i = t; i < end; ++i) samples[out++] = samples[i];
+  }
+  samples.resize(out);
+}
+
 std::vector<core::DetectedObject> localizeObjects(const std::vector<core::SamplePoint>& samples,
                                                   const MeanShiftSettings& s, const GrayView& gray,
                                                   const std::vector<core::SalientPoint>& salient) {
   const bool primed = s.runnerPrimeXPx > 0;
   const auto inPrime = [&](core::Point2f p) { return !primed || p.x < s.runnerPrimeXPx; };
-  std::vector<core::Point2f> others;
-  for (const auto& p : samples)
-    if (p.cls == core::ObjectClass::Other) others.push_back({p.x, p.y});
+  const std::vector<core::Point2f> others = otherPoints(samples);
   std::vector<core::DetectedObject> out;
-  for (auto cls : {core::ObjectClass::Runner, core::ObjectClass::NonLethal, core::ObjectClass::Lethal}) {
-    const float h = s.bandwidthFor(cls), h2 = h * h;
-    const Grid otherGrid(others, h);
-    std::vector<core::Point2f> pts;
-    for (const auto& p : samples)
-      if (p.cls == cls) pts.push_back({p.x, p.y});
-    const MeanShiftResult ms = meanShift(pts, h, s.maxIterations);
-    std::vector<double> sx(ms.modes.size(), 0), sy(ms.modes.size(), 0);
-    std::vector<int> count(ms.modes.size(), 0);
-    for (size_t i = 0; i < pts.size(); ++i) {
-      const auto k = static_cast<size_t>(ms.label[i]);
-      sx[k] += pts[i].x;
-      sy[k] += pts[i].y;
-      ++count[k];
-    }
-    for (size_t k = 0; k < ms.modes.size(); ++k) {
-      if (count[k] < s.minSupport) continue;
-      core::DetectedObject o;
-      o.cls = cls;
-      o.x = static_cast<float>(sx[k] / count[k]);
-      o.y = static_cast<float>(sy[k] / count[k]);
-      o.support = count[k];
-      int otherNear = 0;
-      otherGrid.near({o.x, o.y}, [&](int j) {
-        if (dist2(others[static_cast<size_t>(j)], {o.x, o.y}) <= h2) ++otherNear;
-      });
-      o.clusterSize = o.support + otherNear;
-      if (static_cast<float>(otherNear) > s.maxOtherFraction * static_cast<float>(o.clusterSize)) continue;
+  for (auto cls : {core::ObjectClass::Runner, core::ObjectClass::NonLethal, core::ObjectClass::Lethal})
+    for (auto& c : classClusters(samples, others, cls, s)) {
+      if (c.dropped) continue;
+      core::DetectedObject& o = c.object;
       if (cls == core::ObjectClass::Runner && s.runnerSilhouette)
         if (const auto m = runnerMiddle(gray, {o.x, o.y}, s)) o.x = m->x, o.y = m->y;
       if (cls == core::ObjectClass::Runner && !inPrime({o.x, o.y})) continue;
       out.push_back(o);
     }
-  }
   // The runner prime's search: no runner cluster in the primed region, so look for the silhouette
   // around its salient points. Support = the samples (any class) within the runner bandwidth.
   const bool haveRunner = std::any_of(out.begin(), out.end(), [](const auto& o) { return o.cls == core::ObjectClass::Runner; });

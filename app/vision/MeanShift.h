@@ -44,6 +44,13 @@ struct MeanShiftSettings {
   // salient points inside it, most salient first (the launch hallway's dark-on-dark runner, which
   // the CNN does not recognise). Needs runnerSilhouette and the gray image.
   float runnerPrimeXPx = 256.0f;
+  // The crate recheck: the salient points sit on a crate's edges, so about half of the samples
+  // around them land beside the crate and are (rightly) "other", and the other-fraction rule drops
+  // the crate's cluster. Each dropped non-lethal cluster gets this many more samples around its
+  // centroid (inside the crate when the cluster is one), classified by a second CNN pass before
+  // the final clustering. 0 = off. Run by the pipeline (both backends), not by localizeObjects.
+  int crateRecheckSamples = 50;
+  float crateRecheckMinFraction = 0.6f;  // a recheck counts only if this share of its samples is non-lethal
   float bandwidthFor(core::ObjectClass c) const {
     return c == core::ObjectClass::NonLethal ? crateBandwidthPx : c == core::ObjectClass::Lethal ? bombBandwidthPx : bandwidthPx;
   }
@@ -64,6 +71,16 @@ struct MeanShiftResult {
   std::vector<int> label;
 };
 MeanShiftResult meanShift(const std::vector<core::Point2f>& points, float bandwidth, int maxIterations);
+
+// The centroids of the non-lethal clusters that the other-fraction rule drops (none when
+// crateRecheckSamples is 0): where the pipeline draws the crate recheck's samples.
+std::vector<core::Point2f> crateRecheckTargets(const std::vector<core::SamplePoint>& samples, const MeanShiftSettings& settings);
+
+// The recheck's samples are appended to `samples` from `firstRecheck` on, `perTarget` per target
+// (fewer for the last if the CNN's capacity cut them): keeps a target's samples only where at
+// least crateRecheckMinFraction of them are non-lethal (the second look confirms a crate), and
+// removes the others.
+void keepConfirmedRechecks(std::vector<core::SamplePoint>& samples, size_t firstRecheck, int perTarget, const MeanShiftSettings& settings);
 
 // `gray` is needed only for the runner's silhouette step (ignored when invalid), `salient` (most
 // salient first, as selectSalientPoints orders them) only for the runner prime's search.

@@ -64,6 +64,17 @@ struct HostSteps {
     core::Rng rng = core::Rng(seed).fork(static_cast<uint64_t>(frameIndex));
     return drawSamples(bb.salient, W, H, s, rng);
   }
+  // The crate recheck's samples (MeanShift.h): crateRecheckSamples around each target, from a
+  // stream of their own so the first pass's samples do not change.
+  std::vector<core::SamplePoint> recheckSamples(const std::vector<core::Point2f>& targets, int64_t frameIndex, int W, int H,
+                                                SalientSettings s, int perTarget) const {
+    std::vector<core::SalientPoint> points;
+    for (const auto& t : targets) points.push_back({t.x, t.y, 0.0f});
+    s.samplesPerPoint = perTarget;
+    core::Rng rng = core::Rng(seed).fork(static_cast<uint64_t>(frameIndex)).fork(kRecheckStream);
+    return drawSamples(points, W, H, s, rng);
+  }
+  static constexpr uint64_t kRecheckStream = 1;
   static std::vector<CnnSample> cnnSamples(const std::vector<core::SamplePoint>& samples, uint32_t maxSamples) {
     std::vector<CnnSample> out;
     out.reserve(std::min<size_t>(samples.size(), maxSamples));
@@ -167,6 +178,22 @@ class GpuPipeline final : public VisionPipeline {
       HostSteps::classify(bb.samples, m_cnnStage->scores(), m_cnnStage->classes());
     } else {
       bb.samples.clear();
+    }
+    if (const auto targets = crateRecheckTargets(bb.samples, meanShift); !targets.empty()) {
+      th = core::monotonicNs();
+      auto extra = m_host.recheckSamples(targets, frame.index, W, H, m_salient, meanShift.crateRecheckSamples);
+      const auto extraCnn = HostSteps::cnnSamples(extra, m_cnnStage->maxSamples());
+      SACCADE_TRY(m_batch->begin());
+      SACCADE_TRY(m_cnnStage->record(*m_batch, m_cnn.sharpInput ? m_earlyStage->sharpGrayBuffer() : m_earlyStage->grayBuffer(),
+                                     W, H, extraCnn));
+      SACCADE_TRY(m_batch->submitAndWait());
+      double gpuMs = 0;
+      for (const auto& s : m_batch->stageTimes()) gpuMs += s.ms;
+      HostSteps::classify(extra, m_cnnStage->scores(), m_cnnStage->classes());
+      const size_t first = bb.samples.size();
+      bb.samples.insert(bb.samples.end(), extra.begin(), extra.end());
+      keepConfirmedRechecks(bb.samples, first, meanShift.crateRecheckSamples, meanShift);
+      bb.stages.push_back({"crate_recheck", gpuMs, msSince(th)});
     }
     th = core::monotonicNs();
     GrayView sharp;
@@ -296,6 +323,16 @@ class CpuPipeline final : public VisionPipeline {
     const auto cls = ref::classifyPoints(m_models.cnn, cnnInput, cnnSamples);
     HostSteps::classify(bb.samples, cls.scores, cls.classes);
     bb.stages.push_back({"cnn", 0.0, msSince(ts)});
+    if (const auto targets = crateRecheckTargets(bb.samples, meanShift); !targets.empty()) {
+      ts = core::monotonicNs();
+      auto extra = m_host.recheckSamples(targets, frame.index, W, H, salient, meanShift.crateRecheckSamples);
+      const auto extraCls = ref::classifyPoints(m_models.cnn, cnnInput, HostSteps::cnnSamples(extra, cnn.maxSamples));
+      HostSteps::classify(extra, extraCls.scores, extraCls.classes);
+      const size_t first = bb.samples.size();
+      bb.samples.insert(bb.samples.end(), extra.begin(), extra.end());
+      keepConfirmedRechecks(bb.samples, first, meanShift.crateRecheckSamples, meanShift);
+      bb.stages.push_back({"crate_recheck", 0.0, msSince(ts)});
+    }
     ts = core::monotonicNs();
     bb.objects = localizeObjects(bb.samples, meanShift, {ev.sharpGray.ptr<float>(), W, H}, bb.salient);
     bb.stages.push_back({"meanshift", 0.0, msSince(ts)});

@@ -154,4 +154,59 @@ TEST_CASE("with the shipped models both backends localize the same runner on its
   CHECK(compared >= 3);
 }
 
+TEST_CASE("with the shipped models the crate recheck runs on both backends and gives the same crates") {
+  ValidationGuard guard;
+  core::ParamRegistry params;
+  REQUIRE(vision::declareVisionParams(params).ok());
+  auto gm = vision::loadPipelineModels(), cm = vision::loadPipelineModels();
+  REQUIRE(gm.ok());
+  REQUIRE(cm.ok());
+  auto gpuP = vision::VisionPipeline::create(vision::Backend::Vulkan, &gpuContext(), std::move(gm.value()), params, 1);
+  auto cpuP = vision::VisionPipeline::create(vision::Backend::Cpu, nullptr, std::move(cm.value()), params, 1);
+  REQUIRE(gpuP.ok());
+  REQUIRE(cpuP.ok());
+  // Oracle play on seed 1 past the launch crates (ticks 483-532 hold crates whose first-pass
+  // clusters the other-fraction rule drops).
+  games::rooftop::RooftopGame game;
+  games::rooftop::OraclePolicy oracle;
+  game.reset(1);
+  oracle.reset(1);
+  core::Frame f;
+  f.width = games::kFrameWidth;
+  f.height = games::kFrameHeight;
+  f.rgba.resize(games::kFrameBytes);
+  int rechecked = 0, crates = 0;
+  for (int tick = 0; tick <= 532; ++tick) {
+    game.step(oracle.act(game.world()));
+    if (tick < 483 || (tick - 483) % 7 != 0) continue;
+    game.render(f.rgba);
+    f.index = tick;
+    const core::Point2f gaze{500, 128};
+    auto g = gpuP.value()->run(f, gaze, params);
+    auto c = cpuP.value()->run(f, gaze, params);
+    REQUIRE(g.ok());
+    REQUIRE(c.ok());
+    CAPTURE(tick);
+    const auto hasRecheck = [](const core::Blackboard& bb) {
+      return std::any_of(bb.stages.begin(), bb.stages.end(), [](const auto& st) { return st.name == "crate_recheck"; });
+    };
+    CHECK(hasRecheck(*g) == hasRecheck(*c));
+    rechecked += hasRecheck(*c);
+    CHECK(g->samples.size() == c->samples.size());  // the same targets, the same confirmed rechecks
+    for (const auto& co : c->objects) {
+      if (co.cls != core::ObjectClass::NonLethal) continue;
+      float best = 1e9f;
+      for (const auto& go : g->objects)
+        if (go.cls == core::ObjectClass::NonLethal) best = std::min(best, std::hypot(go.x - co.x, go.y - co.y));
+      CAPTURE(co.x);
+      CAPTURE(co.y);
+      CHECK(best <= 1.0f);
+      ++crates;
+    }
+  }
+  MESSAGE("frames with a crate recheck: " << rechecked << ", crate objects compared: " << crates);
+  CHECK(rechecked >= 3);
+  CHECK(crates >= 3);
+}
+
 }  // TEST_SUITE

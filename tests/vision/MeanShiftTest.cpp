@@ -184,3 +184,40 @@ TEST_CASE("the runner prime drops runner clusters right of it and finds the silh
   const auto left = vision::localizeObjects(samples, s, gray, salient);
   CHECK(std::none_of(left.begin(), left.end(), [](const auto& o) { return o.cls == ObjectClass::Runner; }));
 }
+
+TEST_CASE("the crate recheck: a dropped crate cluster is a target, a confirming second look keeps it, a refuting one is discarded") {
+  core::Rng rng(7);
+  // The first pass: the salient point sat on the crate's top edge, so the crate's 12 samples lie
+  // below it and the 30 "other" samples above, within the bandwidth: the cluster is dropped.
+  std::vector<core::SamplePoint> s;
+  addCluster(s, 300, 110, ObjectClass::NonLethal, 12, rng, 3);
+  addCluster(s, 300, 96, ObjectClass::Other, 30, rng, 3);
+  addCluster(s, 600, 110, ObjectClass::NonLethal, 6, rng, 3);  // clutter the CNN half-calls a crate
+  addCluster(s, 600, 110, ObjectClass::Other, 30, rng, 3);
+  vision::MeanShiftSettings ms;
+  REQUIRE(vision::localizeObjects(s, ms).empty());
+  const auto targets = vision::crateRecheckTargets(s, ms);
+  REQUIRE(targets.size() == 2);
+  const auto crate = std::find_if(targets.begin(), targets.end(), [](auto t) { return std::abs(t.x - 300) < 5; });
+  REQUIRE(crate != targets.end());
+  CHECK(std::abs(crate->y - 110) < 3);  // the centroid of the crate's samples: inside the crate
+  // The second look, 50 samples per target in target order: around the crate 40 of 50 non-lethal
+  // (>= 0.6), around the clutter 20 of 50 (< 0.6).
+  ms.crateRecheckSamples = 50;
+  const size_t first = s.size();
+  for (const auto& t : targets) {
+    const bool isCrate = std::abs(t.x - 300) < 5;
+    addCluster(s, t.x, t.y, ObjectClass::NonLethal, isCrate ? 40 : 20, rng, 3);
+    addCluster(s, t.x, t.y, ObjectClass::Other, isCrate ? 10 : 30, rng, 3);
+  }
+  vision::keepConfirmedRechecks(s, first, ms.crateRecheckSamples, ms);
+  CHECK(s.size() == first + 50);  // the clutter's 50 are gone
+  const auto objs = vision::localizeObjects(s, ms);
+  REQUIRE(objs.size() == 1);
+  CHECK(objs[0].cls == ObjectClass::NonLethal);
+  CHECK(std::abs(objs[0].x - 300) < 4);
+  CHECK(std::abs(objs[0].y - 108) < 5);
+  // Off: no targets.
+  ms.crateRecheckSamples = 0;
+  CHECK(vision::crateRecheckTargets(s, ms).empty());
+}
