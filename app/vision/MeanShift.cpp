@@ -25,7 +25,7 @@ core::Status declareMeanShiftParams(core::ParamRegistry& r) {
   SACCADE_TRY(r.declareFloat("meanshift.runner_max_width_px", 50.0, 1.0, 1024.0, "px", "Dark components wider than this are background, not the runner."));
   SACCADE_TRY(r.declareFloat("meanshift.runner_max_height_px", 44.0, 1.0, 1024.0, "px", "Dark components taller than this are background, not the runner."));
   SACCADE_TRY(r.declareFloat("meanshift.runner_prime_x_px", 256.0, 0.0, 8192.0, "px", "The runner prime: runner objects lie left of this x (working px; 0 = anywhere). Runner clusters beyond it are dropped; with no runner left of it, the silhouette is searched around the salient points there (needs runner_localize = silhouette)."));
-  SACCADE_TRY(r.declareInt("meanshift.crate_recheck_samples", 50, 0, 200, "", "The crate recheck: a non-lethal cluster that the other-fraction rule drops gets this many more samples drawn around its centroid (salient.sample_sigma_px), classified by a second CNN pass; then every class is clustered again (0 = off)."));
+  SACCADE_TRY(r.declareInt("meanshift.crate_recheck_samples", 100, 0, 400, "", "The crate recheck: a non-lethal cluster that the other-fraction rule drops gets this many more samples drawn around its centroid (salient.sample_sigma_px), classified by a second CNN pass; then every class is clustered again (0 = off)."));
   SACCADE_TRY(r.declareFloat("meanshift.crate_recheck_min_fraction", 0.6, 0.0, 1.0, "", "A rechecked cluster's new samples join the clustering only if at least this share of them is classified non-lethal (the second look confirms the crate); otherwise they are discarded and the cluster stays dropped."));
   return {};
 }

@@ -4,6 +4,8 @@
 // Blackboard objects; a runner centroid is then refined on the pixels (the localize step: the
 // head anchor of its dark silhouette in the sharp gray image), and the runner prime keeps runner
 // objects in the left part of the image, searching the silhouette there when the CNN found none.
+// The crate recheck: dropped non-lethal clusters are the targets of a second CNN pass that the
+// pipeline runs (crateRecheckTargets, keepConfirmedRechecks) before the final clustering.
 // CPU only (the thesis did it on the CPU too); shared by both backends, which both hand it the
 // sharp gray and the salient points.
 #pragma once
@@ -49,7 +51,7 @@ struct MeanShiftSettings {
   // the crate's cluster. Each dropped non-lethal cluster gets this many more samples around its
   // centroid (inside the crate when the cluster is one), classified by a second CNN pass before
   // the final clustering. 0 = off. Run by the pipeline (both backends), not by localizeObjects.
-  int crateRecheckSamples = 50;
+  int crateRecheckSamples = 100;
   float crateRecheckMinFraction = 0.6f;  // a recheck counts only if this share of its samples is non-lethal
   float bandwidthFor(core::ObjectClass c) const {
     return c == core::ObjectClass::NonLethal ? crateBandwidthPx : c == core::ObjectClass::Lethal ? bombBandwidthPx : bandwidthPx;
