@@ -73,7 +73,8 @@ class RooftopAgent final : public Agent {
     h.declareFloat("crate_clearance_px", 10, 0, 100, "px", "Height cleared over a crate's top.");
     h.declareFloat("bomb_height_px", 90, 10, 200, "px", "Height to clear over a bomb (its hitbox stands high above the roof).");
     h.declareBool("jump_crates", false, "Jump over crates, never under a ceiling (a hit costs 30% of the speed and the next gap was sized for the old speed, but on: seeds 1-10 at cap 3000 fell from 1995 to 1614 m mean).");
-    h.declareFloat("crate_gap_margin_px", 40, 0, 400, "px", "A crate whose smallest jump would land within this of the roof's end (or past it) is jumped together with the gap.");
+    h.declareFloat("crate_gap_margin_px", 40, 0, 400, "px", "With crate_runup_s 0: a crate whose smallest jump would land within this of the roof's end (or past it) is jumped together with the gap.");
+    h.declareFloat("crate_runup_s", 0.25, 0.0, 2.0, "s", "Landing-aware crate jumps (jump_crates): the planned jump must land this long (at the speed) before the roof's end, else one jump over crate and gap if it reaches, else none (0: the crate_gap_margin_px rule).");
     h.declareFloat("clearance_px", 16, 0, 60, "px", "Extra height over the next roof's edge.");
     h.declareFloat("landing_margin_px", 40, 0, 200, "px", "Aim this far past the start of the next roof.");
     h.declareFloat("latency_s", 0.0, 0, 0.2, "s", "Extra time from capture to the press taking effect (the frame's own processing time, now - capture, is always added).");
@@ -96,6 +97,11 @@ class RooftopAgent final : public Agent {
     h.declareFloat("speed_cue_trust", 0.2, 0.0, 10.0, "", "The speed used is the pixel-shift estimate within this fraction of the camera-lag cue, else the cue.");
     h.declareFloat("speed_cue_low", 0.6, 0.0, 1.0, "", "Camera-lag cue: the smallest shift searched, as a fraction of the predicted one.");
     h.declareFloat("speed_cue_high", 1.5, 1.0, 4.0, "", "Camera-lag cue: the largest shift searched, as a multiple of the predicted one (+4 px).");
+    h.declareBool("hit_detect", true, "Crate hits: a crate ahead on the roof reaching the runner's front while it runs scales the speed estimate by hit_speed_factor at once (else the averages lag the slowdown by ~1 s and the next gap is sized for the old speed).");
+    h.declareFloat("hit_speed_factor", 0.7, 0.1, 1.0, "", "The speed after a crate hit, as a fraction of the speed before it.");
+    h.declareFloat("hit_reach_px", 16, 0, 100, "px", "A tracked crate that vanishes within this of the runner's front (predicted) was hit.");
+    h.declareFloat("hit_hold_s", 0.4, 0.0, 2.0, "s", "After a crate hit the camera-lag cue (lagging the camera) does not replace the speed for this long.");
+    h.declareFloat("speed_stale_s", 0.25, 0.0, 5.0, "s", "A pixel-shift estimate without a measurement for this long yields to the camera-lag cue (0: never).");
     h.declareFloat("shift_max_residual", 0.6, 0.05, 2.0, "", "A pixel shift whose profile difference exceeds this fraction of the profile level is no measurement.");
     h.declareBool("runner_prime_colour", true, "Find the runner by its primed colour in the left part of the frame (else the CNN's runner detections).");
     h.declareInt("runner_colour", 0x24242c, 0, 0xffffff, "rgb", "The runner's primed colour (0xRRGGBB).");
@@ -153,6 +159,11 @@ class RooftopAgent final : public Agent {
     m_roofPrevNs = 0;
     m_roofEndHeld = 0;
     m_lastSpeed = 0;
+    m_crateAheadPx = m_crateTrackPx = -1;
+    m_crateSeenNs = m_crateTrackNs = 0;
+    m_hitUntilS = -1;
+    m_hitSpeed = 0;
+    m_crateHits = 0;
   }
 
   void tick(const Percept& p, Action& a) override {
@@ -262,12 +273,22 @@ class RooftopAgent final : public Agent {
     } else {
       updateLandmarkSpeed(p, W);
     }
+    // Crate hits (spec: x0.7 at once): the first crate ahead on the roof, tracked while it comes
+    // closer at about the speed; when its left edge reaches the runner's front with the runner on the
+    // ground, the estimate is rescaled instead of waiting for the averages.
+    const bool onRoofLine = runner && m_roofUnderNow && m_roof && std::abs(runner->footY - m_roof->y) <= m_groundTolPx;
+    // (The feet bob a few px with the run cycle: on the roof is "under it and not in a jump" here.)
+    const bool running = runner && m_roofUnderNow && nowS >= m_airborneUntilS;
+    if (m_hitDetect && p.frameRgba()) detectCrateHit(p, sx, sy, nowS, running ? std::optional<float>(runner->x) : std::nullopt);
+    const bool stale = m_speedStaleS > 0 && m_speed.lastMeasurementNs() > 0 && nsToS(p.captureNs() - m_speed.lastMeasurementNs()) > m_speedStaleS;
     double v = m_speed.valid() ? m_speed.speedPxPerS() : 0.0;
-    // The camera-lag cue stands in where the shift estimate is missing or far from it (the launch
-    // hallway's blank facade; the averages lagging a crate hit's 30% slowdown).
-    if (m_cueGain > 0 && m_runner) {
+    if (nowS < m_hitUntilS) {
+      if (!m_speed.valid()) v = m_hitSpeed;
+    } else if (m_cueGain > 0 && m_runner) {
+      // The camera-lag cue stands in where the shift estimate is missing, stale or far from it (the
+      // launch hallway's blank facade, a bare facade held for seconds).
       const double cue = m_cueGain * m_runner->x + m_cueOffset;
-      if (cue > 0 && !(std::abs(v - cue) <= m_cueTrust * cue)) v = cue;
+      if (cue > 0 && (stale || !(std::abs(v - cue) <= m_cueTrust * cue))) v = cue;
     }
     updateScroll(p, v);
     m_lastSpeed = v;
@@ -298,14 +319,14 @@ class RooftopAgent final : public Agent {
     int64_t pressNs = 0;
     // On the ground: the runner's feet on the roof line found under it this frame (a press in the air
     // does nothing and the airborne guess that follows it skips the real take-off).
-    const bool grounded = !m_requireGround || (runner && m_roofUnderNow && m_roof && std::abs(runner->footY - m_roof->y) <= m_groundTolPx);
+    const bool grounded = !m_requireGround || onRoofLine;
     if (obstacle && m_runner && m_roof && !airborne && grounded && !p.keyHeld(SACCADE_ACTION_JUMP) && v > 1.0) {
       JumpTarget t;
       t.runnerFrontX = m_runner->x + m_runnerHalfW;
       // A crate too close to the roof's end: the smallest jump over it would come down in the gap.
       // Jump the gap instead, taking off before the crate.
       float takeoffLimit = m_roof->x1;
-      if (obstacle->kind == Obstacle::Crate && m_roof->x1 < W - 4) {
+      if (obstacle->kind == Obstacle::Crate && m_roof->x1 < W - 4 && m_crateRunupS <= 0) {
         const double curv = std::min(-1.0, m_physics.curvature(v)), h0 = m_physics.heightForPress(m_physics.minPressS, v);
         const double flight = std::sqrt(-4.0 * curv * h0) / -curv;  // y(t) = a t^2 + b t back at 0
         if (obstacle->x0 + v * flight + m_crateGapMarginPx > m_roof->x1) {
@@ -313,6 +334,8 @@ class RooftopAgent final : public Agent {
           obstacle = Obstacle{Obstacle::Gap, m_roof->x1, m_roof->y};
         }
       }
+      std::optional<Obstacle> crateAhead;  // a crate planned around (landing-aware, below)
+      if (obstacle->kind == Obstacle::Crate && m_crateRunupS > 0) crateAhead = obstacle;
       if (obstacle->kind == Obstacle::Gap) {
         t.takeoffEndX = takeoffLimit;
         if (m_nextRoof) {
@@ -332,6 +355,27 @@ class RooftopAgent final : public Agent {
                            : 2.0 * (m_roof->y - obstacle->y) + m_crateClearance;
       }
       JumpPlan plan = m_planner.plan(v, t);
+      if (crateAhead && plan.decision != JumpDecision::NotYet && m_roof->x1 < W - 4) {
+        // Landing-aware crate jump: the jump must come down on this roof with crate_runup_s of roof
+        // left for the gap's take-off; else one jump over the crate and the gap from before the crate
+        // if that reaches the next roof; else no jump (run into the crate: x0.7, not lethal).
+        const double curv = std::min(-1.0, m_physics.curvature(v)), h = m_physics.heightForPress(plan.pressS, v);
+        const double landX = t.runnerFrontX + v * (m_planner.params().latencyS + std::sqrt(-4.0 * curv * h) / -curv);
+        if (landX + v * m_crateRunupS > m_roof->x1) {
+          JumpTarget g = t;
+          g.takeoffEndX = crateAhead->x0;
+          if (m_nextRoof) {
+            g.landingX = m_nextRoof->x0;
+            g.heightPx = m_roof->y - m_nextRoof->y;
+          } else {
+            g.landingX = m_roof->x1 + m_unseenLandingPx;
+            g.heightPx = 0;
+          }
+          plan = m_planner.plan(v, g);
+          if (plan.decision != JumpDecision::Press || !m_nextRoof) plan = JumpPlan{};
+          else t = g;
+        }
+      }
       if (m_underCeiling && obstacle->kind == Obstacle::Gap &&
           (t.takeoffEndX - t.runnerFrontX - v * m_planner.params().latencyS) / v > m_ceilingLeadS)
         plan = JumpPlan{};  // not yet: the ceiling ends with the roof
@@ -392,6 +436,8 @@ class RooftopAgent final : public Agent {
     m_pad.set("obstacle", obstacle ? fmt("%s at %.0f", obstacleName(obstacle->kind), obstacle->x) : "-");
     m_pad.set("airborne", airborne ? "yes" : "no");
     m_pad.set("ceiling", m_underCeiling ? "yes" : "no");
+    m_pad.set("crate_hits", static_cast<double>(m_crateHits), 0);
+    m_pad.set("crate_ahead_px", m_crateAheadPx, 0);
     m_pad.set("plan", toString(m_lastPlan.decision));
     m_pad.set("plan_press_s", m_lastPlan.pressS, 3);
     m_pad.set("plan_apex_px", m_lastPlan.apexY, 1);
@@ -486,6 +532,7 @@ class RooftopAgent final : public Agent {
     m_bombHeight = static_cast<float>(h.number("bomb_height_px", 90));
     m_jumpCrates = h.flag("jump_crates", false);
     m_crateGapMarginPx = h.number("crate_gap_margin_px", 40);
+    m_crateRunupS = h.number("crate_runup_s", 0.25);
     m_scanStep = static_cast<float>(h.number("scan_step_px", 60));
     m_airborneTimeout = h.number("airborne_timeout_s", 1.6);
     m_groundTolPx = static_cast<float>(h.number("ground_tolerance_px", 3));
@@ -500,6 +547,11 @@ class RooftopAgent final : public Agent {
     m_roofEndHoldFrames = static_cast<int>(h.integer("roof_end_hold_frames", 3));
     m_facadeTolerance = static_cast<int>(h.integer("facade_tolerance", 12));
     m_requireGround = h.flag("require_ground", true);
+    m_hitDetect = h.flag("hit_detect", true);
+    m_hitSpeedFactor = h.number("hit_speed_factor", 0.7);
+    m_hitHoldS = h.number("hit_hold_s", 0.4);
+    m_hitReachPx = h.number("hit_reach_px", 16);
+    m_speedStaleS = h.number("speed_stale_s", 0.25);
     JumpPlannerParams jp;
     jp.clearancePx = h.number("clearance_px", 16);
     jp.landingMarginPx = h.number("landing_margin_px", 40);
@@ -526,25 +578,73 @@ class RooftopAgent final : public Agent {
   // The first crate or bomb standing on the current roof ahead of the runner, by their colours in a
   // band just above the roof line (FIFO: the leftmost; the nearer of the two kinds wins).
   std::optional<Obstacle> findObstacleFromPixels(const Percept& p, float sx, float sy) const {
-    const int x0 = static_cast<int>((m_runner->x + m_runnerHalfW) / sx), x1 = static_cast<int>(m_roof->x1 / sx) + 2;
-    const int roofRow = static_cast<int>(m_roof->y / sy), y0 = roofRow - static_cast<int>(m_objectOnRoof / sy);
     std::optional<Obstacle> best;
-    const ColourSet sets[2] = {{std::span<const uint32_t>(m_crateColours, 2), m_objectTolerance},
-                               {std::span<const uint32_t>(&m_bombColour, 1), m_objectTolerance}};
-    for (int k = 0; k < 2; ++k) {
-      const auto b = findBlobRight(p.frameRgba(), p.frameWidth(), p.frameHeight(), x0, x1, y0, roofRow, sets[k], m_objectMinPixels, 6);
-      if (!b || (best && static_cast<float>(b->x0) * sx >= best->x0)) continue;
-      Obstacle o;
-      o.kind = k == 0 ? Obstacle::Crate : Obstacle::Bomb;
-      o.x0 = static_cast<float>(b->x0) * sx;
-      o.x1 = static_cast<float>(b->x1 + 1) * sx;
-      o.top = static_cast<float>(b->y0) * sy;
-      o.x = 0.5f * (o.x0 + o.x1);
-      o.y = 0.5f * (o.top + static_cast<float>(b->y1) * sy);
-      if (o.kind == Obstacle::Crate && (!m_jumpCrates || m_underCeiling)) continue;  // no crate jumps in a hallway
-      best = o;
+    for (Obstacle::Kind k : {Obstacle::Crate, Obstacle::Bomb}) {
+      if (k == Obstacle::Crate && (!m_jumpCrates || m_underCeiling)) continue;  // no crate jumps in a hallway
+      const auto o = findObjectFromPixels(p, sx, sy, k, m_runner->x + m_runnerHalfW);
+      if (o && (!best || o->x0 < best->x0)) best = o;
     }
     return best;
+  }
+
+  // The leftmost crate (or bomb) by its colours in a band just above the current roof's line, from
+  // fromX (working px) to the roof's end.
+  std::optional<Obstacle> findObjectFromPixels(const Percept& p, float sx, float sy, Obstacle::Kind kind, float fromX) const {
+    const int x0 = static_cast<int>(fromX / sx), x1 = static_cast<int>(m_roof->x1 / sx) + 2;
+    const int roofRow = static_cast<int>(m_roof->y / sy), y0 = roofRow - static_cast<int>(m_objectOnRoof / sy);
+    const ColourSet set = kind == Obstacle::Crate ? ColourSet{std::span<const uint32_t>(m_crateColours, 2), m_objectTolerance}
+                                                  : ColourSet{std::span<const uint32_t>(&m_bombColour, 1), m_objectTolerance};
+    const auto b = findBlobRight(p.frameRgba(), p.frameWidth(), p.frameHeight(), x0, x1, y0, roofRow, set, m_objectMinPixels, 6);
+    if (!b) return std::nullopt;
+    Obstacle o;
+    o.kind = kind;
+    o.x0 = static_cast<float>(b->x0) * sx;
+    o.x1 = static_cast<float>(b->x1 + 1) * sx;
+    o.top = static_cast<float>(b->y0) * sy;
+    o.x = 0.5f * (o.x0 + o.x1);
+    o.y = 0.5f * (o.top + static_cast<float>(b->y1) * sy);
+    return o;
+  }
+
+  // A crate hit: the crate ahead was closing in at about the speed (not a crate flying off with the
+  // runner after an earlier hit) and the predicted distance to the runner's front is gone. runnerX:
+  // the runner's centre while it runs on the roof (else no hit can be seen).
+  void detectCrateHit(const Percept& p, float sx, float sy, double nowS, std::optional<float> runnerX) {
+    if (!runnerX || !m_roof) {
+      m_crateAheadPx = -1;
+      return;
+    }
+    const float front = *runnerX + m_runnerHalfW;
+    const auto crate = findObjectFromPixels(p, sx, sy, Obstacle::Crate, front);
+    const double d = crate ? std::max(0.0, static_cast<double>(crate->x0 - front)) : -1.0;
+    const double dt = m_crateSeenNs > 0 ? nsToS(p.captureNs() - m_crateSeenNs) : 0.0;
+    const double v = m_lastSpeed;
+    // The closing speed over the whole track (a third of the captures repeat the game's last
+    // picture and show no motion): from where this crate was first seen to the last sighting.
+    const double trackS = m_crateSeenNs > 0 && m_crateTrackNs > 0 ? nsToS(m_crateSeenNs - m_crateTrackNs) : 0.0;
+    const double closing = trackS >= 0.03 ? (m_crateTrackPx - m_crateAheadPx) / trackS : -1.0;
+    // Hit: the crate (or its predicted place) reached the front, or the crate left the search (it
+    // flies off from the runner's hitbox, a little ahead of runner_half_width_px) within
+    // hit_reach_px of the front.
+    const double predicted = m_crateAheadPx - v * dt;
+    const bool lost = !crate || d > predicted + 4.0;
+    if (m_crateAheadPx > 1.0 && dt > 0 && dt < 0.1 && v > 1.0 && nowS >= m_hitUntilS && closing > 0.5 * v &&
+        (predicted <= 1.0 || (crate && d <= 1.0) || (lost && predicted <= m_hitReachPx))) {
+      m_hitSpeed = m_hitSpeedFactor * v;
+      m_speed.rescaleTo(m_hitSpeed);
+      m_hitUntilS = nowS + m_hitHoldS;
+      m_lastSpeed = m_hitSpeed;
+      ++m_crateHits;
+      m_crateAheadPx = -1;
+      m_crateTrackNs = 0;
+      return;
+    }
+    if (crate && (m_crateAheadPx < 0 || d > m_crateAheadPx + 4.0)) {  // a new crate: start its track
+      m_crateTrackPx = d;
+      m_crateTrackNs = p.captureNs();
+    }
+    m_crateAheadPx = crate ? d : -1.0;
+    m_crateSeenNs = p.captureNs();
   }
 
   // Vertical scroll (thesis 3.4.3 needs heights in the world: the camera follows the runner up and
@@ -767,7 +867,13 @@ class RooftopAgent final : public Agent {
   int64_t m_logOffsetNs = 0, m_logLastNs = 0;  // perception log clock (kept across games)
   double m_lastSpeed = 0;
   bool m_requireGround = true;
-  double m_crateGapMarginPx = 40;
+  double m_crateGapMarginPx = 40, m_crateRunupS = 0.25;
+  bool m_hitDetect = true;
+  double m_hitSpeedFactor = 0.7, m_hitHoldS = 0.4, m_speedStaleS = 0.25, m_hitReachPx = 16;
+  double m_crateAheadPx = -1, m_crateTrackPx = -1;  // the crate ahead: distance from the front now and when first seen
+  int64_t m_crateSeenNs = 0, m_crateTrackNs = 0;
+  double m_hitUntilS = -1, m_hitSpeed = 0;
+  int m_crateHits = 0;  // this game's (notepad)
 };
 
 }  // namespace saccade::agent::rooftop

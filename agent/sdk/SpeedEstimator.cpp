@@ -50,6 +50,18 @@ void SpeedEstimator::reset() {
   m_lastDx = 0;
   m_lastSupport = 0;
   m_misses = 0;
+  m_lastMeasurementNs = 0;
+}
+
+void SpeedEstimator::rescaleTo(double speedPxPerS) {
+  if (m_speed <= 0 || m_instant.empty() || !(speedPxPerS >= 0)) return;
+  const double f = speedPxPerS / m_speed;
+  for (auto& s : m_instant) { s.v *= f; s.dx *= f; }
+  for (auto& m : m_means) m.v *= f;
+  m_smoothed.clear();  // no lag-term slope across the step
+  m_accel = 0;
+  m_speed = speedPxPerS;
+  m_lastDx *= f;
 }
 
 int SpeedEstimator::matchDisplacement(std::span<const Landmark> previous, std::span<const Landmark> current,
@@ -136,6 +148,7 @@ void SpeedEstimator::addSample(int64_t tNs, double dt, double dx, int support) {
     return;
   }
   m_lastDx = dx;
+  m_lastMeasurementNs = tNs;
   const double now = static_cast<double>(tNs) * 1e-9;
   const double instant = -dx / dt;
   pushBounded(m_instant, SpeedEstimatorInstant{instant, dx, dt, now - 0.5 * dt},

@@ -84,6 +84,12 @@ class SpeedEstimator {
   void addDisplacement(int64_t tNs, double dtS, double dxPx, int support = 1);
   // Nothing measurable this frame: keep the speed.
   void hold();
+  // A speed change known from elsewhere (rooftop: a crate hit, x0.7): every stored sample is
+  // rescaled so that the output is v now, and the filtering goes on from there (no lag to wait out).
+  // Does nothing before the first sample.
+  void rescaleTo(double speedPxPerS);
+  // When the last measurement was taken (ns; 0: none since reset): a held speed goes stale.
+  int64_t lastMeasurementNs() const { return m_lastMeasurementNs; }
   // The smoothed speed in working px/s (0 until valid()).
   double speedPxPerS() const { return m_speed; }
   // The acceleration used for the lag term (working px/s^2; 0 when compensation is off).
@@ -116,6 +122,7 @@ class SpeedEstimator {
   double m_lastDx = 0;
   int m_lastSupport = 0;
   int m_misses = 0;
+  int64_t m_lastMeasurementNs = 0;
 };
 
 }  // namespace saccade::agent::sdk
