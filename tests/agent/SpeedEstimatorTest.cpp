@@ -106,6 +106,43 @@ TEST_CASE("an empty frame holds the speed, and reset forgets it") {
   CHECK(est.speedPxPerS() == 0);
 }
 
+TEST_CASE("a known speed step (a crate hit) rescaled at once is tracked without the averages' lag") {
+  // 1000 px/s at 12.5 ms (12.5 px per frame, rounded to whole px), then 700 px/s from the step on.
+  auto run = [](bool rescale, double& worstAfter, int64_t& lastNs) {
+    SpeedEstimator est;
+    int64_t t = 0;
+    double x = 0;
+    auto step = [&](double v) {
+      const double before = std::round(x);
+      x -= v * 0.0125;
+      t += 12'500'000;
+      est.addDisplacement(t, 0.0125, std::round(x) - before);
+    };
+    for (int i = 0; i < 120; ++i) step(1000);
+    if (rescale) est.rescaleTo(700);
+    worstAfter = 0;
+    for (int i = 0; i < 40; ++i) {  // 0.5 s
+      step(700);
+      worstAfter = std::max(worstAfter, std::abs(est.speedPxPerS() - 700) / 700);
+    }
+    lastNs = est.lastMeasurementNs();
+    return est.speedPxPerS();
+  };
+  double worstRescaled = 0, worstPlain = 0;
+  int64_t lastNs = 0;
+  run(true, worstRescaled, lastNs);
+  run(false, worstPlain, lastNs);
+  MESSAGE("worst relative error in the 0.5 s after the step: rescaled " << worstRescaled << ", plain " << worstPlain);
+  CHECK(worstRescaled < 0.03);
+  CHECK(worstPlain > 0.2);  // what the rescale saves: the two averages still show the old speed
+  CHECK(lastNs == 160 * 12'500'000LL);
+  SpeedEstimator empty;
+  empty.rescaleTo(500);  // nothing to rescale before the first sample
+  CHECK_FALSE(empty.valid());
+  CHECK(empty.speedPxPerS() == 0);
+  CHECK(empty.lastMeasurementNs() == 0);
+}
+
 TEST_CASE("a single outlier displacement barely moves the estimate") {
   // Constant 400 px/s at exactly 12.5 ms: 5 px per frame.
   std::vector<Landmark> lm{{900, LandmarkKind::EdgeStart}, {600, LandmarkKind::Object}, {950, LandmarkKind::EdgeEnd}};
