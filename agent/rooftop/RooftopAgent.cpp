@@ -113,6 +113,7 @@ class RooftopAgent final : public Agent {
     h.declareInt("roof_colour_tolerance", 2, 0, 64, "", "Per-channel tolerance of the roof colours.");
     h.declareInt("roof_scan_gap_px", 8, 0, 100, "screen px", "Other pixels up to this wide do not end a roof while scanning right.");
     h.declareInt("occluder_colour", 0x1d1d23, 0, 0xffffff, "rgb", "Foreground girders (0xRRGGBB): any run of them does not end a roof.");
+    h.declareFloat("same_roof_dy_px", 6, 0, 50, "px", "A roof line this close in height to the one under the runner is the same roof (buildings are never level; screen shake moves both): the roof goes on past a gap in its line (0: off).");
     h.declareInt("next_roof_min_run_px", 10, 1, 200, "screen px", "The next roof's edge is a run of roof colour at least this long.");
     h.declareBool("obstacles_from_pixels", true, "Crates and bombs on the roof by their colours on the source frame (else the CNN's detections).");
     h.declareInt("crate_colour", 0x6a6a76, 0, 0xffffff, "rgb", "A crate's main colour (0xRRGGBB).");
@@ -123,7 +124,7 @@ class RooftopAgent final : public Agent {
     h.declareFloat("scroll_match_px", 12, 1, 100, "px", "Vertical scroll: a roof edge matches the previous frame's within this (+ a quarter of the scroll).");
     h.declareInt("roof_occlusion_px", 200, 0, 1000, "screen px", "A roof's line that reappears on the same row within this, over an unbroken facade, is the same roof (clutter hid it).");
     h.declareFloat("roof_end_jump_px", 24, 0, 1024, "px", "A roof end this far left of its predicted place is held at the prediction (0: off) ...");
-    h.declareInt("roof_end_hold_frames", 3, 0, 100, "frames", "... for at most this many frames in a row.");
+    h.declareInt("roof_end_hold_frames", 60, 0, 100, "frames", "... for at most this many frames in a row (a crate flying off after a hit hides the line for up to ~0.7 s).");
     h.declareInt("facade_probe_px", 6, 1, 40, "screen px", "The facade is compared this far below the roof line.");
     h.declareInt("facade_tolerance", 12, 0, 128, "", "Per-channel tolerance of the facade comparison.");
     h.declareBool("require_ground", true, "Plan a jump only with the runner's feet on the roof line under it (within ground_tolerance_px).");
@@ -518,6 +519,7 @@ class RooftopAgent final : public Agent {
     m_roofScanGap = static_cast<int>(h.integer("roof_scan_gap_px", 8));
     m_occluderColour = static_cast<uint32_t>(h.integer("occluder_colour", 0x1d1d23));
     m_nextRoofMinRun = static_cast<int>(h.integer("next_roof_min_run_px", 10));
+    m_sameRoofDyPx = static_cast<float>(h.number("same_roof_dy_px", 6));
     m_prime.rgb = static_cast<uint32_t>(h.integer("runner_colour", 0x24242c));
     m_prime.tolerance = static_cast<int>(h.integer("runner_colour_tolerance", 3));
     m_prime.minPixels = static_cast<int>(h.integer("runner_min_pixels", 12));
@@ -544,7 +546,7 @@ class RooftopAgent final : public Agent {
     m_roofOcclusionPx = static_cast<int>(h.integer("roof_occlusion_px", 200));
     m_facadeProbePx = static_cast<int>(h.integer("facade_probe_px", 6));
     m_roofEndJumpPx = static_cast<float>(h.number("roof_end_jump_px", 24));
-    m_roofEndHoldFrames = static_cast<int>(h.integer("roof_end_hold_frames", 3));
+    m_roofEndHoldFrames = static_cast<int>(h.integer("roof_end_hold_frames", 60));
     m_facadeTolerance = static_cast<int>(h.integer("facade_tolerance", 12));
     m_requireGround = h.flag("require_ground", true);
     m_hitDetect = h.flag("hit_detect", true);
@@ -749,16 +751,28 @@ class RooftopAgent final : public Agent {
     }
     m_nextRoof.reset();
     if (!m_roof || m_roof->x1 >= static_cast<float>(p.workWidth()) - 2) return;
-    const int from = static_cast<int>(m_roof->x1 / sx) + 1;
-    std::optional<RunStart> best;
-    const ColourSet* bestSet = nullptr;
-    for (const ColourSet& set : sets) {
-      auto run = findRunRight(f, fw, fh, from, 0, fh, set, m_nextRoofMinRun, 1);
-      if (run && (!best || run->x < best->x - 2)) { best = run; bestSet = &set; }
-    }
-    if (best) {
+    // The next roof: the first run of a roof colour right of this one.
+    int from = static_cast<int>(m_roof->x1 / sx) + 1;
+    for (int tries = 0; tries < 4 && from < fw; ++tries) {
+      std::optional<RunStart> best;
+      const ColourSet* bestSet = nullptr;
+      for (const ColourSet& set : sets) {
+        auto run = findRunRight(f, fw, fh, from, 0, fh, set, m_nextRoofMinRun, 1);
+        if (run && (!best || run->x < best->x - 2)) { best = run; bestSet = &set; }
+      }
+      if (!best) return;
       const int end = scanRight(f, fw, fh, best->x, best->y, *bestSet, m_roofScanGap, &occluders);
-      m_nextRoof = Roof{static_cast<float>(best->x) * sx, static_cast<float>(end + 1) * sx, static_cast<float>(best->y) * sy, 0};
+      const Roof next{static_cast<float>(best->x) * sx, static_cast<float>(end + 1) * sx, static_cast<float>(best->y) * sy, 0};
+      // Level with this roof: the same roof with something drawn over its line (the generator never
+      // places two buildings level: a drop of 0 tiles becomes 1). It goes on; search right of it.
+      if (m_sameRoofDyPx > 0 && m_roofUnderNow && std::abs(next.y - m_roof->y) <= m_sameRoofDyPx && best->x - from <= m_roofOcclusionPx) {
+        m_roof->x1 = next.x1;
+        from = end + 1;
+        if (end + 2 >= fw) return;
+        continue;
+      }
+      m_nextRoof = next;
+      return;
     }
   }
 
@@ -861,8 +875,8 @@ class RooftopAgent final : public Agent {
   uint32_t m_skyColour = 0xb0b0bf;
   int m_skyTolerance = 6;
   double m_ceilingLeadS = 0.03;
-  int m_roofOcclusionPx = 200, m_facadeProbePx = 6, m_facadeTolerance = 12, m_roofEndHoldFrames = 3, m_roofEndHeld = 0;
-  float m_roofEndJumpPx = 24;
+  int m_roofOcclusionPx = 200, m_facadeProbePx = 6, m_facadeTolerance = 12, m_roofEndHoldFrames = 60, m_roofEndHeld = 0;
+  float m_roofEndJumpPx = 24, m_sameRoofDyPx = 6;
   int64_t m_roofPrevNs = 0;
   int64_t m_logOffsetNs = 0, m_logLastNs = 0;  // perception log clock (kept across games)
   double m_lastSpeed = 0;
