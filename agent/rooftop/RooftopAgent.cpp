@@ -72,7 +72,7 @@ class RooftopAgent final : public Agent {
     h.declareFloat("bomb_half_width_px", 24, 2, 80, "px", "Half a bomb's width.");
     h.declareFloat("crate_clearance_px", 10, 0, 100, "px", "Height cleared over a crate's top.");
     h.declareFloat("bomb_height_px", 90, 10, 200, "px", "Height to clear over a bomb (its hitbox stands high above the roof).");
-    h.declareBool("jump_crates", false, "Jump over crates, never under a ceiling (a hit costs 30% of the speed and the next gap was sized for the old speed, but on: seeds 1-10 at cap 3000 fell from 1995 to 1614 m mean).");
+    h.declareBool("jump_crates", false, "Jump over crates, never under a ceiling (a hit costs 30% of the speed and the next gap was sized for the old speed, but on: seeds 1-20 at cap 5000 fell from 2667 to 2004 m mean with landing-aware jumps, 1780 m with the crate_gap_margin_px rule).");
     h.declareFloat("crate_gap_margin_px", 40, 0, 400, "px", "With crate_runup_s 0: a crate whose smallest jump would land within this of the roof's end (or past it) is jumped together with the gap.");
     h.declareFloat("crate_runup_s", 0.25, 0.0, 2.0, "s", "Landing-aware crate jumps (jump_crates): the planned jump must land this long (at the speed) before the roof's end, else one jump over crate and gap if it reaches, else none (0: the crate_gap_margin_px rule).");
     h.declareFloat("clearance_px", 16, 0, 60, "px", "Extra height over the next roof's edge.");
