@@ -5,13 +5,13 @@
 set -u
 . "$(dirname "$0")/wait_window.sh"
 saccade="$1"; game="$2"; window_program="$3"; keystate="$4"
-log=$(mktemp)
-"$game" rooftop --seed 1 2>/dev/null &
+log=$(mktemp); gamelog=$(mktemp)
+"$game" rooftop --seed 1 2>"$gamelog" &
 gpid=$!
-trap 'kill $gpid $tpid 2>/dev/null; wait 2>/dev/null; rm -f "$log"' EXIT
+trap 'kill $gpid $tpid 2>/dev/null; wait 2>/dev/null; rm -f "$log" "$gamelog"' EXIT
 tpid=
 fail() { echo "FAIL: $*"; cat "$log"; exit 1; }
-wait_window "Saccade rooftop" || fail "the game window did not appear"
+wait_window "Saccade rooftop" "$gpid" || fail "the game window did not appear; the game's log: $(tail -n 5 "$gamelog")"
 # run_until WHAT ACTION...: starts live, waits until it plays, runs ACTION, expects a clean stop naming WHAT.
 run_until() {
   what="$1"; shift

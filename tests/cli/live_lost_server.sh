@@ -11,11 +11,11 @@ Xvfb -displayfd 3 -screen 0 1280x800x24 -nolisten tcp 3>"$fifo" 2>/dev/null &
 xvfb=$!
 read -r number <"$fifo"
 export DISPLAY=":$number"
-"$game" rooftop --seed 2 2>/dev/null &
+"$game" rooftop --seed 2 2>"$dir/game.log" &
 gpid=$!
 trap 'kill $xvfb $gpid 2>/dev/null; wait $xvfb $gpid 2>/dev/null; rm -rf "$dir"' EXIT
 fail() { echo "FAIL: $*"; cat "$dir/live.log"; exit 1; }
-wait_window "Saccade rooftop" || fail "the game window did not appear"
+wait_window "Saccade rooftop" "$gpid" || fail "the game window did not appear; the game's log: $(tail -n 5 "$dir/game.log")"
 "$saccade" live --window "Saccade rooftop" --record "$dir/rec.srec" >"$dir/live.log" 2>&1 &
 lpid=$!
 for _ in $(seq 600); do grep -q "^live: window" "$dir/live.log" 2>/dev/null && break; kill -0 "$lpid" 2>/dev/null || break; sleep 0.05; done

@@ -18,7 +18,7 @@ rm -rf "$work"; mkdir -p "$work"
 "$game" rooftop --seed 8 --verbose 2>"$work/game.log" &
 gpid=$!
 trap 'kill $gpid 2>/dev/null; wait $gpid 2>/dev/null' EXIT
-wait_window "Saccade rooftop" || fail "the game window did not appear"
+wait_window "Saccade rooftop" "$gpid" || fail "the game window did not appear"
 "$saccade" live --window "Saccade rooftop" --agent rooftop --seconds 600 --record "$work/live.srec" \
   --hash-log "$work/live.hashes" --json "$work/live.json" >"$work/live.log" 2>&1 &
 lpid=$!

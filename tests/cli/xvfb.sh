@@ -10,7 +10,9 @@ read -r number <"$fifo"
 rm -f "$fifo"
 [ -n "$number" ] || { echo "xvfb.sh: Xvfb did not start" >&2; exit 1; }
 # Accepting connections? (seen under ctest -j: the first client could not connect yet)
-for _ in $(seq 100); do xwininfo -root -display ":$number" >/dev/null 2>&1 && break; sleep 0.05; done
+ready=
+for _ in $(seq 400); do xwininfo -root -display ":$number" >/dev/null 2>&1 && { ready=1; break; }; sleep 0.05; done
+[ -n "$ready" ] || { echo "xvfb.sh: Xvfb :$number does not accept connections" >&2; kill "$xvfb"; exit 1; }
 DISPLAY=":$number" "$@"
 rc=$?
 kill "$xvfb" 2>/dev/null

@@ -9,7 +9,7 @@ game="$1"; shift
 log=$(mktemp)
 "$game" rooftop >/dev/null 2>"$log" &
 pid=$!
-wait_window "Saccade rooftop" ||
+wait_window "Saccade rooftop" "$pid" ||
   { echo "with_game.sh: the game window did not appear; the game said:" >&2; cat "$log" >&2; kill "$pid"; rm -f "$log"; exit 1; }
 rm -f "$log"
 xdotool search --name "Saccade rooftop" windowmove 0 900
