@@ -84,8 +84,6 @@ class RooftopAgent final : public Agent {
     h.declareFloat("scan_step_px", 60, 5, 400, "px", "How far the gaze moves right per frame while scanning the roof.");
     h.declareFloat("airborne_timeout_s", 1.6, 0.2, 5.0, "s", "Longest a jump is assumed to last before the runner is searched for again.");
     h.declareFloat("ground_tolerance_px", 3, 0, 30, "px", "Feet this close to the roof line under the runner: landed (pixel roofs).");
-    h.declareFloat("edge_ground_tolerance_px", 5, 0, 30, "px", "require_ground within edge_ground_window_s of the roof's end (the last chance for a jump): feet this close to the roof line count as on the ground (the run cycle lifts the feet ~4 px).");
-    h.declareFloat("edge_ground_window_s", 0.05, 0, 1, "s", "How long before the roof's end (at the speed, after the latency) edge_ground_tolerance_px applies (0: never).");
     h.declareFloat("speed_match_tolerance_px", 1.5, 0.2, 10, "px", "Landmark displacements within this agree.");
     h.declareBool("speed_use_objects", true, "Use object centroids as speed landmarks (besides roof ends and walls).");
     h.declareBool("speed_pixel_shift", true, "Speed from the pixel shift of the building band between frames (else from Hough/CNN landmarks).");
@@ -322,17 +320,7 @@ class RooftopAgent final : public Agent {
     int64_t pressNs = 0;
     // On the ground: the runner's feet on the roof line found under it this frame (a press in the air
     // does nothing and the airborne guess that follows it skips the real take-off).
-    // In the last frames before the roof's end the jump is the only option: the run cycle's bob of the
-    // feet (~4 px) must not cost it, so the tolerance widens there (only there: a wider one overall
-    // ends the airborne guess early and presses in the air).
-    bool nearEdge = false;
-    if (obstacle && obstacle->kind == Obstacle::Gap && m_runner && v > 1.0 && m_edgeGroundWindowS > 0) {
-      const double x0 = m_runner->x + m_runnerHalfW + v * m_planner.params().latencyS;
-      nearEdge = (obstacle->x - x0) / v <= m_edgeGroundWindowS;
-    }
-    const bool onRoofLineNearEdge =
-        nearEdge && runner && m_roofUnderNow && m_roof && std::abs(runner->footY - m_roof->y) <= m_edgeGroundTolPx;
-    const bool grounded = !m_requireGround || onRoofLine || onRoofLineNearEdge;
+    const bool grounded = !m_requireGround || onRoofLine;
     if (obstacle && m_runner && m_roof && !airborne && grounded && !p.keyHeld(SACCADE_ACTION_JUMP) && v > 1.0) {
       JumpTarget t;
       t.runnerFrontX = m_runner->x + m_runnerHalfW;
@@ -550,8 +538,6 @@ class RooftopAgent final : public Agent {
     m_scanStep = static_cast<float>(h.number("scan_step_px", 60));
     m_airborneTimeout = h.number("airborne_timeout_s", 1.6);
     m_groundTolPx = static_cast<float>(h.number("ground_tolerance_px", 3));
-    m_edgeGroundTolPx = static_cast<float>(h.number("edge_ground_tolerance_px", 5));
-    m_edgeGroundWindowS = h.number("edge_ground_window_s", 0.05);
     m_scrollMatchPx = h.number("scroll_match_px", 12);
     m_ceilingCheck = h.flag("ceiling_check", true);
     m_skyColour = static_cast<uint32_t>(h.integer("sky_colour", 0xb0b0bf));
@@ -852,8 +838,7 @@ class RooftopAgent final : public Agent {
   bool m_skipRepeats = true;
   double m_cueGain = 19.5, m_cueOffset = -251, m_cueLow = 0.6, m_cueHigh = 1.5, m_cueTrust = 0.2;
   bool m_roofUnderNow = false;
-  float m_groundTolPx = 3, m_edgeGroundTolPx = 5;
-  double m_edgeGroundWindowS = 0.05;
+  float m_groundTolPx = 3;
   bool m_unseenMaxJump = true;
   float m_unseenLandingPx = 40;
   bool m_jumpCrates = false, m_pixelShift = true, m_primeColour = true, m_roofFromPixels = true;
