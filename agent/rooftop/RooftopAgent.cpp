@@ -72,8 +72,9 @@ class RooftopAgent final : public Agent {
     h.declareFloat("bomb_half_width_px", 24, 2, 80, "px", "Half a bomb's width.");
     h.declareFloat("crate_clearance_px", 10, 0, 100, "px", "Height cleared over a crate's top.");
     h.declareFloat("bomb_height_px", 90, 10, 200, "px", "Height to clear over a bomb (its hitbox stands high above the roof).");
-    h.declareBool("jump_crates", false, "Jump over crates, never under a ceiling (a hit costs 30% of the speed and the next gap was sized for the old speed, but on: seeds 1-20 at cap 5000 fell from 2667 to 2004 m mean with landing-aware jumps, 1780 m with the crate_gap_margin_px rule).");
+    h.declareBool("jump_crates", true, "Jump over crates, never under a ceiling (a hit costs 30% of the speed and the next gap was sized for the old speed); see crate_jump_after_hit_s: jumping every crate lost (seeds 1-20 at cap 5000: 2667 -> 2004 m mean).");
     h.declareFloat("crate_gap_margin_px", 40, 0, 400, "px", "With crate_runup_s 0: a crate whose smallest jump would land within this of the roof's end (or past it) is jumped together with the gap.");
+    h.declareFloat("crate_jump_after_hit_s", 3, 0, 30, "s", "jump_crates: jump a crate only within this long after a crate hit (a second hit is what leaves the runner too slow for the next gap; a single one costs 30% of the speed and is survivable; 0: every crate). 100 seeds at cap 50000: 2716 m (no crate jumps) -> 3419 m.");
     h.declareFloat("crate_runup_s", 0.25, 0.0, 2.0, "s", "Landing-aware crate jumps (jump_crates): the planned jump must land this long (at the speed) before the roof's end, else one jump over crate and gap if it reaches, else none (0: the crate_gap_margin_px rule).");
     h.declareFloat("clearance_px", 16, 0, 60, "px", "Extra height over the next roof's edge.");
     h.declareFloat("landing_margin_px", 40, 0, 200, "px", "Aim this far past the start of the next roof.");
@@ -163,6 +164,7 @@ class RooftopAgent final : public Agent {
     m_crateAheadPx = m_crateTrackPx = -1;
     m_crateSeenNs = m_crateTrackNs = 0;
     m_hitUntilS = -1;
+    m_lastHitS = -1;
     m_hitSpeed = 0;
     m_crateHits = 0;
   }
@@ -300,6 +302,7 @@ class RooftopAgent final : public Agent {
     if (m_roofUnderNow && m_roof && runner && std::abs(runner->footY - m_roof->y) <= m_groundTolPx && nowS > m_pressEndS + 0.05)
       m_airborneUntilS = -1;
     const bool airborne = nowS < m_airborneUntilS;
+    m_crateJumpArmed = m_crateJumpAfterHitS <= 0 || (m_lastHitS >= 0 && nowS - m_lastHitS <= m_crateJumpAfterHitS);
     std::optional<Obstacle> obstacle;
     if (m_roof && m_runner && m_obstaclesFromPixels && p.frameRgba()) {
       obstacle = findObstacleFromPixels(p, sx, sy);
@@ -309,7 +312,7 @@ class RooftopAgent final : public Agent {
       for (const auto& o : p.objects()) {
         if (o.cls != SACCADE_CLASS_NON_LETHAL && o.cls != SACCADE_CLASS_LETHAL) continue;
         const bool onRoof = o.x > front - 4 && o.x < m_roof->x1 + 10 && o.y < m_roof->y && o.y > m_roof->y - m_objectOnRoof;
-        if (!onRoof || (o.cls == SACCADE_CLASS_NON_LETHAL && !m_jumpCrates)) continue;
+        if (!onRoof || (o.cls == SACCADE_CLASS_NON_LETHAL && (!m_jumpCrates || !m_crateJumpArmed))) continue;
         if (!obstacle || o.x < obstacle->x)
           obstacle = Obstacle{o.cls == SACCADE_CLASS_LETHAL ? Obstacle::Bomb : Obstacle::Crate, o.x, o.y};
       }
@@ -532,9 +535,10 @@ class RooftopAgent final : public Agent {
     m_bombHalfW = static_cast<float>(h.number("bomb_half_width_px", 24));
     m_crateClearance = static_cast<float>(h.number("crate_clearance_px", 10));
     m_bombHeight = static_cast<float>(h.number("bomb_height_px", 90));
-    m_jumpCrates = h.flag("jump_crates", false);
+    m_jumpCrates = h.flag("jump_crates", true);
     m_crateGapMarginPx = h.number("crate_gap_margin_px", 40);
     m_crateRunupS = h.number("crate_runup_s", 0.25);
+    m_crateJumpAfterHitS = h.number("crate_jump_after_hit_s", 3);
     m_scanStep = static_cast<float>(h.number("scan_step_px", 60));
     m_airborneTimeout = h.number("airborne_timeout_s", 1.6);
     m_groundTolPx = static_cast<float>(h.number("ground_tolerance_px", 3));
@@ -582,7 +586,7 @@ class RooftopAgent final : public Agent {
   std::optional<Obstacle> findObstacleFromPixels(const Percept& p, float sx, float sy) const {
     std::optional<Obstacle> best;
     for (Obstacle::Kind k : {Obstacle::Crate, Obstacle::Bomb}) {
-      if (k == Obstacle::Crate && (!m_jumpCrates || m_underCeiling)) continue;  // no crate jumps in a hallway
+      if (k == Obstacle::Crate && (!m_jumpCrates || m_underCeiling || !m_crateJumpArmed)) continue;  // no crate jumps in a hallway
       const auto o = findObjectFromPixels(p, sx, sy, k, m_runner->x + m_runnerHalfW);
       if (o && (!best || o->x0 < best->x0)) best = o;
     }
@@ -635,6 +639,7 @@ class RooftopAgent final : public Agent {
       m_hitSpeed = m_hitSpeedFactor * v;
       m_speed.rescaleTo(m_hitSpeed);
       m_hitUntilS = nowS + m_hitHoldS;
+      m_lastHitS = nowS;
       m_lastSpeed = m_hitSpeed;
       ++m_crateHits;
       m_crateAheadPx = -1;
@@ -841,7 +846,7 @@ class RooftopAgent final : public Agent {
   float m_groundTolPx = 3;
   bool m_unseenMaxJump = true;
   float m_unseenLandingPx = 40;
-  bool m_jumpCrates = false, m_pixelShift = true, m_primeColour = true, m_roofFromPixels = true;
+  bool m_jumpCrates = true, m_pixelShift = true, m_primeColour = true, m_roofFromPixels = true;
   uint32_t m_roofColours[2] = {0x74747f, 0x3a3a44};
   int m_roofTolerance = 2, m_roofScanGap = 8, m_nextRoofMinRun = 10, m_objectTolerance = 1, m_objectMinPixels = 3;
   bool m_obstaclesFromPixels = true;
@@ -886,7 +891,8 @@ class RooftopAgent final : public Agent {
   double m_hitSpeedFactor = 0.7, m_hitHoldS = 0.4, m_speedStaleS = 0.25, m_hitReachPx = 16;
   double m_crateAheadPx = -1, m_crateTrackPx = -1;  // the crate ahead: distance from the front now and when first seen
   int64_t m_crateSeenNs = 0, m_crateTrackNs = 0;
-  double m_hitUntilS = -1, m_hitSpeed = 0;
+  double m_hitUntilS = -1, m_hitSpeed = 0, m_lastHitS = -1, m_crateJumpAfterHitS = 3;
+  bool m_crateJumpArmed = true;  // crate jumps allowed this frame (crate_jump_after_hit_s)
   int m_crateHits = 0;  // this game's (notepad)
 };
 
