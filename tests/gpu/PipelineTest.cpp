@@ -36,6 +36,49 @@ core::Frame gameFrame(int steps) {
   return f;
 }
 
+// The vulkan and cpu pipelines with the shipped models (each its own copy), `params` as given.
+struct ShippedBackends {
+  std::unique_ptr<vision::VisionPipeline> gpu, cpu;
+};
+ShippedBackends shippedBackends(const core::ParamRegistry& params, uint64_t seed) {
+  auto gm = vision::loadPipelineModels(), cm = vision::loadPipelineModels();
+  REQUIRE(gm.ok());
+  REQUIRE(cm.ok());
+  auto gpuP = vision::VisionPipeline::create(vision::Backend::Vulkan, &gpuContext(), std::move(gm.value()), params, seed);
+  auto cpuP = vision::VisionPipeline::create(vision::Backend::Cpu, nullptr, std::move(cm.value()), params, seed);
+  REQUIRE(gpuP.ok());
+  REQUIRE(cpuP.ok());
+  return {std::move(gpuP.value()), std::move(cpuP.value())};
+}
+
+// Oracle play on seed 1 (out of the launch hallway, onto the roofs): one game step per tick
+// firstTick..lastTick, then use(frame) on the rendered frame of every tick that keep(tick) accepts.
+template <class Keep, class Use> void forOracleFrames(int firstTick, int lastTick, Keep keep, Use use) {
+  games::rooftop::RooftopGame game;
+  games::rooftop::OraclePolicy oracle;
+  game.reset(1);
+  oracle.reset(1);
+  core::Frame f;
+  f.width = games::kFrameWidth;
+  f.height = games::kFrameHeight;
+  f.rgba.resize(games::kFrameBytes);
+  for (int tick = firstTick; tick <= lastTick; ++tick) {
+    game.step(oracle.act(game.world()));
+    if (!keep(tick)) continue;
+    game.render(f.rgba);
+    f.index = tick;
+    use(f);
+  }
+}
+
+// Distance from (x, y) to the nearest object of class `cls` (1e9 when there is none).
+float nearestOfClass(const core::Blackboard& bb, core::ObjectClass cls, float x, float y) {
+  float best = 1e9f;
+  for (const auto& o : bb.objects)
+    if (o.cls == cls) best = std::min(best, std::hypot(o.x - x, o.y - y));
+  return best;
+}
+
 }  // namespace
 
 TEST_SUITE("gpu") {
@@ -111,45 +154,24 @@ TEST_CASE("with the shipped models both backends localize the same runner on its
   REQUIRE(vision::declareVisionParams(params).ok());
   REQUIRE(params.applyOverride("salient.max_points=30").ok());  // the eval preset's sampling: fast on lavapipe
   REQUIRE(params.applyOverride("salient.samples_per_point=20").ok());
-  auto gm = vision::loadPipelineModels(), cm = vision::loadPipelineModels();
-  REQUIRE(gm.ok());
-  REQUIRE(cm.ok());
-  auto gpuP = vision::VisionPipeline::create(vision::Backend::Vulkan, &gpuContext(), std::move(gm.value()), params, 4);
-  auto cpuP = vision::VisionPipeline::create(vision::Backend::Cpu, nullptr, std::move(cm.value()), params, 4);
-  REQUIRE(gpuP.ok());
-  REQUIRE(cpuP.ok());
-  // Oracle play on seed 1 out of the launch hallway, onto the roofs.
-  games::rooftop::RooftopGame game;
-  games::rooftop::OraclePolicy oracle;
-  game.reset(1);
-  oracle.reset(1);
-  core::Frame f;
-  f.width = games::kFrameWidth;
-  f.height = games::kFrameHeight;
-  f.rgba.resize(games::kFrameBytes);
+  const ShippedBackends p = shippedBackends(params, 4);
   int compared = 0;
-  for (int tick = 1; tick <= 900; ++tick) {
-    game.step(oracle.act(game.world()));
-    if (tick % 150 != 0) continue;
-    game.render(f.rgba);
-    f.index = tick;
+  forOracleFrames(1, 900, [](int tick) { return tick % 150 == 0; }, [&](const core::Frame& f) {
     const core::Point2f gaze{300, 128};
-    auto g = gpuP.value()->run(f, gaze, params);
-    auto c = cpuP.value()->run(f, gaze, params);
+    auto g = p.gpu->run(f, gaze, params);
+    auto c = p.cpu->run(f, gaze, params);
     REQUIRE(g.ok());
     REQUIRE(c.ok());
     for (const auto& co : c->objects) {
       if (co.cls != core::ObjectClass::Runner) continue;
-      float best = 1e9f;
-      for (const auto& go : g->objects)
-        if (go.cls == core::ObjectClass::Runner) best = std::min(best, std::hypot(go.x - co.x, go.y - co.y));
-      CAPTURE(tick);
+      CAPTURE(f.index);
       CAPTURE(co.x);
       CAPTURE(co.y);
-      CHECK(best <= 1.0f);  // the silhouette anchor is a pixel position: both land on the same one
+      // The silhouette anchor is a pixel position: both land on the same one.
+      CHECK(nearestOfClass(*g, core::ObjectClass::Runner, co.x, co.y) <= 1.0f);
       ++compared;
     }
-  }
+  });
   MESSAGE("runner objects compared: " << compared);
   CHECK(compared >= 3);
 }
@@ -158,35 +180,17 @@ TEST_CASE("with the shipped models the crate recheck runs on both backends and g
   ValidationGuard guard;
   core::ParamRegistry params;
   REQUIRE(vision::declareVisionParams(params).ok());
-  auto gm = vision::loadPipelineModels(), cm = vision::loadPipelineModels();
-  REQUIRE(gm.ok());
-  REQUIRE(cm.ok());
-  auto gpuP = vision::VisionPipeline::create(vision::Backend::Vulkan, &gpuContext(), std::move(gm.value()), params, 1);
-  auto cpuP = vision::VisionPipeline::create(vision::Backend::Cpu, nullptr, std::move(cm.value()), params, 1);
-  REQUIRE(gpuP.ok());
-  REQUIRE(cpuP.ok());
-  // Oracle play on seed 1 past the launch crates (ticks 483-532 hold crates whose first-pass
-  // clusters the other-fraction rule drops).
-  games::rooftop::RooftopGame game;
-  games::rooftop::OraclePolicy oracle;
-  game.reset(1);
-  oracle.reset(1);
-  core::Frame f;
-  f.width = games::kFrameWidth;
-  f.height = games::kFrameHeight;
-  f.rgba.resize(games::kFrameBytes);
+  const ShippedBackends p = shippedBackends(params, 1);
+  // Past the launch crates: ticks 483-532 hold crates whose first-pass clusters the other-fraction
+  // rule drops.
   int rechecked = 0, crates = 0;
-  for (int tick = 0; tick <= 532; ++tick) {
-    game.step(oracle.act(game.world()));
-    if (tick < 483 || (tick - 483) % 7 != 0) continue;
-    game.render(f.rgba);
-    f.index = tick;
+  forOracleFrames(0, 532, [](int tick) { return tick >= 483 && (tick - 483) % 7 == 0; }, [&](const core::Frame& f) {
     const core::Point2f gaze{500, 128};
-    auto g = gpuP.value()->run(f, gaze, params);
-    auto c = cpuP.value()->run(f, gaze, params);
+    auto g = p.gpu->run(f, gaze, params);
+    auto c = p.cpu->run(f, gaze, params);
     REQUIRE(g.ok());
     REQUIRE(c.ok());
-    CAPTURE(tick);
+    CAPTURE(f.index);
     const auto hasRecheck = [](const core::Blackboard& bb) {
       return std::any_of(bb.stages.begin(), bb.stages.end(), [](const auto& st) { return st.name == "crate_recheck"; });
     };
@@ -195,15 +199,12 @@ TEST_CASE("with the shipped models the crate recheck runs on both backends and g
     CHECK(g->samples.size() == c->samples.size());  // the same targets, the same confirmed rechecks
     for (const auto& co : c->objects) {
       if (co.cls != core::ObjectClass::NonLethal) continue;
-      float best = 1e9f;
-      for (const auto& go : g->objects)
-        if (go.cls == core::ObjectClass::NonLethal) best = std::min(best, std::hypot(go.x - co.x, go.y - co.y));
       CAPTURE(co.x);
       CAPTURE(co.y);
-      CHECK(best <= 1.0f);
+      CHECK(nearestOfClass(*g, core::ObjectClass::NonLethal, co.x, co.y) <= 1.0f);
       ++crates;
     }
-  }
+  });
   MESSAGE("frames with a crate recheck: " << rechecked << ", crate objects compared: " << crates);
   CHECK(rechecked >= 3);
   CHECK(crates >= 3);
