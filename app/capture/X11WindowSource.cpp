@@ -126,9 +126,8 @@ uint32_t bgrxToRgbaScalar(const uint8_t* src, int stride, int width, int height,
 __attribute__((target("ssse3"))) uint32_t bgrxToRgbaSsse3(const uint8_t* src, int stride, int width, int height,
                                                            uint8_t* dst) {
   const __m128i order = _mm_setr_epi8(2, 1, 0, 3, 6, 5, 4, 7, 10, 9, 8, 11, 14, 13, 12, 15);
-  const __m128i alpha = _mm_set1_epi32(static_cast<int>(0xFF000000u));
-  const __m128i level = _mm_set1_epi8(static_cast<char>(250)), xByte = _mm_set1_epi32(static_cast<int>(0xFF000000u)),
-                ones = _mm_set1_epi32(-1);
+  const __m128i alpha = _mm_set1_epi32(static_cast<int>(0xFF000000u));  // also the X byte of a BGRX pixel
+  const __m128i level = _mm_set1_epi8(static_cast<char>(250)), ones = _mm_set1_epi32(-1);
   uint32_t white = 0;
   for (int y = 0; y < height; ++y) {
     const uint8_t* s = src + static_cast<size_t>(y) * static_cast<size_t>(stride);
@@ -138,7 +137,7 @@ __attribute__((target("ssse3"))) uint32_t bgrxToRgbaSsse3(const uint8_t* src, in
     for (; x + 4 <= width; x += 4) {
       const __m128i v = _mm_loadu_si128(reinterpret_cast<const __m128i*>(s + 4 * x));
       _mm_storeu_si128(reinterpret_cast<__m128i*>(o + 4 * x), _mm_or_si128(_mm_shuffle_epi8(v, order), alpha));
-      const __m128i bright = _mm_or_si128(_mm_cmpeq_epi8(_mm_max_epu8(v, level), v), xByte);
+      const __m128i bright = _mm_or_si128(_mm_cmpeq_epi8(_mm_max_epu8(v, level), v), alpha);
       count = _mm_sub_epi32(count, _mm_cmpeq_epi32(bright, ones));  // a true lane is -1
     }
     alignas(16) uint32_t lanes[4];
