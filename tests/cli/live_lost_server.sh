@@ -4,13 +4,12 @@
 # recording closed normally (export reads it without a damage message).
 set -u
 . "$(dirname "$0")/wait_window.sh"
+. "$(dirname "$0")/start_xvfb.sh"
 saccade="$1"; game="$2"
 dir=$(mktemp -d)
-fifo="$dir/fifo"; mkfifo "$fifo"
-Xvfb -displayfd 3 -screen 0 1280x800x24 -nolisten tcp 3>"$fifo" 2>/dev/null &
-xvfb=$!
-read -r number <"$fifo"
-export DISPLAY=":$number"
+start_xvfb || exit 1
+xvfb=$XVFB_PID
+export DISPLAY="$XVFB_DISPLAY"
 "$game" rooftop --seed 2 2>"$dir/game.log" &
 gpid=$!
 trap 'kill $xvfb $gpid 2>/dev/null; wait $xvfb $gpid 2>/dev/null; rm -rf "$dir"' EXIT
