@@ -8,8 +8,8 @@ saccade_add_shader_library(saccade_shaders ${CMAKE_CURRENT_SOURCE_DIR}
   edges_sobel
   cnn_patches
   cnn_forward
+  cnn_pad
   cnn_conv1
-  cnn_pool1
   cnn_conv2
   cnn_classify
   hough_compact
@@ -20,6 +20,7 @@ saccade_add_shader_library(saccade_shaders ${CMAKE_CURRENT_SOURCE_DIR}
 
   aim_downscale
   aim_project
+  aim_project_unrolled
   aim_minmax
   aim_histogram
   aim_hist_sum

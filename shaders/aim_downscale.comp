@@ -1,14 +1,15 @@
 // aim_downscale: the foveated working image (W x H, RGBA float) -> the AIM image (w x h) as three
 // float planes R, G, B, by area averaging (destination pixel d covers source [d*s, (d+1)*s),
 // s = W/w; weight = overlap / s per axis, overlaps exact in integers). Identity when w = W, h = H.
-// Bindings: 0 src vec4[] (W*H), 1 planes float[] (3*w*h, plane c at c*w*h).
-// Push: W, H, w, h. Dispatch: ceil(w/16) x ceil(h/16).
+// Bindings: 0 src vec4[] (W*H), 1 planes float[] (3 planes of pitch*h, plane c at c*pitch*h; rows
+//           padded to `pitch` floats for the vec4 loads of aim_project_unrolled).
+// Push: W, H, w, h, pitch (>= w). Dispatch: ceil(w/16) x ceil(h/16).
 #version 450
 
 layout(local_size_x = 16, local_size_y = 16) in;
 layout(std430, binding = 0) readonly buffer Src { vec4 src[]; };
 layout(std430, binding = 1) writeonly buffer Planes { float planes[]; };
-layout(push_constant) uniform Push { uint W, H, w, h; } pc;
+layout(push_constant) uniform Push { uint W, H, w, h, pitch; } pc;
 
 void main() {
   uvec2 d = gl_GlobalInvocationID.xy;
@@ -30,7 +31,7 @@ void main() {
       acc += (wy * wx) * src[uint(iy) * pc.W + uint(ix)].rgb;
     }
   }
-  uint plane = pc.w * pc.h, i = d.y * pc.w + d.x;
+  uint plane = pc.pitch * pc.h, i = d.y * pc.pitch + d.x;
   planes[i] = acc.r;
   planes[plane + i] = acc.g;
   planes[2u * plane + i] = acc.b;

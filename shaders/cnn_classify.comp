@@ -2,12 +2,15 @@
 // in the dense maps) and runs the fully connected sigmoid layer: scores and argmax class.
 // Border rule: the centre is clamped into the image; the patch's top-left in the padded maps is then
 // the centre itself (see cnn_conv1).
-// Bindings: 0 T float[M2][SH][SW], 1 samples uvec2[N], 2 weights float[858], 3 scores float[N*CLS],
+// Bindings: 0 T float[M2][SH][SW], 1 samples uvec2[N], 2 weights: uniform buffer (common/cnn.glsl), 3 scores float[N*CLS],
 //           4 classes uint[N] (first maximum wins).
 // Push: W, H, SW, SH, N. Specialization: 0 local X (64), 1 M1 (5), 2 K1 (5), 3 M2 (4), 4 K2 (4),
 //       5 CLS (4), 6 P2 final map side (5).
 // Dispatch: ceil(N/64).
 #version 450
+#extension GL_EXT_control_flow_attributes : require
+#define CNN_WEIGHTS_BINDING 2
+#include "cnn.glsl"
 
 layout(local_size_x_id = 0) in;
 layout(constant_id = 1) const uint M1 = 5;
@@ -23,7 +26,6 @@ const uint OBF = OWF + CLS * NF;
 
 layout(std430, binding = 0) readonly buffer T { float t[]; };
 layout(std430, binding = 1) readonly buffer Samples { uvec2 samples[]; };
-layout(std430, binding = 2) readonly buffer Weights { float weights[]; };
 layout(std430, binding = 3) writeonly buffer Scores { float scores[]; };
 layout(std430, binding = 4) writeonly buffer Classes { uint classes[]; };
 layout(push_constant) uniform Push { uint W, H, SW, SH, N; } pc;
@@ -34,20 +36,20 @@ void main() {
   uvec2 c = min(samples[s], uvec2(pc.W - 1u, pc.H - 1u));
   uint plane = pc.SW * pc.SH;
   float z[CLS];
-  for (uint j = 0u; j < CLS; ++j) z[j] = 0.0;
+  [[unroll]] for (uint j = 0u; j < CLS; ++j) z[j] = 0.0;
   // Feature order f = n*25 + col*5 + row (DeepLearnToolbox), accumulated in that order.
-  for (uint n = 0u; n < M2; ++n)
-    for (uint col = 0u; col < P2; ++col)
-      for (uint row = 0u; row < P2; ++row) {
+  [[unroll]] for (uint n = 0u; n < M2; ++n)
+    [[unroll]] for (uint col = 0u; col < P2; ++col)
+      [[unroll]] for (uint row = 0u; row < P2; ++row) {
         uint i = n * plane + (c.y + 4u * row) * pc.SW + c.x + 4u * col;
         float f = 0.25 * (t[i] + t[i + 2u] + t[i + 2u * pc.SW] + t[i + 2u * pc.SW + 2u]);
         uint fi = (n * P2 + col) * P2 + row;
-        for (uint j = 0u; j < CLS; ++j) z[j] += weights[OWF + j * NF + fi] * f;
+        [[unroll]] for (uint j = 0u; j < CLS; ++j) z[j] += cnnWeight(OWF + j * NF + fi) * f;
       }
   uint best = 0u;
   float bestScore = -1.0;
-  for (uint j = 0u; j < CLS; ++j) {
-    float o = 1.0 / (1.0 + exp(-(z[j] + weights[OBF + j])));
+  [[unroll]] for (uint j = 0u; j < CLS; ++j) {
+    float o = 1.0 / (1.0 + exp(-(z[j] + cnnWeight(OBF + j))));
     scores[s * CLS + j] = o;
     if (o > bestScore) { bestScore = o; best = j; }
   }

@@ -1,14 +1,20 @@
 // cnn_conv2: dense second CNN layer, dilated by 2 over the stride-1 pooled maps:
 // T_n(y,x) = sigmoid(b2_n + sum_m sum_uv Q_m(y+2u, x+2v) k2_nm(u,v)); a patch at top-left (cx, cy)
 // reads its conv2 output (a, b) at T(cy+2a, cx+2b).
-// Bindings: 0 Q float[M1][SH][SW], 1 weights float[858], 2 T float[M2][SH][SW] (same stride; valid
-// (SW-1-2(K2-1)) x (SH-1-2(K2-1))), 3 tiles uint[] (x | y << 16: 64x16 tiles of T some sample
-// reads, from tileBase).
-// Push: SW, SH, tileBase. Specialization: 0 local X (16), 1 local Y (16), 2 M1 (5), 3 K1 (5), 4 M2 (4), 5 K2 (4).
-// Each invocation computes R = 4 outputs of one parity, x0 + 2r (x0 = 8*(gid.x/2) + gid.x%2), which
-// share 7 of their 16 loads per kernel row and every weight load (lavapipe is load-bound here).
-// Dispatch: one workgroup per listed tile (16 x-invocations x 4 outputs cover 64 columns).
+// Bindings: 0 Q vec4[] (M1 planes of SH rows of QP floats), 1 weights: uniform buffer
+//           (common/cnn.glsl), 2 T vec4[] (M2 planes, same strides; valid (SW-1-2(K2-1)) x
+//           (SH-1-2(K2-1))), 3 tiles uint[] (x | y << 16: 64x16 tiles of T some sample reads,
+//           from tileBase).
+// Push: SW, SH (dense map extents), QP4 = QP/4 (row stride in vec4), tileBase.
+// Specialization: 0 local X (8), 1 local Y (16), 2 M1 (5), 3 K1 (5), 4 M2 (4), 5 K2 (4).
+// Each invocation computes R = 8 adjacent outputs (x0 = 8*gid.x) of every map: per Q row it loads
+// the R + 2(K2-1) values as aligned vec4s (reads past a row's end only feed outputs that are not
+// valid) and stores two vec4s per map.
+// Dispatch: one workgroup per listed tile (8 x-invocations x 8 outputs cover 64 columns).
 #version 450
+#extension GL_EXT_control_flow_attributes : require
+#define CNN_WEIGHTS_BINDING 1
+#include "cnn.glsl"
 
 layout(local_size_x_id = 0, local_size_y_id = 1) in;
 layout(constant_id = 2) const uint M1 = 5;
@@ -19,38 +25,43 @@ layout(constant_id = 5) const uint K2 = 4;
 const uint OW2 = M1 * K1 * K1 + M1;
 const uint OB2 = OW2 + M2 * M1 * K2 * K2;
 
-layout(std430, binding = 0) readonly buffer Q { float q[]; };
-layout(std430, binding = 1) readonly buffer Weights { float weights[]; };
-layout(std430, binding = 2) writeonly buffer T { float t[]; };
+layout(std430, binding = 0) readonly buffer Q { vec4 q[]; };
+layout(std430, binding = 2) writeonly buffer T { vec4 t[]; };
 layout(std430, binding = 3) readonly buffer Tiles { uint tiles[]; };
-layout(push_constant) uniform Push { uint SW, SH, tileBase; } pc;
+layout(push_constant) uniform Push { uint SW, SH, QP4, tileBase; } pc;
 
-const uint R = 4u;
+const uint R = 8u;
+const uint NV = (R + 2u * (K2 - 1u) + 3u) / 4u;  // vec4s per Q row
 
 void main() {
   uint tile = tiles[pc.tileBase + gl_WorkGroupID.x];
-  uvec2 g = uvec2((tile & 0xffffu) * gl_WorkGroupSize.x, (tile >> 16) * gl_WorkGroupSize.y) + gl_LocalInvocationID.xy;
+  uvec2 gid = uvec2((tile & 0xffffu) * gl_WorkGroupSize.x, (tile >> 16) * gl_WorkGroupSize.y) + gl_LocalInvocationID.xy;
   uint reach = 1u + 2u * (K2 - 1u);
-  uint TW = pc.SW - reach;
-  uint x0 = (g.x / 2u) * 2u * R + g.x % 2u;
-  if (x0 >= TW || g.y + reach >= pc.SH) return;
-  uint plane = pc.SW * pc.SH;
+  uint x0 = gid.x * R, y = gid.y;
+  if (x0 + reach >= pc.SW || y + reach >= pc.SH) return;
+  uint plane4 = pc.QP4 * pc.SH;
   float z[M2 * R];
-  for (uint i = 0u; i < M2 * R; ++i) z[i] = 0.0;
-  for (uint m = 0u; m < M1; ++m)
-    for (uint u = 0u; u < K2; ++u) {
-      float a[K2 + R - 1u];
-      uint row = m * plane + (g.y + 2u * u) * pc.SW;
-      for (uint k = 0u; k < K2 + R - 1u; ++k) a[k] = q[row + min(x0 + 2u * k, pc.SW - 1u)];
-      for (uint v = 0u; v < K2; ++v)
-        for (uint n = 0u; n < M2; ++n) {
-          float w = weights[OW2 + ((n * M1 + m) * K2 + u) * K2 + v];
-          for (uint r = 0u; r < R; ++r) z[n * R + r] += a[v + r] * w;
+  [[unroll]] for (uint i = 0u; i < M2 * R; ++i) z[i] = 0.0;
+  [[unroll]] for (uint m = 0u; m < M1; ++m)
+    [[unroll]] for (uint u = 0u; u < K2; ++u) {
+      float a[4u * NV];
+      uint row = m * plane4 + (y + 2u * u) * pc.QP4 + x0 / 4u;
+      [[unroll]] for (uint k = 0u; k < NV; ++k) {
+        vec4 v4 = q[row + k];
+        [[unroll]] for (uint c = 0u; c < 4u; ++c) a[4u * k + c] = v4[c];
+      }
+      [[unroll]] for (uint v = 0u; v < K2; ++v)
+        [[unroll]] for (uint n = 0u; n < M2; ++n) {
+          float w = cnnWeight(OW2 + ((n * M1 + m) * K2 + u) * K2 + v);
+          [[unroll]] for (uint r = 0u; r < R; ++r) z[n * R + r] += a[2u * v + r] * w;
         }
     }
-  for (uint n = 0u; n < M2; ++n) {
-    float b = weights[OB2 + n];
-    for (uint r = 0u; r < R; ++r)
-      if (x0 + 2u * r < TW) t[n * plane + g.y * pc.SW + x0 + 2u * r] = 1.0 / (1.0 + exp(-(z[n * R + r] + b)));
+  [[unroll]] for (uint n = 0u; n < M2; ++n) {
+    float b = cnnWeight(OB2 + n);
+    [[unroll]] for (uint k = 0u; k < R / 4u; ++k) {
+      vec4 o;
+      [[unroll]] for (uint c = 0u; c < 4u; ++c) o[c] = 1.0 / (1.0 + exp(-(z[n * R + 4u * k + c] + b)));
+      t[n * plane4 + y * pc.QP4 + x0 / 4u + k] = o;
+    }
   }
 }

@@ -85,7 +85,8 @@ void ComputeBatch::dispatch(const Kernel& kernel, std::initializer_list<Binding>
     w.descriptorCount = 1;
     if (b.buffer) {
       bufferInfos[i] = {b.buffer->handle(), 0, VK_WHOLE_SIZE};
-      w.descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+      w.descriptorType = (kernel.desc().uniformMask >> i) & 1u ? VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER
+                                                               : VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
       w.pBufferInfo = &bufferInfos[i];
     } else {
       imageInfos[i] = {VK_NULL_HANDLE, b.image->view(), VK_IMAGE_LAYOUT_GENERAL};

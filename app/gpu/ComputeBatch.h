@@ -22,7 +22,8 @@ namespace saccade::gpu {
 
 class GpuContext;
 
-// One descriptor for a dispatch: a storage buffer or a storage image (in GENERAL layout).
+// One descriptor for a dispatch: a storage (or, per KernelDesc::uniformMask, uniform) buffer or a
+// storage image (in GENERAL layout).
 struct Binding {
   Binding(const Buffer& b) : buffer(&b) {}  // NOLINT: implicit for brace lists
   Binding(const Image& i) : image(&i) {}    // NOLINT

@@ -20,6 +20,8 @@ core::Result<Kernel> Kernel::create(const GpuContext& ctx, const KernelDesc& des
   if (words.empty()) return core::makeError(core::ErrorCode::Runtime, "no embedded kernel named '" + desc.name + "'");
   if (desc.pushBytes % 4 != 0 || desc.pushBytes > ctx.info().limits.maxPushConstantsSize)
     return core::makeError(core::ErrorCode::Runtime, "kernel '" + desc.name + "': bad push-constant size");
+  if (desc.uniformMask >> desc.buffers != 0)
+    return core::makeError(core::ErrorCode::Runtime, "kernel '" + desc.name + "': uniform mask names a non-buffer binding");
   Kernel k;
   k.m_device = ctx.device();
   k.m_desc = desc;
@@ -33,7 +35,9 @@ core::Result<Kernel> Kernel::create(const GpuContext& ctx, const KernelDesc& des
   for (uint32_t i = 0; i < desc.buffers + desc.images; ++i) {
     VkDescriptorSetLayoutBinding b{};
     b.binding = i;
-    b.descriptorType = i < desc.buffers ? VK_DESCRIPTOR_TYPE_STORAGE_BUFFER : VK_DESCRIPTOR_TYPE_STORAGE_IMAGE;
+    b.descriptorType = i >= desc.buffers             ? VK_DESCRIPTOR_TYPE_STORAGE_IMAGE
+                       : (desc.uniformMask >> i) & 1u ? VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER
+                                                      : VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
     b.descriptorCount = 1;
     b.stageFlags = VK_SHADER_STAGE_COMPUTE_BIT;
     bindings.push_back(b);

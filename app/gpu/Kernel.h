@@ -29,6 +29,9 @@ struct KernelDesc {
   uint32_t images = 0;             // storage images after them
   uint32_t pushBytes = 0;          // size of the push-constant block (multiple of 4, <= 128)
   std::vector<SpecConstant> spec;  // specialization constants
+  uint32_t uniformMask = 0;        // bit i: buffer binding i is a uniform buffer (small read-only data:
+                                   // weights; on lavapipe a load at a constant offset is one scalar load
+                                   // and a broadcast, a storage-buffer load a loop over the lanes)
 };
 
 class Kernel {

@@ -10,6 +10,14 @@ using gpu::MemoryKind;
 
 namespace {
 constexpr uint32_t kMaxFeaturesPerInvocation = 8;  // aim_project.comp's block of features
+// aim_project_unrolled.comp: its uniform buffer (vec4[4096]), features per invocation and output
+// rows per invocation, and the largest patch whose unrolled loops stay small enough to compile fast.
+constexpr uint32_t kUnrolledBasisFloats = 16384;
+constexpr uint32_t kUnrolledFeatures = 4, kUnrolledRows = 2, kUnrolledMaxPatch = 11;
+// Planes rows are padded to a multiple of 4 floats (vec4 loads); the slack after the last plane
+// covers the vec4s that out-of-range invocations of aim_project_unrolled read past the last row.
+uint32_t planePitch(int w) { return (static_cast<uint32_t>(w) + 3u) & ~3u; }
+constexpr uint32_t kPlaneSlackFloats = 64;
 }
 
 core::Result<AimStage> AimStage::create(const gpu::GpuContext& ctx, const AimBasis& basis, int width, int height,
@@ -32,19 +40,30 @@ core::Result<AimStage> AimStage::create(const gpu::GpuContext& ctx, const AimBas
   const uint32_t blocks = (K + kMaxFeaturesPerInvocation - 1) / kMaxFeaturesPerInvocation;
   const uint32_t KPAD = kMaxFeaturesPerInvocation * blocks;
   const uint32_t N = static_cast<uint32_t>(g.validCount());
+  const uint32_t unrolledBlocks = (K + kUnrolledFeatures - 1) / kUnrolledFeatures;
+  const uint32_t taps = static_cast<uint32_t>(basis.dims());
+  st.m_unrolled = P <= kUnrolledMaxPatch && taps * kUnrolledFeatures * unrolledBlocks <= kUnrolledBasisFloats &&
+                  ctx.info().limits.maxUniformBufferRange >= kUnrolledBasisFloats * 4;
+  st.m_blocks = st.m_unrolled ? unrolledBlocks : blocks;
   st.m_histGroups = std::clamp<uint32_t>(gpu::groupsFor(N, 256 * 8), 1, 32);
   st.m_minmaxGroups = std::clamp<uint32_t>(gpu::groupsFor(N, 256 * 8), 1, 32);
 
   auto make = [&](gpu::Kernel& k, const char* name, uint32_t buffers, uint32_t pushBytes,
-                  std::vector<gpu::SpecConstant> spec) -> core::Status {
-    auto r = gpu::Kernel::create(ctx, {name, buffers, 0, pushBytes, std::move(spec)});
+                  std::vector<gpu::SpecConstant> spec, uint32_t uniformMask = 0) -> core::Status {
+    auto r = gpu::Kernel::create(ctx, {name, buffers, 0, pushBytes, std::move(spec), uniformMask});
     if (!r) return r.error();
     k = std::move(r.value());
     return {};
   };
-  SACCADE_TRY(make(st.m_downscale, "aim_downscale", 2, 16, {}));
-  SACCADE_TRY(make(st.m_project, "aim_project", 3, 16,
-                   {gpu::specUint(0, K), gpu::specUint(1, P), gpu::specUint(2, KPAD)}));
+  SACCADE_TRY(make(st.m_downscale, "aim_downscale", 2, 20, {}));
+  if (st.m_unrolled)
+    SACCADE_TRY(make(st.m_project, "aim_project_unrolled", 3, 20,
+                     {gpu::specUint(0, K), gpu::specUint(1, P), gpu::specUint(2, kUnrolledFeatures),
+                      gpu::specUint(3, kUnrolledRows)},
+                     1u << 1));
+  else
+    SACCADE_TRY(make(st.m_project, "aim_project", 3, 16,
+                     {gpu::specUint(0, K), gpu::specUint(1, P), gpu::specUint(2, KPAD)}));
   SACCADE_TRY(make(st.m_minmax, "aim_minmax", 3, 4, {}));
   SACCADE_TRY(make(st.m_histogram, "aim_histogram", 5, 12, {gpu::specUint(0, K)}));
   SACCADE_TRY(make(st.m_histSum, "aim_hist_sum", 3, 8, {}));
@@ -53,15 +72,18 @@ core::Result<AimStage> AimStage::create(const gpu::GpuContext& ctx, const AimBas
   SACCADE_TRY(make(st.m_normalize, "aim_normalize", 4, 20, {}));
   SACCADE_TRY(make(st.m_resample, "aim_resample", 2, 16, {}));
 
-  auto alloc = [&](Buffer& b, size_t bytes) -> core::Status {
-    auto r = Buffer::create(ctx, std::max<size_t>(bytes, 4), MemoryKind::Device);
+  auto alloc = [&](Buffer& b, size_t bytes, VkBufferUsageFlags extraUsage = 0) -> core::Status {
+    auto r = Buffer::create(ctx, std::max<size_t>(bytes, 4), MemoryKind::Device, extraUsage);
     if (!r) return r.error();
     b = std::move(r.value());
     return {};
   };
   const size_t dims = static_cast<size_t>(basis.dims());
-  SACCADE_TRY(alloc(st.m_basisT, dims * KPAD * 4));
-  SACCADE_TRY(alloc(st.m_planes, 3u * static_cast<size_t>(g.w) * static_cast<size_t>(g.h) * 4));
+  if (st.m_unrolled)
+    SACCADE_TRY(alloc(st.m_basisT, kUnrolledBasisFloats * 4, VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT));
+  else
+    SACCADE_TRY(alloc(st.m_basisT, dims * KPAD * 4));
+  SACCADE_TRY(alloc(st.m_planes, (3u * planePitch(g.w) * static_cast<size_t>(g.h) + kPlaneSlackFloats) * 4));
   SACCADE_TRY(alloc(st.m_featuresBuf, static_cast<size_t>(K) * N * 4));
   SACCADE_TRY(alloc(st.m_featMin, K * 4));
   SACCADE_TRY(alloc(st.m_featMax, K * 4));
@@ -77,9 +99,18 @@ core::Result<AimStage> AimStage::create(const gpu::GpuContext& ctx, const AimBas
   SACCADE_TRY(alloc(st.m_map, static_cast<size_t>(g.w) * static_cast<size_t>(g.h) * 4));
   SACCADE_TRY(alloc(st.m_saliency, static_cast<size_t>(g.W) * static_cast<size_t>(g.H) * 4));
 
-  std::vector<float> basisT(dims * KPAD, 0.0f);
-  for (size_t n = 0; n < K; ++n)
-    for (size_t i = 0; i < dims; ++i) basisT[i * KPAD + n] = basis.rows[n * dims + i];
+  std::vector<float> basisT;
+  if (st.m_unrolled) {
+    basisT.assign(kUnrolledBasisFloats, 0.0f);
+    for (size_t n = 0; n < K; ++n)
+      for (size_t i = 0; i < dims; ++i)
+        basisT[((n / kUnrolledFeatures) * dims + i) * kUnrolledFeatures + n % kUnrolledFeatures] =
+            basis.rows[n * dims + i];
+  } else {
+    basisT.assign(dims * KPAD, 0.0f);
+    for (size_t n = 0; n < K; ++n)
+      for (size_t i = 0; i < dims; ++i) basisT[i * KPAD + n] = basis.rows[n * dims + i];
+  }
   SACCADE_TRY(gpu::uploadSpan(ctx, st.m_basisT, std::span<const float>(basisT)));
   return st;
 }
@@ -99,13 +130,22 @@ core::Status AimStage::record(gpu::ComputeBatch& batch, const gpu::Buffer& fovea
   batch.fill(m_featMax, 0u);
   batch.fill(m_infoMin, 0xFFFFFFFFu);
   batch.fill(m_infoMax, 0u);
-  struct { uint32_t W, H, w, h; } downPush{W, H, w, h};
+  const uint32_t pitch = planePitch(g.w);
+  struct { uint32_t W, H, w, h, pitch; } downPush{W, H, w, h, pitch};
   batch.dispatch(m_downscale, {fovea, m_planes}, downPush, gpu::groupsFor(w, 16), gpu::groupsFor(h, 16));
   batch.barrier();
-  struct { uint32_t w, h, vw, vh; } projPush{w, h, vw, vh};
-  const uint32_t blocks = (K + kMaxFeaturesPerInvocation - 1) / kMaxFeaturesPerInvocation;
-  batch.dispatch(m_project, {m_planes, m_basisT, m_featuresBuf}, projPush, gpu::groupsFor(vw, 8), gpu::groupsFor(vh, 32),
-                 blocks);
+  if (m_unrolled) {
+    for (uint32_t block = 0; block < m_blocks; ++block) {
+      struct { uint32_t pitch, h, vw, vh, block; } projPush{pitch, h, vw, vh, block};
+      batch.dispatch(m_project, {m_planes, m_basisT, m_featuresBuf}, projPush, gpu::groupsFor(vw, 8 * 4),
+                     gpu::groupsFor(vh, 8 * kUnrolledRows));
+    }
+  } else {
+    // aim_project reads rows of `w` floats: pass the pitch (reads stay below x + p - 1 < w).
+    struct { uint32_t w, h, vw, vh; } projPush{pitch, h, vw, vh};
+    batch.dispatch(m_project, {m_planes, m_basisT, m_featuresBuf}, projPush, gpu::groupsFor(vw, 8),
+                   gpu::groupsFor(vh, 32), m_blocks);
+  }
   batch.barrier();
   batch.mark("aim_project");
 
@@ -165,7 +205,13 @@ core::Status AimStage::readMap(std::vector<float>& v) const {
   return readInto(*m_ctx, m_map, v, sz(m_geometry.w) * sz(m_geometry.h));
 }
 core::Status AimStage::readPlanes(std::vector<float>& v) const {
-  return readInto(*m_ctx, m_planes, v, 3 * sz(m_geometry.w) * sz(m_geometry.h));
+  const size_t w = sz(m_geometry.w), rows = 3 * sz(m_geometry.h), pitch = planePitch(m_geometry.w);
+  std::vector<float> padded;
+  SACCADE_TRY(readInto(*m_ctx, m_planes, padded, rows * pitch));
+  v.resize(rows * w);
+  for (size_t y = 0; y < rows; ++y) std::copy_n(padded.begin() + static_cast<std::ptrdiff_t>(y * pitch), w,
+                                                v.begin() + static_cast<std::ptrdiff_t>(y * w));
+  return {};
 }
 core::Status AimStage::readFeatures(std::vector<float>& v) const {
   return readInto(*m_ctx, m_featuresBuf, v, sz(m_features) * sz(m_geometry.validCount()));

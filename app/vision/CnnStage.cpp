@@ -14,9 +14,11 @@ namespace {
 constexpr uint32_t kPatchLocal = 256;
 constexpr uint32_t kTile = 16;        // dense kernels: 16x16 workgroups
 constexpr uint32_t kClassifyLocal = 64;
+constexpr uint32_t kWeightsUniform = 1u << 1;  // the dense kernels read the weights (binding 1) as a uniform buffer
 
-core::Status alloc(const gpu::GpuContext& ctx, Buffer& b, VkDeviceSize bytes, MemoryKind kind) {
-  auto r = Buffer::create(ctx, bytes, kind);
+core::Status alloc(const gpu::GpuContext& ctx, Buffer& b, VkDeviceSize bytes, MemoryKind kind,
+                   VkBufferUsageFlags extraUsage = 0) {
+  auto r = Buffer::create(ctx, bytes, kind, extraUsage);
   if (!r) return r.error();
   b = std::move(r.value());
   return {};
@@ -27,24 +29,34 @@ core::Status makeKernel(const gpu::GpuContext& ctx, gpu::Kernel& k, gpu::KernelD
   k = std::move(r.value());
   return {};
 }
-// Dense map geometry for a W x H image: every map has row stride SW and plane height SH.
+// Dense map geometry for a W x H image: the maps' extents SW x SH (patch positions), the row
+// stride QP of the pooled and conv2 maps (a multiple of 4: vec4 loads and stores), and the padded
+// gray image G (cnn_pad.comp): rows of GP floats, GH rows (cnn_conv1 reads G rows y..y+K1 and
+// columns x0..x0+11 for outputs y < SH-1, x0 < SW-1).
 uint32_t denseW(uint32_t W) { return W + kCnnPatch - kCnnK1; }
 uint32_t denseH(uint32_t H) { return H + kCnnPatch - kCnnK1; }
-// Dense tiles: 64 x 16 map positions (one conv1 / conv2 workgroup, four pool1 workgroups).
+uint32_t denseStride(uint32_t W) { return (denseW(W) + 3u) & ~3u; }
+uint32_t padStride(uint32_t W) { return denseStride(W) + 16u; }
+uint32_t padRows(uint32_t H) { return denseH(H) + kCnnK1 - 1u; }
+// Floats after the last map plane: cnn_conv2 reads up to 8 floats past a row's end for outputs
+// beyond the valid width (not stored).
+constexpr uint32_t kMapSlackFloats = 16;
+// Dense tiles: 64 x 16 map positions (one cnn_conv1 / cnn_conv2 workgroup).
 constexpr uint32_t kTileW = 64, kTileH = 16;
-// A sample at clamped centre (cx, cy) reads conv2 outputs T in [c, c+19), pooled maps Q in
-// [c, c+25) and conv1 outputs S in [c, c+26) per axis (see cnn_conv1.comp; ref/CnnRef.cpp).
-constexpr uint32_t kSpanT = 2 * (kCnnConv2 - 1) + 1, kSpanQ = kSpanT + 2 * (kCnnK2 - 1), kSpanS = kSpanQ + 1;
+// A sample at clamped centre (cx, cy) reads conv2 outputs T in [c, c+19) and pooled maps Q in
+// [c, c+25) per axis (see cnn_conv1.comp; ref/CnnRef.cpp).
+constexpr uint32_t kSpanT = 2 * (kCnnConv2 - 1) + 1, kSpanQ = kSpanT + 2 * (kCnnK2 - 1);
+constexpr int kLevels = 2;  // tile lists: Q (cnn_conv1), T (cnn_conv2)
 
-// The tile lists of the three maps (S, Q, T) written back to back into `out` (capacity 3 * the
-// tile grid); counts[3]. Without samples (null) every tile of the grid is listed.
+// The tile lists of the two maps (Q, T) written back to back into `out` (capacity 2 * the tile
+// grid); counts[2]. Without samples (null) every tile of the grid is listed.
 void buildTileLists(const CnnSample* samples, uint32_t n, uint32_t W, uint32_t H, uint32_t SW, uint32_t SH,
-                    uint32_t* out, uint32_t counts[3]) {
+                    uint32_t* out, uint32_t counts[kLevels]) {
   const uint32_t tx = (SW + kTileW - 1) / kTileW, ty = (SH + kTileH - 1) / kTileH;
-  const uint32_t spans[3] = {kSpanS, kSpanQ, kSpanT};
+  const uint32_t spans[kLevels] = {kSpanQ, kSpanT};
   std::vector<uint8_t> mark(static_cast<size_t>(tx) * ty);
   uint32_t* dst = out;
-  for (int level = 0; level < 3; ++level) {
+  for (int level = 0; level < kLevels; ++level) {
     if (samples) {
       std::fill(mark.begin(), mark.end(), uint8_t{0});
       for (uint32_t i = 0; i < n; ++i) {
@@ -80,23 +92,26 @@ core::Result<CnnStage> CnnStage::create(const gpu::GpuContext& ctx, const CnnWei
                          {"cnn_forward", 4, 0, 4,
                           {specUint(0, workgroupSize), specUint(1, kCnnPatch), specUint(2, kCnnMaps1), specUint(3, kCnnK1),
                            specUint(4, kCnnMaps2), specUint(5, kCnnK2), specUint(6, kCnnClasses)}}));
+  SACCADE_TRY(makeKernel(ctx, st.m_padKernel, {"cnn_pad", 2, 0, 16, {specUint(0, kCnnPatch)}}));
   SACCADE_TRY(makeKernel(ctx, st.m_conv1Kernel,
                          {"cnn_conv1", 4, 0, 20,
-                          {specUint(0, kTile), specUint(1, kTile), specUint(2, kCnnPatch), specUint(3, kCnnMaps1),
-                           specUint(4, kCnnK1)}}));
-  SACCADE_TRY(makeKernel(ctx, st.m_pool1Kernel, {"cnn_pool1", 3, 0, 12, {specUint(0, kTile), specUint(1, kTile), specUint(2, kCnnMaps1)}}));
+                          {specUint(0, kTile), specUint(1, kTile), specUint(2, kCnnMaps1), specUint(3, kCnnK1)},
+                          kWeightsUniform}));
   SACCADE_TRY(makeKernel(ctx, st.m_conv2Kernel,
-                         {"cnn_conv2", 4, 0, 12,
-                          {specUint(0, kTile), specUint(1, kTile), specUint(2, kCnnMaps1), specUint(3, kCnnK1),
-                           specUint(4, kCnnMaps2), specUint(5, kCnnK2)}}));
+                         {"cnn_conv2", 4, 0, 16,
+                          {specUint(0, kTileW / 8), specUint(1, kTileH), specUint(2, kCnnMaps1), specUint(3, kCnnK1),
+                           specUint(4, kCnnMaps2), specUint(5, kCnnK2)},
+                          kWeightsUniform}));
   SACCADE_TRY(makeKernel(ctx, st.m_classifyKernel,
                          {"cnn_classify", 5, 0, 20,
                           {specUint(0, kClassifyLocal), specUint(1, kCnnMaps1), specUint(2, kCnnK1), specUint(3, kCnnMaps2),
-                           specUint(4, kCnnK2), specUint(5, kCnnClasses), specUint(6, kCnnPool2)}}));
+                           specUint(4, kCnnK2), specUint(5, kCnnClasses), specUint(6, kCnnPool2)},
+                          1u << 2}));  // weights at binding 2: a uniform buffer
   const VkDeviceSize n = maxSamples;
   SACCADE_TRY(alloc(ctx, st.m_samples, n * sizeof(CnnSample), MemoryKind::Host));
   if (mode == CnnMode::PerPatch) SACCADE_TRY(alloc(ctx, st.m_patches, n * kCnnPatchPixels * 4, MemoryKind::Device));
-  SACCADE_TRY(alloc(ctx, st.m_weights, CnnLayout::kCount * 4, MemoryKind::Device));
+  // Bound as a storage buffer (cnn_forward) and as a uniform buffer of vec4s (the dense kernels).
+  SACCADE_TRY(alloc(ctx, st.m_weights, (CnnLayout::kCount + 3) / 4 * 16, MemoryKind::Device, VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT));
   SACCADE_TRY(alloc(ctx, st.m_scores, n * kCnnClasses * 4, MemoryKind::Host));
   SACCADE_TRY(alloc(ctx, st.m_classes, n * 4, MemoryKind::Host));
   SACCADE_TRY(st.setWeights(weights));
@@ -151,35 +166,36 @@ core::Status CnnStage::recordImpl(gpu::ComputeBatch& batch, const Buffer& gray, 
     batch.mark("cnn");
     return {};
   }
-  const uint32_t SW = denseW(W), SH = denseH(H);
+  const uint32_t SW = denseW(W), SH = denseH(H), QP = denseStride(W), GP = padStride(W), GH = padRows(H);
   if (m_denseW != 0 && (W != m_denseW || H != m_denseH))
     return core::makeError(core::ErrorCode::Runtime, "cnn: image size changed; recreate the stage");
   if (m_denseW == 0) {  // first record: the dense maps are sized for this image (fixed from now on)
-    const VkDeviceSize plane = static_cast<VkDeviceSize>(SW) * SH * 4;
-    SACCADE_TRY(alloc(*m_ctx, m_s, plane * kCnnMaps1, MemoryKind::Device));
-    SACCADE_TRY(alloc(*m_ctx, m_q, plane * kCnnMaps1, MemoryKind::Device));
-    SACCADE_TRY(alloc(*m_ctx, m_t, plane * kCnnMaps2, MemoryKind::Device));
+    const VkDeviceSize plane = static_cast<VkDeviceSize>(QP) * SH;
+    SACCADE_TRY(alloc(*m_ctx, m_g, static_cast<VkDeviceSize>(GP) * GH * 4, MemoryKind::Device));
+    SACCADE_TRY(alloc(*m_ctx, m_q, (plane * kCnnMaps1 + kMapSlackFloats) * 4, MemoryKind::Device));
+    SACCADE_TRY(alloc(*m_ctx, m_t, (plane * kCnnMaps2 + kMapSlackFloats) * 4, MemoryKind::Device));
     m_denseW = W;
     m_denseH = H;
   }
   // Tile lists from the host's copy of the samples (every tile without one).
   const uint32_t grid = ((SW + kTileW - 1) / kTileW) * ((SH + kTileH - 1) / kTileH);
-  if (!m_tiles.valid()) SACCADE_TRY(alloc(*m_ctx, m_tiles, static_cast<VkDeviceSize>(grid) * 3 * 4, MemoryKind::Host));
-  uint32_t counts[3];
+  if (!m_tiles.valid()) SACCADE_TRY(alloc(*m_ctx, m_tiles, static_cast<VkDeviceSize>(grid) * kLevels * 4, MemoryKind::Host));
+  uint32_t counts[kLevels];
   buildTileLists(hostSamples, count, W, H, SW, SH,
                  static_cast<uint32_t*>(m_tiles.mapped()), counts);
-  struct { uint32_t W, H, SW, SH, tileBase; } conv1Push{W, H, SW, SH, 0};
-  if (counts[0] > 0) batch.dispatch(m_conv1Kernel, {gray, m_weights, m_s, m_tiles}, conv1Push, counts[0]);
+  struct { uint32_t W, H, GP4, GH; } padPush{W, H, GP / 4, GH};
+  batch.dispatch(m_padKernel, {gray, m_g}, padPush, gpu::groupsFor(GP / 4, 64), GH);
+  batch.barrier();
+  if (m_detailedMarks) batch.mark("cnn.pad");
+  struct { uint32_t SW, SH, GP4, QP4, tileBase; } conv1Push{SW, SH, GP / 4, QP / 4, 0};
+  if (counts[0] > 0) batch.dispatch(m_conv1Kernel, {m_g, m_weights, m_q, m_tiles}, conv1Push, counts[0]);
   batch.barrier();
   if (m_detailedMarks) batch.mark("cnn.conv1");
-  struct { uint32_t SW, SH, tileBase; } pool1Push{SW, SH, grid};
-  if (counts[1] > 0) batch.dispatch(m_pool1Kernel, {m_s, m_q, m_tiles}, pool1Push, counts[1], kTileW / kTile);
+  struct { uint32_t SW, SH, QP4, tileBase; } conv2Push{SW, SH, QP / 4, grid};
+  if (counts[1] > 0) batch.dispatch(m_conv2Kernel, {m_q, m_weights, m_t, m_tiles}, conv2Push, counts[1]);
   batch.barrier();
-  if (m_detailedMarks) batch.mark("cnn.pool1");
-  struct { uint32_t SW, SH, tileBase; } conv2Push{SW, SH, 2 * grid};
-  if (counts[2] > 0) batch.dispatch(m_conv2Kernel, {m_q, m_weights, m_t, m_tiles}, conv2Push, counts[2]);
-  batch.barrier();
-  struct { uint32_t W, H, SW, SH, N; } classifyPush{W, H, SW, SH, count};
+  // cnn_classify reads T with row stride "SW" and planes of SW*SH: the padded stride QP.
+  struct { uint32_t W, H, SW, SH, N; } classifyPush{W, H, QP, SH, count};
   if (m_detailedMarks) batch.mark("cnn.conv2");
   batch.dispatch(m_classifyKernel, {m_t, samples, m_weights, m_scores, m_classes}, classifyPush,
                  gpu::groupsFor(count, kClassifyLocal));

@@ -18,10 +18,11 @@
 namespace saccade::vision {
 
 // How the stage computes the network (cnn.mode):
-// - Dense: conv1, pool1 (stride 1) and conv2 (dilated 2) once over the padded gray image, only
-//   on the 64x16 tiles some sample's patch reads (tile lists built on the host from the samples;
-//   every tile when the samples come in a caller's buffer), then pool2 + FC per sample (cnn_conv1,
-//   cnn_pool1, cnn_conv2, cnn_classify). At most ~0.13 G MAC at 1024x256; the fast path on lavapipe.
+// - Dense: the padded gray image (cnn_pad), then conv1 + pool1 (stride 1, one kernel: cnn_conv1)
+//   and conv2 (dilated 2: cnn_conv2) once over it, only on the 64x16 tiles some sample's patch
+//   reads (tile lists built on the host from the samples; every tile when the samples come in a
+//   caller's buffer), then pool2 + FC per sample (cnn_classify). At most ~0.13 G MAC at 1024x256;
+//   the fast path on lavapipe.
 // - PerPatch: cut each patch (cnn_patches), then the whole network per patch, one workgroup each
 //   with weights in shared memory (cnn_forward). 117 k MAC per sample; better for small N.
 enum class CnnMode : uint32_t { Dense = 0, PerPatch = 1 };
@@ -54,7 +55,7 @@ class CnnStage {
   // submission in Dense mode (which never materialises patches).
   core::Status readPatches(std::vector<float>& patches);
   CnnMode mode() const { return m_mode; }
-  // Profiling: also mark after each kernel ("cnn.conv1", "cnn.pool1", "cnn.conv2"; the last stays
+  // Profiling: also mark after each kernel ("cnn.pad", "cnn.conv1", "cnn.conv2"; the last stays
   // "cnn"), so ComputeBatch::stageTimes() splits the stage. Off by default.
   void setDetailedMarks(bool on) { m_detailedMarks = on; }
 
@@ -77,10 +78,10 @@ class CnnStage {
   const gpu::Buffer* m_lastGray = nullptr;  // for readPatches
   const gpu::Buffer* m_lastSamples = nullptr;
   int m_lastW = 0, m_lastH = 0;
-  gpu::Kernel m_patchKernel, m_forwardKernel, m_conv1Kernel, m_pool1Kernel, m_conv2Kernel, m_classifyKernel;
+  gpu::Kernel m_patchKernel, m_forwardKernel, m_padKernel, m_conv1Kernel, m_conv2Kernel, m_classifyKernel;
   uint32_t m_denseW = 0, m_denseH = 0;  // image size the dense maps are allocated for
-  gpu::Buffer m_s, m_q, m_t;  // Device: dense conv1, pool1 and conv2 maps (Dense)
-  gpu::Buffer m_tiles;        // Host: the S, Q and T tile lists back to back, x | y << 16 (Dense)
+  gpu::Buffer m_g, m_q, m_t;  // Device: padded gray, dense pooled-conv1 and conv2 maps (Dense)
+  gpu::Buffer m_tiles;        // Host: the Q and T tile lists back to back, x | y << 16 (Dense)
   gpu::Buffer m_samples;  // Host: uvec2 per sample
   gpu::Buffer m_patches;  // Device: 900 floats per sample (PerPatch, or on readPatches)
   gpu::Buffer m_weights;  // Device: 858 floats

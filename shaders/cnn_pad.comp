@@ -1,0 +1,24 @@
+// cnn_pad: the padded gray image G that the dense CNN kernels read: G(y, x) = gray(clamp(y - P/2),
+// clamp(x - P/2)), the edge replicated (the CnnSample border rule: a patch centred on (cx, cy) is
+// the P x P window of G at top-left (cx, cy)). Rows of GP floats (a multiple of 4) so cnn_conv1
+// reads aligned vec4s with no clamping; columns and rows past the pad repeat the edge.
+// Bindings: 0 gray float[W*H], 1 G vec4[GH * GP/4].
+// Push: W, H, GP4 = GP/4, GH. Specialization: 0 P (30).
+// Dispatch: ceil(GP4/64) x GH, one invocation per vec4 of G.
+#version 450
+
+layout(local_size_x = 64) in;
+layout(constant_id = 0) const uint P = 30;
+
+layout(std430, binding = 0) readonly buffer Gray { float gray[]; };
+layout(std430, binding = 1) writeonly buffer G { vec4 g[]; };
+layout(push_constant) uniform Push { uint W, H, GP4, GH; } pc;
+
+void main() {
+  uint q = gl_GlobalInvocationID.x, y = gl_GlobalInvocationID.y;
+  if (q >= pc.GP4 || y >= pc.GH) return;
+  uint row = uint(clamp(int(y) - int(P / 2u), 0, int(pc.H) - 1)) * pc.W;
+  vec4 v;
+  for (uint i = 0u; i < 4u; ++i) v[i] = gray[row + uint(clamp(int(4u * q + i) - int(P / 2u), 0, int(pc.W) - 1))];
+  g[y * pc.GP4 + q] = v;
+}
