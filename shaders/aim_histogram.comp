@@ -2,18 +2,20 @@
 // feature n, or over all features when `global` is set; v = 0 if hi == lo), bins it with
 // bin = round(v*255), stores the bin for the lookup (aim_info) and counts it in a per-workgroup
 // 256-bin histogram in shared memory (integer atomics), written out as one partial histogram.
-// Bindings: 0 features float[] (K*count), 1 minKeys uint[K], 2 maxKeys uint[K], 3 bins uint[]
+// Bindings: 0 features float[] (K*count), 1 minKeys, 2 maxKeys: uniform buffers of uvec4[kAimMaxKeyVecs]
+// (key n at [n/4][n%4]; the global range's loop is unrolled: constant-offset loads), 3 bins uint[]
 // (K*count), 4 partial uint[] (K*G*256: partial[(n*G + g)*256 + bin]).
 // Push: count, G (= groups in x), global (0 per feature, 1 global). Spec: 0 K.
 // Dispatch: G x K.
 #version 450
+#extension GL_EXT_control_flow_attributes : require
 #include "aim.glsl"
 
 layout(local_size_x = 256) in;
 layout(constant_id = 0) const uint K = 8u;
 layout(std430, binding = 0) readonly buffer Features { float features[]; };
-layout(std430, binding = 1) readonly buffer MinKeys { uint minKeys[]; };
-layout(std430, binding = 2) readonly buffer MaxKeys { uint maxKeys[]; };
+layout(std140, binding = 1) uniform MinKeys { uvec4 minKeys[kAimMaxKeyVecs]; };
+layout(std140, binding = 2) uniform MaxKeys { uvec4 maxKeys[kAimMaxKeyVecs]; };
 layout(std430, binding = 3) writeonly buffer Bins { uint bins[]; };
 layout(std430, binding = 4) writeonly buffer Partial { uint partial[]; };
 layout(push_constant) uniform Push { uint count, G, global; } pc;
@@ -23,11 +25,11 @@ shared uint sHist[256];
 void main() {
   uint t = gl_LocalInvocationID.x, g = gl_WorkGroupID.x, n = gl_WorkGroupID.y;
   sHist[t] = 0u;
-  uint loKey = minKeys[n], hiKey = maxKeys[n];
+  uint loKey = minKeys[n >> 2u][n & 3u], hiKey = maxKeys[n >> 2u][n & 3u];
   if (pc.global != 0u) {
-    for (uint m = 0u; m < K; ++m) {
-      loKey = min(loKey, minKeys[m]);
-      hiKey = max(hiKey, maxKeys[m]);
+    [[unroll]] for (uint m = 0u; m < K; ++m) {
+      loKey = min(loKey, minKeys[m >> 2u][m & 3u]);
+      hiKey = max(hiKey, maxKeys[m >> 2u][m & 3u]);
     }
   }
   float lo = keyFloat(loKey), hi = keyFloat(hiKey);

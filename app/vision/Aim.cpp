@@ -18,11 +18,19 @@ constexpr uint32_t kUnrolledFeatures = 4, kUnrolledRows = 2, kUnrolledMaxPatch =
 // covers the vec4s that out-of-range invocations of aim_project_unrolled read past the last row.
 uint32_t planePitch(int w) { return (static_cast<uint32_t>(w) + 3u) & ~3u; }
 constexpr uint32_t kPlaneSlackFloats = 64;
+// aim_histogram and aim_normalize read the min/max keys (bindings 1, 2) as uniform buffers, the
+// per-feature ones as uvec4[64] (common/aim.glsl kAimMaxKeyVecs): at most 256 features.
+constexpr uint32_t kKeysUniform = (1u << 1) | (1u << 2);
+constexpr uint32_t kMaxFeatures = 256;
 }
 
 core::Result<AimStage> AimStage::create(const gpu::GpuContext& ctx, const AimBasis& basis, int width, int height,
                                         const AimSettings& s) {
   SACCADE_TRY(basis.validate());
+  if (basis.features > static_cast<int>(kMaxFeatures))
+    return core::makeError(core::ErrorCode::BadInput, "AIM: the basis has " + std::to_string(basis.features) +
+                                                          " features, the GPU stage takes at most " +
+                                                          std::to_string(kMaxFeatures));
   // aim_project broadcasts the weights of 8 features from lanes 0..7 of each subgroup.
   if (ctx.info().subgroupSize != 0 && ctx.info().subgroupSize < kMaxFeaturesPerInvocation)
     return core::makeError(core::ErrorCode::NoDevice, "AIM: the device's subgroups have " +
@@ -65,11 +73,11 @@ core::Result<AimStage> AimStage::create(const gpu::GpuContext& ctx, const AimBas
     SACCADE_TRY(make(st.m_project, "aim_project", 3, 16,
                      {gpu::specUint(0, K), gpu::specUint(1, P), gpu::specUint(2, KPAD)}));
   SACCADE_TRY(make(st.m_minmax, "aim_minmax", 3, 4, {}));
-  SACCADE_TRY(make(st.m_histogram, "aim_histogram", 5, 12, {gpu::specUint(0, K)}));
+  SACCADE_TRY(make(st.m_histogram, "aim_histogram", 5, 12, {gpu::specUint(0, K)}, kKeysUniform));
   SACCADE_TRY(make(st.m_histSum, "aim_hist_sum", 3, 8, {}));
   SACCADE_TRY(make(st.m_info, "aim_info", 3, 4, {gpu::specUint(0, K)}));
   SACCADE_TRY(make(st.m_blur, "aim_blur", 2, 20, {}));
-  SACCADE_TRY(make(st.m_normalize, "aim_normalize", 4, 20, {}));
+  SACCADE_TRY(make(st.m_normalize, "aim_normalize", 4, 20, {}, kKeysUniform));
   SACCADE_TRY(make(st.m_resample, "aim_resample", 2, 16, {}));
 
   auto alloc = [&](Buffer& b, size_t bytes, VkBufferUsageFlags extraUsage = 0) -> core::Status {
@@ -85,8 +93,8 @@ core::Result<AimStage> AimStage::create(const gpu::GpuContext& ctx, const AimBas
     SACCADE_TRY(alloc(st.m_basisT, dims * KPAD * 4));
   SACCADE_TRY(alloc(st.m_planes, (3u * planePitch(g.w) * static_cast<size_t>(g.h) + kPlaneSlackFloats) * 4));
   SACCADE_TRY(alloc(st.m_featuresBuf, static_cast<size_t>(K) * N * 4));
-  SACCADE_TRY(alloc(st.m_featMin, K * 4));
-  SACCADE_TRY(alloc(st.m_featMax, K * 4));
+  SACCADE_TRY(alloc(st.m_featMin, kMaxFeatures * 4, VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT));
+  SACCADE_TRY(alloc(st.m_featMax, kMaxFeatures * 4, VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT));
   SACCADE_TRY(alloc(st.m_bins, static_cast<size_t>(K) * N * 4));
   SACCADE_TRY(alloc(st.m_partial, static_cast<size_t>(K) * st.m_histGroups * 256 * 4));
   SACCADE_TRY(alloc(st.m_hist, K * 256 * 4));
@@ -94,8 +102,8 @@ core::Result<AimStage> AimStage::create(const gpu::GpuContext& ctx, const AimBas
   SACCADE_TRY(alloc(st.m_infoBuf, static_cast<size_t>(N) * 4));
   SACCADE_TRY(alloc(st.m_blurTmp, static_cast<size_t>(N) * 4));
   SACCADE_TRY(alloc(st.m_smoothed, static_cast<size_t>(N) * 4));
-  SACCADE_TRY(alloc(st.m_infoMin, 4));
-  SACCADE_TRY(alloc(st.m_infoMax, 4));
+  SACCADE_TRY(alloc(st.m_infoMin, 4, VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT));
+  SACCADE_TRY(alloc(st.m_infoMax, 4, VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT));
   SACCADE_TRY(alloc(st.m_map, static_cast<size_t>(g.w) * static_cast<size_t>(g.h) * 4));
   SACCADE_TRY(alloc(st.m_saliency, static_cast<size_t>(g.W) * static_cast<size_t>(g.H) * 4));
 

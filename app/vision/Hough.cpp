@@ -15,25 +15,29 @@ core::Result<Hough> Hough::create(const gpu::GpuContext& ctx, int width, int hei
   h.m_height = height;
   h.m_shape = s;
   h.m_geometry = HoughGeometry::make(width, height, s);
-  auto make = [&](gpu::Kernel& k, const char* name, uint32_t buffers, uint32_t pushBytes) -> core::Status {
-    auto r = gpu::Kernel::create(ctx, {name, buffers, 0, pushBytes, {}});
+  auto make = [&](gpu::Kernel& k, const char* name, uint32_t buffers, uint32_t pushBytes,
+                  uint32_t uniformMask = 0) -> core::Status {
+    auto r = gpu::Kernel::create(ctx, {name, buffers, 0, pushBytes, {}, uniformMask});
     if (!r) return r.error();
     k = std::move(r.value());
     return {};
   };
   SACCADE_TRY(make(h.m_compactKernel, "hough_compact", 3, 12));
-  SACCADE_TRY(make(h.m_voteKernel, "hough_vote", 4, 16));
+  SACCADE_TRY(make(h.m_voteKernel, "hough_vote", 4, 16, (1u << 1) | (1u << 2)));  // count and angles: uniform buffers
   SACCADE_TRY(make(h.m_peaksKernel, "hough_peaks", 3, 20));
-  auto alloc = [&](Buffer& b, VkDeviceSize bytes, MemoryKind kind) -> core::Status {
-    auto r = Buffer::create(ctx, bytes, kind);
+  auto alloc = [&](Buffer& b, VkDeviceSize bytes, MemoryKind kind, VkBufferUsageFlags extraUsage = 0) -> core::Status {
+    auto r = Buffer::create(ctx, bytes, kind, extraUsage);
     if (!r) return r.error();
     b = std::move(r.value());
     return {};
   };
   const auto& g = h.m_geometry;
   SACCADE_TRY(alloc(h.m_points, static_cast<VkDeviceSize>(s.maxPoints) * 4, MemoryKind::Device));
-  SACCADE_TRY(alloc(h.m_pointCount, 4, MemoryKind::Host));
-  SACCADE_TRY(alloc(h.m_angles, g.cosSin.size() * sizeof(float), MemoryKind::Host));
+  SACCADE_TRY(alloc(h.m_pointCount, 4, MemoryKind::Host, VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT));
+  // hough_vote's uniform block: vec4[127], two (cos, sin) pairs each (nAngles <= 254, HoughGeometry).
+  if (g.cosSin.size() > 127 * 4)
+    return core::makeError(core::ErrorCode::BadInput, "hough: more than 254 angles");
+  SACCADE_TRY(alloc(h.m_angles, 127 * 16, MemoryKind::Host, VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT));
   SACCADE_TRY(alloc(h.m_accumulator, static_cast<VkDeviceSize>(g.nAngles) * static_cast<VkDeviceSize>(g.nRho) * 4, MemoryKind::Device));
   SACCADE_TRY(alloc(h.m_candidates, static_cast<VkDeviceSize>(s.maxCandidates) * 8, MemoryKind::Host));
   SACCADE_TRY(alloc(h.m_candidateCount, 4, MemoryKind::Host));

@@ -112,13 +112,13 @@ core::Result<SalientPeaks> SalientPeaks::create(const gpu::GpuContext& ctx, int 
   auto mk = gpu::Kernel::create(ctx, {"salient_max", 2, 0, 4, {}});
   if (!mk) return mk.error();
   p.m_maxKernel = std::move(mk.value());
-  auto pk = gpu::Kernel::create(ctx, {"salient_peaks", 4, 0, 16, {}});
+  auto pk = gpu::Kernel::create(ctx, {"salient_peaks", 4, 0, 16, {}, 1u << 1});  // the max as a uniform buffer
   if (!pk) return pk.error();
   p.m_peaksKernel = std::move(pk.value());
   for (auto [buf, bytes] : {std::pair{&p.m_max, VkDeviceSize{4}},
                             std::pair{&p.m_candidates, static_cast<VkDeviceSize>(s.maxCandidates) * 8},
                             std::pair{&p.m_count, VkDeviceSize{4}}}) {
-    auto b = gpu::Buffer::create(ctx, bytes, gpu::MemoryKind::Host);
+    auto b = gpu::Buffer::create(ctx, bytes, gpu::MemoryKind::Host, VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT);
     if (!b) return b.error();
     *buf = std::move(b.value());
   }

@@ -5,6 +5,9 @@
 #define SACCADE_AIM_GLSL
 
 const uint kAimBins = 256u;
+// The feature min/max key buffers as uniform buffers (aim_histogram): room for 4*64 = 256 features
+// (AimStage::create refuses more).
+const uint kAimMaxKeyVecs = 64u;
 
 // Monotonic: a < b (as floats, no NaN) <=> floatKey(a) < floatKey(b) (as uints).
 uint floatKey(float f) {
