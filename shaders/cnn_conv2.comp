@@ -6,11 +6,12 @@
 //           (SH-1-2(K2-1))), 3 tiles uint[] (x | y << 16: 64x16 tiles of T some sample reads,
 //           from tileBase).
 // Push: SW, SH (dense map extents), QP4 = QP/4 (row stride in vec4), tileBase.
-// Specialization: 0 local X (8), 1 local Y (16), 2 M1 (5), 3 K1 (5), 4 M2 (4), 5 K2 (4).
-// Each invocation computes R = 8 adjacent outputs (x0 = 8*gid.x) of every map: per Q row it loads
-// the R + 2(K2-1) values as aligned vec4s (reads past a row's end only feed outputs that are not
-// valid) and stores two vec4s per map.
-// Dispatch: one workgroup per listed tile (8 x-invocations x 8 outputs cover 64 columns).
+// Specialization: 0 local X (8), 1 local Y (8), 2 M1 (5), 3 K1 (5), 4 M2 (4), 5 K2 (4).
+// Each invocation computes R = 8 adjacent outputs (x0 = 8*gid.x) of every map in rows y and y+2,
+// which share K2-1 of their K2 Q rows (the dilation): per Q row it loads the R + 2(K2-1) values as
+// aligned vec4s (reads past a row's end only feed outputs that are not valid) and stores two vec4s
+// per map and row.
+// Dispatch: one workgroup per listed tile (8 x 8 invocations x 8 outputs x 2 rows = 64 x 16).
 #version 450
 #extension GL_EXT_control_flow_attributes : require
 #define CNN_WEIGHTS_BINDING 1
@@ -31,37 +32,45 @@ layout(std430, binding = 3) readonly buffer Tiles { uint tiles[]; };
 layout(push_constant) uniform Push { uint SW, SH, QP4, tileBase; } pc;
 
 const uint R = 8u;
+const uint ROWS = 2u;                            // output rows y and y + 2
 const uint NV = (R + 2u * (K2 - 1u) + 3u) / 4u;  // vec4s per Q row
 
 void main() {
   uint tile = tiles[pc.tileBase + gl_WorkGroupID.x];
   uvec2 gid = uvec2((tile & 0xffffu) * gl_WorkGroupSize.x, (tile >> 16) * gl_WorkGroupSize.y) + gl_LocalInvocationID.xy;
   uint reach = 1u + 2u * (K2 - 1u);
-  uint x0 = gid.x * R, y = gid.y;
+  uint x0 = gid.x * R, y = (gid.y / 2u) * 4u + gid.y % 2u;
   if (x0 + reach >= pc.SW || y + reach >= pc.SH) return;
+  bool second = y + 2u + reach < pc.SH;  // row y + 2 valid (else its loads stay in row y's range)
   uint plane4 = pc.QP4 * pc.SH;
-  float z[M2 * R];
-  [[unroll]] for (uint i = 0u; i < M2 * R; ++i) z[i] = 0.0;
+  float z[ROWS * M2 * R];
+  [[unroll]] for (uint i = 0u; i < ROWS * M2 * R; ++i) z[i] = 0.0;
   [[unroll]] for (uint m = 0u; m < M1; ++m)
-    [[unroll]] for (uint u = 0u; u < K2; ++u) {
+    [[unroll]] for (uint u = 0u; u < K2 + ROWS - 1u; ++u) {  // Q row y + 2u: tap u of row y, u-1 of row y+2
       float a[4u * NV];
-      uint row = m * plane4 + (y + 2u * u) * pc.QP4 + x0 / 4u;
+      uint row = m * plane4 + min(y + 2u * u, pc.SH - 1u) * pc.QP4 + x0 / 4u;
       [[unroll]] for (uint k = 0u; k < NV; ++k) {
         vec4 v4 = q[row + k];
         [[unroll]] for (uint c = 0u; c < 4u; ++c) a[4u * k + c] = v4[c];
       }
-      [[unroll]] for (uint v = 0u; v < K2; ++v)
-        [[unroll]] for (uint n = 0u; n < M2; ++n) {
-          float w = cnnWeight(OW2 + ((n * M1 + m) * K2 + u) * K2 + v);
-          [[unroll]] for (uint r = 0u; r < R; ++r) z[n * R + r] += a[2u * v + r] * w;
-        }
+      [[unroll]] for (uint j = 0u; j < ROWS; ++j) {
+        if (u < j || u - j >= K2) continue;  // tap row u - j of output row y + 2j
+        [[unroll]] for (uint v = 0u; v < K2; ++v)
+          [[unroll]] for (uint n = 0u; n < M2; ++n) {
+            float w = cnnWeight(OW2 + ((n * M1 + m) * K2 + (u - j)) * K2 + v);
+            [[unroll]] for (uint r = 0u; r < R; ++r) z[(j * M2 + n) * R + r] += a[2u * v + r] * w;
+          }
+      }
     }
-  [[unroll]] for (uint n = 0u; n < M2; ++n) {
-    float b = cnnWeight(OB2 + n);
-    [[unroll]] for (uint k = 0u; k < R / 4u; ++k) {
-      vec4 o;
-      [[unroll]] for (uint c = 0u; c < 4u; ++c) o[c] = 1.0 / (1.0 + exp(-(z[n * R + 4u * k + c] + b)));
-      t[n * plane4 + y * pc.QP4 + x0 / 4u + k] = o;
+  [[unroll]] for (uint j = 0u; j < ROWS; ++j) {
+    if (j > 0u && !second) break;
+    [[unroll]] for (uint n = 0u; n < M2; ++n) {
+      float b = cnnWeight(OB2 + n);
+      [[unroll]] for (uint k = 0u; k < R / 4u; ++k) {
+        vec4 o;
+        [[unroll]] for (uint c = 0u; c < 4u; ++c) o[c] = 1.0 / (1.0 + exp(-(z[(j * M2 + n) * R + 4u * k + c] + b)));
+        t[n * plane4 + (y + 2u * j) * pc.QP4 + x0 / 4u + k] = o;
+      }
     }
   }
 }

@@ -99,7 +99,7 @@ core::Result<CnnStage> CnnStage::create(const gpu::GpuContext& ctx, const CnnWei
                           kWeightsUniform}));
   SACCADE_TRY(makeKernel(ctx, st.m_conv2Kernel,
                          {"cnn_conv2", 4, 0, 16,
-                          {specUint(0, kTileW / 8), specUint(1, kTileH), specUint(2, kCnnMaps1), specUint(3, kCnnK1),
+                          {specUint(0, kTileW / 8), specUint(1, kTileH / 2), specUint(2, kCnnMaps1), specUint(3, kCnnK1),
                            specUint(4, kCnnMaps2), specUint(5, kCnnK2)},
                           kWeightsUniform}));
   SACCADE_TRY(makeKernel(ctx, st.m_classifyKernel,
