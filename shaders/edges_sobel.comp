@@ -1,14 +1,22 @@
 // edges_sobel: 3x3 Sobel gradient magnitude sqrt(gx^2 + gy^2) of the gray image (BORDER_REFLECT_101,
 // as cv::Sobel), the edge mask magnitude > threshold, and the edge count (one atomic per workgroup).
 // Bindings: 0 gray float[] (W*H), 1 magnitude float[] (W*H), 2 mask uint[] (W*H, 0 or 1),
-// 3 counter uint[1] (zeroed by the host). Push: W, H, threshold. Dispatch: ceil(W/16) x ceil(H/16).
+// 3 counter uint[1] (zeroed by the host). Push: W, H, threshold.
+// Specialization: 0 ROW4 (W is a multiple of 4: each invocation computes 4 adjacent pixels of a row
+// from one vec4 and two scalar loads per image row and stores one vec4 of each output, 11 buffer
+// accesses instead of 40 for 4 pixels: on lavapipe each one is a loop over the lanes).
+// Dispatch: ceil(W/16) x ceil(H/16), or ceil(W/64) x ceil(H/16) with ROW4.
 #version 450
 #include "image.glsl"
 
 layout(local_size_x = 16, local_size_y = 16) in;
+layout(constant_id = 0) const bool ROW4 = false;
 layout(std430, binding = 0) readonly buffer Gray { float gray[]; };
+layout(std430, binding = 0) readonly buffer Gray4 { vec4 gray4[]; };  // the same buffer, 4 pixels per element
 layout(std430, binding = 1) writeonly buffer Mag { float mag[]; };
+layout(std430, binding = 1) writeonly buffer Mag4 { vec4 mag4[]; };
 layout(std430, binding = 2) writeonly buffer Mask { uint mask[]; };
+layout(std430, binding = 2) writeonly buffer Mask4 { uvec4 mask4[]; };
 layout(std430, binding = 3) buffer Counter { uint edgeCount; };
 layout(push_constant) uniform Push { uint W, H; float threshold; } pc;
 
@@ -18,11 +26,43 @@ float g(int x, int y) {
   return gray[uint(reflect101(y, int(pc.H))) * pc.W + uint(reflect101(x, int(pc.W)))];
 }
 
+// Columns x0-1 .. x0+4 of row y (reflected), x0 a multiple of 4 (ROW4).
+void row6(int x0, int y, out float v[6]) {
+  uint base = uint(reflect101(y, int(pc.H))) * pc.W;
+  vec4 c = gray4[(base + uint(x0)) / 4u];
+  v[0] = gray[base + uint(reflect101(x0 - 1, int(pc.W)))];
+  v[1] = c.x;
+  v[2] = c.y;
+  v[3] = c.z;
+  v[4] = c.w;
+  v[5] = gray[base + uint(reflect101(x0 + 4, int(pc.W)))];
+}
+
 void main() {
   if (gl_LocalInvocationIndex == 0u) groupCount = 0u;
   barrier();
   uvec2 p = gl_GlobalInvocationID.xy;
-  if (p.x < pc.W && p.y < pc.H) {
+  if (ROW4) {
+    int x0 = int(p.x) * 4, y = int(p.y);
+    if (x0 < int(pc.W) && p.y < pc.H) {
+      float t[6], c[6], b[6];
+      row6(x0, y - 1, t);
+      row6(x0, y, c);
+      row6(x0, y + 1, b);
+      vec4 m;
+      for (uint i = 0u; i < 4u; ++i) {
+        float gx = (t[i + 2u] - t[i]) + 2.0 * (c[i + 2u] - c[i]) + (b[i + 2u] - b[i]);
+        float gy = (b[i] - t[i]) + 2.0 * (b[i + 1u] - t[i + 1u]) + (b[i + 2u] - t[i + 2u]);
+        m[i] = sqrt(gx * gx + gy * gy);
+      }
+      uint i4 = (uint(y) * pc.W + uint(x0)) / 4u;
+      mag4[i4] = m;
+      uvec4 e = uvec4(greaterThan(m, vec4(pc.threshold)));
+      mask4[i4] = e;
+      uint edges = e.x + e.y + e.z + e.w;
+      if (edges != 0u) atomicAdd(groupCount, edges);
+    }
+  } else if (p.x < pc.W && p.y < pc.H) {
     int x = int(p.x), y = int(p.y);
     float gx = (g(x + 1, y - 1) - g(x - 1, y - 1)) + 2.0 * (g(x + 1, y) - g(x - 1, y)) + (g(x + 1, y + 1) - g(x - 1, y + 1));
     float gy = (g(x - 1, y + 1) - g(x - 1, y - 1)) + 2.0 * (g(x, y + 1) - g(x, y - 1)) + (g(x + 1, y + 1) - g(x + 1, y - 1));

@@ -29,8 +29,9 @@ core::Result<EarlyVision> EarlyVision::create(const gpu::GpuContext& ctx, const 
   ev.m_width = s.width;
   ev.m_height = s.height;
   ev.m_levels = s.levels;
-  auto make = [&](gpu::Kernel& k, const char* name, uint32_t buffers, uint32_t pushBytes) -> core::Status {
-    auto r = gpu::Kernel::create(ctx, {name, buffers, 0, pushBytes, {}});
+  auto make = [&](gpu::Kernel& k, const char* name, uint32_t buffers, uint32_t pushBytes,
+                  std::vector<gpu::SpecConstant> spec = {}) -> core::Status {
+    auto r = gpu::Kernel::create(ctx, {name, buffers, 0, pushBytes, std::move(spec)});
     if (!r) return r.error();
     k = std::move(r.value());
     return {};
@@ -39,7 +40,7 @@ core::Result<EarlyVision> EarlyVision::create(const gpu::GpuContext& ctx, const 
   SACCADE_TRY(make(ev.m_downsampleKernel, "foveate_downsample", 1, 24));
   SACCADE_TRY(make(ev.m_blendKernel, "foveate_blend", 2, 24));
   SACCADE_TRY(make(ev.m_grayKernel, "edges_gray", 2, 4));
-  SACCADE_TRY(make(ev.m_sobelKernel, "edges_sobel", 4, 12));
+  SACCADE_TRY(make(ev.m_sobelKernel, "edges_sobel", 4, 12, {gpu::specUint(0, ev.row4() ? 1u : 0u)}));
 
   const VkDeviceSize px = static_cast<VkDeviceSize>(s.width) * static_cast<VkDeviceSize>(s.height);
   auto alloc = [&](Buffer& b, VkDeviceSize bytes, MemoryKind kind) -> core::Status {
@@ -51,8 +52,9 @@ core::Result<EarlyVision> EarlyVision::create(const gpu::GpuContext& ctx, const 
   SACCADE_TRY(alloc(ev.m_input, 960 * 320 * 4, MemoryKind::Host));
   SACCADE_TRY(alloc(ev.m_pyramid, pyramidPixels(s.width, s.height, s.levels) * 16, MemoryKind::Device));
   SACCADE_TRY(alloc(ev.m_fovea, px * 16, MemoryKind::Device));
-  SACCADE_TRY(alloc(ev.m_gray, px * 4, MemoryKind::Device));
-  SACCADE_TRY(alloc(ev.m_sharpGray, px * 4, MemoryKind::Device));
+  const VkDeviceSize px4 = (px + 3) / 4 * 4;  // edges_gray writes whole vec4s
+  SACCADE_TRY(alloc(ev.m_gray, px4 * 4, MemoryKind::Device));
+  SACCADE_TRY(alloc(ev.m_sharpGray, px4 * 4, MemoryKind::Device));
   SACCADE_TRY(alloc(ev.m_magnitude, px * 4, MemoryKind::Device));
   SACCADE_TRY(alloc(ev.m_mask, px * 4, MemoryKind::Host));  // read on the host by the Hough segment walk
   SACCADE_TRY(alloc(ev.m_counter, 4, MemoryKind::Host));
@@ -97,12 +99,12 @@ core::Status EarlyVision::record(gpu::ComputeBatch& batch, const core::Frame& fr
   batch.mark("foveate");
 
   const uint32_t n = W * H;
-  batch.dispatch(m_grayKernel, {m_fovea, m_gray}, n, gpu::groupsFor(n, 256));
-  batch.dispatch(m_grayKernel, {m_pyramid, m_sharpGray}, n, gpu::groupsFor(n, 256));  // level 0 = the first n pixels
+  batch.dispatch(m_grayKernel, {m_fovea, m_gray}, n, gpu::groupsFor(n, 4 * 256));
+  batch.dispatch(m_grayKernel, {m_pyramid, m_sharpGray}, n, gpu::groupsFor(n, 4 * 256));  // level 0 = the first n pixels
   batch.barrier();
   struct { uint32_t W, H; float threshold; } sobelPush{W, H, s.sobelThreshold};
-  batch.dispatch(m_sobelKernel, {m_gray, m_magnitude, m_mask, m_counter}, sobelPush, gpu::groupsFor(W, 16),
-                 gpu::groupsFor(H, 16));
+  batch.dispatch(m_sobelKernel, {m_gray, m_magnitude, m_mask, m_counter}, sobelPush,
+                 gpu::groupsFor(W, row4() ? 64 : 16), gpu::groupsFor(H, 16));
   batch.barrier();
   batch.mark("edges");
   return {};

@@ -55,6 +55,8 @@ class EarlyVision {
 
  private:
   const gpu::GpuContext* m_ctx = nullptr;
+  // edges_sobel's 4-pixel path (ROW4): rows of a multiple of 4 pixels.
+  bool row4() const { return m_width % 4 == 0; }
   int m_width = 0, m_height = 0, m_levels = 0;
   gpu::Kernel m_resizeKernel, m_downsampleKernel, m_blendKernel, m_grayKernel, m_sobelKernel;
   gpu::Buffer m_input;    // Host: the frame's RGBA8 pixels, grown as needed
