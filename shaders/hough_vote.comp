@@ -5,7 +5,8 @@
 // uniform buffer of vec4[127] (cos, sin of angle a at [a/2].xy or .zw; nAngles <= 254), 3 accumulator
 // uint[nAngles * nRho] (zeroed by the host). Uniform buffers: on lavapipe a storage-buffer load is a
 // loop over the lanes, a uniform-buffer load a scalar load (constant offset) or a plain gather.
-// Push: maxPoints, nAngles, nRho, rhoOffset. Dispatch: a fixed grid; threads stride over the pairs.
+// Push: maxPoints, nAngles, nRho, rhoOffset. Dispatch: a fixed grid; threads stride over the points
+// and each casts a point's votes for every angle (one point load per point, not per vote).
 #version 450
 
 layout(local_size_x = 256) in;
@@ -16,15 +17,17 @@ layout(std430, binding = 3) buffer Accumulator { uint acc[]; };
 layout(push_constant) uniform Push { uint maxPoints, nAngles, nRho; int rhoOffset; } pc;
 
 void main() {
-  uint n = min(total, pc.maxPoints) * pc.nAngles;
+  uint n = min(total, pc.maxPoints);
   uint stride = gl_NumWorkGroups.x * gl_WorkGroupSize.x;
   for (uint k = gl_GlobalInvocationID.x; k < n; k += stride) {
-    uint p = points[k / pc.nAngles];
-    uint a = k % pc.nAngles;
-    vec4 pair = angles[a >> 1u];
-    vec2 cs = (a & 1u) == 0u ? pair.xy : pair.zw;
-    precise float rho = float(p & 0xffffu) * cs.x + float(p >> 16) * cs.y;
-    int r = int(floor(rho + 0.5)) + pc.rhoOffset;
-    if (r >= 0 && r < int(pc.nRho)) atomicAdd(acc[a * pc.nRho + uint(r)], 1u);
+    uint p = points[k];
+    float x = float(p & 0xffffu), y = float(p >> 16);
+    for (uint a = 0u; a < pc.nAngles; ++a) {
+      vec4 pair = angles[a >> 1u];
+      vec2 cs = (a & 1u) == 0u ? pair.xy : pair.zw;
+      precise float rho = x * cs.x + y * cs.y;
+      int r = int(floor(rho + 0.5)) + pc.rhoOffset;
+      if (r >= 0 && r < int(pc.nRho)) atomicAdd(acc[a * pc.nRho + uint(r)], 1u);
+    }
   }
 }

@@ -56,7 +56,8 @@ core::Result<EarlyVision> EarlyVision::create(const gpu::GpuContext& ctx, const 
   SACCADE_TRY(alloc(ev.m_gray, px4 * 4, MemoryKind::Device));
   SACCADE_TRY(alloc(ev.m_sharpGray, px4 * 4, MemoryKind::Device));
   SACCADE_TRY(alloc(ev.m_magnitude, px * 4, MemoryKind::Device));
-  SACCADE_TRY(alloc(ev.m_mask, px * 4, MemoryKind::Host));  // read on the host by the Hough segment walk
+  SACCADE_TRY(alloc(ev.m_mask, px4 * 4, MemoryKind::Host));  // read on the host by the Hough segment walk;
+                                                              // hough_compact reads it as uvec4s
   SACCADE_TRY(alloc(ev.m_counter, 4, MemoryKind::Host));
   return ev;
 }

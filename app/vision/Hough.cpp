@@ -1,6 +1,7 @@
 // Implementation of the GPU Hough stage (Hough.h).
 #include "vision/Hough.h"
 
+#include <cassert>
 #include <cstring>
 
 namespace saccade::vision {
@@ -46,6 +47,8 @@ core::Result<Hough> Hough::create(const gpu::GpuContext& ctx, int width, int hei
 }
 
 void Hough::record(gpu::ComputeBatch& batch, const gpu::Buffer& mask) {
+  assert(mask.size() >= (static_cast<VkDeviceSize>(m_width) * static_cast<VkDeviceSize>(m_height) + 3) / 4 * 16 &&
+         "Hough::record: the mask buffer must hold ceil(W*H/4)*4 uints");
   const auto& g = m_geometry;
   const uint32_t W = static_cast<uint32_t>(m_width), H = static_cast<uint32_t>(m_height);
   const uint32_t maxPoints = static_cast<uint32_t>(m_shape.maxPoints);
@@ -53,7 +56,7 @@ void Hough::record(gpu::ComputeBatch& batch, const gpu::Buffer& mask) {
   *static_cast<uint32_t*>(m_candidateCount.mapped()) = 0;
   batch.fill(m_accumulator, 0);
   struct { uint32_t W, H, maxPoints; } compactPush{W, H, maxPoints};
-  batch.dispatch(m_compactKernel, {mask, m_points, m_pointCount}, compactPush, gpu::groupsFor(W * H, 256));
+  batch.dispatch(m_compactKernel, {mask, m_points, m_pointCount}, compactPush, gpu::groupsFor(W * H, 4 * 256));
   batch.barrier();
   struct { uint32_t maxPoints, nAngles, nRho; int32_t rhoOffset; } votePush{
       maxPoints, static_cast<uint32_t>(g.nAngles), static_cast<uint32_t>(g.nRho), g.rhoOffset};

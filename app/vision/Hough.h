@@ -19,7 +19,8 @@ class Hough {
   // Shapes (image size, angle windows, capacities) are fixed at creation.
   static core::Result<Hough> create(const gpu::GpuContext& ctx, int width, int height, const HoughSettings& settings);
 
-  // Records compact -> vote -> peaks for `mask` (uint per pixel, 0/1), with a stage mark.
+  // Records compact -> vote -> peaks for `mask` (uint per pixel, 0/1; the buffer holds
+  // ceil(W*H/4)*4 uints, as EarlyVision's mask: hough_compact reads uvec4s), with a stage mark.
   void record(gpu::ComputeBatch& batch, const gpu::Buffer& mask);
 
   // After the batch completed: the peaks, strongest first, and the segments walked over `mask`.

@@ -27,7 +27,7 @@ struct GpuHough {
 
 GpuHough runGpu(const std::vector<uint32_t>& mask, int W, int H, const vision::HoughSettings& s) {
   auto& ctx = gpuContext();
-  auto maskBuf = gpu::Buffer::create(ctx, mask.size() * 4, gpu::MemoryKind::Device);
+  auto maskBuf = gpu::Buffer::create(ctx, (mask.size() + 3) / 4 * 16, gpu::MemoryKind::Device);  // hough_compact reads uvec4s
   REQUIRE(maskBuf.ok());
   REQUIRE(gpu::uploadSpan(ctx, *maskBuf, std::span<const uint32_t>(mask)).ok());
   auto hough = vision::Hough::create(ctx, W, H, s);
