@@ -105,7 +105,8 @@ core::Result<AimStage> AimStage::create(const gpu::GpuContext& ctx, const AimBas
   SACCADE_TRY(alloc(st.m_infoMin, 4, VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT));
   SACCADE_TRY(alloc(st.m_infoMax, 4, VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT));
   SACCADE_TRY(alloc(st.m_map, static_cast<size_t>(g.w) * static_cast<size_t>(g.h) * 4));
-  SACCADE_TRY(alloc(st.m_saliency, static_cast<size_t>(g.W) * static_cast<size_t>(g.H) * 4));
+  // Padded to whole vec4s: salient_max reads the map as vec4s.
+  SACCADE_TRY(alloc(st.m_saliency, (static_cast<size_t>(g.W) * static_cast<size_t>(g.H) + 3) / 4 * 16));
 
   std::vector<float> basisT;
   if (st.m_unrolled) {

@@ -129,7 +129,7 @@ void SalientPeaks::record(gpu::ComputeBatch& batch, const gpu::Buffer& saliency,
   *static_cast<uint32_t*>(m_max.mapped()) = 0;
   *static_cast<uint32_t*>(m_count.mapped()) = 0;
   const uint32_t W = static_cast<uint32_t>(m_width), H = static_cast<uint32_t>(m_height), n = W * H;
-  batch.dispatch(m_maxKernel, {saliency, m_max}, n, gpu::groupsFor(n, 1024));
+  batch.dispatch(m_maxKernel, {saliency, m_max}, n, gpu::groupsFor(n, 4096));
   batch.barrier();
   struct { uint32_t W, H; float fraction; uint32_t maxCandidates; } push{W, H, s.fraction, static_cast<uint32_t>(m_capacity)};
   batch.dispatch(m_peaksKernel, {saliency, m_max, m_candidates, m_count}, push, gpu::groupsFor(W, 16), gpu::groupsFor(H, 16));

@@ -48,7 +48,8 @@ std::vector<SalientCandidate> salientCandidatesRef(std::span<const float> salien
                                                    float fraction, float& maxValue);
 }  // namespace ref
 
-// GPU candidate search over a saliency buffer (float, W*H).
+// GPU candidate search over a saliency buffer (float, W*H; the buffer holds ceil(W*H/4)*4 floats:
+// salient_max reads vec4s).
 class SalientPeaks {
  public:
   static core::Result<SalientPeaks> create(const gpu::GpuContext& ctx, int width, int height, const SalientSettings& settings);

@@ -48,7 +48,7 @@ TEST_CASE("salient candidates on the GPU equal the reference and inhibition keep
                                    {200, 100, 0.8f, 5}, {120, 64, 0.3f, 5}};  // below half the max: ignored
   const auto map = blobMap(W, H, blobs);
   auto& ctx = gpuContext();
-  auto buf = gpu::Buffer::create(ctx, map.size() * 4, gpu::MemoryKind::Device);
+  auto buf = gpu::Buffer::create(ctx, (map.size() + 3) / 4 * 16, gpu::MemoryKind::Device);  // salient_max reads vec4s
   REQUIRE(buf.ok());
   REQUIRE(gpu::uploadSpan(ctx, *buf, std::span<const float>(map)).ok());
   vision::SalientSettings s;
