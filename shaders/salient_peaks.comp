@@ -3,22 +3,68 @@
 // Bindings: 0 saliency float[] (W*H), 1 max: uniform buffer, uint (float bits, from salient_max; a
 // uniform-buffer load at a constant offset is one scalar load on lavapipe, not a loop over the lanes),
 // 2 candidates uvec2[] (x | y << 16, value bits; capacity maxCandidates), 3 counter uint[1] (zeroed).
-// Push: W, H, fraction, maxCandidates. Dispatch: ceil(W/16) x ceil(H/16).
+// Push: W, H, fraction, maxCandidates.
+// Specialization: 0 ROW4 (W a multiple of 4: each invocation tests 4 adjacent pixels of a row,
+// reading the 3 x 6 neighbourhood as one vec4 and two scalars per row: 9 buffer accesses instead
+// of up to 36; on lavapipe each one is a loop over the lanes).
+// Dispatch: ceil(W/16) x ceil(H/16), or ceil(W/64) x ceil(H/16) with ROW4.
 #version 450
+#extension GL_EXT_control_flow_attributes : require
 
 layout(local_size_x = 16, local_size_y = 16) in;
+layout(constant_id = 0) const bool ROW4 = false;
 layout(std430, binding = 0) readonly buffer Saliency { float saliency[]; };
+layout(std430, binding = 0) readonly buffer Saliency4 { vec4 saliency4[]; };  // the same buffer
 layout(std140, binding = 1) uniform Max { uint maxBits; };
 layout(std430, binding = 2) writeonly buffer Candidates { uvec2 candidates[]; };
 layout(std430, binding = 3) buffer Counter { uint found; };
 layout(push_constant) uniform Push { uint W, H; float fraction; uint maxCandidates; } pc;
 
+// Columns x0-1 .. x0+4 of row y (clamped into the image; the caller ignores outside neighbours).
+void row6(int x0, int y, out float v[6]) {
+  uint base = uint(clamp(y, 0, int(pc.H) - 1)) * pc.W;
+  vec4 c = saliency4[(base + uint(x0)) / 4u];
+  v[0] = saliency[base + uint(max(x0 - 1, 0))];
+  v[1] = c.x;
+  v[2] = c.y;
+  v[3] = c.z;
+  v[4] = c.w;
+  v[5] = saliency[base + uint(min(x0 + 4, int(pc.W) - 1))];
+}
+
+void emit(uvec2 p, float v) {
+  uint at = atomicAdd(found, 1u);
+  if (at < pc.maxCandidates) candidates[at] = uvec2(p.x | (p.y << 16), floatBitsToUint(v));
+}
+
 void main() {
   uvec2 p = gl_GlobalInvocationID.xy;
+  float maxV = uintBitsToFloat(maxBits);
+  if (ROW4) {
+    int x0 = int(p.x) * 4, y = int(p.y);
+    if (x0 >= int(pc.W) || p.y >= pc.H) return;
+    float r[3][6];
+    row6(x0, y - 1, r[0]);
+    row6(x0, y, r[1]);
+    row6(x0, y + 1, r[2]);
+    [[unroll]] for (int i = 0; i < 4; ++i) {
+      float v = r[1][i + 1];
+      bool peak = v > 0.0 && v >= pc.fraction * maxV;
+      [[unroll]] for (int dy = -1; dy <= 1; ++dy)
+        [[unroll]] for (int dx = -1; dx <= 1; ++dx) {
+          int x = x0 + i + dx, yy = y + dy;
+          if ((dx == 0 && dy == 0) || x < 0 || yy < 0 || x >= int(pc.W) || yy >= int(pc.H)) continue;
+          float u = r[dy + 1][i + 1 + dx];
+          // Ties: the earlier pixel (row-major index) wins.
+          if (u > v || (u == v && (dy < 0 || (dy == 0 && dx < 0)))) peak = false;
+        }
+      if (peak) emit(uvec2(uint(x0 + i), p.y), v);
+    }
+    return;
+  }
   if (p.x >= pc.W || p.y >= pc.H) return;
   uint i = p.y * pc.W + p.x;
   float v = saliency[i];
-  float maxV = uintBitsToFloat(maxBits);
   if (v <= 0.0 || v < pc.fraction * maxV) return;
   for (int dy = -1; dy <= 1; ++dy) {
     for (int dx = -1; dx <= 1; ++dx) {
@@ -29,6 +75,5 @@ void main() {
       if (u > v || (u == v && j < i)) return;
     }
   }
-  uint at = atomicAdd(found, 1u);
-  if (at < pc.maxCandidates) candidates[at] = uvec2(p.x | (p.y << 16), floatBitsToUint(v));
+  emit(p, v);
 }

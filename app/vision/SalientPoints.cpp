@@ -112,7 +112,8 @@ core::Result<SalientPeaks> SalientPeaks::create(const gpu::GpuContext& ctx, int 
   auto mk = gpu::Kernel::create(ctx, {"salient_max", 2, 0, 4, {}});
   if (!mk) return mk.error();
   p.m_maxKernel = std::move(mk.value());
-  auto pk = gpu::Kernel::create(ctx, {"salient_peaks", 4, 0, 16, {}, 1u << 1});  // the max as a uniform buffer
+  // The max as a uniform buffer; ROW4 (4 pixels per invocation) when rows are a multiple of 4 pixels.
+  auto pk = gpu::Kernel::create(ctx, {"salient_peaks", 4, 0, 16, {gpu::specUint(0, width % 4 == 0 ? 1u : 0u)}, 1u << 1});
   if (!pk) return pk.error();
   p.m_peaksKernel = std::move(pk.value());
   for (auto [buf, bytes] : {std::pair{&p.m_max, VkDeviceSize{4}},
@@ -132,7 +133,8 @@ void SalientPeaks::record(gpu::ComputeBatch& batch, const gpu::Buffer& saliency,
   batch.dispatch(m_maxKernel, {saliency, m_max}, n, gpu::groupsFor(n, 4096));
   batch.barrier();
   struct { uint32_t W, H; float fraction; uint32_t maxCandidates; } push{W, H, s.fraction, static_cast<uint32_t>(m_capacity)};
-  batch.dispatch(m_peaksKernel, {saliency, m_max, m_candidates, m_count}, push, gpu::groupsFor(W, 16), gpu::groupsFor(H, 16));
+  batch.dispatch(m_peaksKernel, {saliency, m_max, m_candidates, m_count}, push, gpu::groupsFor(W, W % 4 == 0 ? 64 : 16),
+                 gpu::groupsFor(H, 16));
   batch.barrier();
   batch.mark("salient");
 }
