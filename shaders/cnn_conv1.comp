@@ -3,15 +3,16 @@
 //   S_m(y,x) = sigmoid(b1_m + sum_uv G(y+u, x+v) k1_m(u,v)),
 //   Q_m(y,x) = (S_m(y,x) + S_m(y,x+1) + S_m(y+1,x) + S_m(y+1,x+1)) / 4 (2x2 mean at stride 1).
 // G is the padded gray image (cnn_pad.comp): a patch at top-left (cx, cy) reads its pooled map
-// (r, c) at Q(cy+2r, cx+2c). S is never stored: each invocation computes the 2 x 5 S values its
-// 4 outputs pool, from 6 rows of G read as 3 aligned vec4s each, and stores one vec4 per map.
+// (r, c) at Q(cy+2r, cx+2c). S is never stored: each invocation computes 4 adjacent outputs in
+// rows y and y+1 (x0 = 4*gid.x, y = 2*gid.y) from the 3 x 5 S values they pool, reading 7 rows of G
+// as 3 aligned vec4s each, and stores one vec4 per map and row.
 // Bindings: 0 G vec4[] (rows of GP floats), 1 weights: uniform buffer (common/cnn.glsl),
 //           2 Q vec4[] (M1 planes of SH rows of QP floats; valid (SW-1) x (SH-1)),
 //           3 tiles uint[] (x | y << 16: 64x16-output tiles of Q some sample reads, from tileBase).
 // Push: SW = W+P-K1, SH = H+P-K1 (the dense map extents), GP4 = GP/4, QP4 = QP/4 (row strides in
 //       vec4), tileBase.
-// Specialization: 0 local X (16), 1 local Y (16), 2 M1 (5), 3 K1 (5).
-// Dispatch: one workgroup per listed tile (16x16 invocations x 4 outputs = 64x16 outputs).
+// Specialization: 0 local X (16), 1 local Y (8), 2 M1 (5), 3 K1 (5).
+// Dispatch: one workgroup per listed tile (16x8 invocations x 4 outputs x 2 rows = 64x16 outputs).
 #version 450
 #extension GL_EXT_control_flow_attributes : require
 #define CNN_WEIGHTS_BINDING 1
@@ -28,33 +29,43 @@ layout(push_constant) uniform Push { uint SW, SH, GP4, QP4, tileBase; } pc;
 
 const uint R = 4u;                       // outputs per invocation along x (one vec4)
 const uint NV = (R + K1 + 3u) / 4u;      // vec4s per G row: R + 1 S columns need R + K1 values
+const uint ROWS = 2u;                    // output rows per invocation (they share S row y + 1)
+const uint SR = ROWS + 1u;               // S rows computed
 
 void main() {
   uint tile = tiles[pc.tileBase + gl_WorkGroupID.x];
   uvec2 gid = uvec2((tile & 0xffffu) * gl_WorkGroupSize.x, (tile >> 16) * gl_WorkGroupSize.y) + gl_LocalInvocationID.xy;
-  uint x0 = gid.x * R, y = gid.y;
+  uint x0 = gid.x * R, y = gid.y * ROWS;
   if (x0 + 1u >= pc.SW || y + 1u >= pc.SH) return;
-  float win[(K1 + 1u) * 4u * NV];
-  [[unroll]] for (uint u = 0u; u <= K1; ++u)
+  bool second = y + 2u < pc.SH;  // row y + 1 valid (else its G rows are clamped and it is not stored)
+  uint lastRow = pc.SH + K1 - 2u;  // the last row of G (cnn_pad: SH + K1 - 1 rows)
+  float win[(K1 + SR - 1u) * 4u * NV];
+  [[unroll]] for (uint u = 0u; u < K1 + SR - 1u; ++u)
     [[unroll]] for (uint k = 0u; k < NV; ++k) {
-      vec4 t = g[(y + u) * pc.GP4 + x0 / 4u + k];
+      vec4 t = g[min(y + u, lastRow) * pc.GP4 + x0 / 4u + k];
       [[unroll]] for (uint c = 0u; c < 4u; ++c) win[u * 4u * NV + 4u * k + c] = t[c];
     }
   uint plane4 = pc.QP4 * pc.SH;
   [[unroll]] for (uint m = 0u; m < M1; ++m) {
-    float z[2u * (R + 1u)];
-    [[unroll]] for (uint i = 0u; i < 2u * (R + 1u); ++i) z[i] = 0.0;
+    float z[SR * (R + 1u)];
+    [[unroll]] for (uint i = 0u; i < SR * (R + 1u); ++i) z[i] = 0.0;
     [[unroll]] for (uint u = 0u; u < K1; ++u)
       [[unroll]] for (uint v = 0u; v < K1; ++v) {
         float k = cnnWeight((m * K1 + u) * K1 + v);
-        [[unroll]] for (uint r = 0u; r < 2u; ++r)
+        [[unroll]] for (uint r = 0u; r < SR; ++r)
           [[unroll]] for (uint i = 0u; i <= R; ++i) z[r * (R + 1u) + i] += win[(u + r) * 4u * NV + v + i] * k;
       }
     float b = cnnWeight(M1 * K1 * K1 + m);
-    float sv[2u * (R + 1u)];
-    [[unroll]] for (uint i = 0u; i < 2u * (R + 1u); ++i) sv[i] = 1.0 / (1.0 + exp(-(z[i] + b)));
-    vec4 o;
-    [[unroll]] for (uint i = 0u; i < R; ++i) o[i] = 0.25 * (sv[i] + sv[i + 1u] + sv[R + 1u + i] + sv[R + 1u + i + 1u]);
-    q[m * plane4 + y * pc.QP4 + x0 / 4u] = o;
+    float sv[SR * (R + 1u)];
+    [[unroll]] for (uint i = 0u; i < SR * (R + 1u); ++i) sv[i] = 1.0 / (1.0 + exp(-(z[i] + b)));
+    [[unroll]] for (uint r = 0u; r < ROWS; ++r) {
+      if (r > 0u && !second) break;
+      vec4 o;
+      [[unroll]] for (uint i = 0u; i < R; ++i) {
+        uint a = r * (R + 1u) + i;
+        o[i] = 0.25 * (sv[a] + sv[a + 1u] + sv[a + R + 1u] + sv[a + R + 2u]);
+      }
+      q[m * plane4 + (y + r) * pc.QP4 + x0 / 4u] = o;
+    }
   }
 }

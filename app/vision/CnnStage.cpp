@@ -12,7 +12,7 @@ using gpu::specUint;
 
 namespace {
 constexpr uint32_t kPatchLocal = 256;
-constexpr uint32_t kTile = 16;        // dense kernels: 16x16 workgroups
+constexpr uint32_t kTile = 16;        // cnn_conv1 workgroups: 16 x 8 invocations
 constexpr uint32_t kClassifyLocal = 64;
 constexpr uint32_t kWeightsUniform = 1u << 1;  // the dense kernels read the weights (binding 1) as a uniform buffer
 
@@ -95,7 +95,7 @@ core::Result<CnnStage> CnnStage::create(const gpu::GpuContext& ctx, const CnnWei
   SACCADE_TRY(makeKernel(ctx, st.m_padKernel, {"cnn_pad", 2, 0, 16, {specUint(0, kCnnPatch)}}));
   SACCADE_TRY(makeKernel(ctx, st.m_conv1Kernel,
                          {"cnn_conv1", 4, 0, 20,
-                          {specUint(0, kTile), specUint(1, kTile), specUint(2, kCnnMaps1), specUint(3, kCnnK1)},
+                          {specUint(0, kTile), specUint(1, kTile / 2), specUint(2, kCnnMaps1), specUint(3, kCnnK1)},
                           kWeightsUniform}));
   SACCADE_TRY(makeKernel(ctx, st.m_conv2Kernel,
                          {"cnn_conv2", 4, 0, 16,
