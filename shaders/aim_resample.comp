@@ -2,17 +2,53 @@
 // salient-point stage: bilinear with cv::resize's pixel-centre mapping and clamp-to-edge
 // (image.glsl). Last AIM step.
 // Bindings: 0 map float[] (w*h), 1 out float[] (W*H). Push: w, h, W, H.
-// Dispatch: ceil(W/16) x ceil(H/16).
+// Specialization: 0 ROW4 (W a multiple of 4 and w <= W): each invocation computes 4 adjacent
+// outputs of a row, whose taps lie in 5 source columns (the map is not wider than the output):
+// 10 loads and one vec4 store instead of 16 loads and 4 stores (on lavapipe every buffer access
+// is a loop over the lanes).
+// Dispatch: ceil(W/16) x ceil(H/16), or ceil(W/64) x ceil(H/16) with ROW4.
 #version 450
+#extension GL_EXT_control_flow_attributes : require
 #include "image.glsl"
 
 layout(local_size_x = 16, local_size_y = 16) in;
+layout(constant_id = 0) const bool ROW4 = false;
 layout(std430, binding = 0) readonly buffer Map { float map[]; };
 layout(std430, binding = 1) writeonly buffer Out { float outMap[]; };
+layout(std430, binding = 1) writeonly buffer Out4 { vec4 outMap4[]; };  // the same buffer
 layout(push_constant) uniform Push { uint w, h, W, H; } pc;
+
+// v[j] for j in 0..4 without indexing a local array by a per-lane value.
+float pick5(float v[5], uint j) {
+  return j == 0u ? v[0] : j == 1u ? v[1] : j == 2u ? v[2] : j == 3u ? v[3] : v[4];
+}
 
 void main() {
   uvec2 p = gl_GlobalInvocationID.xy;
+  if (ROW4) {
+    uint x0 = p.x * 4u;
+    if (x0 >= pc.W || p.y >= pc.H) return;
+    uint y0, y1;
+    float wy;
+    linearTaps(srcCoord(p.y, pc.h, pc.H), pc.h, y0, y1, wy);
+    uint a[4], b[4];
+    float wx[4];
+    [[unroll]] for (uint i = 0u; i < 4u; ++i) linearTaps(srcCoord(x0 + i, pc.w, pc.W), pc.w, a[i], b[i], wx[i]);
+    float top[5], bot[5];
+    [[unroll]] for (uint k = 0u; k < 5u; ++k) {
+      uint c = min(a[0] + k, pc.w - 1u);
+      top[k] = map[y0 * pc.w + c];
+      bot[k] = map[y1 * pc.w + c];
+    }
+    vec4 o;
+    [[unroll]] for (uint i = 0u; i < 4u; ++i) {
+      float t = pick5(top, a[i] - a[0]) * (1.0 - wx[i]) + pick5(top, b[i] - a[0]) * wx[i];
+      float bt = pick5(bot, a[i] - a[0]) * (1.0 - wx[i]) + pick5(bot, b[i] - a[0]) * wx[i];
+      o[i] = t * (1.0 - wy) + bt * wy;
+    }
+    outMap4[(p.y * pc.W + x0) / 4u] = o;
+    return;
+  }
   if (p.x >= pc.W || p.y >= pc.H) return;
   uint x0, x1, y0, y1;
   float wx, wy;

@@ -78,7 +78,8 @@ core::Result<AimStage> AimStage::create(const gpu::GpuContext& ctx, const AimBas
   SACCADE_TRY(make(st.m_info, "aim_info", 3, 4, {gpu::specUint(0, K)}));
   SACCADE_TRY(make(st.m_blur, "aim_blur", 2, 20, {}));
   SACCADE_TRY(make(st.m_normalize, "aim_normalize", 4, 20, {}, kKeysUniform));
-  SACCADE_TRY(make(st.m_resample, "aim_resample", 2, 16, {}));
+  st.m_resampleRow4 = g.W % 4 == 0 && g.w <= g.W;  // aim_resample's 4-output path
+  SACCADE_TRY(make(st.m_resample, "aim_resample", 2, 16, {gpu::specUint(0, st.m_resampleRow4 ? 1u : 0u)}));
 
   auto alloc = [&](Buffer& b, size_t bytes, VkBufferUsageFlags extraUsage = 0) -> core::Status {
     auto r = Buffer::create(ctx, std::max<size_t>(bytes, 4), MemoryKind::Device, extraUsage);
@@ -192,7 +193,8 @@ core::Status AimStage::record(gpu::ComputeBatch& batch, const gpu::Buffer& fovea
                  gpu::groupsFor(h, 16));
   batch.barrier();
   struct { uint32_t w, h, W, H; } resPush{w, h, W, H};
-  batch.dispatch(m_resample, {m_map, m_saliency}, resPush, gpu::groupsFor(W, 16), gpu::groupsFor(H, 16));
+  batch.dispatch(m_resample, {m_map, m_saliency}, resPush, gpu::groupsFor(W, m_resampleRow4 ? 64 : 16),
+                 gpu::groupsFor(H, 16));
   batch.barrier();
   batch.mark("aim_output");
   return {};

@@ -57,6 +57,7 @@ class AimStage {
   gpu::Kernel m_downscale, m_project, m_minmax, m_histogram, m_histSum, m_info, m_blur, m_normalize, m_resample;
   bool m_unrolled = false;  // aim_project_unrolled.comp (the basis fits its uniform buffer) or aim_project.comp
   uint32_t m_blocks = 1;    // feature blocks (dispatches of aim_project_unrolled; z groups of aim_project)
+  bool m_resampleRow4 = false;  // aim_resample's ROW4 specialization
   gpu::Buffer m_basisT;    // aim_project: (3p^2) x KPAD, transposed and zero-padded; aim_project_unrolled:
                            // a 64 KiB uniform buffer, block-major (see the shader)
   gpu::Buffer m_planes;    // 3 planes of pitch*h (pitch = w rounded up to 4) and slack
