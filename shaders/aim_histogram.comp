@@ -5,7 +5,9 @@
 // Bindings: 0 features float[] (K*count), 1 minKeys, 2 maxKeys: uniform buffers of uvec4[kAimMaxKeyVecs]
 // (key n at [n/4][n%4]; the global range's loop is unrolled: constant-offset loads), 3 bins uint[]
 // (K*count), 4 partial uint[] (K*G*256: partial[(n*G + g)*256 + bin]).
-// Push: count, G (= groups in x), global (0 per feature, 1 global). Spec: 0 K.
+// Push: count, G (= groups in x), global (0 per feature, 1 global). Spec: 0 K, 1 VEC4 (count a
+// multiple of 4: 4 values per vec4 load and uvec4 bin store; on lavapipe every buffer access is a
+// loop over the lanes).
 // Dispatch: G x K.
 #version 450
 #extension GL_EXT_control_flow_attributes : require
@@ -13,10 +15,13 @@
 
 layout(local_size_x = 256) in;
 layout(constant_id = 0) const uint K = 8u;
+layout(constant_id = 1) const bool VEC4 = false;
 layout(std430, binding = 0) readonly buffer Features { float features[]; };
+layout(std430, binding = 0) readonly buffer Features4 { vec4 features4[]; };  // the same buffer
 layout(std140, binding = 1) uniform MinKeys { uvec4 minKeys[kAimMaxKeyVecs]; };
 layout(std140, binding = 2) uniform MaxKeys { uvec4 maxKeys[kAimMaxKeyVecs]; };
 layout(std430, binding = 3) writeonly buffer Bins { uint bins[]; };
+layout(std430, binding = 3) writeonly buffer Bins4 { uvec4 bins4[]; };  // the same buffer
 layout(std430, binding = 4) writeonly buffer Partial { uint partial[]; };
 layout(push_constant) uniform Push { uint count, G, global; } pc;
 
@@ -36,11 +41,23 @@ void main() {
   float range = hi - lo;
   barrier();
   uint base = n * pc.count;
-  for (uint i = g * 256u + t; i < pc.count; i += pc.G * 256u) {
-    float v = range > 0.0 ? (features[base + i] - lo) / range : 0.0;
-    uint bin = aimBin(v);
-    bins[base + i] = bin;
-    atomicAdd(sHist[bin], 1u);
+  if (VEC4) {
+    for (uint q = g * 256u + t; q < pc.count / 4u; q += pc.G * 256u) {
+      vec4 f = features4[base / 4u + q];
+      uvec4 b;
+      for (uint c = 0u; c < 4u; ++c) {
+        b[c] = aimBin(range > 0.0 ? (f[c] - lo) / range : 0.0);
+        atomicAdd(sHist[b[c]], 1u);
+      }
+      bins4[base / 4u + q] = b;
+    }
+  } else {
+    for (uint i = g * 256u + t; i < pc.count; i += pc.G * 256u) {
+      float v = range > 0.0 ? (features[base + i] - lo) / range : 0.0;
+      uint bin = aimBin(v);
+      bins[base + i] = bin;
+      atomicAdd(sHist[bin], 1u);
+    }
   }
   barrier();
   partial[(n * pc.G + g) * 256u + t] = sHist[t];

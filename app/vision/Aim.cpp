@@ -73,7 +73,8 @@ core::Result<AimStage> AimStage::create(const gpu::GpuContext& ctx, const AimBas
     SACCADE_TRY(make(st.m_project, "aim_project", 3, 16,
                      {gpu::specUint(0, K), gpu::specUint(1, P), gpu::specUint(2, KPAD)}));
   SACCADE_TRY(make(st.m_minmax, "aim_minmax", 3, 4, {}));
-  SACCADE_TRY(make(st.m_histogram, "aim_histogram", 5, 12, {gpu::specUint(0, K)}, kKeysUniform));
+  SACCADE_TRY(make(st.m_histogram, "aim_histogram", 5, 12, {gpu::specUint(0, K), gpu::specUint(1, N % 4 == 0 ? 1u : 0u)},
+                   kKeysUniform));
   SACCADE_TRY(make(st.m_histSum, "aim_hist_sum", 3, 8, {}));
   SACCADE_TRY(make(st.m_info, "aim_info", 3, 4, {gpu::specUint(0, K)}));
   SACCADE_TRY(make(st.m_blur, "aim_blur", 2, 20, {}));
