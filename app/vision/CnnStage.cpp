@@ -92,7 +92,7 @@ core::Result<CnnStage> CnnStage::create(const gpu::GpuContext& ctx, const CnnWei
                          {"cnn_forward", 4, 0, 4,
                           {specUint(0, workgroupSize), specUint(1, kCnnPatch), specUint(2, kCnnMaps1), specUint(3, kCnnK1),
                            specUint(4, kCnnMaps2), specUint(5, kCnnK2), specUint(6, kCnnClasses)}}));
-  SACCADE_TRY(makeKernel(ctx, st.m_padKernel, {"cnn_pad", 2, 0, 16, {specUint(0, kCnnPatch)}}));
+  SACCADE_TRY(makeKernel(ctx, st.m_padKernel, {"cnn_pad", 3, 0, 20, {specUint(0, kCnnPatch)}}));
   SACCADE_TRY(makeKernel(ctx, st.m_conv1Kernel,
                          {"cnn_conv1", 4, 0, 20,
                           {specUint(0, kTile), specUint(1, kTile / 2), specUint(2, kCnnMaps1), specUint(3, kCnnK1)},
@@ -183,8 +183,8 @@ core::Status CnnStage::recordImpl(gpu::ComputeBatch& batch, const Buffer& gray, 
   uint32_t counts[kLevels];
   buildTileLists(hostSamples, count, W, H, SW, SH,
                  static_cast<uint32_t*>(m_tiles.mapped()), counts);
-  struct { uint32_t W, H, GP4, GH; } padPush{W, H, GP / 4, GH};
-  batch.dispatch(m_padKernel, {gray, m_g}, padPush, gpu::groupsFor(GP / 4, 64), GH);
+  struct { uint32_t W, H, GP4, GH, tileBase; } padPush{W, H, GP / 4, GH, 0};
+  if (counts[0] > 0) batch.dispatch(m_padKernel, {gray, m_g, m_tiles}, padPush, counts[0], 3, 3);
   batch.barrier();
   if (m_detailedMarks) batch.mark("cnn.pad");
   struct { uint32_t SW, SH, GP4, QP4, tileBase; } conv1Push{SW, SH, GP / 4, QP / 4, 0};
