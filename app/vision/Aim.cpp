@@ -13,7 +13,7 @@ constexpr uint32_t kMaxFeaturesPerInvocation = 8;  // aim_project.comp's block o
 // aim_project_unrolled.comp: its uniform buffer (vec4[4096]), features per invocation and output
 // rows per invocation, and the largest patch whose unrolled loops stay small enough to compile fast.
 constexpr uint32_t kUnrolledBasisFloats = 16384;
-constexpr uint32_t kUnrolledFeatures = 4, kUnrolledRows = 2, kUnrolledMaxPatch = 11;
+constexpr uint32_t kUnrolledFeatures = 4, kUnrolledRows = 4, kUnrolledMaxPatch = 11;
 // Planes rows are padded to a multiple of 4 floats (vec4 loads); the slack after the last plane
 // covers the vec4s that out-of-range invocations of aim_project_unrolled read past the last row.
 uint32_t planePitch(int w) { return (static_cast<uint32_t>(w) + 3u) & ~3u; }
