@@ -19,18 +19,15 @@ constexpr uint32_t kUnrolledFeatures = 4, kUnrolledRows = 4, kUnrolledMaxPatch =
 uint32_t planePitch(int w) { return (static_cast<uint32_t>(w) + 3u) & ~3u; }
 constexpr uint32_t kPlaneSlackFloats = 64;
 // aim_histogram and aim_normalize read the min/max keys (bindings 1, 2) as uniform buffers, the
-// per-feature ones as uvec4[64] (common/aim.glsl kAimMaxKeyVecs): at most 256 features.
+// per-feature ones as uvec4[16] (common/aim.glsl kAimMaxKeyVecs): room for kAimMaxFeatures keys.
 constexpr uint32_t kKeysUniform = (1u << 1) | (1u << 2);
-constexpr uint32_t kMaxFeatures = 256;
+constexpr uint32_t kKeyBufferBytes = 16 * 16;
+static_assert(kAimMaxFeatures * 4 <= static_cast<int>(kKeyBufferBytes), "common/aim.glsl kAimMaxKeyVecs must hold every feature's key");
 }
 
 core::Result<AimStage> AimStage::create(const gpu::GpuContext& ctx, const AimBasis& basis, int width, int height,
                                         const AimSettings& s) {
   SACCADE_TRY(basis.validate());
-  if (basis.features > static_cast<int>(kMaxFeatures))
-    return core::makeError(core::ErrorCode::BadInput, "AIM: the basis has " + std::to_string(basis.features) +
-                                                          " features, the GPU stage takes at most " +
-                                                          std::to_string(kMaxFeatures));
   // aim_project broadcasts the weights of 8 features from lanes 0..7 of each subgroup.
   if (ctx.info().subgroupSize != 0 && ctx.info().subgroupSize < kMaxFeaturesPerInvocation)
     return core::makeError(core::ErrorCode::NoDevice, "AIM: the device's subgroups have " +
@@ -95,8 +92,8 @@ core::Result<AimStage> AimStage::create(const gpu::GpuContext& ctx, const AimBas
     SACCADE_TRY(alloc(st.m_basisT, dims * KPAD * 4));
   SACCADE_TRY(alloc(st.m_planes, (3u * planePitch(g.w) * static_cast<size_t>(g.h) + kPlaneSlackFloats) * 4));
   SACCADE_TRY(alloc(st.m_featuresBuf, static_cast<size_t>(K) * N * 4));
-  SACCADE_TRY(alloc(st.m_featMin, kMaxFeatures * 4, VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT));
-  SACCADE_TRY(alloc(st.m_featMax, kMaxFeatures * 4, VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT));
+  SACCADE_TRY(alloc(st.m_featMin, kKeyBufferBytes, VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT));
+  SACCADE_TRY(alloc(st.m_featMax, kKeyBufferBytes, VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT));
   SACCADE_TRY(alloc(st.m_bins, static_cast<size_t>(K) * N * 4));
   SACCADE_TRY(alloc(st.m_partial, static_cast<size_t>(K) * st.m_histGroups * 256 * 4));
   SACCADE_TRY(alloc(st.m_hist, K * 256 * 4));

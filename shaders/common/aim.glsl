@@ -5,9 +5,9 @@
 #define SACCADE_AIM_GLSL
 
 const uint kAimBins = 256u;
-// The feature min/max key buffers as uniform buffers (aim_histogram): room for 4*64 = 256 features
-// (AimStage::create refuses more).
-const uint kAimMaxKeyVecs = 64u;
+// The feature min/max key buffers as uniform buffers (aim_histogram): 4*16 = 64 keys, the most
+// features a basis has (AimParams.h kAimMaxFeatures).
+const uint kAimMaxKeyVecs = 16u;
 
 // Monotonic: a < b (as floats, no NaN) <=> floatKey(a) < floatKey(b) (as uints).
 uint floatKey(float f) {
