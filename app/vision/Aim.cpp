@@ -74,7 +74,9 @@ core::Result<AimStage> AimStage::create(const gpu::GpuContext& ctx, const AimBas
                    kKeysUniform));
   SACCADE_TRY(make(st.m_histSum, "aim_hist_sum", 3, 8, {}));
   SACCADE_TRY(make(st.m_info, "aim_info", 3, 4, {gpu::specUint(0, K)}));
-  SACCADE_TRY(make(st.m_blur, "aim_blur", 2, 20, {}));
+  const uint32_t blurRow4 = g.vw % 4 == 0 ? 1u : 0u;  // aim_blur's 4-output path
+  SACCADE_TRY(make(st.m_blurX, "aim_blur", 2, 16, {gpu::specUint(0, 1u), gpu::specUint(1, blurRow4)}));
+  SACCADE_TRY(make(st.m_blurY, "aim_blur", 2, 16, {gpu::specUint(0, 0u), gpu::specUint(1, blurRow4)}));
   SACCADE_TRY(make(st.m_normalize, "aim_normalize", 4, 20, {}, kKeysUniform));
   st.m_resampleRow4 = g.W % 4 == 0 && g.w <= g.W;  // aim_resample's 4-output path
   SACCADE_TRY(make(st.m_resample, "aim_resample", 2, 16, {gpu::specUint(0, st.m_resampleRow4 ? 1u : 0u)}));
@@ -175,12 +177,11 @@ core::Status AimStage::record(gpu::ComputeBatch& batch, const gpu::Buffer& fovea
   const Buffer* smoothed = &m_infoBuf;
   if (s.blur) {
     const float sigma = s.blurSigmaPx * static_cast<float>(g.w) / static_cast<float>(g.W);
-    struct { uint32_t vw, vh; int32_t radius; float sigma; uint32_t horizontal; } blurPush{
-        vw, vh, aimBlurRadius(sigma), sigma, 1u};
-    batch.dispatch(m_blur, {m_infoBuf, m_blurTmp}, blurPush, gpu::groupsFor(vw, 16), gpu::groupsFor(vh, 16));
+    struct { uint32_t vw, vh; int32_t radius; float sigma; } blurPush{vw, vh, aimBlurRadius(sigma), sigma};
+    const uint32_t blurGroupsX = gpu::groupsFor(vw, vw % 4 == 0 ? 64 : 16);
+    batch.dispatch(m_blurX, {m_infoBuf, m_blurTmp}, blurPush, blurGroupsX, gpu::groupsFor(vh, 16));
     batch.barrier();
-    blurPush.horizontal = 0u;
-    batch.dispatch(m_blur, {m_blurTmp, m_smoothed}, blurPush, gpu::groupsFor(vw, 16), gpu::groupsFor(vh, 16));
+    batch.dispatch(m_blurY, {m_blurTmp, m_smoothed}, blurPush, blurGroupsX, gpu::groupsFor(vh, 16));
     batch.barrier();
     smoothed = &m_smoothed;
   }

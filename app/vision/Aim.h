@@ -54,7 +54,7 @@ class AimStage {
   int m_features = 0;
   uint32_t m_histGroups = 1, m_minmaxGroups = 1;
   bool m_lastBlur = false;
-  gpu::Kernel m_downscale, m_project, m_minmax, m_histogram, m_histSum, m_info, m_blur, m_normalize, m_resample;
+  gpu::Kernel m_downscale, m_project, m_minmax, m_histogram, m_histSum, m_info, m_blurX, m_blurY, m_normalize, m_resample;
   bool m_unrolled = false;  // aim_project_unrolled.comp (the basis fits its uniform buffer) or aim_project.comp
   uint32_t m_blocks = 1;    // feature blocks (dispatches of aim_project_unrolled; z groups of aim_project)
   bool m_resampleRow4 = false;  // aim_resample's ROW4 specialization
