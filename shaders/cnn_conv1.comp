@@ -8,11 +8,11 @@
 // as 3 aligned vec4s each, and stores one vec4 per map and row.
 // Bindings: 0 G vec4[] (rows of GP floats), 1 weights: uniform buffer (common/cnn.glsl),
 //           2 Q vec4[] (M1 planes of SH rows of QP floats; valid (SW-1) x (SH-1)),
-//           3 tiles uint[] (x | y << 16: 64x16-output tiles of Q some sample reads, from tileBase).
+//           3 tiles uint[] (x | y << 16: tiles of Q some sample reads, from tileBase).
 // Push: SW = W+P-K1, SH = H+P-K1 (the dense map extents), GP4 = GP/4, QP4 = QP/4 (row strides in
 //       vec4), tileBase.
-// Specialization: 0 local X (16), 1 local Y (8), 2 M1 (5), 3 K1 (5).
-// Dispatch: one workgroup per listed tile (16x8 invocations x 4 outputs x 2 rows = 64x16 outputs).
+// Specialization: 0 local X (8), 1 local Y (4), 2 M1 (5), 3 K1 (5).
+// Dispatch: one workgroup per listed tile (local X x 4 outputs by local Y x 2 rows: 8x4 -> 32x8).
 #version 450
 #extension GL_EXT_control_flow_attributes : require
 #define CNN_WEIGHTS_BINDING 1

@@ -3,15 +3,15 @@
 // reads its conv2 output (a, b) at T(cy+2a, cx+2b).
 // Bindings: 0 Q vec4[] (M1 planes of SH rows of QP floats), 1 weights: uniform buffer
 //           (common/cnn.glsl), 2 T vec4[] (M2 planes, same strides; valid (SW-1-2(K2-1)) x
-//           (SH-1-2(K2-1))), 3 tiles uint[] (x | y << 16: 64x16 tiles of T some sample reads,
+//           (SH-1-2(K2-1))), 3 tiles uint[] (x | y << 16: tiles of T some sample reads,
 //           from tileBase).
 // Push: SW, SH (dense map extents), QP4 = QP/4 (row stride in vec4), tileBase.
-// Specialization: 0 local X (8), 1 local Y (8), 2 M1 (5), 3 K1 (5), 4 M2 (4), 5 K2 (4).
+// Specialization: 0 local X (4), 1 local Y (4), 2 M1 (5), 3 K1 (5), 4 M2 (4), 5 K2 (4).
 // Each invocation computes R = 8 adjacent outputs (x0 = 8*gid.x) of every map in rows y and y+2,
 // which share K2-1 of their K2 Q rows (the dilation): per Q row it loads the R + 2(K2-1) values as
 // aligned vec4s (reads past a row's end only feed outputs that are not valid) and stores two vec4s
 // per map and row.
-// Dispatch: one workgroup per listed tile (8 x 8 invocations x 8 outputs x 2 rows = 64 x 16).
+// Dispatch: one workgroup per listed tile (local X x 8 outputs by local Y x 2 rows: 4x4 -> 32x8).
 #version 450
 #extension GL_EXT_control_flow_attributes : require
 #define CNN_WEIGHTS_BINDING 1

@@ -12,7 +12,6 @@ using gpu::specUint;
 
 namespace {
 constexpr uint32_t kPatchLocal = 256;
-constexpr uint32_t kTile = 16;        // cnn_conv1 workgroups: 16 x 8 invocations
 constexpr uint32_t kClassifyLocal = 64;
 constexpr uint32_t kWeightsUniform = 1u << 1;  // the dense kernels read the weights (binding 1) as a uniform buffer
 
@@ -41,8 +40,10 @@ uint32_t padRows(uint32_t H) { return denseH(H) + kCnnK1 - 1u; }
 // Floats after the last map plane: cnn_conv2 reads up to 8 floats past a row's end for outputs
 // beyond the valid width (not stored).
 constexpr uint32_t kMapSlackFloats = 16;
-// Dense tiles: 64 x 16 map positions (one cnn_conv1 / cnn_conv2 workgroup).
-constexpr uint32_t kTileW = 64, kTileH = 16;
+// Dense tiles: 32 x 8 map positions, one workgroup of cnn_conv1 (8 x 4 invocations of 4 outputs x
+// 2 rows) and of cnn_conv2 (4 x 4 invocations of 8 outputs x 2 rows). Smaller tiles compute less
+// outside the samples' patches: 64 x 16 tiles covered ~2x the area around a lone sample.
+constexpr uint32_t kTileW = 32, kTileH = 8;
 // A sample at clamped centre (cx, cy) reads conv2 outputs T in [c, c+19) and pooled maps Q in
 // [c, c+25) per axis (see cnn_conv1.comp; ref/CnnRef.cpp).
 constexpr uint32_t kSpanT = 2 * (kCnnConv2 - 1) + 1, kSpanQ = kSpanT + 2 * (kCnnK2 - 1);
@@ -92,10 +93,10 @@ core::Result<CnnStage> CnnStage::create(const gpu::GpuContext& ctx, const CnnWei
                          {"cnn_forward", 4, 0, 4,
                           {specUint(0, workgroupSize), specUint(1, kCnnPatch), specUint(2, kCnnMaps1), specUint(3, kCnnK1),
                            specUint(4, kCnnMaps2), specUint(5, kCnnK2), specUint(6, kCnnClasses)}}));
-  SACCADE_TRY(makeKernel(ctx, st.m_padKernel, {"cnn_pad", 3, 0, 20, {specUint(0, kCnnPatch)}}));
+  SACCADE_TRY(makeKernel(ctx, st.m_padKernel, {"cnn_pad", 3, 0, 20, {specUint(0, kCnnPatch), specUint(1, kTileW), specUint(2, kTileH)}}));
   SACCADE_TRY(makeKernel(ctx, st.m_conv1Kernel,
                          {"cnn_conv1", 4, 0, 20,
-                          {specUint(0, kTile), specUint(1, kTile / 2), specUint(2, kCnnMaps1), specUint(3, kCnnK1)},
+                          {specUint(0, kTileW / 4), specUint(1, kTileH / 2), specUint(2, kCnnMaps1), specUint(3, kCnnK1)},
                           kWeightsUniform}));
   SACCADE_TRY(makeKernel(ctx, st.m_conv2Kernel,
                          {"cnn_conv2", 4, 0, 16,
@@ -184,7 +185,9 @@ core::Status CnnStage::recordImpl(gpu::ComputeBatch& batch, const Buffer& gray, 
   buildTileLists(hostSamples, count, W, H, SW, SH,
                  static_cast<uint32_t*>(m_tiles.mapped()), counts);
   struct { uint32_t W, H, GP4, GH, tileBase; } padPush{W, H, GP / 4, GH, 0};
-  if (counts[0] > 0) batch.dispatch(m_padKernel, {gray, m_g, m_tiles}, padPush, counts[0], 3, 3);
+  if (counts[0] > 0)
+    batch.dispatch(m_padKernel, {gray, m_g, m_tiles}, padPush, counts[0], gpu::groupsFor(kTileW / 4 + 2, 8),
+                   gpu::groupsFor(kTileH + kCnnK1, 8));
   batch.barrier();
   if (m_detailedMarks) batch.mark("cnn.pad");
   struct { uint32_t SW, SH, GP4, QP4, tileBase; } conv1Push{SW, SH, GP / 4, QP / 4, 0};

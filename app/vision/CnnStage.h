@@ -19,7 +19,7 @@ namespace saccade::vision {
 
 // How the stage computes the network (cnn.mode):
 // - Dense: the padded gray image (cnn_pad), then conv1 + pool1 (stride 1, one kernel: cnn_conv1)
-//   and conv2 (dilated 2: cnn_conv2) once over it, only on the 64x16 tiles some sample's patch
+//   and conv2 (dilated 2: cnn_conv2) once over it, only on the 32x8 tiles some sample's patch
 //   reads (tile lists built on the host from the samples; every tile when the samples come in a
 //   caller's buffer), then pool2 + FC per sample (cnn_classify). At most ~0.13 G MAC at 1024x256;
 //   the fast path on lavapipe.
