@@ -1,17 +1,50 @@
 // frame_resize: an RGBA8 frame of any size -> the working image (RGBA float in [0,1]) by bilinear
 // resampling with cv::resize's pixel-centre mapping. First stage of the vision pipeline.
 // Bindings: 0 src uint[] (packed RGBA8, R in the low byte, srcW*srcH), 1 dst vec4[] (dstW*dstH).
-// Push: srcW, srcH, dstW, dstH. Dispatch: ceil(dstW/16) x ceil(dstH/16).
+// Push: srcW, srcH, dstW, dstH.
+// Specialization: 0 ROW4 (dstW a multiple of 4 and srcW <= dstW; the host picks this pipeline per
+// frame): each invocation computes 4 adjacent pixels of a row, whose taps lie in 5 source columns:
+// 10 loads instead of 16 (on lavapipe every buffer access is a loop over the lanes).
+// Dispatch: ceil(dstW/16) x ceil(dstH/16), or ceil(dstW/64) x ceil(dstH/16) with ROW4.
 #version 450
+#extension GL_EXT_control_flow_attributes : require
 #include "image.glsl"
 
 layout(local_size_x = 16, local_size_y = 16) in;
+layout(constant_id = 0) const bool ROW4 = false;
 layout(std430, binding = 0) readonly buffer Src { uint src[]; };
 layout(std430, binding = 1) writeonly buffer Dst { vec4 dst[]; };
 layout(push_constant) uniform Push { uint srcW, srcH, dstW, dstH; } pc;
 
+// v[j] for j in 0..4 without indexing a local array by a per-lane value.
+vec4 pick5(vec4 v[5], uint j) {
+  return j == 0u ? v[0] : j == 1u ? v[1] : j == 2u ? v[2] : j == 3u ? v[3] : v[4];
+}
+
 void main() {
   uvec2 p = gl_GlobalInvocationID.xy;
+  if (ROW4) {
+    uint x0 = p.x * 4u;
+    if (x0 >= pc.dstW || p.y >= pc.dstH) return;
+    uint y0, y1;
+    float wy;
+    linearTaps(srcCoord(p.y, pc.srcH, pc.dstH), pc.srcH, y0, y1, wy);
+    uint a[4], b[4];
+    float wx[4];
+    [[unroll]] for (uint i = 0u; i < 4u; ++i) linearTaps(srcCoord(x0 + i, pc.srcW, pc.dstW), pc.srcW, a[i], b[i], wx[i]);
+    vec4 top[5], bot[5];
+    [[unroll]] for (uint k = 0u; k < 5u; ++k) {
+      uint c = min(a[0] + k, pc.srcW - 1u);
+      top[k] = unpackRgba8(src[y0 * pc.srcW + c]);
+      bot[k] = unpackRgba8(src[y1 * pc.srcW + c]);
+    }
+    [[unroll]] for (uint i = 0u; i < 4u; ++i) {
+      vec4 t = pick5(top, a[i] - a[0]) * (1.0 - wx[i]) + pick5(top, b[i] - a[0]) * wx[i];
+      vec4 bt = pick5(bot, a[i] - a[0]) * (1.0 - wx[i]) + pick5(bot, b[i] - a[0]) * wx[i];
+      dst[p.y * pc.dstW + x0 + i] = t * (1.0 - wy) + bt * wy;
+    }
+    return;
+  }
   if (p.x >= pc.dstW || p.y >= pc.dstH) return;
   uint x0, x1, y0, y1;
   float wx, wy;

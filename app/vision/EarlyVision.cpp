@@ -37,6 +37,7 @@ core::Result<EarlyVision> EarlyVision::create(const gpu::GpuContext& ctx, const 
     return {};
   };
   SACCADE_TRY(make(ev.m_resizeKernel, "frame_resize", 2, 16));
+  if (ev.row4()) SACCADE_TRY(make(ev.m_resizeRow4Kernel, "frame_resize", 2, 16, {gpu::specUint(0, 1u)}));
   SACCADE_TRY(make(ev.m_downsampleKernel, "foveate_downsample", 1, 24));
   SACCADE_TRY(make(ev.m_blendKernel, "foveate_blend", 2, 24));
   SACCADE_TRY(make(ev.m_grayKernel, "edges_gray", 2, 4));
@@ -80,7 +81,11 @@ core::Status EarlyVision::record(gpu::ComputeBatch& batch, const core::Frame& fr
   struct { uint32_t srcW, srcH, dstW, dstH; } resizePush{static_cast<uint32_t>(frame.width),
                                                           static_cast<uint32_t>(frame.height), W, H};
   // The resized frame is written straight into pyramid level 0.
-  batch.dispatch(m_resizeKernel, {m_input, m_pyramid}, resizePush, gpu::groupsFor(W, 16), gpu::groupsFor(H, 16));
+  // frame_resize's ROW4 pipeline when the frame is not wider than the working image (its 4 pixels'
+  // taps then lie in 5 source columns).
+  const bool resizeRow4 = row4() && static_cast<uint32_t>(frame.width) <= W;
+  batch.dispatch(resizeRow4 ? m_resizeRow4Kernel : m_resizeKernel, {m_input, m_pyramid}, resizePush,
+                 gpu::groupsFor(W, resizeRow4 ? 64 : 16), gpu::groupsFor(H, 16));
   batch.barrier();
   batch.mark("resize");
 
