@@ -85,6 +85,8 @@ class RooftopAgent final : public Agent {
     h.declareFloat("scan_step_px", 60, 5, 400, "px", "How far the gaze moves right per frame while scanning the roof.");
     h.declareFloat("airborne_timeout_s", 1.6, 0.2, 5.0, "s", "Longest a jump is assumed to last before the runner is searched for again.");
     h.declareFloat("ground_tolerance_px", 3, 0, 30, "px", "Feet this close to the roof line under the runner: landed (pixel roofs).");
+    h.declareFloat("ground_bob_px", 5, 0, 30, "px", "The run cycle lifts the lowest runner pixel up to 4 px above the roof line for ~7 frames in a row: feet up to this far above the line count as on the ground ...");
+    h.declareFloat("ground_sticky_s", 0.15, 0, 2, "s", "... if they were within ground_tolerance_px after the last press, at most this long ago (a runner leaves the roof upwards only by a press; 0: off).");
     h.declareFloat("speed_match_tolerance_px", 1.5, 0.2, 10, "px", "Landmark displacements within this agree.");
     h.declareBool("speed_use_objects", true, "Use object centroids as speed landmarks (besides roof ends and walls).");
     h.declareBool("speed_pixel_shift", true, "Speed from the pixel shift of the building band between frames (else from Hough/CNN landmarks).");
@@ -149,6 +151,7 @@ class RooftopAgent final : public Agent {
     m_nextRoof.reset();
     m_airborneUntilS = -1;
     m_pressEndS = -1;
+    m_groundSeenS = -1;
     m_roofUnderNow = false;
     m_scanX = 0;
     m_gameOverSent = false;
@@ -299,8 +302,10 @@ class RooftopAgent final : public Agent {
     // 4. The first obstacle ahead on this roof (FIFO): an object on the roof, else the roof's end.
     // Landed: the runner's feet on the roof line under it (after the press is over) end the airborne
     // guess early; a wrong "still airborne" skips the next edge.
-    if (m_roofUnderNow && m_roof && runner && std::abs(runner->footY - m_roof->y) <= m_groundTolPx && nowS > m_pressEndS + 0.05)
+    if (onRoofLine && nowS > m_pressEndS + 0.05) {
       m_airborneUntilS = -1;
+      m_groundSeenS = nowS;
+    }
     const bool airborne = nowS < m_airborneUntilS;
     m_crateJumpArmed = m_crateJumpAfterHitS <= 0 || (m_lastHitS >= 0 && nowS - m_lastHitS <= m_crateJumpAfterHitS);
     std::optional<Obstacle> obstacle;
@@ -323,7 +328,11 @@ class RooftopAgent final : public Agent {
     int64_t pressNs = 0;
     // On the ground: the runner's feet on the roof line found under it this frame (a press in the air
     // does nothing and the airborne guess that follows it skips the real take-off).
-    const bool grounded = !m_requireGround || onRoofLine;
+    // The run cycle's bob lifts the feet a few px for several frames: a runner seen on the roof line
+    // since the last press, a moment ago, with the feet just above the line, is still on the ground.
+    const bool bobbing = runner && m_roofUnderNow && m_roof && m_groundSeenS > m_pressEndS && nowS - m_groundSeenS <= m_groundStickyS &&
+                         runner->footY >= m_roof->y - m_groundBobPx && runner->footY <= m_roof->y + m_groundTolPx;
+    const bool grounded = !m_requireGround || onRoofLine || bobbing;
     if (obstacle && m_runner && m_roof && !airborne && grounded && !p.keyHeld(SACCADE_ACTION_JUMP) && v > 1.0) {
       JumpTarget t;
       t.runnerFrontX = m_runner->x + m_runnerHalfW;
@@ -542,6 +551,8 @@ class RooftopAgent final : public Agent {
     m_scanStep = static_cast<float>(h.number("scan_step_px", 60));
     m_airborneTimeout = h.number("airborne_timeout_s", 1.6);
     m_groundTolPx = static_cast<float>(h.number("ground_tolerance_px", 3));
+    m_groundBobPx = static_cast<float>(h.number("ground_bob_px", 5));
+    m_groundStickyS = h.number("ground_sticky_s", 0.15);
     m_scrollMatchPx = h.number("scroll_match_px", 12);
     m_ceilingCheck = h.flag("ceiling_check", true);
     m_skyColour = static_cast<uint32_t>(h.integer("sky_colour", 0xb0b0bf));
@@ -843,7 +854,8 @@ class RooftopAgent final : public Agent {
   bool m_skipRepeats = true;
   double m_cueGain = 19.5, m_cueOffset = -251, m_cueLow = 0.6, m_cueHigh = 1.5, m_cueTrust = 0.2;
   bool m_roofUnderNow = false;
-  float m_groundTolPx = 3;
+  float m_groundTolPx = 3, m_groundBobPx = 5;
+  double m_groundStickyS = 0.15, m_groundSeenS = -1;  // the last frame with the feet on the roof line after a press
   bool m_unseenMaxJump = true;
   float m_unseenLandingPx = 40;
   bool m_jumpCrates = true, m_pixelShift = true, m_primeColour = true, m_roofFromPixels = true;
