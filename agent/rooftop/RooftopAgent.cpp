@@ -135,6 +135,11 @@ class RooftopAgent final : public Agent {
     h.declareInt("sky_colour", 0xb0b0bf, 0, 0xffffff, "rgb", "The sky's colour (0xRRGGBB).");
     h.declareInt("sky_colour_tolerance", 6, 0, 64, "", "Per-channel tolerance of the sky colour.");
     h.declareFloat("ceiling_lead_s", 0.03, 0.0, 0.5, "s", "Under a ceiling: take off at most this long before the roof's end.");
+    h.declareBool("sink_detect", true, "A collapsing roof: the next roof rising against the one under the runner (both screen y; shake and the camera move both) by sink_min_px_s for sink_window_s. On it, waiting only makes the gap higher: jump as soon as a jump with the sink_* margins reaches the next roof.");
+    h.declareFloat("sink_min_px_s", 40, 1, 1000, "px/s", "The least rate of the next roof rising against the current one that is a collapse (it sinks at 96 px/s and more).");
+    h.declareFloat("sink_window_s", 0.1, 0.01, 2, "s", "The rise is measured over this long, with the runner on the ground.");
+    h.declareFloat("sink_landing_margin_px", 10, 0, 200, "px", "On a collapsing roof: aim this far past the next roof's start (landing_margin_px elsewhere).");
+    h.declareFloat("sink_clearance_px", 4, 0, 60, "px", "On a collapsing roof: clear the next roof's edge by this (clearance_px elsewhere).");
     h.declareBool("log_perception", false, "Write the perception log for saccade fit-jumps (file from SACCADE_PERCEPTION_LOG).");
     auto physics = loadJumpPhysics(std::string(SACCADE_ASSET_DIR) + "/rooftop/physics.toml");
     if (physics) m_physics = physics.value();
@@ -170,6 +175,8 @@ class RooftopAgent final : public Agent {
     m_lastHitS = -1;
     m_hitSpeed = 0;
     m_crateHits = 0;
+    m_sinkSamples.clear();
+    m_sinking = false;
   }
 
   void tick(const Percept& p, Action& a) override {
@@ -298,6 +305,7 @@ class RooftopAgent final : public Agent {
     }
     updateScroll(p, v);
     m_lastSpeed = v;
+    updateSinking(nowS, v, onRoofLine);
 
     // 4. The first obstacle ahead on this roof (FIFO): an object on the roof, else the roof's end.
     // Landed: the runner's feet on the roof line under it (after the press is over) end the airborne
@@ -389,6 +397,15 @@ class RooftopAgent final : public Agent {
           else t = g;
         }
       }
+      if (m_sinking && obstacle->kind == Obstacle::Gap && m_nextRoof && plan.decision == JumpDecision::NotYet) {
+        // A collapsing roof: the gap only grows higher, so the first jump that reaches is the best.
+        JumpPlannerParams sp = m_planner.params();
+        sp.maxLeadS = 1e9;
+        sp.landingMarginPx = m_sinkLandingMarginPx;
+        sp.clearancePx = m_sinkClearancePx;
+        const JumpPlan early = JumpPlanner(m_physics, sp).plan(v, t);
+        if (early.decision == JumpDecision::Press) plan = early;
+      }
       if (m_underCeiling && obstacle->kind == Obstacle::Gap &&
           (t.takeoffEndX - t.runnerFrontX - v * m_planner.params().latencyS) / v > m_ceilingLeadS)
         plan = JumpPlan{};  // not yet: the ceiling ends with the roof
@@ -449,6 +466,7 @@ class RooftopAgent final : public Agent {
     m_pad.set("obstacle", obstacle ? fmt("%s at %.0f", obstacleName(obstacle->kind), obstacle->x) : "-");
     m_pad.set("airborne", airborne ? "yes" : "no");
     m_pad.set("ceiling", m_underCeiling ? "yes" : "no");
+    m_pad.set("sinking", m_sinking ? "yes" : "no");
     m_pad.set("crate_hits", static_cast<double>(m_crateHits), 0);
     m_pad.set("crate_ahead_px", m_crateAheadPx, 0);
     m_pad.set("plan", toString(m_lastPlan.decision));
@@ -479,6 +497,7 @@ class RooftopAgent final : public Agent {
   struct Pt { float x, y; double tS; float footY; };  // centre and the lowest pixel row (working px)
   struct LastJump { JumpTarget target; JumpPlan plan; float x, roofY; };
   struct EdgeMark { float x, y; bool end; };  // a roof's start or end, working px
+  struct SinkSample { double tS; float rel, x0; };  // next roof y - current roof y, the next roof's start
 
   static std::string fmt(const char* f, double a, double b, const char* c = "") {
     char buf[96];
@@ -569,6 +588,11 @@ class RooftopAgent final : public Agent {
     m_hitHoldS = h.number("hit_hold_s", 0.4);
     m_hitReachPx = h.number("hit_reach_px", 16);
     m_speedStaleS = h.number("speed_stale_s", 0.25);
+    m_sinkDetect = h.flag("sink_detect", true);
+    m_sinkMinPxS = h.number("sink_min_px_s", 40);
+    m_sinkWindowS = h.number("sink_window_s", 0.1);
+    m_sinkLandingMarginPx = h.number("sink_landing_margin_px", 10);
+    m_sinkClearancePx = h.number("sink_clearance_px", 4);
     JumpPlannerParams jp;
     jp.clearancePx = h.number("clearance_px", 16);
     jp.landingMarginPx = h.number("landing_margin_px", 40);
@@ -663,6 +687,27 @@ class RooftopAgent final : public Agent {
     }
     m_crateAheadPx = crate ? d : -1.0;
     m_crateSeenNs = p.captureNs();
+  }
+
+  // A collapsing roof (spec: it sinks once the runner is on it): the next roof's height against the
+  // current one, sampled with the runner on the ground, rises by sink_min_px_s over sink_window_s.
+  // The samples restart when the next roof is another one (its start not where the speed predicts)
+  // or after a press; once seen, the sinking holds until then.
+  void updateSinking(double nowS, double v, bool onRoofLine) {
+    if (!m_sinkDetect || !m_roofUnderNow || !m_roof || !m_nextRoof) {
+      if (!m_nextRoof || !m_roof) { m_sinkSamples.clear(); m_sinking = false; }
+      return;
+    }
+    if (!m_sinkSamples.empty()) {
+      const SinkSample& last = m_sinkSamples.back();
+      const bool sameNext = std::abs(m_nextRoof->x0 - (last.x0 - static_cast<float>(v * (nowS - last.tS)))) <= 40.0f;
+      if (!sameNext || m_pressEndS > last.tS) { m_sinkSamples.clear(); m_sinking = false; }
+    }
+    if (!onRoofLine) return;
+    m_sinkSamples.push_back({nowS, m_nextRoof->y - m_roof->y, m_nextRoof->x0});
+    while (m_sinkSamples.size() > 2 && nowS - m_sinkSamples[1].tS >= m_sinkWindowS) m_sinkSamples.erase(m_sinkSamples.begin());
+    const SinkSample& first = m_sinkSamples.front();
+    if (nowS - first.tS >= m_sinkWindowS && (first.rel - (m_nextRoof->y - m_roof->y)) / (nowS - first.tS) >= m_sinkMinPxS) m_sinking = true;
   }
 
   // Vertical scroll (thesis 3.4.3 needs heights in the world: the camera follows the runner up and
@@ -906,6 +951,9 @@ class RooftopAgent final : public Agent {
   double m_hitUntilS = -1, m_hitSpeed = 0, m_lastHitS = -1, m_crateJumpAfterHitS = 3;
   bool m_crateJumpArmed = true;  // crate jumps allowed this frame (crate_jump_after_hit_s)
   int m_crateHits = 0;  // this game's (notepad)
+  bool m_sinkDetect = true, m_sinking = false;  // the roof under the runner collapses (notepad "sinking")
+  double m_sinkMinPxS = 40, m_sinkWindowS = 0.1, m_sinkLandingMarginPx = 10, m_sinkClearancePx = 4;
+  std::vector<SinkSample> m_sinkSamples;
 };
 
 }  // namespace saccade::agent::rooftop
