@@ -117,6 +117,7 @@ class RooftopAgent final : public Agent {
     h.declareInt("roof_scan_gap_px", 8, 0, 100, "screen px", "Other pixels up to this wide do not end a roof while scanning right.");
     h.declareInt("occluder_colour", 0x1d1d23, 0, 0xffffff, "rgb", "Foreground girders (0xRRGGBB): any run of them does not end a roof.");
     h.declareFloat("same_roof_dy_px", 6, 0, 50, "px", "A roof line this close in height to the one under the runner is the same roof (buildings are never level; screen shake moves both): the roof goes on past a gap in its line (0: off).");
+    h.declareFloat("next_roof_min_width_px", 64, 0, 1024, "px", "A next roof narrower than this that ends in view is no building (a flying crate; buildings are 6 tiles = 205 px wide or more): searched past (0: off).");
     h.declareInt("next_roof_min_run_px", 10, 1, 200, "screen px", "The next roof's edge is a run of roof colour at least this long.");
     h.declareBool("obstacles_from_pixels", true, "Crates and bombs on the roof by their colours on the source frame (else the CNN's detections).");
     h.declareInt("crate_colour", 0x6a6a76, 0, 0xffffff, "rgb", "A crate's main colour (0xRRGGBB).");
@@ -551,6 +552,7 @@ class RooftopAgent final : public Agent {
     m_occluderColour = static_cast<uint32_t>(h.integer("occluder_colour", 0x1d1d23));
     m_nextRoofMinRun = static_cast<int>(h.integer("next_roof_min_run_px", 10));
     m_sameRoofDyPx = static_cast<float>(h.number("same_roof_dy_px", 6));
+    m_nextRoofMinWidthPx = static_cast<float>(h.number("next_roof_min_width_px", 64));
     m_prime.rgb = static_cast<uint32_t>(h.integer("runner_colour", 0x24242c));
     m_prime.tolerance = static_cast<int>(h.integer("runner_colour_tolerance", 3));
     m_prime.minPixels = static_cast<int>(h.integer("runner_min_pixels", 12));
@@ -832,6 +834,12 @@ class RooftopAgent final : public Agent {
         if (end + 2 >= fw) return;
         continue;
       }
+      // Narrower than any building and ending in view: a crate flying off after a hit (its light
+      // colour is near the roof's), not the next roof. Search right of it.
+      if (next.x1 - next.x0 < m_nextRoofMinWidthPx && end + 2 < fw) {
+        from = end + 1;
+        continue;
+      }
       m_nextRoof = next;
       return;
     }
@@ -938,7 +946,7 @@ class RooftopAgent final : public Agent {
   int m_skyTolerance = 6;
   double m_ceilingLeadS = 0.03;
   int m_roofOcclusionPx = 200, m_facadeProbePx = 6, m_facadeTolerance = 12, m_roofEndHoldFrames = 60, m_roofEndHeld = 0;
-  float m_roofEndJumpPx = 24, m_sameRoofDyPx = 6;
+  float m_roofEndJumpPx = 24, m_sameRoofDyPx = 6, m_nextRoofMinWidthPx = 64;
   int64_t m_roofPrevNs = 0;
   int64_t m_logOffsetNs = 0, m_logLastNs = 0;  // perception log clock (kept across games)
   double m_lastSpeed = 0;
