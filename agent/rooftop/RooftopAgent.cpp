@@ -85,6 +85,8 @@ class RooftopAgent final : public Agent {
     h.declareFloat("scan_step_px", 60, 5, 400, "px", "How far the gaze moves right per frame while scanning the roof.");
     h.declareFloat("airborne_timeout_s", 1.6, 0.2, 5.0, "s", "Longest a jump is assumed to last before the runner is searched for again.");
     h.declareFloat("ground_tolerance_px", 3, 0, 30, "px", "Feet this close to the roof line under the runner: landed (pixel roofs).");
+    h.declareFloat("ground_bob_px", 5, 0, 30, "px", "The run cycle lifts the lowest runner pixel up to 4 px above the roof line for ~7 frames in a row: feet up to this far above the line count as on the ground ...");
+    h.declareFloat("ground_sticky_s", 0.15, 0, 2, "s", "... if they were within ground_tolerance_px after the last press, at most this long ago (a runner leaves the roof upwards only by a press; 0: off).");
     h.declareFloat("speed_match_tolerance_px", 1.5, 0.2, 10, "px", "Landmark displacements within this agree.");
     h.declareBool("speed_use_objects", true, "Use object centroids as speed landmarks (besides roof ends and walls).");
     h.declareBool("speed_pixel_shift", true, "Speed from the pixel shift of the building band between frames (else from Hough/CNN landmarks).");
@@ -115,6 +117,7 @@ class RooftopAgent final : public Agent {
     h.declareInt("roof_scan_gap_px", 8, 0, 100, "screen px", "Other pixels up to this wide do not end a roof while scanning right.");
     h.declareInt("occluder_colour", 0x1d1d23, 0, 0xffffff, "rgb", "Foreground girders (0xRRGGBB): any run of them does not end a roof.");
     h.declareFloat("same_roof_dy_px", 6, 0, 50, "px", "A roof line this close in height to the one under the runner is the same roof (buildings are never level; screen shake moves both): the roof goes on past a gap in its line (0: off).");
+    h.declareFloat("next_roof_min_width_px", 64, 0, 1024, "px", "A next roof narrower than this that ends in view is no building (a flying crate; buildings are 6 tiles = 205 px wide or more): searched past (0: off).");
     h.declareInt("next_roof_min_run_px", 10, 1, 200, "screen px", "The next roof's edge is a run of roof colour at least this long.");
     h.declareBool("obstacles_from_pixels", true, "Crates and bombs on the roof by their colours on the source frame (else the CNN's detections).");
     h.declareInt("crate_colour", 0x6a6a76, 0, 0xffffff, "rgb", "A crate's main colour (0xRRGGBB).");
@@ -133,6 +136,11 @@ class RooftopAgent final : public Agent {
     h.declareInt("sky_colour", 0xb0b0bf, 0, 0xffffff, "rgb", "The sky's colour (0xRRGGBB).");
     h.declareInt("sky_colour_tolerance", 6, 0, 64, "", "Per-channel tolerance of the sky colour.");
     h.declareFloat("ceiling_lead_s", 0.03, 0.0, 0.5, "s", "Under a ceiling: take off at most this long before the roof's end.");
+    h.declareBool("sink_detect", true, "A collapsing roof: the next roof rising against the one under the runner (both screen y; shake and the camera move both) by sink_min_px_s for sink_window_s. On it, waiting only makes the gap higher: jump as soon as a jump with the sink_* margins reaches the next roof.");
+    h.declareFloat("sink_min_px_s", 40, 1, 1000, "px/s", "The least rate of the next roof rising against the current one that is a collapse (it sinks at 96 px/s and more).");
+    h.declareFloat("sink_window_s", 0.1, 0.01, 2, "s", "The rise is measured over this long, with the runner on the ground.");
+    h.declareFloat("sink_landing_margin_px", 10, 0, 200, "px", "On a collapsing roof: aim this far past the next roof's start (landing_margin_px elsewhere).");
+    h.declareFloat("sink_clearance_px", 4, 0, 60, "px", "On a collapsing roof: clear the next roof's edge by this (clearance_px elsewhere).");
     h.declareBool("log_perception", false, "Write the perception log for saccade fit-jumps (file from SACCADE_PERCEPTION_LOG).");
     auto physics = loadJumpPhysics(std::string(SACCADE_ASSET_DIR) + "/rooftop/physics.toml");
     if (physics) m_physics = physics.value();
@@ -149,6 +157,7 @@ class RooftopAgent final : public Agent {
     m_nextRoof.reset();
     m_airborneUntilS = -1;
     m_pressEndS = -1;
+    m_groundSeenS = -1;
     m_roofUnderNow = false;
     m_scanX = 0;
     m_gameOverSent = false;
@@ -167,6 +176,8 @@ class RooftopAgent final : public Agent {
     m_lastHitS = -1;
     m_hitSpeed = 0;
     m_crateHits = 0;
+    m_sinkSamples.clear();
+    m_sinking = false;
   }
 
   void tick(const Percept& p, Action& a) override {
@@ -295,12 +306,15 @@ class RooftopAgent final : public Agent {
     }
     updateScroll(p, v);
     m_lastSpeed = v;
+    updateSinking(nowS, v, onRoofLine);
 
     // 4. The first obstacle ahead on this roof (FIFO): an object on the roof, else the roof's end.
     // Landed: the runner's feet on the roof line under it (after the press is over) end the airborne
     // guess early; a wrong "still airborne" skips the next edge.
-    if (m_roofUnderNow && m_roof && runner && std::abs(runner->footY - m_roof->y) <= m_groundTolPx && nowS > m_pressEndS + 0.05)
+    if (onRoofLine && nowS > m_pressEndS + 0.05) {
       m_airborneUntilS = -1;
+      m_groundSeenS = nowS;
+    }
     const bool airborne = nowS < m_airborneUntilS;
     m_crateJumpArmed = m_crateJumpAfterHitS <= 0 || (m_lastHitS >= 0 && nowS - m_lastHitS <= m_crateJumpAfterHitS);
     std::optional<Obstacle> obstacle;
@@ -323,7 +337,11 @@ class RooftopAgent final : public Agent {
     int64_t pressNs = 0;
     // On the ground: the runner's feet on the roof line found under it this frame (a press in the air
     // does nothing and the airborne guess that follows it skips the real take-off).
-    const bool grounded = !m_requireGround || onRoofLine;
+    // The run cycle's bob lifts the feet a few px for several frames: a runner seen on the roof line
+    // since the last press, a moment ago, with the feet just above the line, is still on the ground.
+    const bool bobbing = runner && m_roofUnderNow && m_roof && m_groundSeenS > m_pressEndS && nowS - m_groundSeenS <= m_groundStickyS &&
+                         runner->footY >= m_roof->y - m_groundBobPx && runner->footY <= m_roof->y + m_groundTolPx;
+    const bool grounded = !m_requireGround || onRoofLine || bobbing;
     if (obstacle && m_runner && m_roof && !airborne && grounded && !p.keyHeld(SACCADE_ACTION_JUMP) && v > 1.0) {
       JumpTarget t;
       t.runnerFrontX = m_runner->x + m_runnerHalfW;
@@ -379,6 +397,15 @@ class RooftopAgent final : public Agent {
           if (plan.decision != JumpDecision::Press || !m_nextRoof) plan = JumpPlan{};
           else t = g;
         }
+      }
+      if (m_sinking && obstacle->kind == Obstacle::Gap && m_nextRoof && plan.decision == JumpDecision::NotYet) {
+        // A collapsing roof: the gap only grows higher, so the first jump that reaches is the best.
+        JumpPlannerParams sp = m_planner.params();
+        sp.maxLeadS = 1e9;
+        sp.landingMarginPx = m_sinkLandingMarginPx;
+        sp.clearancePx = m_sinkClearancePx;
+        const JumpPlan early = JumpPlanner(m_physics, sp).plan(v, t);
+        if (early.decision == JumpDecision::Press) plan = early;
       }
       if (m_underCeiling && obstacle->kind == Obstacle::Gap &&
           (t.takeoffEndX - t.runnerFrontX - v * m_planner.params().latencyS) / v > m_ceilingLeadS)
@@ -440,6 +467,7 @@ class RooftopAgent final : public Agent {
     m_pad.set("obstacle", obstacle ? fmt("%s at %.0f", obstacleName(obstacle->kind), obstacle->x) : "-");
     m_pad.set("airborne", airborne ? "yes" : "no");
     m_pad.set("ceiling", m_underCeiling ? "yes" : "no");
+    m_pad.set("sinking", m_sinking ? "yes" : "no");
     m_pad.set("crate_hits", static_cast<double>(m_crateHits), 0);
     m_pad.set("crate_ahead_px", m_crateAheadPx, 0);
     m_pad.set("plan", toString(m_lastPlan.decision));
@@ -470,6 +498,7 @@ class RooftopAgent final : public Agent {
   struct Pt { float x, y; double tS; float footY; };  // centre and the lowest pixel row (working px)
   struct LastJump { JumpTarget target; JumpPlan plan; float x, roofY; };
   struct EdgeMark { float x, y; bool end; };  // a roof's start or end, working px
+  struct SinkSample { double tS; float rel, x0; };  // next roof y - current roof y, the next roof's start
 
   static std::string fmt(const char* f, double a, double b, const char* c = "") {
     char buf[96];
@@ -523,6 +552,7 @@ class RooftopAgent final : public Agent {
     m_occluderColour = static_cast<uint32_t>(h.integer("occluder_colour", 0x1d1d23));
     m_nextRoofMinRun = static_cast<int>(h.integer("next_roof_min_run_px", 10));
     m_sameRoofDyPx = static_cast<float>(h.number("same_roof_dy_px", 6));
+    m_nextRoofMinWidthPx = static_cast<float>(h.number("next_roof_min_width_px", 64));
     m_prime.rgb = static_cast<uint32_t>(h.integer("runner_colour", 0x24242c));
     m_prime.tolerance = static_cast<int>(h.integer("runner_colour_tolerance", 3));
     m_prime.minPixels = static_cast<int>(h.integer("runner_min_pixels", 12));
@@ -542,6 +572,8 @@ class RooftopAgent final : public Agent {
     m_scanStep = static_cast<float>(h.number("scan_step_px", 60));
     m_airborneTimeout = h.number("airborne_timeout_s", 1.6);
     m_groundTolPx = static_cast<float>(h.number("ground_tolerance_px", 3));
+    m_groundBobPx = static_cast<float>(h.number("ground_bob_px", 5));
+    m_groundStickyS = h.number("ground_sticky_s", 0.15);
     m_scrollMatchPx = h.number("scroll_match_px", 12);
     m_ceilingCheck = h.flag("ceiling_check", true);
     m_skyColour = static_cast<uint32_t>(h.integer("sky_colour", 0xb0b0bf));
@@ -558,6 +590,11 @@ class RooftopAgent final : public Agent {
     m_hitHoldS = h.number("hit_hold_s", 0.4);
     m_hitReachPx = h.number("hit_reach_px", 16);
     m_speedStaleS = h.number("speed_stale_s", 0.25);
+    m_sinkDetect = h.flag("sink_detect", true);
+    m_sinkMinPxS = h.number("sink_min_px_s", 40);
+    m_sinkWindowS = h.number("sink_window_s", 0.1);
+    m_sinkLandingMarginPx = h.number("sink_landing_margin_px", 10);
+    m_sinkClearancePx = h.number("sink_clearance_px", 4);
     JumpPlannerParams jp;
     jp.clearancePx = h.number("clearance_px", 16);
     jp.landingMarginPx = h.number("landing_margin_px", 40);
@@ -652,6 +689,27 @@ class RooftopAgent final : public Agent {
     }
     m_crateAheadPx = crate ? d : -1.0;
     m_crateSeenNs = p.captureNs();
+  }
+
+  // A collapsing roof (spec: it sinks once the runner is on it): the next roof's height against the
+  // current one, sampled with the runner on the ground, rises by sink_min_px_s over sink_window_s.
+  // The samples restart when the next roof is another one (its start not where the speed predicts)
+  // or after a press; once seen, the sinking holds until then.
+  void updateSinking(double nowS, double v, bool onRoofLine) {
+    if (!m_sinkDetect || !m_roofUnderNow || !m_roof || !m_nextRoof) {
+      if (!m_nextRoof || !m_roof) { m_sinkSamples.clear(); m_sinking = false; }
+      return;
+    }
+    if (!m_sinkSamples.empty()) {
+      const SinkSample& last = m_sinkSamples.back();
+      const bool sameNext = std::abs(m_nextRoof->x0 - (last.x0 - static_cast<float>(v * (nowS - last.tS)))) <= 40.0f;
+      if (!sameNext || m_pressEndS > last.tS) { m_sinkSamples.clear(); m_sinking = false; }
+    }
+    if (!onRoofLine) return;
+    m_sinkSamples.push_back({nowS, m_nextRoof->y - m_roof->y, m_nextRoof->x0});
+    while (m_sinkSamples.size() > 2 && nowS - m_sinkSamples[1].tS >= m_sinkWindowS) m_sinkSamples.erase(m_sinkSamples.begin());
+    const SinkSample& first = m_sinkSamples.front();
+    if (nowS - first.tS >= m_sinkWindowS && (first.rel - (m_nextRoof->y - m_roof->y)) / (nowS - first.tS) >= m_sinkMinPxS) m_sinking = true;
   }
 
   // Vertical scroll (thesis 3.4.3 needs heights in the world: the camera follows the runner up and
@@ -776,6 +834,12 @@ class RooftopAgent final : public Agent {
         if (end + 2 >= fw) return;
         continue;
       }
+      // Narrower than any building and ending in view: a crate flying off after a hit (its light
+      // colour is near the roof's), not the next roof. Search right of it.
+      if (next.x1 - next.x0 < m_nextRoofMinWidthPx && end + 2 < fw) {
+        from = end + 1;
+        continue;
+      }
       m_nextRoof = next;
       return;
     }
@@ -843,7 +907,8 @@ class RooftopAgent final : public Agent {
   bool m_skipRepeats = true;
   double m_cueGain = 19.5, m_cueOffset = -251, m_cueLow = 0.6, m_cueHigh = 1.5, m_cueTrust = 0.2;
   bool m_roofUnderNow = false;
-  float m_groundTolPx = 3;
+  float m_groundTolPx = 3, m_groundBobPx = 5;
+  double m_groundStickyS = 0.15, m_groundSeenS = -1;  // the last frame with the feet on the roof line after a press
   bool m_unseenMaxJump = true;
   float m_unseenLandingPx = 40;
   bool m_jumpCrates = true, m_pixelShift = true, m_primeColour = true, m_roofFromPixels = true;
@@ -881,7 +946,7 @@ class RooftopAgent final : public Agent {
   int m_skyTolerance = 6;
   double m_ceilingLeadS = 0.03;
   int m_roofOcclusionPx = 200, m_facadeProbePx = 6, m_facadeTolerance = 12, m_roofEndHoldFrames = 60, m_roofEndHeld = 0;
-  float m_roofEndJumpPx = 24, m_sameRoofDyPx = 6;
+  float m_roofEndJumpPx = 24, m_sameRoofDyPx = 6, m_nextRoofMinWidthPx = 64;
   int64_t m_roofPrevNs = 0;
   int64_t m_logOffsetNs = 0, m_logLastNs = 0;  // perception log clock (kept across games)
   double m_lastSpeed = 0;
@@ -894,6 +959,9 @@ class RooftopAgent final : public Agent {
   double m_hitUntilS = -1, m_hitSpeed = 0, m_lastHitS = -1, m_crateJumpAfterHitS = 3;
   bool m_crateJumpArmed = true;  // crate jumps allowed this frame (crate_jump_after_hit_s)
   int m_crateHits = 0;  // this game's (notepad)
+  bool m_sinkDetect = true, m_sinking = false;  // the roof under the runner collapses (notepad "sinking")
+  double m_sinkMinPxS = 40, m_sinkWindowS = 0.1, m_sinkLandingMarginPx = 10, m_sinkClearancePx = 4;
+  std::vector<SinkSample> m_sinkSamples;
 };
 
 }  // namespace saccade::agent::rooftop
