@@ -177,7 +177,7 @@ class RooftopAgent final : public Agent {
 
     // Screen state (thesis 3.4.4): game over and pause by pixel counts of the source frame.
     ScreenState screen = ScreenState::Playing;
-    if (p.frameRgba()) screen = classifyScreen(countScreen(p.frameRgba(), p.frameWidth(), p.frameHeight(), m_screenParams), m_screenParams);
+    if (p.frameRgba()) screen = detectScreen(p.frameRgba(), p.frameWidth(), p.frameHeight(), m_screenParams, p.whitePixels());
     const bool newGameOver = m_stats.onFrame(p.captureNs(), screen);
     if (screen == ScreenState::GameOver) {
       a.setGameOver(true);
@@ -761,9 +761,9 @@ class RooftopAgent final : public Agent {
     for (int tries = 0; tries < 4 && from < fw; ++tries) {
       std::optional<RunStart> best;
       const ColourSet* bestSet = nullptr;
-      for (const ColourSet& set : sets) {
-        auto run = findRunRight(f, fw, fh, from, 0, fh, set, m_nextRoofMinRun, 1);
-        if (run && (!best || run->x < best->x - 2)) { best = run; bestSet = &set; }
+      if (const auto hit = findFirstRunRight(f, fw, fh, from, 0, fh, sets, m_nextRoofMinRun, 2)) {  // the crane colour wins 3+ px left
+        best = hit->at;
+        bestSet = &sets[hit->set];
       }
       if (!best) return;
       const int end = scanRight(f, fw, fh, best->x, best->y, *bestSet, m_roofScanGap, &occluders);

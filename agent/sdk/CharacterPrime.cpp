@@ -1,10 +1,12 @@
 // CharacterPrime implementation (CharacterPrime.h): one sampled pass over the window, then the
-// cluster around the leftmost column of matches.
+// cluster around the leftmost column of matches (SSE2 at the default step 2).
 #include "sdk/CharacterPrime.h"
 
 #include <algorithm>
 #include <cstdlib>
 #include <vector>
+
+#include "sdk/Matcher4.h"
 
 namespace saccade::agent::sdk {
 
@@ -19,18 +21,39 @@ std::optional<PrimedBlob> primeCharacter(const uint8_t* rgba, int width, int hei
   // Matches per sampled column (count, sum of y, min y, max y).
   struct Col { int n = 0; long sumY = 0; int minY = 0, maxY = 0; };
   std::vector<Col> cols(static_cast<size_t>((x1 - x0 + step - 1) / step));
+  auto add = [&](int i, int y) {
+    Col& c = cols[static_cast<size_t>(i)];
+    if (c.n == 0) c.minY = c.maxY = y;
+    ++c.n;
+    c.sumY += y;
+    c.minY = std::min(c.minY, y);
+    c.maxY = std::max(c.maxY, y);
+  };
+#if defined(__SSE2__)
+  // step 2 (the default): 8 pixels per iteration, the even ones are the sampled columns i..i+3, tested
+  // by the SDK's vector colour rule (the same |channel - colour| <= tolerance); matches are rare.
+  const uint32_t colour[1] = {params.rgb};
+  const Matcher4 m4(ColourSet{std::span<const uint32_t>(colour, 1), params.tolerance});
+  const bool simd = step == 2 && m4.ok();
+#endif
   for (int y = y0; y < y1; y += step) {
     const uint8_t* row = rgba + static_cast<size_t>(y) * static_cast<size_t>(width) * 4;
-    for (int x = x0, i = 0; x < x1; x += step, ++i) {
+    int x = x0, i = 0;
+#if defined(__SSE2__)
+    if (simd)
+      for (; x + 6 < x1 && x + 8 <= width; x += 8, i += 4) {  // reads pixels x..x+7, samples x..x+6
+        const uint8_t* p = row + static_cast<size_t>(x) * 4;
+        const int m = (m4.mask(p) & 5) | (m4.mask(p + 16) & 5) << 4;  // bits 0, 2, 4, 6: columns i..i+3
+        if (m)
+          for (int k = 0; k < 4; ++k)
+            if (m & (1 << (2 * k))) add(i + k, y);
+      }
+#endif
+    for (; x < x1; x += step, ++i) {
       const uint8_t* p = row + static_cast<size_t>(x) * 4;
       if (std::abs(p[0] - r) > params.tolerance || std::abs(p[1] - g) > params.tolerance || std::abs(p[2] - b) > params.tolerance)
         continue;
-      Col& c = cols[static_cast<size_t>(i)];
-      if (c.n == 0) c.minY = c.maxY = y;
-      ++c.n;
-      c.sumY += y;
-      c.minY = std::min(c.minY, y);
-      c.maxY = std::max(c.maxY, y);
+      add(i, y);
     }
   }
   // The cluster: from the first column with matches, columns until a gap wider than maxGapPx.

@@ -4,6 +4,7 @@
 // Pure functions of the frame: deterministic.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <cstdlib>
 #include <optional>
@@ -43,6 +44,27 @@ struct RunStart {
 // horizontal run of at least minRunPx matching pixels; the topmost such row of that column.
 std::optional<RunStart> findRunRight(const uint8_t* rgba, int width, int height, int x0, int y0, int y1,
                                      const ColourSet& c, int minRunPx, int xStep = 1);
+
+// findRunRight for several colour sets in one pass (each row is read once for all of them, which is
+// what a scan of a frame the cache no longer holds costs): out[i] = findRunRight(..., sets[i], ...)
+// for i < min(sets.size(), out.size()); the other entries of out are reset.
+inline constexpr size_t kMaxRunSets = 4;  // sets per pass (more are scanned in further passes)
+void findRunsRight(const uint8_t* rgba, int width, int height, int x0, int y0, int y1, std::span<const ColourSet> sets,
+                   int minRunPx, std::span<std::optional<RunStart>> out, int xStep = 1);
+
+// The leftmost run start of several colour sets, earlier sets preferred: exactly what the rule
+//   best = none; for i in order: if out[i] && (!best || out[i]->x < best->x - preferPx) best = out[i]
+// picks from findRunsRight's results (a later set wins only where it starts more than preferPx
+// columns left of the best so far). Scanned in blocks of 16 columns over all rows, left to right,
+// so it stops soon after the first run start instead of reading every row to the right border
+// for a colour that is not on screen: a set's run found right of (the leftmost found) +
+// (sets - 1) * preferPx cannot change the choice. `set` is the index of the winning set.
+struct RunHit {
+  RunStart at;
+  size_t set = 0;
+};
+std::optional<RunHit> findFirstRunRight(const uint8_t* rgba, int width, int height, int x0, int y0, int y1,
+                                        std::span<const ColourSet> sets, int minRunPx, int preferPx);
 
 struct BlobBox {
   int x0 = 0, y0 = 0, x1 = 0, y1 = 0;  // inclusive, screen px

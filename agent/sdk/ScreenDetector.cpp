@@ -5,9 +5,7 @@
 #include <cstdio>
 #include <cstdlib>
 
-#if defined(__SSE2__)
-#include <emmintrin.h>
-#endif
+#include "sdk/Matcher4.h"
 
 namespace saccade::agent::sdk {
 
@@ -23,27 +21,23 @@ const char* toString(ScreenState s) {
 namespace {
 
 #if defined(__SSE2__)
-// countScreen over one row, 4 pixels per SSE2 vector: the same three tests as the
-// scalar loop (min(R,G,B) >= level as a 32-bit compare; |channel - band| <= tolerance as saturated
-// byte differences). Levels and tolerance must be in [0, 255]. Counts are added to `c`.
+// countScreen over one row, 4 pixels per SSE2 vector: the same three tests as the scalar loop, as
+// saturated byte arithmetic over R, G, B (alpha always passes): min(R,G,B) >= level is "level - p
+// saturates to 0 on every byte"; |channel - band| <= tolerance is the range test of Matcher4.
+// Levels and tolerance must be in [0, 255]. Counts are added to `c`.
 void countRowSse2(const uint8_t* row, int width, int whiteLevel, int paleLevel, uint32_t bandRgb, int tolerance,
                   ScreenCounts& c) {
-  const __m128i lowByte = _mm_set1_epi32(0xff), rgbMask = _mm_set1_epi32(0x00ffffff);
-  const __m128i white = _mm_set1_epi32(whiteLevel - 1), pale = _mm_set1_epi32(paleLevel - 1);
-  // The band colour as R, G, B bytes of each pixel (memory order), and the tolerance per byte.
-  const uint32_t bandPx = ((bandRgb >> 16) & 0xffu) | (bandRgb & 0xff00u) | ((bandRgb & 0xffu) << 16);
-  const __m128i band = _mm_set1_epi32(static_cast<int>(bandPx));
-  const __m128i tol = _mm_set1_epi8(static_cast<char>(tolerance));
-  __m128i nWhite = _mm_setzero_si128(), nPale = _mm_setzero_si128(), nBand = _mm_setzero_si128();
+  auto level = [](int l) { return _mm_set1_epi32(l | l << 8 | l << 16); };  // R, G, B bytes; alpha 0
+  const __m128i white = level(whiteLevel), pale = level(paleLevel), zero = _mm_setzero_si128();
+  const uint32_t bandColour[1] = {bandRgb};
+  const Matcher4 band(ColourSet{std::span<const uint32_t>(bandColour, 1), tolerance});
+  __m128i nWhite = zero, nPale = zero, nBand = zero;
   int x = 0;
   for (; x + 4 <= width; x += 4) {
     const __m128i v = _mm_loadu_si128(reinterpret_cast<const __m128i*>(row + static_cast<size_t>(x) * 4u));
-    const __m128i lo = _mm_and_si128(_mm_min_epu8(_mm_min_epu8(v, _mm_srli_epi32(v, 8)), _mm_srli_epi32(v, 16)), lowByte);
-    nWhite = _mm_sub_epi32(nWhite, _mm_cmpgt_epi32(lo, white));  // a true lane is -1
-    nPale = _mm_sub_epi32(nPale, _mm_cmpgt_epi32(lo, pale));
-    const __m128i diff = _mm_or_si128(_mm_subs_epu8(v, band), _mm_subs_epu8(band, v));
-    const __m128i over = _mm_and_si128(_mm_subs_epu8(diff, tol), rgbMask);
-    nBand = _mm_sub_epi32(nBand, _mm_cmpeq_epi32(over, _mm_setzero_si128()));
+    nWhite = _mm_sub_epi32(nWhite, _mm_cmpeq_epi32(_mm_subs_epu8(white, v), zero));  // a true lane is -1
+    nPale = _mm_sub_epi32(nPale, _mm_cmpeq_epi32(_mm_subs_epu8(pale, v), zero));
+    nBand = _mm_sub_epi32(nBand, band.lanes(v));
   }
   alignas(16) uint32_t lanes[3][4];
   _mm_store_si128(reinterpret_cast<__m128i*>(lanes[0]), nWhite);
@@ -71,36 +65,62 @@ void countRowSse2(const uint8_t* row, int width, int whiteLevel, int paleLevel, 
 
 }  // namespace
 
-ScreenCounts countScreen(const uint8_t* rgba, int width, int height, const ScreenDetectorParams& p) {
-  ScreenCounts c;
-  if (!rgba || width <= 0 || height <= 0) return c;
-  const int step = std::max(1, p.step);
+namespace {
+
+// One row's counts into c: SSE2 where the levels and tolerance are bytes, else per pixel.
+void countRow(const uint8_t* row, int width, const ScreenDetectorParams& p, ScreenCounts& c) {
 #if defined(__SSE2__)
   auto inByte = [](int v) { return v >= 0 && v <= 255; };
   if (inByte(p.whiteLevel) && inByte(p.paleLevel) && inByte(p.bandTolerance)) {
-    for (int y = 0; y < height; y += step)
-      countRowSse2(rgba + static_cast<size_t>(y) * static_cast<size_t>(width) * 4u, width, p.whiteLevel, p.paleLevel,
-                   p.bandRgb, p.bandTolerance, c);
-    return c;
+    countRowSse2(row, width, p.whiteLevel, p.paleLevel, p.bandRgb, p.bandTolerance, c);
+    return;
   }
 #endif
   const int br = static_cast<int>((p.bandRgb >> 16) & 0xffu), bg = static_cast<int>((p.bandRgb >> 8) & 0xffu),
             bb = static_cast<int>(p.bandRgb & 0xffu);
-  for (int y = 0; y < height; y += step) {
-    const uint8_t* row = rgba + static_cast<size_t>(y) * static_cast<size_t>(width) * 4u;
-    for (int x = 0; x < width; ++x) {
-      const uint8_t* px = row + static_cast<size_t>(x) * 4u;
-      const int r = px[0], g = px[1], b = px[2];
-      const int lo = std::min(r, std::min(g, b));
-      ++c.area;
-      if (lo >= p.whiteLevel) ++c.white;
-      if (lo >= p.paleLevel) ++c.pale;
-      if (std::abs(r - br) <= p.bandTolerance && std::abs(g - bg) <= p.bandTolerance &&
-          std::abs(b - bb) <= p.bandTolerance)
-        ++c.band;
-    }
+  for (int x = 0; x < width; ++x) {
+    const uint8_t* px = row + static_cast<size_t>(x) * 4u;
+    const int r = px[0], g = px[1], b = px[2];
+    const int lo = std::min(r, std::min(g, b));
+    ++c.area;
+    if (lo >= p.whiteLevel) ++c.white;
+    if (lo >= p.paleLevel) ++c.pale;
+    if (std::abs(r - br) <= p.bandTolerance && std::abs(g - bg) <= p.bandTolerance && std::abs(b - bb) <= p.bandTolerance)
+      ++c.band;
   }
+}
+
+const uint8_t* rowOf(const uint8_t* rgba, int width, int y) { return rgba + static_cast<size_t>(y) * static_cast<size_t>(width) * 4u; }
+
+}  // namespace
+
+ScreenCounts countScreen(const uint8_t* rgba, int width, int height, const ScreenDetectorParams& p) {
+  ScreenCounts c;
+  if (!rgba || width <= 0 || height <= 0) return c;
+  const int step = std::max(1, p.step);
+  for (int y = 0; y < height; y += step) countRow(rowOf(rgba, width, y), width, p, c);
   return c;
+}
+
+ScreenState detectScreen(const uint8_t* rgba, int width, int height, const ScreenDetectorParams& p, int64_t frameWhite) {
+  const int step = std::max(1, p.step);
+  const int rows = height > 0 ? (height + step - 1) / step : 0;
+  const uint64_t area = static_cast<uint64_t>(std::max(0, width)) * static_cast<uint64_t>(rows);
+  auto fraction = [&](uint64_t n) { return static_cast<double>(n) / static_cast<double>(area); };
+  // Game over needs the sampled white fraction at the threshold; the sampled rows' white pixels at a
+  // level >= 250 are among the frame's white pixels at 250, so a frame count below the threshold
+  // (every playing frame: the HUD's digits) rules it out without reading a pixel.
+  const bool overImpossible = frameWhite >= 0 && p.whiteLevel >= kPerceptWhiteLevel &&
+                              fraction(static_cast<uint64_t>(frameWhite)) < p.gameOverWhiteFraction;
+  if (!rgba || area == 0 || !overImpossible) return classifyScreen(countScreen(rgba, width, height, p), p);
+  // Playing or paused: paused needs nearly every sampled pixel pale. The same rows counted from the
+  // bottom (the buildings, never pale) until the pale fraction cannot reach the threshold any more.
+  ScreenCounts c;
+  for (int i = rows - 1; i >= 0; --i) {
+    countRow(rowOf(rgba, width, i * step), width, p, c);
+    if (fraction(c.pale + (area - c.area)) < p.pausePaleFraction) return ScreenState::Playing;
+  }
+  return fraction(c.pale) >= p.pausePaleFraction ? ScreenState::Paused : ScreenState::Playing;
 }
 
 ScreenCounts countPercept(const saccade_percept& percept, const ScreenDetectorParams& p) {

@@ -1,5 +1,6 @@
 // ScreenDetector (thesis 3.4.4): is this source frame PLAYING, GAME OVER or PAUSED, from pixel
-// counts over the frame (every step-th row; or only the white count the host already computed).
+// counts over the frame (every step-th row; or only the white count the host already computed;
+// detectScreen: only the rows the state needs).
 // Thresholds are fractions of the frame area, so they hold for any capture size (the thesis used
 // absolute counts, 30K / 12K white pixels, for its frame). Also GameStats: one record per game.
 #pragma once
@@ -43,6 +44,13 @@ struct ScreenDetectorParams {
 
 // Counts over an RGBA8 row-major frame (stride = width*4).
 ScreenCounts countScreen(const uint8_t* rgba, int width, int height, const ScreenDetectorParams& params);
+// classifyScreen(countScreen(...)) for the source frame of a percept, given its white_pixels (all
+// of R, G, B >= kPerceptWhiteLevel over the whole frame; -1: unknown): the same state, but a frame
+// whose white count rules out game over is only counted until a pause is ruled out too, from the
+// bottom rows up (a playing frame: a few rows instead of every step-th row of the frame).
+inline constexpr int kPerceptWhiteLevel = 250;  // saccade_percept::white_pixels's rule
+ScreenState detectScreen(const uint8_t* rgba, int width, int height, const ScreenDetectorParams& params,
+                         int64_t frameWhite = -1);
 // From a percept: counts its frame_rgba when attached, else only its white_pixels (colour = false:
 // game over is then decided on the white fraction alone and a pause cannot be seen).
 ScreenCounts countPercept(const saccade_percept& percept, const ScreenDetectorParams& params);

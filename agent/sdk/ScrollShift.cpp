@@ -44,23 +44,21 @@ std::optional<ScrollShiftResult> ScrollShift::update(const uint8_t* rgba, int wi
     // step 2 (the default): 8 pixels per iteration, the even ones are the sampled columns i..i+3
     // (the last pixel read, 2i + 7, is inside the row since 2 * cols <= width - 2).
     if (simd) {
-      const __m128i low = _mm_set1_epi32(0xff);
-      auto luma4 = [&](__m128i v) {
-        return _mm_add_epi32(_mm_and_si128(v, low),
-                             _mm_add_epi32(_mm_and_si128(_mm_srli_epi32(v, 8), low), _mm_and_si128(_mm_srli_epi32(v, 16), low)));
-      };
+      // The even pixels' R, G, B bytes: a sum of absolute differences against zero adds each one's
+      // three bytes into its 64-bit half.
+      const __m128i evenRgb = _mm_set_epi32(0, 0x00ffffff, 0, 0x00ffffff), zero = _mm_setzero_si128();
       for (; i + 4 <= cols; i += 4) {
         const uint8_t* p = row + static_cast<size_t>(i) * 8u;
         const __m128i a = _mm_loadu_si128(reinterpret_cast<const __m128i*>(p));
         const __m128i b = _mm_loadu_si128(reinterpret_cast<const __m128i*>(p + 16));
-        const __m128 even = _mm_shuffle_ps(_mm_castsi128_ps(luma4(a)), _mm_castsi128_ps(luma4(b)), _MM_SHUFFLE(2, 0, 2, 0));
+        const __m128i sa = _mm_sad_epu8(_mm_and_si128(a, evenRgb), zero), sb = _mm_sad_epu8(_mm_and_si128(b, evenRgb), zero);
+        const __m128 even = _mm_shuffle_ps(_mm_castsi128_ps(sa), _mm_castsi128_ps(sb), _MM_SHUFFLE(2, 0, 2, 0));
         _mm_storeu_si128(reinterpret_cast<__m128i*>(luma + i), _mm_castps_si128(even));
-        if (occluders) {
-          const int ma = occ4.mask(p), mb = occ4.mask(p + 16);
-          if (ma & 1) valid[i] = 0;
-          if (ma & 4) valid[i + 1] = 0;
-          if (mb & 1) valid[i + 2] = 0;
-          if (mb & 4) valid[i + 3] = 0;
+        if (occluders) {  // the even pixels themselves, packed: bit k is column i + k
+          const __m128 px = _mm_shuffle_ps(_mm_castsi128_ps(a), _mm_castsi128_ps(b), _MM_SHUFFLE(2, 0, 2, 0));
+          if (const int m = occ4.mask(_mm_castps_si128(px)))
+            for (int k = 0; k < 4; ++k)
+              if (m & (1 << k)) valid[i + k] = 0;
         }
       }
     }
