@@ -170,6 +170,7 @@ class RooftopAgent final : public Agent {
   }
 
   void tick(const Percept& p, Action& a) override {
+    ++m_tick;
     const double nowS = nsToS(p.nowNs());
     m_frameLatencyS = std::max(0.0, nsToS(p.nowNs() - p.captureNs()));
     readParams();
@@ -600,7 +601,11 @@ class RooftopAgent final : public Agent {
     const int roofRow = static_cast<int>(m_roof->y / sy), y0 = roofRow - static_cast<int>(m_objectOnRoof / sy);
     const ColourSet set = kind == Obstacle::Crate ? ColourSet{std::span<const uint32_t>(m_crateColours, 2), m_objectTolerance}
                                                   : ColourSet{std::span<const uint32_t>(&m_bombColour, 1), m_objectTolerance};
-    const auto b = findBlobRight(p.frameRgba(), p.frameWidth(), p.frameHeight(), x0, x1, y0, roofRow, set, m_objectMinPixels, 6);
+    // detectCrateHit and the obstacle search ask for the same crate in one tick: scanned once.
+    BlobMemo& memo = m_blobMemo[kind == Obstacle::Crate ? 0 : 1];
+    if (memo.tick != m_tick || memo.x0 != x0 || memo.x1 != x1 || memo.y0 != y0 || memo.y1 != roofRow)
+      memo = {m_tick, x0, x1, y0, roofRow, findBlobRight(p.frameRgba(), p.frameWidth(), p.frameHeight(), x0, x1, y0, roofRow, set, m_objectMinPixels, 6)};
+    const auto& b = memo.box;
     if (!b) return std::nullopt;
     Obstacle o;
     o.kind = kind;
@@ -894,6 +899,9 @@ class RooftopAgent final : public Agent {
   double m_hitUntilS = -1, m_hitSpeed = 0, m_lastHitS = -1, m_crateJumpAfterHitS = 3;
   bool m_crateJumpArmed = true;  // crate jumps allowed this frame (crate_jump_after_hit_s)
   int m_crateHits = 0;  // this game's (notepad)
+  int64_t m_tick = 0;   // ticks so far (the blob memo's validity)
+  struct BlobMemo { int64_t tick = -1; int x0 = 0, x1 = 0, y0 = 0, y1 = 0; std::optional<BlobBox> box; };
+  mutable BlobMemo m_blobMemo[2];  // per kind (crate, bomb): this tick's last findBlobRight
 };
 
 }  // namespace saccade::agent::rooftop

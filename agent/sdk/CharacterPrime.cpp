@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "sdk/Matcher4.h"
+#include "sdk/Prefetch.h"
 
 namespace saccade::agent::sdk {
 
@@ -36,8 +37,12 @@ std::optional<PrimedBlob> primeCharacter(const uint8_t* rgba, int width, int hei
   const Matcher4 m4(ColourSet{std::span<const uint32_t>(colour, 1), params.tolerance});
   const bool simd = step == 2 && m4.ok();
 #endif
+  constexpr int kAhead = 4;  // sampled rows prefetched ahead (the frame is cold in the live loop)
+  const size_t span = static_cast<size_t>(x1 - x0) * 4;
+  for (int y = y0; y < std::min(y1, y0 + kAhead * step); y += step) prefetchSpan(rgba + (static_cast<size_t>(y) * static_cast<size_t>(width) + static_cast<size_t>(x0)) * 4, span);
   for (int y = y0; y < y1; y += step) {
     const uint8_t* row = rgba + static_cast<size_t>(y) * static_cast<size_t>(width) * 4;
+    if (y + kAhead * step < y1) prefetchSpan(row + (static_cast<size_t>(kAhead * step) * static_cast<size_t>(width) + static_cast<size_t>(x0)) * 4, span);
     int x = x0, i = 0;
 #if defined(__SSE2__)
     if (simd)

@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "sdk/Matcher4.h"
+#include "sdk/Prefetch.h"
 
 namespace saccade::agent::sdk {
 
@@ -37,8 +38,12 @@ std::optional<ScrollShiftResult> ScrollShift::update(const uint8_t* rgba, int wi
   const bool simd = step == 2 && (!occluders || occ4.ok());
 #endif
   int rows = 0;
+  constexpr int kAhead = 2;  // sampled rows prefetched ahead (the frame is cold in the live loop)
+  const size_t rowBytes = static_cast<size_t>(width) * 4;
+  for (int y = rowTop; y < std::min(rowBottom, rowTop + kAhead * step); y += step) prefetchSpan(rgba + static_cast<size_t>(y) * rowBytes, rowBytes);
   for (int y = rowTop; y < rowBottom; y += step, ++rows) {
     const uint8_t* row = rgba + static_cast<size_t>(y) * static_cast<size_t>(width) * 4;
+    if (y + kAhead * step < rowBottom) prefetchSpan(row + static_cast<size_t>(kAhead * step) * rowBytes, rowBytes);
     int i = 0;
 #if defined(__SSE2__)
     // step 2 (the default): 8 pixels per iteration, the even ones are the sampled columns i..i+3
