@@ -120,7 +120,7 @@ ScreenState detectScreen(const uint8_t* rgba, int width, int height, const Scree
     countRow(rowOf(rgba, width, i * step), width, p, c);
     if (fraction(c.pale + (area - c.area)) < p.pausePaleFraction) return ScreenState::Playing;
   }
-  return fraction(c.pale) >= p.pausePaleFraction ? ScreenState::Paused : ScreenState::Playing;
+  return ScreenState::Paused;  // every sampled row counted, and pale enough after each
 }
 
 ScreenCounts countPercept(const saccade_percept& percept, const ScreenDetectorParams& p) {

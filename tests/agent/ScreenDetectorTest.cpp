@@ -206,3 +206,65 @@ TEST_CASE("GameStatsTracker: closeGame() ends a game the host restarted without 
   CHECK(t.finished()[1].frames == 4);
   CHECK(t.finished()[1].jumps == 0);
 }
+
+namespace {
+int64_t frameWhite(const std::vector<uint8_t>& px) {  // saccade_percept::white_pixels's rule, whole frame
+  int64_t n = 0;
+  for (size_t i = 0; i < px.size(); i += 4) n += px[i] >= 250 && px[i + 1] >= 250 && px[i + 2] >= 250;
+  return n;
+}
+}  // namespace
+
+TEST_CASE("detectScreen (early exit on the host's white count) gives classifyScreen(countScreen(...))'s state") {
+  std::vector<uint8_t> px(kFrameBytes);
+  std::vector<ScreenDetectorParams> sets(3);
+  sets[1].step = 1;
+  sets[2].whiteLevel = 200;  // below the white count's level: the count bounds nothing, every row is counted
+  int states[3] = {0, 0, 0};
+  auto check = [&](const ScreenDetectorParams& p) {
+    const ScreenState want = classifyScreen(countScreen(px.data(), kFrameWidth, kFrameHeight, p), p);
+    CHECK(std::string(toString(detectScreen(px.data(), kFrameWidth, kFrameHeight, p, frameWhite(px)))) == toString(want));
+    CHECK(std::string(toString(detectScreen(px.data(), kFrameWidth, kFrameHeight, p))) == toString(want));
+    ++states[static_cast<int>(want)];
+  };
+  for (uint64_t seed = 1; seed <= 3; ++seed) {
+    RooftopGame g;
+    g.reset(seed);
+    for (int i = 0; i < 60 * 60 && !g.gameOverShown(); ++i) {
+      g.step(GameKeys{});
+      if (i % 11 == 0 || i == 150) {
+        if (i == 150) {  // a paused frame, then on (the pause key toggles on its press)
+          g.step(GameKeys{false, true});
+          g.step(GameKeys{});
+          REQUIRE(g.paused());
+        }
+        g.render(px);
+        for (const auto& p : sets) check(p);
+        if (i == 150) {
+          g.step(GameKeys{false, true});
+          g.step(GameKeys{});
+          REQUIRE_FALSE(g.paused());
+        }
+      }
+    }
+    for (int i = 0; i < 5; ++i, g.step(GameKeys{})) {
+      g.render(px);
+      for (const auto& p : sets) check(p);
+    }
+  }
+  // Synthetic frames around the pause threshold (3% of the sampled rows): pale everywhere but the
+  // top `dark` rows, which the count from the bottom reaches last, and a little white text.
+  for (int dark = 0; dark <= 24; dark += 2) {
+    for (size_t i = 0; i < px.size(); i += 4) {
+      const size_t row = i / 4 / static_cast<size_t>(kFrameWidth), col = i / 4 % static_cast<size_t>(kFrameWidth);
+      const uint8_t v = row < static_cast<size_t>(dark) ? 20 : row == 100 && col < 300 ? 255 : 160;  // 300 white px: no game over
+      px[i] = px[i + 1] = px[i + 2] = v;
+      px[i + 3] = 255;
+    }
+    for (const auto& p : sets) check(p);
+  }
+  MESSAGE("states: " << states[0] << " playing, " << states[1] << " game over, " << states[2] << " paused");
+  CHECK(states[0] > 50);
+  CHECK(states[1] > 5);
+  CHECK(states[2] > 5);
+}
