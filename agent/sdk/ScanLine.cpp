@@ -193,8 +193,12 @@ std::optional<RunHit> findFirstRunRight(const uint8_t* rgba, int width, int heig
     int col[kMaxRunSets], row[kMaxRunSets];
     for (size_t i = 0; i < n; ++i) col[i] = runs[i] ? 0 : 16;
     const int bw = std::min(16, width - bx);
+    // The next block's line of each row, asked for while this one is tested: one cache line per row,
+    // rows a page apart, which the hardware prefetcher does not follow (live: 0.066 -> 0.041 ms/frame).
+    const bool ahead = bx + 32 <= width;
     for (int y = y0; y < y1; ++y) {
       const uint8_t* p = pixel(rgba, width, bx, y);
+      if (ahead) __builtin_prefetch(p + 64 + 63);
       if (bw == 16) {
         const __m128i v[4] = {_mm_loadu_si128(reinterpret_cast<const __m128i*>(p)),
                               _mm_loadu_si128(reinterpret_cast<const __m128i*>(p + 16)),

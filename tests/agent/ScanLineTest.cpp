@@ -71,8 +71,8 @@ TEST_CASE("findRunRight, findRunsRight, findFirstRunRight and findBlobRight (vec
   const uint32_t palette[4] = {0x404048, 0x41474a, 0x9a6b3c, 0x101010};
   int runsFound = 0, blobsFound = 0, cases = 0, firstFound = 0, multiSet = 0;
   for (int iter = 0; iter < 800; ++iter) {
-    // Widths up to 140: several 16-pixel blocks, runs across their borders, a narrower last block.
-    const int w = static_cast<int>(rng.uniformInt(1, iter % 2 ? 70 : 140)), h = static_cast<int>(rng.uniformInt(1, 24));
+    // Widths up to 300: several 16-pixel blocks, runs across their borders, a narrower last block.
+    const int w = static_cast<int>(rng.uniformInt(1, iter % 2 ? 70 : iter % 4 ? 140 : 300)), h = static_cast<int>(rng.uniformInt(1, 24));
     std::vector<uint8_t> f(size_t(w) * size_t(h) * 4);
     // Sparse or dense patches of the palette's colours, +-3 per channel, on random pixels.
     const int density = static_cast<int>(rng.uniformInt(1, 8));
