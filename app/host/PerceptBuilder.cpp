@@ -13,14 +13,14 @@ uint32_t countWhitePixels(const core::Frame& f) {
   const size_t px = f.rgba.size() / 4;
   size_t i = 0;
 #if defined(__SSE2__)
-  // 4 pixels per vector: min(R, G, B) > 249 as a 32-bit compare of the low byte of each lane.
-  // It runs on every live frame before the agent's tick, so it is part of the capture-to-key latency.
-  const __m128i lowByte = _mm_set1_epi32(0xff), level = _mm_set1_epi32(249);
-  __m128i count = _mm_setzero_si128();
+  // 4 pixels per vector: R, G, B >= 250 is "250 - channel saturates to 0" on each of the three
+  // bytes (alpha: 0 - alpha, always 0). Headless hosts count here (the live capture counts in its
+  // conversion pass and passes the count in).
+  const __m128i level = _mm_set1_epi32(0x00fafafa), zero = _mm_setzero_si128();
+  __m128i count = zero;
   for (; i + 4 <= px; i += 4, p += 16) {
     const __m128i v = _mm_loadu_si128(reinterpret_cast<const __m128i*>(p));
-    const __m128i lo = _mm_and_si128(_mm_min_epu8(_mm_min_epu8(v, _mm_srli_epi32(v, 8)), _mm_srli_epi32(v, 16)), lowByte);
-    count = _mm_sub_epi32(count, _mm_cmpgt_epi32(lo, level));  // a true lane is -1
+    count = _mm_sub_epi32(count, _mm_cmpeq_epi32(_mm_subs_epu8(level, v), zero));  // a true lane is -1
   }
   alignas(16) uint32_t lanes[4];
   _mm_store_si128(reinterpret_cast<__m128i*>(lanes), count);

@@ -1,5 +1,5 @@
-// PerceptBuilder (app/host/PerceptBuilder.h): the host's white-pixel count (vectorised; it runs on
-// every live frame before the agent's tick) equals a per-pixel count.
+// PerceptBuilder (app/host/PerceptBuilder.h): the host's white-pixel count (vectorised; headless
+// hosts count on every frame before the agent's tick) equals a per-pixel count.
 #include <doctest/doctest.h>
 
 #include "core/Rng.h"
