@@ -22,7 +22,7 @@ if ! diff <(summary base) <(summary new) > "$dir/diff.txt"; then echo "DIFFERENT
 frames() { jq -c 'del(.notes.physics)' "$dir/$1.trace"; }
 if ! cmp -s <(frames base) <(frames new); then
   echo "DIFFERENT traces; first differing frame:"
-  diff <(frames base) <(frames new) | head -4 | cut -c1-600
+  diff <(frames base) <(frames new) | head -4 | cut -c1-600 || true  # head closes the pipe early
   exit 1
 fi
 jq -r '.per_game[] | "seed \(.seed) \(.distance_m) m \(.cause) jumps \(.jumps) press_ms_mean \(.press_ms_mean)"' "$dir/new.json"
