@@ -1,5 +1,5 @@
 // Matcher4: ColourSet::matches for 4 consecutive RGBA8 pixels at once with SSE2 (internal to the
-// SDK's pixel scans: ScanLine, ScrollShift, CharacterPrime).
+// SDK's pixel scans: ScanLine, ScrollShift, CharacterPrime, ScreenDetector).
 #pragma once
 
 #include <cstddef>
