@@ -29,17 +29,19 @@ core::Result<EarlyVision> EarlyVision::create(const gpu::GpuContext& ctx, const 
   ev.m_width = s.width;
   ev.m_height = s.height;
   ev.m_levels = s.levels;
-  auto make = [&](gpu::Kernel& k, const char* name, uint32_t buffers, uint32_t pushBytes) -> core::Status {
-    auto r = gpu::Kernel::create(ctx, {name, buffers, 0, pushBytes, {}});
+  auto make = [&](gpu::Kernel& k, const char* name, uint32_t buffers, uint32_t pushBytes,
+                  std::vector<gpu::SpecConstant> spec = {}) -> core::Status {
+    auto r = gpu::Kernel::create(ctx, {name, buffers, 0, pushBytes, std::move(spec)});
     if (!r) return r.error();
     k = std::move(r.value());
     return {};
   };
   SACCADE_TRY(make(ev.m_resizeKernel, "frame_resize", 2, 16));
+  if (ev.row4()) SACCADE_TRY(make(ev.m_resizeRow4Kernel, "frame_resize", 2, 16, {gpu::specUint(0, 1u)}));
   SACCADE_TRY(make(ev.m_downsampleKernel, "foveate_downsample", 1, 24));
   SACCADE_TRY(make(ev.m_blendKernel, "foveate_blend", 2, 24));
   SACCADE_TRY(make(ev.m_grayKernel, "edges_gray", 2, 4));
-  SACCADE_TRY(make(ev.m_sobelKernel, "edges_sobel", 4, 12));
+  SACCADE_TRY(make(ev.m_sobelKernel, "edges_sobel", 4, 12, {gpu::specUint(0, ev.row4() ? 1u : 0u)}));
 
   const VkDeviceSize px = static_cast<VkDeviceSize>(s.width) * static_cast<VkDeviceSize>(s.height);
   auto alloc = [&](Buffer& b, VkDeviceSize bytes, MemoryKind kind) -> core::Status {
@@ -51,10 +53,12 @@ core::Result<EarlyVision> EarlyVision::create(const gpu::GpuContext& ctx, const 
   SACCADE_TRY(alloc(ev.m_input, 960 * 320 * 4, MemoryKind::Host));
   SACCADE_TRY(alloc(ev.m_pyramid, pyramidPixels(s.width, s.height, s.levels) * 16, MemoryKind::Device));
   SACCADE_TRY(alloc(ev.m_fovea, px * 16, MemoryKind::Device));
-  SACCADE_TRY(alloc(ev.m_gray, px * 4, MemoryKind::Device));
-  SACCADE_TRY(alloc(ev.m_sharpGray, px * 4, MemoryKind::Device));
+  const VkDeviceSize px4 = (px + 3) / 4 * 4;  // edges_gray writes whole vec4s
+  SACCADE_TRY(alloc(ev.m_gray, px4 * 4, MemoryKind::Device));
+  SACCADE_TRY(alloc(ev.m_sharpGray, px4 * 4, MemoryKind::Device));
   SACCADE_TRY(alloc(ev.m_magnitude, px * 4, MemoryKind::Device));
-  SACCADE_TRY(alloc(ev.m_mask, px * 4, MemoryKind::Host));  // read on the host by the Hough segment walk
+  SACCADE_TRY(alloc(ev.m_mask, px4 * 4, MemoryKind::Host));  // read on the host by the Hough segment walk;
+                                                              // hough_compact reads it as uvec4s
   SACCADE_TRY(alloc(ev.m_counter, 4, MemoryKind::Host));
   return ev;
 }
@@ -77,7 +81,11 @@ core::Status EarlyVision::record(gpu::ComputeBatch& batch, const core::Frame& fr
   struct { uint32_t srcW, srcH, dstW, dstH; } resizePush{static_cast<uint32_t>(frame.width),
                                                           static_cast<uint32_t>(frame.height), W, H};
   // The resized frame is written straight into pyramid level 0.
-  batch.dispatch(m_resizeKernel, {m_input, m_pyramid}, resizePush, gpu::groupsFor(W, 16), gpu::groupsFor(H, 16));
+  // frame_resize's ROW4 pipeline when the frame is not wider than the working image (its 4 pixels'
+  // taps then lie in 5 source columns).
+  const bool resizeRow4 = row4() && static_cast<uint32_t>(frame.width) <= W;
+  batch.dispatch(resizeRow4 ? m_resizeRow4Kernel : m_resizeKernel, {m_input, m_pyramid}, resizePush,
+                 gpu::groupsFor(W, resizeRow4 ? 64 : 16), gpu::groupsFor(H, 16));
   batch.barrier();
   batch.mark("resize");
 
@@ -97,12 +105,12 @@ core::Status EarlyVision::record(gpu::ComputeBatch& batch, const core::Frame& fr
   batch.mark("foveate");
 
   const uint32_t n = W * H;
-  batch.dispatch(m_grayKernel, {m_fovea, m_gray}, n, gpu::groupsFor(n, 256));
-  batch.dispatch(m_grayKernel, {m_pyramid, m_sharpGray}, n, gpu::groupsFor(n, 256));  // level 0 = the first n pixels
+  batch.dispatch(m_grayKernel, {m_fovea, m_gray}, n, gpu::groupsFor(n, 4 * 256));
+  batch.dispatch(m_grayKernel, {m_pyramid, m_sharpGray}, n, gpu::groupsFor(n, 4 * 256));  // level 0 = the first n pixels
   batch.barrier();
   struct { uint32_t W, H; float threshold; } sobelPush{W, H, s.sobelThreshold};
-  batch.dispatch(m_sobelKernel, {m_gray, m_magnitude, m_mask, m_counter}, sobelPush, gpu::groupsFor(W, 16),
-                 gpu::groupsFor(H, 16));
+  batch.dispatch(m_sobelKernel, {m_gray, m_magnitude, m_mask, m_counter}, sobelPush,
+                 gpu::groupsFor(W, row4() ? 64 : 16), gpu::groupsFor(H, 16));
   batch.barrier();
   batch.mark("edges");
   return {};
