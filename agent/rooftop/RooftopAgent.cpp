@@ -181,6 +181,7 @@ class RooftopAgent final : public Agent {
   }
 
   void tick(const Percept& p, Action& a) override {
+    ++m_tick;
     const double nowS = nsToS(p.nowNs());
     m_frameLatencyS = std::max(0.0, nsToS(p.nowNs() - p.captureNs()));
     readParams();
@@ -188,7 +189,7 @@ class RooftopAgent final : public Agent {
 
     // Screen state (thesis 3.4.4): game over and pause by pixel counts of the source frame.
     ScreenState screen = ScreenState::Playing;
-    if (p.frameRgba()) screen = classifyScreen(countScreen(p.frameRgba(), p.frameWidth(), p.frameHeight(), m_screenParams), m_screenParams);
+    if (p.frameRgba()) screen = detectScreen(p.frameRgba(), p.frameWidth(), p.frameHeight(), m_screenParams, p.whitePixels());
     const bool newGameOver = m_stats.onFrame(p.captureNs(), screen);
     if (screen == ScreenState::GameOver) {
       a.setGameOver(true);
@@ -637,7 +638,11 @@ class RooftopAgent final : public Agent {
     const int roofRow = static_cast<int>(m_roof->y / sy), y0 = roofRow - static_cast<int>(m_objectOnRoof / sy);
     const ColourSet set = kind == Obstacle::Crate ? ColourSet{std::span<const uint32_t>(m_crateColours, 2), m_objectTolerance}
                                                   : ColourSet{std::span<const uint32_t>(&m_bombColour, 1), m_objectTolerance};
-    const auto b = findBlobRight(p.frameRgba(), p.frameWidth(), p.frameHeight(), x0, x1, y0, roofRow, set, m_objectMinPixels, 6);
+    // detectCrateHit and the obstacle search ask for the same crate in one tick: scanned once.
+    BlobMemo& memo = m_blobMemo[kind == Obstacle::Crate ? 0 : 1];
+    if (memo.tick != m_tick || memo.x0 != x0 || memo.x1 != x1 || memo.y0 != y0 || memo.y1 != roofRow)
+      memo = {m_tick, x0, x1, y0, roofRow, findBlobRight(p.frameRgba(), p.frameWidth(), p.frameHeight(), x0, x1, y0, roofRow, set, m_objectMinPixels, 6)};
+    const auto& b = memo.box;
     if (!b) return std::nullopt;
     Obstacle o;
     o.kind = kind;
@@ -819,9 +824,9 @@ class RooftopAgent final : public Agent {
     for (int tries = 0; tries < 4 && from < fw; ++tries) {
       std::optional<RunStart> best;
       const ColourSet* bestSet = nullptr;
-      for (const ColourSet& set : sets) {
-        auto run = findRunRight(f, fw, fh, from, 0, fh, set, m_nextRoofMinRun, 1);
-        if (run && (!best || run->x < best->x - 2)) { best = run; bestSet = &set; }
+      if (const auto hit = findFirstRunRight(f, fw, fh, from, 0, fh, sets, m_nextRoofMinRun, 2)) {  // the crane colour wins 3+ px left
+        best = hit->at;
+        bestSet = &sets[hit->set];
       }
       if (!best) return;
       const int end = scanRight(f, fw, fh, best->x, best->y, *bestSet, m_roofScanGap, &occluders);
@@ -962,6 +967,9 @@ class RooftopAgent final : public Agent {
   bool m_sinkDetect = true, m_sinking = false;  // the roof under the runner collapses (notepad "sinking")
   double m_sinkMinPxS = 40, m_sinkWindowS = 0.1, m_sinkLandingMarginPx = 10, m_sinkClearancePx = 4;
   std::vector<SinkSample> m_sinkSamples;
+  int64_t m_tick = 0;   // ticks so far (the blob memo's validity)
+  struct BlobMemo { int64_t tick = -1; int x0 = 0, x1 = 0, y0 = 0, y1 = 0; std::optional<BlobBox> box; };
+  mutable BlobMemo m_blobMemo[2];  // per kind (crate, bomb): this tick's last findBlobRight
 };
 
 }  // namespace saccade::agent::rooftop
