@@ -1,5 +1,6 @@
 // `saccade collect-patches --game rooftop --games N --seed S -o PATCHES [--agent oracle|random]
-// [--max-frames F] [--every K] [--max-per-class M] [--inset I] [--margin D]`: the CNN's
+// [--max-frames F] [--every K] [--max-per-class M] [--inset I] [--margin D] [--runner-inset-x X]
+// [--pipeline-samples K]`: the CNN's
 // training-data tool. Plays games headless, runs every K-th frame through the CPU early-vision
 // reference exactly as the pipeline does (resize to the working size, foveate around a gaze, gray),
 // samples patch centres and labels each from the game's ground truth. A training tool: the only
@@ -8,7 +9,9 @@
 // Labelling rule (working px; boxes scaled from the 480x160 logical screen):
 //   runner      the centre lies at least --inset px (default 3) inside the runner's drawn 24x24
 //               sprite box (not its hitbox, the lower part of the sprite: the detection is scored
-//               against the sprite's middle, so the runner class must be centred on it);
+//               against the sprite's middle, so the runner class must be centred on it), and at
+//               least --runner-inset-x px (default 16) inside its left and right edges: the figure
+//               is half as wide as the sprite box, so centres on the sprite's sides get no label;
 //   lethal      at least --inset px inside a bomb box (falling or landed), not a runner centre;
 //   non-lethal  at least --inset px inside a crate box (standing or flying off), not runner/lethal;
 //   other       at least --margin px (default 12) outside every runner-sprite/crate/bomb box, so an
@@ -18,7 +21,9 @@
 // Frames: every K-th, and every frame while a bomb is on screen (bombs are rare). Sampling per kept
 // frame: 4 points uniform in the runner box, 4 per crate, 12 per bomb (centres inside the image),
 // and 8 "other" candidates uniform over the image, 8 on Sobel edges (the salient-ish places the
-// pipeline samples) and 2 around each object (its box grown by 30 px: the hard negatives).
+// pipeline samples) and 2 around each object (its box grown by 30 px: the hard negatives); with
+// --pipeline-samples K also K of the cpu pipeline's own samples (around its salient points, any
+// label: the clutter the pipeline really asks the CNN about).
 // Gaze: the runner (p 0.5), an object (0.25) or a uniform point (0.25), so the patches span the
 // blur levels of the foveated image. Classes are balanced at the end: n = min(count of the rarest
 // object class that occurs, max-per-class) seeded random patches of each object class and --other-ratio x n
@@ -39,6 +44,7 @@
 #include "vision/CnnTrainer.h"
 #include "vision/EarlyVision.h"
 #include "vision/VisionParams.h"
+#include "vision/VisionPipeline.h"
 #include "vision/ref/CnnRef.h"
 #include "vision/ref/EarlyVisionRef.h"
 
@@ -50,7 +56,7 @@ void addCollectPatchesCommand(CLI::App& root, CommandList& out) {
   auto* cmd = root.add_subcommand("collect-patches", "Collect labelled CNN training patches from a reference game's ground truth");
   struct Opts {
     std::string game = "rooftop", agent = "oracle", output;
-    int games = 20, maxFrames = 3600, every = 6, maxPerClass = 100000;
+    int games = 20, maxFrames = 3600, every = 6, maxPerClass = 100000, pipelineSamples = 0;
     PatchLabelRule rule;
     double sharpFraction = 0.25, otherRatio = 3.0;
     uint64_t seed = 1;
@@ -69,6 +75,10 @@ void addCollectPatchesCommand(CLI::App& root, CommandList& out) {
       ->check(CLI::Range(0.0, 100.0));
   cmd->add_option("--inset", o->rule.inset, "Object-class centres lie at least this far inside their box, working px (default 3)")
       ->check(CLI::Range(0.0, 100.0));
+  cmd->add_option("--runner-inset-x", o->rule.runnerInsetX, "Runner centres also lie this far inside the sprite box's left and right edges, working px (default 16: inside the drawn figure's columns; 3 = the old rule)")
+      ->check(CLI::Range(0.0, 25.0));
+  cmd->add_option("--pipeline-samples", o->pipelineSamples, "Also take this many of the cpu pipeline's own CNN samples per kept frame, any label (default 0; the shipped AIM basis and CNN weights)")
+      ->check(CLI::Range(0, 100000));
   cmd->add_option("--other-ratio", o->otherRatio, "Keep this many times as many 'other' patches as per object class (default 3, the thesis)")
       ->check(CLI::Range(0.1, 100.0));
   cmd->add_option("--sharp-fraction", o->sharpFraction, "With cnn.input=fovea: fraction of frames taken without foveation blur (default 0.25); with sharp every patch is unblurred")
@@ -89,9 +99,19 @@ void addCollectPatchesCommand(CLI::App& root, CommandList& out) {
     const bool sharpInput = vision::CnnSettings::from(registry).sharpInput;
     const int W = settings.width, H = settings.height;
     core::Rng rng = core::Rng(o->seed).fork(0x70617463ull);  // "patc"
+    // With --pipeline-samples: the cpu pipeline's own samples (around its salient points) are
+    // candidates too, so the training set holds the clutter the pipeline really asks about.
+    std::unique_ptr<vision::VisionPipeline> pipeline;
+    if (o->pipelineSamples > 0) {
+      auto models = vision::loadPipelineModels();
+      if (!models) return reportError(models.error());
+      auto opened = vision::VisionPipeline::open(vision::Backend::Cpu, std::move(models.value()), registry, o->seed);
+      if (!opened) return reportError(opened.error());
+      pipeline = std::move(opened.value());
+    }
     vision::PatchSet all;
     float patch[vision::kCnnPatchPixels];
-    size_t framesUsed = 0;
+    size_t framesUsed = 0, fromPipeline = 0;
     rt::RooftopGame game;
     core::Frame frame;
     frame.width = games::kFrameWidth;
@@ -112,6 +132,7 @@ void addCollectPatchesCommand(CLI::App& root, CommandList& out) {
         // Bombs are on screen in ~1% of frames: sample every one of those frames.
         if (!bombVisible && f % o->every != 0) continue;
         game.render(frame.rgba);
+        frame.index = f;
         const FrameObjects objects(truth, W, H);
         const WorkingBox& runner = objects.runner;
         const auto& crates = objects.crates;
@@ -158,6 +179,17 @@ void addCollectPatchesCommand(CLI::App& root, CommandList& out) {
         around(runner);
         for (const auto& b : crates) around(b);
         for (const auto& b : bombs) around(b);
+        if (pipeline) {
+          auto bb = pipeline->run(frame, gaze, registry);
+          if (!bb) return reportError(bb.error());
+          const auto& sp = bb->samples;
+          for (int i = 0; i < o->pipelineSamples && !sp.empty(); ++i) {
+            const auto& p = sp[static_cast<size_t>(rng.uniformInt(0, static_cast<int64_t>(sp.size()) - 1))];
+            const size_t before = all.size();
+            take(p.x, p.y, -1);
+            fromPipeline += all.size() - before;
+          }
+        }
         for (int i = 0, tries = 0; i < 8 && tries < 400; ++tries) {
           const int x = static_cast<int>(rng.uniformInt(0, W - 1)), y = static_cast<int>(rng.uniformInt(0, H - 1));
           if (!ev.edges.mask.at<uint8_t>(y, x)) continue;
@@ -169,8 +201,9 @@ void addCollectPatchesCommand(CLI::App& root, CommandList& out) {
     }
     std::fprintf(stderr, "\n");
     const auto counts = all.classCounts();
-    std::printf("collect-patches: %zu frames from %d games; raw counts runner %zu, non-lethal %zu, lethal %zu, other %zu\n",
-                framesUsed, o->games, counts[0], counts[1], counts[2], counts[3]);
+    std::printf("collect-patches: %zu frames from %d games; raw counts runner %zu, non-lethal %zu, lethal %zu, other %zu"
+                " (%zu of them the pipeline's samples)\n",
+                framesUsed, o->games, counts[0], counts[1], counts[2], counts[3], fromPipeline);
     // Balanced over the object classes that occur (short games, e.g. only the launch hallway, have
     // no bombs: that class then stays empty instead of emptying the file).
     size_t keep = static_cast<size_t>(o->maxPerClass);

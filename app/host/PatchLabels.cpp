@@ -21,7 +21,8 @@ FrameObjects::FrameObjects(const games::rooftop::RooftopTruth& truth, int workW,
 
 int FrameObjects::label(float x, float y, const PatchLabelRule& rule) const {
   const float in = -rule.inset;
-  if (runner.contains(x, y, in)) return 0;
+  // The sprite box is twice as wide as the drawn figure: its sides get no label (see runnerInsetX).
+  if (runner.contains(x, y, in)) return x >= runner.x0 + rule.runnerInsetX && x < runner.x1 - rule.runnerInsetX ? 0 : -1;
   for (const auto& b : bombs)
     if (b.contains(x, y, in)) return 2;
   for (const auto& b : crates)

@@ -20,6 +20,11 @@ struct WorkingBox {
 struct PatchLabelRule {
   float inset = 3.0f;    // object classes: the centre lies at least this far inside the box, working px
   float margin = 12.0f;  // other: the centre lies at least this far outside every box, working px
+  // Runner: the centre also lies this far inside the sprite box's left and right edges, working px.
+  // The 24-px-wide sprite box holds a figure ~12 px wide (the hitbox's columns, 6 logical px in from
+  // each side = 12.8 working px): 16 keeps runner centres >= 3 px inside the figure's columns, and
+  // the sprite's sides are left unlabelled (their patches hold half a figure). 3 = the old rule.
+  float runnerInsetX = 16.0f;
 };
 
 // The objects of one frame in working px: truth boxes (logical 480x160 px) x2 to frame px, then
@@ -30,7 +35,7 @@ struct FrameObjects {
   FrameObjects(const games::rooftop::RooftopTruth& truth, int workW, int workH);
   // CnnClass of a patch centred at (x, y) working px: 0 runner, 2 lethal, 1 non-lethal (in that
   // priority), 3 other, or -1 for an ambiguous centre (between `inset` inside a box and `margin`
-  // outside it) that gets no label.
+  // outside it, or on the runner sprite's sides beyond `runnerInsetX`) that gets no label.
   int label(float x, float y, const PatchLabelRule& rule) const;
 };
 

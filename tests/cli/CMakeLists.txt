@@ -77,6 +77,8 @@ saccade_cli_test(train_cnn_missing_init 2 "cannot open patch file" - ${SACCADE} 
 saccade_cli_test(collect_patches_bad_game 2 "game" - ${SACCADE} collect-patches --game pong -o ${WORK}/p.bin)
 saccade_cli_test(collect_patches_unwritable 2 "cannot write patch file" - ${SACCADE} collect-patches --games 1 -o /nonexistent/dir/p.bin)
 saccade_cli_test(collect_patches_no_output 2 "output" - ${SACCADE} collect-patches --games 1)
+saccade_cli_test(collect_patches_pipeline_samples 0 "other [0-9]+ \\([1-9][0-9]* of them the pipeline's samples\\)" ${WORK}/p_ps.bin
+  ${SACCADE} collect-patches --games 1 --max-frames 24 --every 12 --pipeline-samples 8 -o ${WORK}/p_ps.bin)
 saccade_cli_test(cnn_bench_garbage_weights 2 "not a usable CNN weights file: bad magic" - ${SACCADE} cnn-bench --weights ${CNN_FX}/garbage.bin)
 saccade_cli_test(cnn_bench_wrong_shape 2 "shape mismatch: file has patch 30, conv1 6x5x5" - ${SACCADE} cnn-bench --weights ${CNN_FX}/wrong_shape.bin)
 saccade_cli_test(cnn_bench_truncated 2 "truncated" - ${SACCADE} cnn-bench --weights ${CNN_FX}/truncated.bin)

@@ -1,7 +1,9 @@
-# tests/games: the reference game rooftop (physics, generator, determinism, death causes) and, under
-# Xvfb, the live window.
-saccade_add_test_suite(saccade_tests_games cpu RooftopTest.cpp)
+# tests/games: the reference game rooftop (physics, generator, determinism, death causes), the CNN's
+# labelling rule from its ground truth (host/PatchLabels.cpp, compiled in: the host has no library
+# for it) and, under Xvfb, the live window.
+saccade_add_test_suite(saccade_tests_games cpu RooftopTest.cpp PatchLabelsTest.cpp ${PROJECT_SOURCE_DIR}/app/host/PatchLabels.cpp)
 target_link_libraries(saccade_tests_games PRIVATE saccade_game_rooftop)
+target_include_directories(saccade_tests_games PRIVATE ${PROJECT_SOURCE_DIR}/app)
 
 find_program(XVFB Xvfb)
 find_program(XDOTOOL xdotool)
