@@ -12,7 +12,7 @@ core::Status declareMeanShiftParams(core::ParamRegistry& r) {
   SACCADE_TRY(r.declareFloat("meanshift.bandwidth_px", 20.0, 2.0, 200.0, "px", "Mean-shift bandwidth (flat kernel radius) of the runner points; also the radius within which 'other' points count against a runner cluster."));
   SACCADE_TRY(r.declareFloat("meanshift.crate_bandwidth_px", 20.0, 2.0, 200.0, "px", "The same for non-lethal (crate) points."));
   SACCADE_TRY(r.declareFloat("meanshift.bomb_bandwidth_px", 20.0, 2.0, 200.0, "px", "The same for lethal (bomb) points."));
-  SACCADE_TRY(r.declareFloat("meanshift.max_other_fraction", 0.5, 0.0, 1.0, "", "Clusters with more than this share of 'other' points around them are dropped."));
+  SACCADE_TRY(r.declareFloat("meanshift.max_other_fraction", 0.6, 0.0, 1.0, "", "Clusters with more than this share of 'other' points around them are dropped (the thesis: 0.5; 0.6 measured better with the shipped rooftop weights, assets/rooftop/cnn.md)."));
   SACCADE_TRY(r.declareInt("meanshift.min_support", 3, 1, 1000, "", "Clusters with fewer points of their class are dropped."));
   SACCADE_TRY(r.declareChoice("meanshift.runner_localize", {"centroid", "silhouette"}, "silhouette", "Runner position: the cluster centroid, or (the localize step) a fixed offset from the head of the dark silhouette found around it on the sharp gray image."));
   SACCADE_TRY(r.declareFloat("meanshift.runner_window_px", 32.0, 4.0, 128.0, "px", "Half-side of the window around a runner centroid searched for its silhouette."));
@@ -26,7 +26,7 @@ core::Status declareMeanShiftParams(core::ParamRegistry& r) {
   SACCADE_TRY(r.declareFloat("meanshift.runner_max_height_px", 44.0, 1.0, 1024.0, "px", "Dark components taller than this are background, not the runner."));
   SACCADE_TRY(r.declareFloat("meanshift.runner_prime_x_px", 256.0, 0.0, 8192.0, "px", "The runner prime: runner objects lie left of this x (working px; 0 = anywhere). Runner clusters beyond it are dropped; with no runner left of it, the silhouette is searched around the salient points there (needs runner_localize = silhouette)."));
   SACCADE_TRY(r.declareInt("meanshift.crate_recheck_samples", 100, 0, 400, "", "The crate recheck: a non-lethal cluster that the other-fraction rule drops gets this many more samples drawn around its centroid (salient.sample_sigma_px), classified by a second CNN pass; then every class is clustered again (0 = off)."));
-  SACCADE_TRY(r.declareFloat("meanshift.crate_recheck_min_fraction", 0.6, 0.0, 1.0, "", "A rechecked cluster's new samples join the clustering only if at least this share of them is classified non-lethal (the second look confirms the crate); otherwise they are discarded and the cluster stays dropped."));
+  SACCADE_TRY(r.declareFloat("meanshift.crate_recheck_min_fraction", 0.5, 0.0, 1.0, "", "A rechecked cluster's new samples join the clustering only if at least this share of them is classified non-lethal (the second look confirms the crate); otherwise they are discarded and the cluster stays dropped."));
   return {};
 }
 

@@ -24,7 +24,7 @@ struct MeanShiftSettings {
   float bandwidthPx = 20.0f;       // flat-kernel radius, working px (runner; the default)
   float crateBandwidthPx = 20.0f;  // the same for non-lethal (crate) and lethal (bomb) points
   float bombBandwidthPx = 20.0f;
-  float maxOtherFraction = 0.5f;   // drop a cluster if other points exceed this share within its bandwidth
+  float maxOtherFraction = 0.6f;   // drop a cluster if other points exceed this share within its bandwidth (thesis 0.5)
   int minSupport = 3;              // clusters with fewer points of their class are noise
   int maxIterations = 30;
   // The runner's localize step: the runner centroid moves to the point `runnerHeadDx/Dy` from the
@@ -52,7 +52,7 @@ struct MeanShiftSettings {
   // centroid (inside the crate when the cluster is one), classified by a second CNN pass before
   // the final clustering. 0 = off. Run by the pipeline (both backends), not by localizeObjects.
   int crateRecheckSamples = 100;
-  float crateRecheckMinFraction = 0.6f;  // a recheck counts only if this share of its samples is non-lethal
+  float crateRecheckMinFraction = 0.5f;  // a recheck counts only if this share of its samples is non-lethal
   float bandwidthFor(core::ObjectClass c) const {
     return c == core::ObjectClass::NonLethal ? crateBandwidthPx : c == core::ObjectClass::Lethal ? bombBandwidthPx : bandwidthPx;
   }
