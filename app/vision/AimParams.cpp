@@ -15,8 +15,9 @@ core::Status declareAimParams(core::ParamRegistry& r) {
   SACCADE_TRY(r.declareChoice("aim.scaling", {"global", "per_feature"}, "global",
                               "Min/max scaling of the feature maps: one range over all features (thesis, SMILER) or one per feature (AIM.m)."));
   SACCADE_TRY(r.declareBool("aim.blur", true, "Gaussian blur of the self-information map before normalization."));
-  SACCADE_TRY(r.declareFloat("aim.blur_sigma", 8.0, 0.5, 64.0, "px",
-                             "Blur sigma in working px (AIM px = sigma * aim.scale); kernel 2*ceil(2 sigma)+1 taps."));
+  SACCADE_TRY(r.declareFloat("aim.blur_sigma", 3.0, 0.5, 64.0, "px",
+                             "Blur sigma in working px (AIM px = sigma * aim.scale); kernel 2*ceil(2 sigma)+1 taps. 3 (not 8): "
+                             "a wider blur merges small crates into their neighbours' maxima (assets/rooftop/cnn.md, 2026-12-15 06:00)."));
   return {};
 }
 

@@ -20,7 +20,7 @@ struct AimSettings {
   float scale = 0.25f;                  // AIM image = working image * scale (rebuild)
   AimScaling scaling = AimScaling::Global;  // min/max over all features, or per feature (live)
   bool blur = true;                     // Gaussian blur of the self-information map (live)
-  float blurSigmaPx = 8.0f;             // blur sigma in working px; AIM px = sigma * scale (live)
+  float blurSigmaPx = 3.0f;             // blur sigma in working px; AIM px = sigma * scale (live)
   static AimSettings from(const core::ParamRegistry& registry);
 };
 

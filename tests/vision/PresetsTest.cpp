@@ -36,7 +36,7 @@ TEST_CASE("the default preset is exactly the registry's defaults") {
   CHECK(loaded.toToml() == declared.toToml());
 }
 
-TEST_CASE("the eval preset loads and only thins the CNN sampling") {
+TEST_CASE("the eval preset loads, thins the CNN sampling and keeps the wider saliency blur") {
   core::ParamRegistry declared, loaded;
   REQUIRE(vision::declareVisionParams(declared).ok());
   REQUIRE(vision::declareVisionParams(loaded).ok());
@@ -44,8 +44,10 @@ TEST_CASE("the eval preset loads and only thins the CNN sampling") {
   REQUIRE_MESSAGE(st.ok(), st.error().message);
   const auto d = vision::SalientSettings::from(declared), e = vision::SalientSettings::from(loaded);
   CHECK(e.maxPoints * e.samplesPerPoint < d.maxPoints * d.samplesPerPoint);
+  CHECK(loaded.real("aim.blur_sigma") > declared.real("aim.blur_sigma"));
   // Everything else stays at its default.
   REQUIRE(loaded.applyOverride("salient.max_points=" + std::to_string(d.maxPoints)).ok());
   REQUIRE(loaded.applyOverride("salient.samples_per_point=" + std::to_string(d.samplesPerPoint)).ok());
+  REQUIRE(loaded.applyOverride("aim.blur_sigma=" + std::to_string(declared.real("aim.blur_sigma"))).ok());
   CHECK(loaded.toToml() == declared.toToml());
 }
