@@ -104,6 +104,10 @@ class RooftopAgent final : public Agent {
     h.declareFloat("hit_speed_factor", 0.7, 0.1, 1.0, "", "The speed after a crate hit, as a fraction of the speed before it.");
     h.declareFloat("hit_reach_px", 16, 0, 100, "px", "A tracked crate that vanishes within this of the runner's front (predicted) was hit.");
     h.declareFloat("hit_hold_s", 0.4, 0.0, 2.0, "s", "After a crate hit the camera-lag cue (lagging the camera) does not replace the speed for this long.");
+    h.declareBool("landing_hit_detect", true, "Crate hits at the landing point (the crate is under the runner on the first frame after landing, so it was never tracked): the camera-lag cue below landing_hit_ratio of the speed at the landing for landing_hit_count frames in a row within landing_hit_window_s after it is a hit (the estimate rescaled as for a tracked hit; one per landing). The pixel shift cannot tell: one source px per capture is ~180 px/s.");
+    h.declareFloat("landing_hit_window_s", 0.3, 0.0, 2.0, "s", "landing_hit_detect: how long after a landing the cue is compared.");
+    h.declareFloat("landing_hit_ratio", 0.85, 0.0, 1.0, "", "landing_hit_detect: a cue below this fraction of the speed at the landing counts (a hit: 0.7, reached by the camera's lag in ~0.1 s).");
+    h.declareInt("landing_hit_count", 3, 1, 20, "", "landing_hit_detect: this many frames in a row below the ratio make a hit.");
     h.declareFloat("speed_stale_s", 0.25, 0.0, 5.0, "s", "A pixel-shift estimate without a measurement for this long yields to the camera-lag cue (0: never).");
     h.declareFloat("shift_max_residual", 0.6, 0.05, 2.0, "", "A pixel shift whose profile difference exceeds this fraction of the profile level is no measurement.");
     h.declareBool("runner_prime_colour", true, "Find the runner by its primed colour in the left part of the frame (else the CNN's runner detections).");
@@ -176,6 +180,10 @@ class RooftopAgent final : public Agent {
     m_lastHitS = -1;
     m_hitSpeed = 0;
     m_crateHits = 0;
+    m_landedS = -1;
+    m_landingSpeed = 0;
+    m_landingHitRun = 0;
+    m_landingHits = 0;
     m_sinkSamples.clear();
     m_sinking = false;
   }
@@ -277,8 +285,13 @@ class RooftopAgent final : public Agent {
       const auto shift = m_shift.update(p.frameRgba(), p.frameWidth(), p.frameHeight(), top,
                                         top + static_cast<int>(m_shiftBandPx / sy), std::span(spans, nSpans), &occluders);
       if (!(m_shift.lastWasRepeat() && m_skipRepeats)) {  // a repeat: keep the earlier capture as the reference time
-        if (shift && m_shiftPrevNs > 0) m_speed.addDisplacement(p.captureNs(), nsToS(p.captureNs() - m_shiftPrevNs), shift->dxPx * sx);
-        else m_speed.hold();
+        if (shift && m_shiftPrevNs > 0) {
+          const double dtS = nsToS(p.captureNs() - m_shiftPrevNs);
+          m_speed.addDisplacement(p.captureNs(), dtS, shift->dxPx * sx);
+          m_shiftSpeed = dtS > 0 ? -shift->dxPx * sx / dtS : 0.0;
+        } else {
+          m_speed.hold();
+        }
         m_shiftPrevNs = p.captureNs();
       }
     } else if (m_pixelShift) {
@@ -303,7 +316,9 @@ class RooftopAgent final : public Agent {
       // The camera-lag cue stands in where the shift estimate is missing, stale or far from it (the
       // launch hallway's blank facade, a bare facade held for seconds).
       const double cue = m_cueGain * m_runner->x + m_cueOffset;
-      if (cue > 0 && (stale || !(std::abs(v - cue) <= m_cueTrust * cue))) v = cue;
+      m_cueSpeed = cue;
+      if (detectLandingHit(nowS, cue)) v = m_hitSpeed;
+      else if (cue > 0 && (stale || !(std::abs(v - cue) <= m_cueTrust * cue))) v = cue;
     }
     updateScroll(p, v);
     m_lastSpeed = v;
@@ -313,6 +328,11 @@ class RooftopAgent final : public Agent {
     // Landed: the runner's feet on the roof line under it (after the press is over) end the airborne
     // guess early; a wrong "still airborne" skips the next edge.
     if (onRoofLine && nowS > m_pressEndS + 0.05) {
+      if (m_groundSeenS < m_pressEndS && m_pressEndS > 0) {  // the first sighting on a roof since the press: landed
+        m_landedS = nowS;
+        m_landingSpeed = v;
+        m_landingHitRun = 0;
+      }
       m_airborneUntilS = -1;
       m_groundSeenS = nowS;
     }
@@ -470,6 +490,9 @@ class RooftopAgent final : public Agent {
     m_pad.set("ceiling", m_underCeiling ? "yes" : "no");
     m_pad.set("sinking", m_sinking ? "yes" : "no");
     m_pad.set("crate_hits", static_cast<double>(m_crateHits), 0);
+    m_pad.set("landing_hits", static_cast<double>(m_landingHits), 0);
+    m_pad.set("shift_px_s", m_shiftSpeed, 1);
+    m_pad.set("cue_px_s", m_cueSpeed, 1);
     m_pad.set("crate_ahead_px", m_crateAheadPx, 0);
     m_pad.set("plan", toString(m_lastPlan.decision));
     m_pad.set("plan_press_s", m_lastPlan.pressS, 3);
@@ -591,6 +614,10 @@ class RooftopAgent final : public Agent {
     m_hitHoldS = h.number("hit_hold_s", 0.4);
     m_hitReachPx = h.number("hit_reach_px", 16);
     m_speedStaleS = h.number("speed_stale_s", 0.25);
+    m_landingHitDetect = h.flag("landing_hit_detect", true);
+    m_landingHitWindowS = h.number("landing_hit_window_s", 0.3);
+    m_landingHitRatio = h.number("landing_hit_ratio", 0.85);
+    m_landingHitCount = static_cast<int>(h.integer("landing_hit_count", 3));
     m_sinkDetect = h.flag("sink_detect", true);
     m_sinkMinPxS = h.number("sink_min_px_s", 40);
     m_sinkWindowS = h.number("sink_window_s", 0.1);
@@ -694,6 +721,26 @@ class RooftopAgent final : public Agent {
     }
     m_crateAheadPx = crate ? d : -1.0;
     m_crateSeenNs = p.captureNs();
+  }
+
+  // A crate hit at the landing point: the runner comes down onto a crate, so it was never tracked
+  // closing in (detectCrateHit), and the averages reject the slower shifts as outliers for a while.
+  // The camera-lag cue (working px/s) falls to ~0.7 of the speed at the landing within ~0.1 s of
+  // such a hit. Returns true when it is one (the speed is then m_hitSpeed).
+  bool detectLandingHit(double nowS, double cue) {
+    if (!m_landingHitDetect || m_landedS < 0 || m_landingHitRun < 0 || m_landingSpeed <= 1.0 || nowS < m_hitUntilS) return false;
+    if (nowS - m_landedS > m_landingHitWindowS) return false;
+    m_landingHitRun = cue < m_landingHitRatio * m_landingSpeed ? m_landingHitRun + 1 : 0;
+    if (m_landingHitRun < m_landingHitCount) return false;
+    m_hitSpeed = m_hitSpeedFactor * m_landingSpeed;
+    m_speed.rescaleTo(m_hitSpeed);
+    m_hitUntilS = nowS + m_hitHoldS;
+    m_lastHitS = nowS;
+    m_lastSpeed = m_hitSpeed;
+    ++m_crateHits;
+    ++m_landingHits;
+    m_landingHitRun = -1;
+    return true;
   }
 
   // A collapsing roof (spec: it sinks once the runner is on it): the next roof's height against the
@@ -964,6 +1011,13 @@ class RooftopAgent final : public Agent {
   double m_hitUntilS = -1, m_hitSpeed = 0, m_lastHitS = -1, m_crateJumpAfterHitS = 3;
   bool m_crateJumpArmed = true;  // crate jumps allowed this frame (crate_jump_after_hit_s)
   int m_crateHits = 0;  // this game's (notepad)
+  bool m_landingHitDetect = true;
+  double m_landingHitWindowS = 0.3, m_landingHitRatio = 0.85;
+  int m_landingHitCount = 3;
+  double m_landedS = -1, m_landingSpeed = 0;  // the last landing (first ground sighting after a press) and the speed then
+  double m_shiftSpeed = 0, m_cueSpeed = 0;     // this frame's raw pixel-shift speed and camera-lag cue (notepad)
+  int m_landingHits = 0;                      // of m_crateHits, found by detectLandingHit (notepad)
+  int m_landingHitRun = 0;                    // shifts in a row in the hit band since it (-1: this landing's hit counted)
   bool m_sinkDetect = true, m_sinking = false;  // the roof under the runner collapses (notepad "sinking")
   double m_sinkMinPxS = 40, m_sinkWindowS = 0.1, m_sinkLandingMarginPx = 10, m_sinkClearancePx = 4;
   std::vector<SinkSample> m_sinkSamples;
