@@ -96,6 +96,7 @@ class RooftopAgent final : public Agent {
     h.declareBool("shift_skip_repeats", true, "A picture identical to the previous one (the capture outran the game) is no measurement; the shift of the next new one is searched from shift_min_frac of a game frame of motion.");
     h.declareFloat("shift_min_frac", 0.5, 0.0, 1.0, "", "With shift_skip_repeats: the smallest shift searched, as a fraction of one game frame of motion at the current speed (0: from no motion).");
     h.declareFloat("speed_cue_gain", 19.5, 0, 100, "1/s", "Camera-lag cue: the runner's screen x predicts the speed as gain * x + offset (0: off); the pixel shift is searched around it.");
+    h.declareInt("speed_cue_persist_frames", 2, 1, 30, "frames", "The camera-lag cue replaces the estimate (beyond speed_cue_trust) only after this many frames in a row of disagreement (the run cycle moves the runner blob for single frames; 1: at once). A stale estimate yields at once.");
     h.declareFloat("speed_cue_offset", -251, -2000, 2000, "px/s", "Camera-lag cue: the offset of the prediction.");
     h.declareFloat("speed_cue_trust", 0.2, 0.0, 10.0, "", "The speed used is the pixel-shift estimate within this fraction of the camera-lag cue, else the cue.");
     h.declareFloat("speed_cue_low", 0.6, 0.0, 1.0, "", "Camera-lag cue: the smallest shift searched, as a fraction of the predicted one.");
@@ -184,6 +185,7 @@ class RooftopAgent final : public Agent {
     m_landingSpeed = 0;
     m_landingHitRun = 0;
     m_landingHits = 0;
+    m_cueDisagreeFrames = 0;
     m_sinkSamples.clear();
     m_sinking = false;
   }
@@ -318,7 +320,13 @@ class RooftopAgent final : public Agent {
       const double cue = m_cueGain * m_runner->x + m_cueOffset;
       m_cueSpeed = cue;
       if (detectLandingHit(nowS, cue)) v = m_hitSpeed;
-      else if (cue > 0 && (stale || !(std::abs(v - cue) <= m_cueTrust * cue))) v = cue;
+      else {
+        // One frame of disagreement is often the cue's own noise (the run cycle moves the runner's
+        // blob ~10 px, ~200 px/s of cue): it replaces the estimate after speed_cue_persist_frames.
+        const bool disagree = cue > 0 && !(std::abs(v - cue) <= m_cueTrust * cue);
+        m_cueDisagreeFrames = disagree ? m_cueDisagreeFrames + 1 : 0;
+        if (cue > 0 && (stale || m_cueDisagreeFrames >= m_cuePersistFrames)) v = cue;
+      }
     }
     updateScroll(p, v);
     m_lastSpeed = v;
@@ -553,6 +561,7 @@ class RooftopAgent final : public Agent {
     m_shiftSearchGain = h.number("shift_search_gain", 1.5);
     m_skipRepeats = h.flag("shift_skip_repeats", true);
     m_cueGain = h.number("speed_cue_gain", 19.5);
+    m_cuePersistFrames = static_cast<int>(h.integer("speed_cue_persist_frames", 2));
     m_cueOffset = h.number("speed_cue_offset", -251);
     m_cueLow = h.number("speed_cue_low", 0.6);
     m_cueTrust = h.number("speed_cue_trust", 0.2);
@@ -958,6 +967,7 @@ class RooftopAgent final : public Agent {
   double m_shiftSearchGain = 1.5, m_frameLatencyS = 0, m_pressEndS = -1, m_shiftMinFrac = 0.5;
   bool m_skipRepeats = true;
   double m_cueGain = 19.5, m_cueOffset = -251, m_cueLow = 0.6, m_cueHigh = 1.5, m_cueTrust = 0.2;
+  int m_cuePersistFrames = 2, m_cueDisagreeFrames = 0;  // speed_cue_persist_frames; frames in a row the cue disagreed
   bool m_roofUnderNow = false;
   float m_groundTolPx = 3, m_groundBobPx = 5;
   double m_groundStickyS = 0.15, m_groundSeenS = -1;  // the last frame with the feet on the roof line after a press
