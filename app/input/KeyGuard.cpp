@@ -34,6 +34,10 @@ std::atomic<int> g_releasedGeneration{0};  // bumped by the guard thread after e
 std::atomic<bool> g_refusePresses{false};  // set by the first signal or by exit(): no new key-downs
 std::atomic<int> g_pressesInFlight{0};
 std::atomic<int> g_generationAtFirstSignal{-1};
+std::atomic<int64_t> g_firstSignalNs{0};  // CLOCK_MONOTONIC of the first stop signal
+// A stop signal this soon after the first one is the same request delivered twice, not a second
+// Ctrl-C: `timeout`, `kill 0` and supervisors signal the process and then its whole group.
+constexpr int64_t kDuplicateSignalNs = 100'000'000;
 int g_pipe[2] = {-1, -1};
 
 std::mutex g_mutex;  // guards the emergency connection and the display name
@@ -108,8 +112,18 @@ void onSignal(int sig) {
   }
   int unset = -1;  // the release generation before the first stop signal (set before the flag below)
   g_generationAtFirstSignal.compare_exchange_strong(unset, g_releasedGeneration.load());
+  timespec now{};
+  clock_gettime(CLOCK_MONOTONIC, &now);  // async-signal-safe
+  const int64_t nowNs = int64_t(now.tv_sec) * 1'000'000'000 + now.tv_nsec;
+  int64_t unsetNs = 0;
+  g_firstSignalNs.compare_exchange_strong(unsetNs, nowNs);
   int none = 0;
-  if (!g_stopSignal.compare_exchange_strong(none, sig)) {  // a second Ctrl-C: die once the first release is done
+  if (!g_stopSignal.compare_exchange_strong(none, sig)) {
+    if (none == sig && nowNs - g_firstSignalNs.load() < kDuplicateSignalNs) {  // the same request again
+      errno = saved;
+      return;
+    }
+    // a second Ctrl-C: die once the first release is done
     for (int i = 0; i < 200 && g_releasedGeneration.load() == g_generationAtFirstSignal.load(); ++i) {
       timespec ts{0, 5'000'000};
       nanosleep(&ts, nullptr);

@@ -235,9 +235,10 @@ set(KEYSTATE $<TARGET_FILE:saccade_test_keystate>)
 add_test(NAME cli/live_rooftop COMMAND ${XVFB} ${CMAKE_CURRENT_SOURCE_DIR}/live_rooftop.sh ${SACCADE} ${GAME} ${KEYSTATE} ${WORK}/live_rooftop 40)
 add_test(NAME cli/live_window_closed COMMAND ${XVFB} ${CMAKE_CURRENT_SOURCE_DIR}/live_window_closed.sh ${SACCADE} ${GAME} ${KEYSTATE} ${WORK}/live_closed)
 add_test(NAME cli/live_disk_full COMMAND ${XVFB} ${CMAKE_CURRENT_SOURCE_DIR}/live_disk_full.sh ${SACCADE} ${GAME} ${KEYSTATE})
+add_test(NAME cli/live_double_term COMMAND ${XVFB} ${CMAKE_CURRENT_SOURCE_DIR}/live_double_term.sh ${SACCADE} ${GAME} ${KEYSTATE} ${WORK}/live_double_term)
 add_test(NAME cli/live_lost_server COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/live_lost_server.sh ${SACCADE} ${GAME})
 add_test(NAME cli/live_focus_panic COMMAND ${XVFB} ${CMAKE_CURRENT_SOURCE_DIR}/live_focus_panic.sh ${SACCADE} ${GAME} ${TEST_WINDOW} ${KEYSTATE})
-set_tests_properties(cli/live_rooftop cli/live_window_closed cli/live_disk_full cli/live_lost_server cli/live_focus_panic PROPERTIES
+set_tests_properties(cli/live_rooftop cli/live_window_closed cli/live_double_term cli/live_disk_full cli/live_lost_server cli/live_focus_panic PROPERTIES
   LABELS "cli;x11" TIMEOUT 150)
 set_tests_properties(cli/live_rooftop PROPERTIES TIMEOUT 220)  # 40 s of play + up to 90 s for the first game over
 set_tests_properties(cli/live_disk_full PROPERTIES SKIP_RETURN_CODE 77)
