@@ -714,12 +714,7 @@ class RooftopAgent final : public Agent {
     const bool lost = !crate || d > predicted + 4.0;
     if (m_crateAheadPx > 1.0 && dt > 0 && dt < 0.1 && v > 1.0 && nowS >= m_hitUntilS && closing > 0.5 * v &&
         (predicted <= 1.0 || (crate && d <= 1.0) || (lost && predicted <= m_hitReachPx))) {
-      m_hitSpeed = m_hitSpeedFactor * v;
-      m_speed.rescaleTo(m_hitSpeed);
-      m_hitUntilS = nowS + m_hitHoldS;
-      m_lastHitS = nowS;
-      m_lastSpeed = m_hitSpeed;
-      ++m_crateHits;
+      registerHit(v, nowS);
       m_crateAheadPx = -1;
       m_crateTrackNs = 0;
       return;
@@ -732,6 +727,17 @@ class RooftopAgent final : public Agent {
     m_crateSeenNs = p.captureNs();
   }
 
+  // A crate hit at speed v (working px/s): the speed drops to hit_speed_factor of it at once, and the
+  // camera-lag cue may not override it for hit_hold_s.
+  void registerHit(double v, double nowS) {
+    m_hitSpeed = m_hitSpeedFactor * v;
+    m_speed.rescaleTo(m_hitSpeed);
+    m_hitUntilS = nowS + m_hitHoldS;
+    m_lastHitS = nowS;
+    m_lastSpeed = m_hitSpeed;
+    ++m_crateHits;
+  }
+
   // A crate hit at the landing point: the runner comes down onto a crate, so it was never tracked
   // closing in (detectCrateHit), and the averages reject the slower shifts as outliers for a while.
   // The camera-lag cue (working px/s) falls to ~0.7 of the speed at the landing within ~0.1 s of
@@ -741,12 +747,7 @@ class RooftopAgent final : public Agent {
     if (nowS - m_landedS > m_landingHitWindowS) return false;
     m_landingHitRun = cue < m_landingHitRatio * m_landingSpeed ? m_landingHitRun + 1 : 0;
     if (m_landingHitRun < m_landingHitCount) return false;
-    m_hitSpeed = m_hitSpeedFactor * m_landingSpeed;
-    m_speed.rescaleTo(m_hitSpeed);
-    m_hitUntilS = nowS + m_hitHoldS;
-    m_lastHitS = nowS;
-    m_lastSpeed = m_hitSpeed;
-    ++m_crateHits;
+    registerHit(m_landingSpeed, nowS);
     ++m_landingHits;
     m_landingHitRun = -1;
     return true;
