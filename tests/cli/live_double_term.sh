@@ -13,13 +13,10 @@ rm -rf "$work"; mkdir -p "$work"
 gpid=$!
 trap 'kill "$gpid" 2>/dev/null' EXIT
 wait_window "Saccade rooftop" "$gpid" || fail "the game window did not appear; the game's log: $(tail -n 5 "$work/game.log")"
-start_live() {  # start_live LOG JSON: a live run in the background, waits for its first line
-  "$saccade" live --window "Saccade rooftop" --agent rooftop --seconds 120 --json "$2" >"$1" 2>&1 &
-  lpid=$!
-  for _ in $(seq 600); do grep -q "^live: window" "$1" 2>/dev/null && break; kill -0 "$lpid" 2>/dev/null || break; sleep 0.05; done
-  sleep 2
-}
-start_live "$work/live.log" "$work/live.json"
+"$saccade" live --window "Saccade rooftop" --agent rooftop --seconds 120 --json "$work/live.json" >"$work/live.log" 2>&1 &
+lpid=$!
+for _ in $(seq 600); do grep -q "^live: window" "$work/live.log" 2>/dev/null && break; kill -0 "$lpid" 2>/dev/null || break; sleep 0.05; done
+sleep 2
 kill -TERM "$lpid"; kill -TERM "$lpid"
 wait "$lpid"; rc=$?
 [ "$rc" = 0 ] || fail "live exited $rc after one SIGTERM delivered twice"
