@@ -10,11 +10,10 @@ if ! mount -t tmpfs -o size=256k tmpfs "$dir" 2>/dev/null; then
   rmdir "$dir"; echo "cannot mount a tmpfs here: skipped"; exit 77
 fi
 log=$(mktemp); gamelog=$(mktemp)
-"$game" rooftop --seed 5 2>"$gamelog" &
-gpid=$!
+gpid=
 trap 'kill $gpid 2>/dev/null; wait $gpid 2>/dev/null; umount "$dir"; rmdir "$dir"; rm -f "$log" "$gamelog"' EXIT
 fail() { echo "FAIL: $*"; cat "$log"; exit 1; }
-wait_window "Saccade rooftop" "$gpid" || fail "the game window did not appear; the game's log: $(tail -n 5 "$gamelog")"
+start_game 5 "$gamelog"
 timeout 80 "$saccade" live --window "Saccade rooftop" --agent rooftop --seconds 70 --record "$dir/rec.srec" >"$log" 2>&1
 rc=$?
 [ "$rc" = 1 ] || fail "live exited $rc (expected 1: disk full)"

@@ -9,13 +9,11 @@ set -u
 saccade="$1"; game="$2"; keystate="$3"; work="$4"
 fail() { echo "FAIL: $*"; cat "$work/live.log" 2>/dev/null; exit 1; }
 rm -rf "$work"; mkdir -p "$work"
-"$game" rooftop --seed 3 2>"$work/game.log" &
-gpid=$!
+start_game 3 "$work/game.log"
 trap 'kill "$gpid" 2>/dev/null' EXIT
-wait_window "Saccade rooftop" "$gpid" || fail "the game window did not appear; the game's log: $(tail -n 5 "$work/game.log")"
 "$saccade" live --window "Saccade rooftop" --agent rooftop --seconds 120 --json "$work/live.json" >"$work/live.log" 2>&1 &
 lpid=$!
-for _ in $(seq 600); do grep -q "^live: window" "$work/live.log" 2>/dev/null && break; kill -0 "$lpid" 2>/dev/null || break; sleep 0.05; done
+wait_live "$work/live.log" "$lpid"
 sleep 2
 kill -TERM "$lpid"; kill -TERM "$lpid"
 wait "$lpid"; rc=$?

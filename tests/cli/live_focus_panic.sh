@@ -6,19 +6,17 @@ set -u
 . "$(dirname "$0")/wait_window.sh"
 saccade="$1"; game="$2"; window_program="$3"; keystate="$4"
 log=$(mktemp); gamelog=$(mktemp)
-"$game" rooftop --seed 1 2>"$gamelog" &
-gpid=$!
+gpid=; tpid=
 trap 'kill $gpid $tpid 2>/dev/null; wait 2>/dev/null; rm -f "$log" "$gamelog"' EXIT
-tpid=
 fail() { echo "FAIL: $*"; cat "$log"; exit 1; }
-wait_window "Saccade rooftop" "$gpid" || fail "the game window did not appear; the game's log: $(tail -n 5 "$gamelog")"
+start_game 1 "$gamelog"
 # run_until WHAT ACTION...: starts live, waits until it plays, runs ACTION, expects a clean stop naming WHAT.
 run_until() {
   what="$1"; shift
   xdotool search --name "Saccade rooftop" windowfocus
   "$saccade" live --window "Saccade rooftop" --seconds 60 >"$log" 2>&1 &
   lpid=$!
-  for _ in $(seq 600); do grep -q "^live: window" "$log" 2>/dev/null && break; kill -0 "$lpid" 2>/dev/null || break; sleep 0.05; done
+  wait_live "$log" "$lpid"
   sleep 1
   "$@"
   for _ in $(seq 200); do kill -0 "$lpid" 2>/dev/null || break; sleep 0.05; done

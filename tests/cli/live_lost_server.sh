@@ -10,14 +10,12 @@ dir=$(mktemp -d)
 start_xvfb || exit 1
 xvfb=$XVFB_PID
 export DISPLAY="$XVFB_DISPLAY"
-"$game" rooftop --seed 2 2>"$dir/game.log" &
-gpid=$!
 trap 'kill $xvfb $gpid 2>/dev/null; wait $xvfb $gpid 2>/dev/null; rm -rf "$dir"' EXIT
 fail() { echo "FAIL: $*"; cat "$dir/live.log"; exit 1; }
-wait_window "Saccade rooftop" "$gpid" || fail "the game window did not appear; the game's log: $(tail -n 5 "$dir/game.log")"
+start_game 2 "$dir/game.log"
 "$saccade" live --window "Saccade rooftop" --record "$dir/rec.srec" >"$dir/live.log" 2>&1 &
 lpid=$!
-for _ in $(seq 600); do grep -q "^live: window" "$dir/live.log" 2>/dev/null && break; kill -0 "$lpid" 2>/dev/null || break; sleep 0.05; done
+wait_live "$dir/live.log" "$lpid"
 sleep 2
 kill -KILL "$xvfb"
 wait "$xvfb" 2>/dev/null

@@ -15,15 +15,13 @@ set -u
 saccade="$1"; game="$2"; keystate="$3"; work="$4"; secs="${5:-40}"
 fail() { echo "FAIL: $*"; echo "--- live.log"; cat "$work/live.log" 2>/dev/null; echo "--- game.log (tail)"; tail -n 20 "$work/game.log" 2>/dev/null; exit 1; }
 rm -rf "$work"; mkdir -p "$work"
-"$game" rooftop --seed 8 --verbose 2>"$work/game.log" &
-gpid=$!
+start_game 8 "$work/game.log" --verbose
 trap 'kill $gpid 2>/dev/null; wait $gpid 2>/dev/null' EXIT
-wait_window "Saccade rooftop" "$gpid" || fail "the game window did not appear"
 "$saccade" live --window "Saccade rooftop" --agent rooftop --seconds 600 --record "$work/live.srec" \
   --hash-log "$work/live.hashes" --json "$work/live.json" >"$work/live.log" 2>&1 &
 lpid=$!
 # SIGTERM only once the loop runs (its cooperative handler is installed by then).
-for _ in $(seq 600); do grep -q "^live: window" "$work/live.log" 2>/dev/null && break; kill -0 "$lpid" 2>/dev/null || break; sleep 0.05; done
+wait_live "$work/live.log" "$lpid"
 sleep "$secs"
 for _ in $(seq 180); do grep -q "rooftop: restart seed=" "$work/game.log" && break; kill -0 "$lpid" 2>/dev/null || break; sleep 0.5; done
 sleep 1  # live reads the game-over screen before it asks for the restart; let it log the game

@@ -7,12 +7,10 @@ set -u
 saccade="$1"; game="$2"; keystate="$3"; work="$4"
 fail() { echo "FAIL: $*"; cat "$work/live.log" 2>/dev/null; exit 1; }
 rm -rf "$work"; mkdir -p "$work"
-"$game" rooftop --seed 3 2>"$work/game.log" &
-gpid=$!
-wait_window "Saccade rooftop" "$gpid" || fail "the game window did not appear; the game's log: $(tail -n 5 "$work/game.log")"
+start_game 3 "$work/game.log"
 "$saccade" live --window "Saccade rooftop" --agent rooftop --seconds 120 --record "$work/closed.srec" >"$work/live.log" 2>&1 &
 lpid=$!
-for _ in $(seq 600); do grep -q "^live: window" "$work/live.log" 2>/dev/null && break; kill -0 "$lpid" 2>/dev/null || break; sleep 0.05; done
+wait_live "$work/live.log" "$lpid"
 sleep 3
 kill -TERM "$gpid"; wait "$gpid"
 for _ in $(seq 200); do kill -0 "$lpid" 2>/dev/null || break; sleep 0.05; done
