@@ -170,6 +170,12 @@ struct RowRuns {
 
 // Scratch reused from frame to frame (one per calling thread): no allocation once warm.
 struct DenseScratch {
+  // The buffers only grow: std::vector::resize would zero-fill whatever a frame's region adds
+  // over the previous frame's (memset was 3% of the eval bench's CPU samples, on the calling thread),
+  // and every value the layers read is written first.
+  static void growTo(std::vector<float>& v, size_t n) {
+    if (v.size() < n) v.resize(n);
+  }
   std::vector<float> region, s1, p1, t2;
   std::vector<uint64_t> origin, dT, dQ, dS;
   RowRuns runsT, runsQ, runsS;
@@ -389,7 +395,7 @@ CnnClassification classifyPoints(const CnnWeights& w, const cv::Mat& gray, std::
   // Region of the padded image every patch lies in, origin (y0, x0) in padded coordinates.
   const int Rw = x1 - x0 + kCnnPatch, Rh = y1 - y0 + kCnnPatch;
   const size_t plane = static_cast<size_t>(Rw) * static_cast<size_t>(Rh);
-  sc.region.resize(plane + kCnnPad);
+  DenseScratch::growTo(sc.region, plane + kCnnPad);
   // Columns inside the image are one copy per row; only the padding columns clamp.
   const int inLo = std::clamp(kHalf - x0, 0, Rw), inHi = std::clamp(W + kHalf - x0, inLo, Rw);
   for (int y = 0; y < Rh; ++y) {
@@ -419,9 +425,9 @@ CnnClassification classifyPoints(const CnnWeights& w, const cv::Mat& gray, std::
   sc.runsT.build(sc.dT, words, Ch, kSpanT, Cw);
   sc.runsQ.build(sc.dQ, words, Ph, kSpanQ, Pw);
   sc.runsS.build(sc.dS, words, Sh, kSpanS, Sw);
-  sc.s1.resize(plane * kCnnMaps1 + kCnnPad);
-  sc.p1.resize(plane * kCnnMaps1 + kCnnPad);
-  sc.t2.resize(plane * kCnnMaps2 + kCnnPad);
+  DenseScratch::growTo(sc.s1, plane * kCnnMaps1 + kCnnPad);
+  DenseScratch::growTo(sc.p1, plane * kCnnMaps1 + kCnnPad);
+  DenseScratch::growTo(sc.t2, plane * kCnnMaps2 + kCnnPad);
   const bool avx = hasAvx2();
   const int stripes = std::max(1, cv::getNumThreads()) * 4;
   cv::parallel_for_(cv::Range(0, Sh), [&](const cv::Range& r) {
