@@ -78,28 +78,50 @@ std::vector<SalientCandidate> ref::salientCandidatesRef(std::span<const float> s
   const float threshold = fraction * maxValue;
   const __m128 thr4 = _mm_set1_ps(threshold), zero = _mm_setzero_ps();
   std::vector<SalientCandidate> out;
-  for (int y = 0; y < H; ++y)
-    for (int x = 0; x < W; ++x) {
-      const size_t i = static_cast<size_t>(y) * static_cast<size_t>(W) + static_cast<size_t>(x);
-      if (x + 4 <= W) {
-        const __m128 v4 = _mm_loadu_ps(sal.data() + i);
-        if (_mm_movemask_ps(_mm_and_ps(_mm_cmpgt_ps(v4, zero), _mm_cmpge_ps(v4, thr4))) == 0) {
-          x += 3;
-          continue;
-        }
+  // A peak is not below any neighbour and above the neighbours before it in row-major order.
+  auto peakAt = [&](int x, int y) {
+    const size_t i = static_cast<size_t>(y) * static_cast<size_t>(W) + static_cast<size_t>(x);
+    const float v = sal[i];
+    if (v <= 0.0f || v < threshold) return false;
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx) {
+        const int nx = x + dx, ny = y + dy;
+        if ((dx == 0 && dy == 0) || nx < 0 || ny < 0 || nx >= W || ny >= H) continue;
+        const size_t j = static_cast<size_t>(ny) * static_cast<size_t>(W) + static_cast<size_t>(nx);
+        if (sal[j] > v || (sal[j] == v && j < i)) return false;
       }
-      const float v = sal[i];
-      if (v <= 0.0f || v < threshold) continue;
-      bool peak = true;
-      for (int dy = -1; dy <= 1 && peak; ++dy)
-        for (int dx = -1; dx <= 1; ++dx) {
-          const int nx = x + dx, ny = y + dy;
-          if ((dx == 0 && dy == 0) || nx < 0 || ny < 0 || nx >= W || ny >= H) continue;
-          const size_t j = static_cast<size_t>(ny) * static_cast<size_t>(W) + static_cast<size_t>(nx);
-          if (sal[j] > v || (sal[j] == v && j < i)) { peak = false; break; }
-        }
-      if (peak) out.push_back({static_cast<uint32_t>(x), static_cast<uint32_t>(y), v});
+    return true;
+  };
+  auto scalarAt = [&](int x, int y) {
+    if (peakAt(x, y)) out.push_back({static_cast<uint32_t>(x), static_cast<uint32_t>(y), sal[static_cast<size_t>(y) * static_cast<size_t>(W) + static_cast<size_t>(x)]});
+  };
+  for (int y = 0; y < H; ++y) {
+    if (y == 0 || y == H - 1 || W < 6) {
+      for (int x = 0; x < W; ++x) scalarAt(x, y);
+      continue;
     }
+    // Interior pixels 4 at a time: the threshold test, then the same neighbour rule on 4 lanes
+    // (earlier neighbours: !(n >= v); later ones: !(n > v)), in x order.
+    const float* a = sal.data() + static_cast<size_t>(y - 1) * static_cast<size_t>(W);
+    const float* b = a + W;
+    const float* c = b + W;
+    scalarAt(0, y);
+    int x = 1;
+    for (; x + 4 <= W - 1; x += 4) {
+      const __m128 v = _mm_loadu_ps(b + x);
+      if (_mm_movemask_ps(_mm_and_ps(_mm_cmpgt_ps(v, zero), _mm_cmpge_ps(v, thr4))) == 0) continue;
+      __m128 lose = _mm_or_ps(_mm_or_ps(_mm_cmpge_ps(_mm_loadu_ps(a + x - 1), v), _mm_cmpge_ps(_mm_loadu_ps(a + x), v)),
+                              _mm_or_ps(_mm_cmpge_ps(_mm_loadu_ps(a + x + 1), v), _mm_cmpge_ps(_mm_loadu_ps(b + x - 1), v)));
+      lose = _mm_or_ps(lose, _mm_or_ps(_mm_or_ps(_mm_cmpgt_ps(_mm_loadu_ps(b + x + 1), v), _mm_cmpgt_ps(_mm_loadu_ps(c + x - 1), v)),
+                                       _mm_or_ps(_mm_cmpgt_ps(_mm_loadu_ps(c + x), v), _mm_cmpgt_ps(_mm_loadu_ps(c + x + 1), v))));
+      const __m128 keep = _mm_andnot_ps(lose, _mm_and_ps(_mm_cmpgt_ps(v, zero), _mm_cmpge_ps(v, thr4)));
+      for (int bits = _mm_movemask_ps(keep); bits; bits &= bits - 1) {
+        const int k = __builtin_ctz(static_cast<unsigned>(bits));
+        out.push_back({static_cast<uint32_t>(x + k), static_cast<uint32_t>(y), b[x + k]});
+      }
+    }
+    for (; x < W; ++x) scalarAt(x, y);
+  }
   return out;
 }
 
