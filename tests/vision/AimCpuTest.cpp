@@ -146,8 +146,9 @@ TEST_CASE("AIM basis files round-trip and reject missing, truncated, corrupt or 
 }
 
 TEST_CASE("the projection correlation matches a naive loop on both kernels") {
-  // Widths below, at and above the AVX2 block of 16 (the shifted last block), K not a multiple of 6.
-  for (const int w : {12, 24, 37, 60}) {
+  // Widths below, at and above the AVX2 block of 16 and the AVX-512 block of 32 (the shifted last
+  // block), K not a multiple of 6.
+  for (const int w : {12, 24, 37, 60, 75}) {
     CAPTURE(w);
     const int K = 7, kPad = 12, p = 5, h = 9, vw = w - p + 1, vh = h - p + 1, taps = 3 * p * p;
     core::Rng rng(static_cast<uint64_t>(12 + w));
@@ -167,7 +168,7 @@ TEST_CASE("the projection correlation matches a naive loop on both kernels") {
     for (int n = 0; n < K; ++n) fo.push_back(fast[static_cast<size_t>(n)].data()), so.push_back(slow[static_cast<size_t>(n)].data());
     vision::ref::aimCorrelate(a, K, 0, vh, fo.data());
     vision::ref::aimCorrelatePortable(a, K, 0, vh, so.data());
-    MESSAGE("dispatched kernel: " << vision::ref::aimCorrelateKernel());
+    MESSAGE("dispatched kernel: " << std::string(vision::ref::aimCorrelateKernel()));
     for (int n = 0; n < K; ++n)
       for (int y = 0; y < vh; ++y)
         for (int x = 0; x < vw; ++x) {

@@ -1,6 +1,6 @@
 // The AIM reference's projection (ref/AimRef.cpp): the valid correlation of the 3-plane AIM image
 // with every basis feature, computed directly from the planes (no im2col copy) by a register-
-// blocked AVX2/FMA kernel chosen at run time when the CPU has it, or a portable loop. Plain
+// blocked AVX-512 or AVX2 FMA kernel chosen at run time when the CPU has it, or a portable loop. Plain
 // functions on raw arrays (no templates, so the AVX2 code cannot leak into other translation units).
 #pragma once
 
@@ -23,7 +23,8 @@ struct AimCorrelation {
 void aimCorrelate(const AimCorrelation& a, int K, int y0, int y1, float* const* out);
 // The portable kernel alone (tests compare it with the dispatched one).
 void aimCorrelatePortable(const AimCorrelation& a, int K, int y0, int y1, float* const* out);
-// Which kernel aimCorrelate uses on this CPU: "avx2+fma" or "portable".
+// Which kernel aimCorrelate uses on this CPU for rows of 32 or more: "avx512+fma", "avx2+fma" or
+// "portable" (rows of 16-31 take AVX2 where AVX-512 is chosen).
 const char* aimCorrelateKernel();
 
 }  // namespace saccade::vision::ref

@@ -1,6 +1,6 @@
 // CPU reference of the AIM saliency stage (Aim.h): the oracle the GPU kernels are tested against
 // and the cpu backend's AIM. Same steps and rules as the kernels: area downscale -> projection onto
-// the basis (valid correlation straight from the planes with a register-blocked AVX2/FMA kernel,
+// the basis (valid correlation straight from the planes with a register-blocked AVX-512/AVX2 FMA kernel,
 // ref/AimCorrelate.h; rows split over threads) -> min/max scaling -> 256-bin histograms, bin = round(v*255) ->
 // self-information sum_n -ln(p + 1e-6) -> optional Gaussian blur (BORDER_REFLECT_101) ->
 // normalization to [0,1] -> padding to w x h with the minimum (0) -> bilinear resample to W x H.
