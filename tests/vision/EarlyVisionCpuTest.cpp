@@ -1,4 +1,4 @@
-// Tests of the cpu backend's early vision (ref/EarlyVisionRef.h, hand-fused SSE passes) against
+// Tests of the cpu backend's early vision (ref/EarlyVisionRef.h, hand-fused SSE/AVX2 passes) against
 // OpenCV's own operations (cv::resize INTER_LINEAR on the converted floats, cv::cvtColor,
 // cv::Sobel + cv::magnitude) and a naive per-pixel foveation, on random frames of several shapes.
 // The GPU kernels are tested against the same reference in tests/gpu/EarlyVisionTest.cpp.

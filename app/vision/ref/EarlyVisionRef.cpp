@@ -1,14 +1,16 @@
 // Implementation of the early-vision CPU reference (EarlyVisionRef.h). The cpu backend's hot path:
-// resize straight from the RGBA8 frame (with the sharp gray in the same pass), the foveation with
-// the fovea's gray in the same pass, and one fused Sobel pass (magnitude, mask and count); rows
-// split over cv::parallel_for_, buffers reused between frames when the caller keeps the result.
+// resize straight from the RGBA8 frame (with the sharp gray of each row while it is in cache), the
+// foveation with the fovea's gray the same way, and one fused Sobel pass (magnitude, mask and
+// count); SSE, with AVX2 for the horizontal resampling, the blends and the gray where the CPU has
+// it (bit-identical); rows split over cv::parallel_for_, buffers reused between frames when the
+// caller keeps the result.
 #include "vision/ref/EarlyVisionRef.h"
 
 #include <algorithm>
 #include <cmath>
 #include <cstring>
 
-#include <emmintrin.h>
+#include <immintrin.h>
 
 #include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>
@@ -82,6 +84,77 @@ inline int reflect101(int i, int n) {
   return i;
 }
 
+// AVX2 versions of the per-pixel steps, two RGBA pixels per register: the same operations in the
+// same order per channel as lerp4 and grayOf (no FMA), so the values are bit-identical.
+bool hasAvx2() {
+  static const bool has = __builtin_cpu_supports("avx2");
+  return has;
+}
+
+// A bilinear tap along x of a pyramid level's interpolated row: offsets in floats, weight of o1.
+struct Tap { int o0, o1; float w; };
+
+// Pixels k = 0, 1: a_k * (1 - w_k) + b_k * w_k.
+__attribute__((target("avx2"))) inline __m256 lerp4x2(const float* a0, const float* b0, float w0, const float* a1,
+                                                      const float* b1, float w1) {
+  const __m256 w = _mm256_set_m128(_mm_set1_ps(w1), _mm_set1_ps(w0));
+  return _mm256_add_ps(_mm256_mul_ps(_mm256_loadu2_m128(a1, a0), _mm256_sub_ps(_mm256_set1_ps(1.0f), w)),
+                       _mm256_mul_ps(_mm256_loadu2_m128(b1, b0), w));
+}
+
+// Pixels [x, xe) (pairs; returns where it stopped) of a span blending levels l1 >= 1 and l1 + 1:
+// each level's horizontal sample, then the blend by m = lod - l1, as foveateInto's scalar loop
+// (whose blend is skipped where m = 0: m = 0 gives the same value, the samples being finite).
+__attribute__((target("avx2"))) int blendSpanAvx2(const Tap* t1, const float* v1, const Tap* t2, const float* v2,
+                                                  const float* lod, float f1, float* dst, int x, int xe) {
+  const __m256 one = _mm256_set1_ps(1.0f);
+  const __m256i rep = _mm256_setr_epi32(0, 0, 0, 0, 1, 1, 1, 1);
+  for (; x + 2 <= xe; x += 2) {
+    const Tap &a1 = t1[x], &b1 = t1[x + 1], &a2 = t2[x], &b2 = t2[x + 1];
+    const __m256 s1 = lerp4x2(v1 + a1.o0, v1 + a1.o1, a1.w, v1 + b1.o0, v1 + b1.o1, b1.w);
+    const __m256 s2 = lerp4x2(v2 + a2.o0, v2 + a2.o1, a2.w, v2 + b2.o0, v2 + b2.o1, b2.w);
+    const __m128 m2 = _mm_sub_ps(_mm_setr_ps(lod[x], lod[x + 1], 0.0f, 0.0f), _mm_set1_ps(f1));
+    const __m256 m = _mm256_permutevar8x32_ps(_mm256_castps128_ps256(m2), rep);
+    _mm256_storeu_ps(dst + 4 * x, _mm256_add_ps(_mm256_mul_ps(s1, _mm256_sub_ps(one, m)), _mm256_mul_ps(s2, m)));
+  }
+  return x;
+}
+
+// Pixels [0, n) (pairs; returns where it stopped) of a row resampled along x by `taps` (pixel indices).
+__attribute__((target("avx2"))) int resampleRowAvx2(const float* row, const LinearTap* taps, float* dst, int n) {
+  int x = 0;
+  for (; x + 2 <= n; x += 2) {
+    const LinearTap &a = taps[x], &b = taps[x + 1];
+    _mm256_storeu_ps(dst + 4 * x, lerp4x2(row + 4 * a.i0, row + 4 * a.i1, a.w, row + 4 * b.i0, row + 4 * b.i1, b.w));
+  }
+  return x;
+}
+
+// n floats of r0 * (1 - w) + r1 * w into v.
+__attribute__((target("avx2"))) void lerpRowAvx2(const float* r0, const float* r1, float w, float* v, int n) {
+  const __m256 wa = _mm256_set1_ps(1.0f - w), wb = _mm256_set1_ps(w);
+  int i = 0;
+  for (; i + 8 <= n; i += 8)
+    _mm256_storeu_ps(v + i, _mm256_add_ps(_mm256_mul_ps(_mm256_loadu_ps(r0 + i), wa), _mm256_mul_ps(_mm256_loadu_ps(r1 + i), wb)));
+  for (; i < n; i += 4) _mm_storeu_ps(v + i, lerp4(_mm_loadu_ps(r0 + i), _mm_loadu_ps(r1 + i), w));
+}
+
+// The gray of n RGBA pixels, 4 at a time: channels gathered by unpacks, then grayOf's sums.
+__attribute__((target("avx2"))) void grayRowAvx2(const float* rgba, float* g, int n) {
+  const __m256 wrg = _mm256_setr_ps(0.299f, 0.299f, 0.587f, 0.587f, 0.299f, 0.299f, 0.587f, 0.587f);
+  const __m256 wb = _mm256_set1_ps(0.114f);
+  const __m256i order = _mm256_setr_epi32(0, 4, 1, 5, 0, 0, 0, 0);
+  int x = 0;
+  for (; x + 4 <= n; x += 4) {
+    const __m256 p01 = _mm256_loadu_ps(rgba + 4 * x), p23 = _mm256_loadu_ps(rgba + 4 * x + 8);
+    const __m256 rg = _mm256_mul_ps(_mm256_unpacklo_ps(p01, p23), wrg);  // R0 R2 G0 G2 | R1 R3 G1 G3, weighted
+    const __m256 b = _mm256_mul_ps(_mm256_unpackhi_ps(p01, p23), wb);    // B0 B2 A0 A2 | B1 B3 A1 A3, weighted
+    const __m256 sum = _mm256_add_ps(_mm256_add_ps(rg, _mm256_permute_ps(rg, _MM_SHUFFLE(1, 0, 3, 2))), b);
+    _mm_storeu_ps(g + x, _mm256_castps256_ps128(_mm256_permutevar8x32_ps(sum, order)));
+  }
+  for (; x < n; ++x) g[x] = grayOf(_mm_loadu_ps(rgba + 4 * x));
+}
+
 }  // namespace
 
 void resizeFrameInto(const core::Frame& frame, int width, int height, cv::Mat& out, cv::Mat* gray) {
@@ -91,6 +164,7 @@ void resizeFrameInto(const core::Frame& frame, int width, int height, cv::Mat& o
   if (gray) gray->create(height, width, CV_32FC1);
   const auto tx = linearTaps(frame.width, width), ty = linearTaps(frame.height, height);
   const int sw = frame.width;
+  const bool avx2 = hasAvx2();
   cv::parallel_for_(cv::Range(0, height), [&](const cv::Range& range) {
     std::vector<float> row(static_cast<size_t>(sw) * 4);
     const __m128 scale = _mm_set1_ps(1.0f / 255.0f);
@@ -115,12 +189,14 @@ void resizeFrameInto(const core::Frame& frame, int width, int height, cv::Mat& o
         _mm_storeu_ps(row.data() + 4 * sx, lerp4(loadRgba8(r0 + 4 * sx, scale), loadRgba8(r1 + 4 * sx, scale), b.w));
       float* dst = out.ptr<float>(y);
       float* g = gray ? gray->ptr<float>(y) : nullptr;
-      for (int x = 0; x < width; ++x) {
+      for (int x = avx2 ? resampleRowAvx2(row.data(), tx.data(), dst, width) : 0; x < width; ++x) {
         const LinearTap& a = tx[static_cast<size_t>(x)];
-        const __m128 pix = lerp4(_mm_loadu_ps(row.data() + 4 * a.i0), _mm_loadu_ps(row.data() + 4 * a.i1), a.w);
-        _mm_storeu_ps(dst + 4 * x, pix);
-        if (g) g[x] = grayOf(pix);
+        _mm_storeu_ps(dst + 4 * x, lerp4(_mm_loadu_ps(row.data() + 4 * a.i0), _mm_loadu_ps(row.data() + 4 * a.i1), a.w));
       }
+      if (g && avx2)
+        grayRowAvx2(dst, g, width);
+      else if (g)
+        for (int x = 0; x < width; ++x) g[x] = grayOf(_mm_loadu_ps(dst + 4 * x));
     }
   });
 }
@@ -165,8 +241,7 @@ void foveateInto(const std::vector<cv::Mat>& pyramid, core::Point2f gaze, float 
   // sampling each level bilinearly at the pixel (foveate_blend.comp), within float rounding.
   const int W = pyramid[0].cols, H = pyramid[0].rows;
   const int L = static_cast<int>(pyramid.size());
-  // Horizontal taps of every level, flat: level l's tap for pixel x at [l * W + x], indices in floats.
-  struct Tap { int o0, o1; float w; };
+  // Horizontal taps of every level, flat: level l's tap for pixel x at [l * W + x].
   std::vector<Tap> tx(static_cast<size_t>(L) * static_cast<size_t>(W));
   std::vector<std::vector<LinearTap>> ty(static_cast<size_t>(L));
   for (int l = 0; l < L; ++l) {
@@ -177,6 +252,7 @@ void foveateInto(const std::vector<cv::Mat>& pyramid, core::Point2f gaze, float 
   }
   const float maxLod = static_cast<float>(L - 1);
   const float logRadius = std::log2(radiusPx);
+  const bool avx2 = hasAvx2();
   out.create(H, W, CV_32FC4);
   if (gray) gray->create(H, W, CV_32FC1);
   cv::parallel_for_(cv::Range(0, H), [&](const cv::Range& range) {
@@ -218,7 +294,10 @@ void foveateInto(const std::vector<cv::Mat>& pyramid, core::Point2f gaze, float 
         const float* r0 = lv.ptr<float>(b.i0);
         const float* r1 = lv.ptr<float>(b.i1);
         float* v = vrow[static_cast<size_t>(l)].data();
-        for (int x = 0; x < lv.cols; ++x) _mm_storeu_ps(v + 4 * x, lerp4(_mm_loadu_ps(r0 + 4 * x), _mm_loadu_ps(r1 + 4 * x), b.w));
+        if (avx2)
+          lerpRowAvx2(r0, r1, b.w, v, 4 * lv.cols);
+        else
+          for (int x = 0; x < lv.cols; ++x) _mm_storeu_ps(v + 4 * x, lerp4(_mm_loadu_ps(r0 + 4 * x), _mm_loadu_ps(r1 + 4 * x), b.w));
       }
       const float* base = pyramid[0].ptr<float>(y);
       float* dst = out.ptr<float>(y);
@@ -240,14 +319,18 @@ void foveateInto(const std::vector<cv::Mat>& pyramid, core::Point2f gaze, float 
         const float* v1 = vr[l1];
         const float* v2 = l2 == 0 ? base : vr[l2];
         const float f1 = static_cast<float>(l1);
+        if (avx2 && l1 > 0) x = blendSpanAvx2(t1, v1, t2, v2, lod.data(), f1, dst, x, xe);
         for (; x < xe; ++x) {
           const float m = lod[static_cast<size_t>(x)] - f1;
           __m128 pix = l1 == 0 ? _mm_loadu_ps(base + 4 * x) : sample(t1, v1, x);
           if (m > 0.0f) pix = lerp4(pix, sample(t2, v2, x), m);
           _mm_storeu_ps(dst + 4 * x, pix);
-          if (g) g[x] = grayOf(pix);
         }
       }
+      if (g && avx2)
+        grayRowAvx2(dst, g, W);
+      else if (g)
+        for (int x = 0; x < W; ++x) g[x] = grayOf(_mm_loadu_ps(dst + 4 * x));
     }
   });
 }
