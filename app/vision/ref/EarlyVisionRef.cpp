@@ -58,23 +58,58 @@ inline __m128 loadRgba8(const uint8_t* p, __m128 scale) {
   return _mm_mul_ps(_mm_cvtepi32_ps(i32), scale);
 }
 
-// log2 of 4 normal floats > 0: exponent + Cephes' logf polynomial on the mantissa in
-// [sqrt(1/2), sqrt(2)) (~1 ulp), in SSE2.
-inline __m128 log2Fast4(__m128 x) {
-  const __m128i bits = _mm_castps_si128(x);
-  __m128i e = _mm_sub_epi32(_mm_srli_epi32(bits, 23), _mm_set1_epi32(127));
-  __m128 m = _mm_castsi128_ps(_mm_or_si128(_mm_and_si128(bits, _mm_set1_epi32(0x007fffff)), _mm_set1_epi32(0x3f800000)));
-  const __m128 big = _mm_cmpgt_ps(m, _mm_set1_ps(1.41421356f));
-  m = _mm_mul_ps(m, _mm_or_ps(_mm_and_ps(big, _mm_set1_ps(0.5f)), _mm_andnot_ps(big, _mm_set1_ps(1.0f))));
-  e = _mm_sub_epi32(e, _mm_castps_si128(big));  // +1 where halved
-  const __m128 f = _mm_sub_ps(m, _mm_set1_ps(1.0f));
-  const __m128 z = _mm_mul_ps(f, f);
-  __m128 y = _mm_set1_ps(7.0376836292e-2f);
+// GCC vector types: the lod row below is one source for SSE2 (4 lanes) and AVX2 (8 lanes).
+typedef float v4f __attribute__((vector_size(16)));
+typedef int32_t v4i __attribute__((vector_size(16)));
+typedef float v8f __attribute__((vector_size(32)));
+typedef int32_t v8i __attribute__((vector_size(32)));
+
+// x = log2(x) for normal floats > 0: exponent + Cephes' logf polynomial on the mantissa in
+// [sqrt(1/2), sqrt(2)) (~1 ulp). In place: a 32-byte vector return would change the ABI.
+template <typename V, typename I>
+inline __attribute__((always_inline)) void log2Fast(V& x) {
+  const I bits = (I)x;
+  I e = (bits >> 23) - 127;
+  V m = (V)((bits & 0x007fffff) | 0x3f800000);
+  const I big = m > 1.41421356f;
+  m = m * (big ? V{} + 0.5f : V{} + 1.0f);
+  e = e - big;  // +1 where halved
+  const V f = m - 1.0f;
+  const V z = f * f;
+  V y = V{} + 7.0376836292e-2f;
   for (float c : {-1.1514610310e-1f, 1.1676998740e-1f, -1.2420140846e-1f, 1.4249322787e-1f, -1.6668057665e-1f,
                   2.0000714765e-1f, -2.4999993993e-1f, 3.3333331174e-1f})
-    y = _mm_add_ps(_mm_mul_ps(y, f), _mm_set1_ps(c));
-  y = _mm_sub_ps(_mm_mul_ps(_mm_mul_ps(y, f), z), _mm_mul_ps(_mm_set1_ps(0.5f), z));
-  return _mm_add_ps(_mm_mul_ps(_mm_add_ps(f, y), _mm_set1_ps(1.44269504088896341f)), _mm_cvtepi32_ps(e));
+    y = y * f + c;
+  y = y * f * z - 0.5f * z;
+  x = (f + y) * 1.44269504088896341f + __builtin_convertvector(e, V);
+}
+
+// lod = clamp(log2(dist / r), 0, L-1) = 0.5 log2(dist^2) - log2(r) of pixels [0, W) of one row (0
+// at the gaze itself) into lod (room for W rounded up to 8), and their min and max.
+template <typename V, typename I>
+inline __attribute__((always_inline)) void lodRow(float dy2, float gx, float logRadius, float maxLod, int W, float* lod,
+                                                  float& lodMin, float& lodMax) {
+  constexpr int N = static_cast<int>(sizeof(V) / sizeof(float));
+  V lane;
+  for (int k = 0; k < N; ++k) lane[k] = static_cast<float>(k);
+  V lo = V{} + maxLod, hi = V{};
+  for (int x = 0; x < W; x += N) {
+    const V dx = (static_cast<float>(x) + lane) - gx;
+    const V d2 = dx * dx + dy2;
+    const I pos = d2 > 0.0f;
+    V v = pos ? d2 : V{} + 1.0f;
+    log2Fast<V, I>(v);
+    v = 0.5f * v - logRadius;
+    v = v > 0.0f ? v : V{};
+    v = v < maxLod ? v : V{} + maxLod;
+    v = pos ? v : V{};
+    std::memcpy(lod + x, &v, sizeof v);
+    for (int k = W - x; k < N; ++k) v[k] = v[0];  // the last lanes past W do not count
+    lo = lo < v ? lo : v;
+    hi = hi > v ? hi : v;
+  }
+  lodMin = lo[0], lodMax = hi[0];
+  for (int k = 1; k < N; ++k) lodMin = std::min(lodMin, lo[k]), lodMax = std::max(lodMax, hi[k]);
 }
 
 inline int reflect101(int i, int n) {
@@ -128,6 +163,27 @@ __attribute__((target("avx2"))) int resampleRowAvx2(const float* row, const Line
     _mm256_storeu_ps(dst + 4 * x, lerp4x2(row + 4 * a.i0, row + 4 * a.i1, a.w, row + 4 * b.i0, row + 4 * b.i1, b.w));
   }
   return x;
+}
+
+// Sobel magnitudes of interior pixels [x, W - 1) of the row b between a and c, 8 at a time (returns
+// where it stopped): sobelEdgesInto's SSE operations on 8 lanes.
+__attribute__((target("avx2"))) int sobelRowAvx2(const float* a, const float* b, const float* c, float* mag, int x,
+                                                 int W) {
+  const __m256 two = _mm256_set1_ps(2.0f);
+  for (; x + 8 <= W - 1; x += 8) {
+    const __m256 al = _mm256_loadu_ps(a + x - 1), am = _mm256_loadu_ps(a + x), ar = _mm256_loadu_ps(a + x + 1);
+    const __m256 bl = _mm256_loadu_ps(b + x - 1), br = _mm256_loadu_ps(b + x + 1);
+    const __m256 cl = _mm256_loadu_ps(c + x - 1), cm = _mm256_loadu_ps(c + x), cr = _mm256_loadu_ps(c + x + 1);
+    const __m256 gx = _mm256_add_ps(_mm256_add_ps(_mm256_sub_ps(ar, al), _mm256_mul_ps(two, _mm256_sub_ps(br, bl))), _mm256_sub_ps(cr, cl));
+    const __m256 gy = _mm256_add_ps(_mm256_add_ps(_mm256_sub_ps(cl, al), _mm256_mul_ps(two, _mm256_sub_ps(cm, am))), _mm256_sub_ps(cr, ar));
+    _mm256_storeu_ps(mag + x, _mm256_sqrt_ps(_mm256_add_ps(_mm256_mul_ps(gx, gx), _mm256_mul_ps(gy, gy))));
+  }
+  return x;
+}
+
+__attribute__((target("avx2"))) void lodRowAvx2(float dy2, float gx, float logRadius, float maxLod, int W, float* lod,
+                                                float& lodMin, float& lodMax) {
+  lodRow<v8f, v8i>(dy2, gx, logRadius, maxLod, W, lod, lodMin, lodMax);
 }
 
 // n floats of r0 * (1 - w) + r1 * w into v.
@@ -256,37 +312,16 @@ void foveateInto(const std::vector<cv::Mat>& pyramid, core::Point2f gaze, float 
   out.create(H, W, CV_32FC4);
   if (gray) gray->create(H, W, CV_32FC1);
   cv::parallel_for_(cv::Range(0, H), [&](const cv::Range& range) {
-    std::vector<float> lod(static_cast<size_t>(W + 3));
+    std::vector<float> lod(static_cast<size_t>(W + 7));
     std::vector<std::vector<float>> vrow(static_cast<size_t>(L));
     for (int l = 1; l < L; ++l) vrow[static_cast<size_t>(l)].resize(static_cast<size_t>(pyramid[static_cast<size_t>(l)].cols) * 4);
     for (int y = range.start; y < range.end; ++y) {
       const float dy = static_cast<float>(y) - gaze.y;
-      // lod = clamp(log2(dist / r), 0, L-1) = 0.5 log2(dist^2) - log2(r); 0 at the gaze itself.
-      __m128 lo4 = _mm_set1_ps(maxLod), hi4 = _mm_setzero_ps();
-      const __m128 dy2 = _mm_set1_ps(dy * dy), gx = _mm_set1_ps(gaze.x), lr = _mm_set1_ps(logRadius);
-      const __m128 zero = _mm_setzero_ps(), top = _mm_set1_ps(maxLod), half = _mm_set1_ps(0.5f);
-      for (int x = 0; x < W; x += 4) {  // lod has room for W rounded up to 4
-        const __m128 dx = _mm_sub_ps(_mm_add_ps(_mm_set1_ps(static_cast<float>(x)), _mm_set_ps(3, 2, 1, 0)), gx);
-        const __m128 d2 = _mm_add_ps(_mm_mul_ps(dx, dx), dy2);
-        const __m128 pos = _mm_cmpgt_ps(d2, zero);
-        const __m128 safe = _mm_or_ps(_mm_and_ps(pos, d2), _mm_andnot_ps(pos, _mm_set1_ps(1.0f)));
-        __m128 v = _mm_sub_ps(_mm_mul_ps(half, log2Fast4(safe)), lr);
-        v = _mm_and_ps(pos, _mm_min_ps(_mm_max_ps(v, zero), top));
-        _mm_storeu_ps(lod.data() + x, v);
-        if (x + 4 > W) {  // the last lanes past W do not count
-          alignas(16) float t[4];
-          _mm_store_ps(t, v);
-          for (int k = W - x; k < 4; ++k) t[k] = t[0];
-          v = _mm_load_ps(t);
-        }
-        lo4 = _mm_min_ps(lo4, v);
-        hi4 = _mm_max_ps(hi4, v);
-      }
-      alignas(16) float los[4], his[4];
-      _mm_store_ps(los, lo4);
-      _mm_store_ps(his, hi4);
-      const float lodMin = std::min({los[0], los[1], los[2], los[3]});
-      const float lodMax = std::max({his[0], his[1], his[2], his[3]});
+      float lodMin = 0, lodMax = 0;
+      if (avx2)
+        lodRowAvx2(dy * dy, gaze.x, logRadius, maxLod, W, lod.data(), lodMin, lodMax);
+      else
+        lodRow<v4f, v4i>(dy * dy, gaze.x, logRadius, maxLod, W, lod.data(), lodMin, lodMax);
       const int l1Min = static_cast<int>(lodMin), lMax = std::min(L - 1, static_cast<int>(lodMax) + 1);
       for (int l = std::max(1, l1Min); l <= lMax; ++l) {
         const cv::Mat& lv = pyramid[static_cast<size_t>(l)];
@@ -341,6 +376,7 @@ void sobelEdgesInto(const cv::Mat& gray, float threshold, EdgesRef& e) {
   e.magnitude.create(H, W, CV_32FC1);
   e.mask.create(H, W, CV_8UC1);
   std::vector<uint32_t> counts(static_cast<size_t>(H), 0);
+  const bool avx2 = hasAvx2();
   cv::parallel_for_(cv::Range(0, H), [&](const cv::Range& range) {
     for (int y = range.start; y < range.end; ++y) {
       const float* __restrict a = gray.ptr<float>(reflect101(y - 1, H));
@@ -355,8 +391,9 @@ void sobelEdgesInto(const cv::Mat& gray, float threshold, EdgesRef& e) {
         mag[x] = std::sqrt(gx * gx + gy * gy);
       };
       at(0);
-      // Interior 4 pixels per step (explicit SSE: std::sqrt's errno path keeps the compiler scalar).
-      int x = 1;
+      // Interior 8 (AVX2) or 4 pixels per step (explicit SIMD: std::sqrt's errno path keeps the
+      // compiler scalar).
+      int x = avx2 ? sobelRowAvx2(a, b, c, mag, 1, W) : 1;
       const __m128 two = _mm_set1_ps(2.0f);
       for (; x + 4 <= W - 1; x += 4) {
         const __m128 al = _mm_loadu_ps(a + x - 1), am = _mm_loadu_ps(a + x), ar = _mm_loadu_ps(a + x + 1);
