@@ -5,7 +5,7 @@
 #include <chrono>
 #include <cmath>
 
-#include <emmintrin.h>
+#include <immintrin.h>
 
 #include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>
@@ -25,6 +25,37 @@ void minMax(const cv::Mat& m, float& lo, float& hi) {
   cv::minMaxLoc(m, &a, &b);
   lo = static_cast<float>(a);
   hi = static_cast<float>(b);
+}
+
+bool hasAvx2() {
+  static const bool has = __builtin_cpu_supports("avx2");
+  return has;
+}
+
+// Pixels [0, w) (pairs with the same number of x taps; returns where it stopped) of one row of
+// the area downscale into the planes: the SSE loop's multiplies and adds per channel, two RGBA
+// pixels per register (bit-identical).
+__attribute__((target("avx2"))) int downscaleRowAvx2(const cv::Mat& rgba, const std::vector<AreaTap>& ty,
+                                                     const std::vector<std::vector<AreaTap>>& tx, int w, float* pr,
+                                                     float* pg, float* pb) {
+  int x = 0;
+  for (; x + 2 <= w && tx[static_cast<size_t>(x)].size() == tx[static_cast<size_t>(x) + 1].size(); x += 2) {
+    const auto& t0 = tx[static_cast<size_t>(x)];
+    const auto& t1 = tx[static_cast<size_t>(x) + 1];
+    __m256 acc = _mm256_setzero_ps();
+    for (const auto& a : ty) {
+      const float* row = rgba.ptr<float>(a.index);
+      for (size_t k = 0; k < t0.size(); ++k) {
+        const __m256 wt = _mm256_set_m128(_mm_set1_ps(a.weight * t1[k].weight), _mm_set1_ps(a.weight * t0[k].weight));
+        acc = _mm256_add_ps(acc, _mm256_mul_ps(wt, _mm256_loadu2_m128(row + 4 * t1[k].index, row + 4 * t0[k].index)));
+      }
+    }
+    alignas(32) float px[8];
+    _mm256_store_ps(px, acc);
+    pr[x] = px[0], pg[x] = px[1], pb[x] = px[2];
+    pr[x + 1] = px[4], pg[x + 1] = px[5], pb[x + 1] = px[6];
+  }
+  return x;
 }
 
 }  // namespace
@@ -83,10 +114,14 @@ const AimRefResult& AimRef::run(const cv::Mat& rgba, const AimSettings& s) {
     cv::split(rgba, parts);
     for (int c = 0; c < 3; ++c) parts[c].copyTo(r.planes[static_cast<size_t>(c)]);
   } else {
+    const bool avx2 = hasAvx2();
     cv::parallel_for_(cv::Range(0, g.h), [&](const cv::Range& range) {
       for (int y = range.start; y < range.end; ++y) {
         const auto& ty = m_tapsY[static_cast<size_t>(y)];
-        for (int x = 0; x < g.w; ++x) {
+        const int x0 = avx2 ? downscaleRowAvx2(rgba, ty, m_tapsX, g.w, r.planes[0].ptr<float>(y), r.planes[1].ptr<float>(y),
+                                               r.planes[2].ptr<float>(y))
+                            : 0;
+        for (int x = x0; x < g.w; ++x) {
           const auto& tx = m_tapsX[static_cast<size_t>(x)];
           // RGBA in one SSE register: per channel the same multiply and add as the scalar sum.
           __m128 acc = _mm_setzero_ps();

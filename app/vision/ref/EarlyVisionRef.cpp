@@ -186,6 +186,19 @@ __attribute__((target("avx2"))) void lodRowAvx2(float dy2, float gx, float logRa
   lodRow<v8f, v8i>(dy2, gx, logRadius, maxLod, W, lod, lodMin, lodMax);
 }
 
+// Source pixels [0, sw) (pairs; returns where it stopped) of the resize's vertical pass: RGBA8 rows
+// r0 and r1 to floats times `scale`, lerped by w (resizeFrameInto's operations, bit-identical).
+__attribute__((target("avx2"))) int verticalRowAvx2(const uint8_t* r0, const uint8_t* r1, float w, float* row, int sw) {
+  const __m256 scale = _mm256_set1_ps(1.0f / 255.0f), wa = _mm256_set1_ps(1.0f - w), wb = _mm256_set1_ps(w);
+  int sx = 0;
+  for (; sx + 2 <= sw; sx += 2) {
+    const __m256 p0 = _mm256_cvtepi32_ps(_mm256_cvtepu8_epi32(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(r0 + 4 * sx))));
+    const __m256 p1 = _mm256_cvtepi32_ps(_mm256_cvtepu8_epi32(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(r1 + 4 * sx))));
+    _mm256_storeu_ps(row + 4 * sx, _mm256_add_ps(_mm256_mul_ps(_mm256_mul_ps(p0, scale), wa), _mm256_mul_ps(_mm256_mul_ps(p1, scale), wb)));
+  }
+  return sx;
+}
+
 // n floats of r0 * (1 - w) + r1 * w into v.
 __attribute__((target("avx2"))) void lerpRowAvx2(const float* r0, const float* r1, float w, float* v, int n) {
   const __m256 wa = _mm256_set1_ps(1.0f - w), wb = _mm256_set1_ps(w);
@@ -228,7 +241,7 @@ void resizeFrameInto(const core::Frame& frame, int width, int height, cv::Mat& o
       const LinearTap& b = ty[static_cast<size_t>(y)];
       const uint8_t* r0 = frame.rgba.data() + static_cast<size_t>(b.i0) * static_cast<size_t>(sw) * 4;
       const uint8_t* r1 = frame.rgba.data() + static_cast<size_t>(b.i1) * static_cast<size_t>(sw) * 4;
-      int sx = 0;
+      int sx = avx2 ? verticalRowAvx2(r0, r1, b.w, row.data(), sw) : 0;
       const __m128i z = _mm_setzero_si128();
       for (; sx + 4 <= sw; sx += 4) {  // 4 pixels (16 bytes) per step
         const __m128i p0 = _mm_loadu_si128(reinterpret_cast<const __m128i*>(r0 + 4 * sx));
