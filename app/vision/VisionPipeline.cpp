@@ -294,9 +294,7 @@ class CpuPipeline final : public VisionPipeline {
       for (int task = range.start; task < range.end; ++task) {
         const int64_t t = core::monotonicNs();
         if (task == 0) {
-          m_mask.resize(static_cast<size_t>(W) * static_cast<size_t>(H));
-          std::copy(ev.edges.mask.datastart, ev.edges.mask.dataend, m_mask.begin());
-          lines = ref::houghLines(m_mask, W, H, hough);
+          lines = ref::houghLines(ev.edges.words, W, H, hough);
           houghMs = msSince(t);
         } else {
           aimResult = &m_aim->run(ev.fovea, aimSettings);
@@ -364,7 +362,6 @@ class CpuPipeline final : public VisionPipeline {
   HostSteps m_host;
   std::unique_ptr<ref::AimRef> m_aim;
   ref::EarlyVisionRef m_ev;          // images reused from frame to frame
-  std::vector<uint32_t> m_mask;      // the edge mask as the Hough code reads it (W*H, 0/1)
   uint64_t m_builtRevision = ~0ull;
 };
 

@@ -388,6 +388,7 @@ void sobelEdgesInto(const cv::Mat& gray, float threshold, EdgesRef& e) {
   const int W = gray.cols, H = gray.rows;
   e.magnitude.create(H, W, CV_32FC1);
   e.mask.create(H, W, CV_8UC1);
+  e.words.resize(static_cast<size_t>(W) * static_cast<size_t>(H));
   std::vector<uint32_t> counts(static_cast<size_t>(H), 0);
   const bool avx2 = hasAvx2();
   cv::parallel_for_(cv::Range(0, H), [&](const cv::Range& range) {
@@ -397,6 +398,7 @@ void sobelEdgesInto(const cv::Mat& gray, float threshold, EdgesRef& e) {
       const float* __restrict c = gray.ptr<float>(reflect101(y + 1, H));
       float* __restrict mag = e.magnitude.ptr<float>(y);
       uint8_t* __restrict mask = e.mask.ptr<uint8_t>(y);
+      uint32_t* __restrict words = e.words.data() + static_cast<size_t>(y) * static_cast<size_t>(W);
       auto at = [&](int x) {
         const int xl = reflect101(x - 1, W), xr = reflect101(x + 1, W);
         const float gx = (a[xr] - a[xl]) + 2.0f * (b[xr] - b[xl]) + (c[xr] - c[xl]);
@@ -422,13 +424,16 @@ void sobelEdgesInto(const cv::Mat& gray, float threshold, EdgesRef& e) {
       const __m128 thr = _mm_set1_ps(threshold);
       x = 0;
       for (; x + 4 <= W; x += 4) {
-        const int bits = _mm_movemask_ps(_mm_cmpgt_ps(_mm_loadu_ps(mag + x), thr));
+        const __m128 gt = _mm_cmpgt_ps(_mm_loadu_ps(mag + x), thr);
+        _mm_storeu_si128(reinterpret_cast<__m128i*>(words + x), _mm_srli_epi32(_mm_castps_si128(gt), 31));
+        const int bits = _mm_movemask_ps(gt);
         for (int k = 0; k < 4; ++k) mask[x + k] = static_cast<uint8_t>((bits >> k) & 1);
         n += static_cast<uint32_t>((0x4332322132212110ull >> (4 * bits)) & 0xfu);  // popcount of 4 bits (no popcnt in baseline x86-64)
       }
       for (; x < W; ++x) {
         const uint8_t m = mag[x] > threshold ? 1 : 0;
         mask[x] = m;
+        words[x] = m;
         n += m;
       }
       counts[static_cast<size_t>(y)] = n;

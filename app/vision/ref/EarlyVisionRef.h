@@ -27,11 +27,13 @@ void buildPyramidInto(const cv::Mat& level0, int levels, std::vector<cv::Mat>& p
 void foveateInto(const std::vector<cv::Mat>& pyramid, core::Point2f gaze, float radiusPx, cv::Mat& out, cv::Mat* gray);
 
 struct EdgesRef {
-  cv::Mat magnitude;  // CV_32FC1
-  cv::Mat mask;       // CV_8UC1, 0 or 1
+  cv::Mat magnitude;            // CV_32FC1
+  cv::Mat mask;                 // CV_8UC1, 0 or 1
+  std::vector<uint32_t> words;  // the mask as W*H words, 0 or 1: what the Hough code reads
   uint32_t count = 0;
 };
-// 3x3 Sobel (BORDER_REFLECT_101), magnitude, mask = magnitude > threshold, count; one pass.
+// 3x3 Sobel (BORDER_REFLECT_101), magnitude, mask (bytes and words) = magnitude > threshold,
+// count; one pass.
 void sobelEdgesInto(const cv::Mat& gray, float threshold, EdgesRef& edges);
 
 struct EarlyVisionRef {
