@@ -58,7 +58,7 @@ inline __m128 loadRgba8(const uint8_t* p, __m128 scale) {
   return _mm_mul_ps(_mm_cvtepi32_ps(i32), scale);
 }
 
-// GCC vector types: the lod row below is one source for SSE2 (4 lanes) and AVX2 (8 lanes).
+// GCC vector types: the lod and Sobel rows below are one source for SSE2 (4 lanes) and AVX2 (8 lanes).
 typedef float v4f __attribute__((vector_size(16)));
 typedef int32_t v4i __attribute__((vector_size(16)));
 typedef float v8f __attribute__((vector_size(32)));
@@ -110,6 +110,29 @@ inline __attribute__((always_inline)) void lodRow(float dy2, float gx, float log
   }
   lodMin = lo[0], lodMax = hi[0];
   for (int k = 1; k < N; ++k) lodMin = std::min(lodMin, lo[k]), lodMax = std::max(lodMax, hi[k]);
+}
+
+inline void sqrtInPlace(v4f& x) { x = (v4f)_mm_sqrt_ps((__m128)x); }
+__attribute__((target("avx2"))) inline void sqrtInPlace(v8f& x) { x = (v8f)_mm256_sqrt_ps((__m256)x); }
+
+// Sobel magnitudes of the interior pixels [x, W - 1) of row b between rows a and c, a vector at a
+// time (returns where it stopped); explicit SIMD, as std::sqrt's errno path keeps the compiler scalar.
+template <typename V>
+inline __attribute__((always_inline)) int sobelRow(const float* a, const float* b, const float* c, float* mag, int x,
+                                                   int W) {
+  constexpr int N = static_cast<int>(sizeof(V) / sizeof(float));
+  for (; x + N <= W - 1; x += N) {
+    V al, am, ar, bl, br, cl, cm, cr;
+    std::memcpy(&al, a + x - 1, sizeof al), std::memcpy(&am, a + x, sizeof am), std::memcpy(&ar, a + x + 1, sizeof ar);
+    std::memcpy(&bl, b + x - 1, sizeof bl), std::memcpy(&br, b + x + 1, sizeof br);
+    std::memcpy(&cl, c + x - 1, sizeof cl), std::memcpy(&cm, c + x, sizeof cm), std::memcpy(&cr, c + x + 1, sizeof cr);
+    const V gx = ((ar - al) + 2.0f * (br - bl)) + (cr - cl);
+    const V gy = ((cl - al) + 2.0f * (cm - am)) + (cr - ar);
+    V m = gx * gx + gy * gy;
+    sqrtInPlace(m);
+    std::memcpy(mag + x, &m, sizeof m);
+  }
+  return x;
 }
 
 inline int reflect101(int i, int n) {
@@ -165,20 +188,9 @@ __attribute__((target("avx2"))) int resampleRowAvx2(const float* row, const Line
   return x;
 }
 
-// Sobel magnitudes of interior pixels [x, W - 1) of the row b between a and c, 8 at a time (returns
-// where it stopped): sobelEdgesInto's SSE operations on 8 lanes.
 __attribute__((target("avx2"))) int sobelRowAvx2(const float* a, const float* b, const float* c, float* mag, int x,
                                                  int W) {
-  const __m256 two = _mm256_set1_ps(2.0f);
-  for (; x + 8 <= W - 1; x += 8) {
-    const __m256 al = _mm256_loadu_ps(a + x - 1), am = _mm256_loadu_ps(a + x), ar = _mm256_loadu_ps(a + x + 1);
-    const __m256 bl = _mm256_loadu_ps(b + x - 1), br = _mm256_loadu_ps(b + x + 1);
-    const __m256 cl = _mm256_loadu_ps(c + x - 1), cm = _mm256_loadu_ps(c + x), cr = _mm256_loadu_ps(c + x + 1);
-    const __m256 gx = _mm256_add_ps(_mm256_add_ps(_mm256_sub_ps(ar, al), _mm256_mul_ps(two, _mm256_sub_ps(br, bl))), _mm256_sub_ps(cr, cl));
-    const __m256 gy = _mm256_add_ps(_mm256_add_ps(_mm256_sub_ps(cl, al), _mm256_mul_ps(two, _mm256_sub_ps(cm, am))), _mm256_sub_ps(cr, ar));
-    _mm256_storeu_ps(mag + x, _mm256_sqrt_ps(_mm256_add_ps(_mm256_mul_ps(gx, gx), _mm256_mul_ps(gy, gy))));
-  }
-  return x;
+  return sobelRow<v8f>(a, b, c, mag, x, W);
 }
 
 __attribute__((target("avx2"))) void lodRowAvx2(float dy2, float gx, float logRadius, float maxLod, int W, float* lod,
@@ -406,18 +418,8 @@ void sobelEdgesInto(const cv::Mat& gray, float threshold, EdgesRef& e) {
         mag[x] = std::sqrt(gx * gx + gy * gy);
       };
       at(0);
-      // Interior 8 (AVX2) or 4 pixels per step (explicit SIMD: std::sqrt's errno path keeps the
-      // compiler scalar).
-      int x = avx2 ? sobelRowAvx2(a, b, c, mag, 1, W) : 1;
-      const __m128 two = _mm_set1_ps(2.0f);
-      for (; x + 4 <= W - 1; x += 4) {
-        const __m128 al = _mm_loadu_ps(a + x - 1), am = _mm_loadu_ps(a + x), ar = _mm_loadu_ps(a + x + 1);
-        const __m128 bl = _mm_loadu_ps(b + x - 1), br = _mm_loadu_ps(b + x + 1);
-        const __m128 cl = _mm_loadu_ps(c + x - 1), cm = _mm_loadu_ps(c + x), cr = _mm_loadu_ps(c + x + 1);
-        const __m128 gx = _mm_add_ps(_mm_add_ps(_mm_sub_ps(ar, al), _mm_mul_ps(two, _mm_sub_ps(br, bl))), _mm_sub_ps(cr, cl));
-        const __m128 gy = _mm_add_ps(_mm_add_ps(_mm_sub_ps(cl, al), _mm_mul_ps(two, _mm_sub_ps(cm, am))), _mm_sub_ps(cr, ar));
-        _mm_storeu_ps(mag + x, _mm_sqrt_ps(_mm_add_ps(_mm_mul_ps(gx, gx), _mm_mul_ps(gy, gy))));
-      }
+      // Interior pixels 8 (AVX2) and 4 at a time.
+      int x = sobelRow<v4f>(a, b, c, mag, avx2 ? sobelRowAvx2(a, b, c, mag, 1, W) : 1, W);
       for (; x < W - 1; ++x) at(x);
       if (W > 1) at(W - 1);
       uint32_t n = 0;
