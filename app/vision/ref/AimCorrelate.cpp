@@ -6,6 +6,8 @@
 // same tap order, so both give bit-identical values.
 #include "vision/ref/AimCorrelate.h"
 
+#include <cstring>
+
 #include <immintrin.h>
 
 namespace saccade::vision::ref {
@@ -30,64 +32,60 @@ void correlatePortable(const AimCorrelation& a, int K, int y0, int y1, float* co
     }
 }
 
-__attribute__((target("avx2,fma"))) void correlateAvx2(const AimCorrelation& a, int K, int y0, int y1,
-                                                       float* const* out) {
+// GCC vector types for the two register widths, and the one FMA per width (explicit: the chain's
+// single rounding must not depend on the compiler contracting a * b + c).
+typedef float v8f __attribute__((vector_size(32)));
+typedef float v16f __attribute__((vector_size(64)));
+__attribute__((target("avx2,fma"))) inline void fmaInPlace(v8f& acc, v8f b, v8f s) {
+  acc = (v8f)_mm256_fmadd_ps((__m256)b, (__m256)s, (__m256)acc);
+}
+__attribute__((target("avx512f"))) inline void fmaInPlace(v16f& acc, v16f b, v16f s) {
+  acc = (v16f)_mm512_fmadd_ps((__m512)b, (__m512)s, (__m512)acc);
+}
+
+// Blocks of 2 vectors of pixels x kAimCorrRows features for the vector type V (inlined into the
+// per-width kernels below).
+template <typename V>
+inline __attribute__((always_inline)) void correlateBlocks(const AimCorrelation& a, int K, int y0, int y1,
+                                                           float* const* out) {
+  constexpr int kLanes = static_cast<int>(sizeof(V) / sizeof(float)), kBlock = 2 * kLanes;
   const int p = a.p, vw = a.vw;
   for (int y = y0; y < y1; ++y)
     for (int n0 = 0; n0 < K; n0 += kAimCorrRows)
-      for (int xb = 0; xb < vw; xb += 16) {
-        const int x0 = xb + 16 <= vw ? xb : vw - 16;
-        __m256 acc[kAimCorrRows][2];
-        for (auto& r : acc) r[0] = r[1] = _mm256_setzero_ps();
+      for (int xb = 0; xb < vw; xb += kBlock) {
+        const int x0 = xb + kBlock <= vw ? xb : vw - kBlock;
+        V acc[kAimCorrRows][2] = {};
         for (int c = 0; c < 3; ++c)
           for (int dy = 0; dy < p; ++dy) {
             const float* src = a.planes[c] + static_cast<long>(y + dy) * a.w + x0;
             for (int dx = 0; dx < p; ++dx) {
-              const __m256 s0 = _mm256_loadu_ps(src + dx), s1 = _mm256_loadu_ps(src + dx + 8);
+              V s0, s1;
+              std::memcpy(&s0, src + dx, sizeof s0);
+              std::memcpy(&s1, src + dx + kLanes, sizeof s1);
               const float* wt = a.weights + static_cast<long>(dy + p * dx + p * p * c) * a.kPad + n0;
               for (int j = 0; j < kAimCorrRows; ++j) {
-                const __m256 b = _mm256_broadcast_ss(wt + j);
-                acc[j][0] = _mm256_fmadd_ps(b, s0, acc[j][0]);
-                acc[j][1] = _mm256_fmadd_ps(b, s1, acc[j][1]);
+                const V b = wt[j] - V{};  // a broadcast (x - 0 is x; x + 0 would be an add)
+                fmaInPlace(acc[j][0], b, s0);
+                fmaInPlace(acc[j][1], b, s1);
               }
             }
           }
         for (int j = 0; j < kAimCorrRows && n0 + j < K; ++j) {
           float* o = out[n0 + j] + static_cast<long>(y) * vw + x0;
-          _mm256_storeu_ps(o, acc[j][0]);
-          _mm256_storeu_ps(o + 8, acc[j][1]);
+          std::memcpy(o, &acc[j][0], sizeof(V));
+          std::memcpy(o + kLanes, &acc[j][1], sizeof(V));
         }
       }
 }
 
-__attribute__((target("avx512f,fma"))) void correlateAvx512(const AimCorrelation& a, int K, int y0, int y1,
-                                                           float* const* out) {
-  const int p = a.p, vw = a.vw;
-  for (int y = y0; y < y1; ++y)
-    for (int n0 = 0; n0 < K; n0 += kAimCorrRows)
-      for (int xb = 0; xb < vw; xb += 32) {
-        const int x0 = xb + 32 <= vw ? xb : vw - 32;
-        __m512 acc[kAimCorrRows][2];
-        for (auto& r : acc) r[0] = r[1] = _mm512_setzero_ps();
-        for (int c = 0; c < 3; ++c)
-          for (int dy = 0; dy < p; ++dy) {
-            const float* src = a.planes[c] + static_cast<long>(y + dy) * a.w + x0;
-            for (int dx = 0; dx < p; ++dx) {
-              const __m512 s0 = _mm512_loadu_ps(src + dx), s1 = _mm512_loadu_ps(src + dx + 16);
-              const float* wt = a.weights + static_cast<long>(dy + p * dx + p * p * c) * a.kPad + n0;
-              for (int j = 0; j < kAimCorrRows; ++j) {
-                const __m512 b = _mm512_set1_ps(wt[j]);
-                acc[j][0] = _mm512_fmadd_ps(b, s0, acc[j][0]);
-                acc[j][1] = _mm512_fmadd_ps(b, s1, acc[j][1]);
-              }
-            }
-          }
-        for (int j = 0; j < kAimCorrRows && n0 + j < K; ++j) {
-          float* o = out[n0 + j] + static_cast<long>(y) * vw + x0;
-          _mm512_storeu_ps(o, acc[j][0]);
-          _mm512_storeu_ps(o + 16, acc[j][1]);
-        }
-      }
+__attribute__((target("avx2,fma"))) void correlateAvx2(const AimCorrelation& a, int K, int y0, int y1,
+                                                       float* const* out) {
+  correlateBlocks<v8f>(a, K, y0, y1, out);
+}
+
+__attribute__((target("avx512f"))) void correlateAvx512(const AimCorrelation& a, int K, int y0, int y1,
+                                                       float* const* out) {
+  correlateBlocks<v16f>(a, K, y0, y1, out);
 }
 
 bool hasAvx2Fma() {
