@@ -173,7 +173,9 @@ const AimRefResult& AimRef::run(const cv::Mat& rgba, const AimSettings& s) {
       const float lo = s.scaling == AimScaling::Global ? gLo : r.minValue[static_cast<size_t>(n)];
       const float hi = s.scaling == AimScaling::Global ? gHi : r.maxValue[static_cast<size_t>(n)];
       const float range1 = hi - lo;
-      uint32_t* hist = &r.histograms[static_cast<size_t>(n) * kAimBins];
+      // Lane k counts into copy k, summed at the end: neighbouring values often share a bin, and
+      // one copy would chain those increments through memory.
+      uint32_t copies[4][kAimBins] = {};
       uint8_t* b = &bins[static_cast<size_t>(n) * static_cast<size_t>(N)];
       const cv::Mat& f = r.features[static_cast<size_t>(n)];
       for (int y = 0; y < g.vh; ++y) {
@@ -190,7 +192,7 @@ const AimRefResult& AimRef::run(const cv::Mat& rgba, const AimSettings& s) {
             const __m128 t = _mm_min_ps(_mm_max_ps(_mm_add_ps(_mm_mul_ps(v, top), half), _mm_setzero_ps()), top);
             _mm_store_si128(reinterpret_cast<__m128i*>(k4), _mm_cvttps_epi32(t));
             for (int k = 0; k < 4; ++k) {
-              hist[k4[k]]++;
+              copies[k][k4[k]]++;
               b[y * g.vw + x + k] = static_cast<uint8_t>(k4[k]);
             }
           }
@@ -198,10 +200,12 @@ const AimRefResult& AimRef::run(const cv::Mat& rgba, const AimSettings& s) {
         for (; x < g.vw; ++x) {
           const float v = range1 > 0.0f ? (row[x] - lo) / range1 : 0.0f;
           const int bin = aimBin(v);
-          hist[bin]++;
+          copies[0][bin]++;
           b[y * g.vw + x] = static_cast<uint8_t>(bin);
         }
       }
+      uint32_t* hist = &r.histograms[static_cast<size_t>(n) * kAimBins];
+      for (int i = 0; i < kAimBins; ++i) hist[i] = copies[0][i] + copies[1][i] + copies[2][i] + copies[3][i];
     }
   });
   r.times.histogramMs = msSince(t0);
