@@ -4,7 +4,6 @@ saccade_add_shader_library(saccade_shaders ${CMAKE_CURRENT_SOURCE_DIR}
   frame_resize
   foveate_downsample
   foveate_blend
-  edges_gray
   edges_sobel
   cnn_patches
   cnn_forward

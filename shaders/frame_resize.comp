@@ -1,10 +1,13 @@
 // frame_resize: an RGBA8 frame of any size -> the working image (RGBA float in [0,1]) by bilinear
-// resampling with cv::resize's pixel-centre mapping. First stage of the vision pipeline.
-// Bindings: 0 src uint[] (packed RGBA8, R in the low byte, srcW*srcH), 1 dst vec4[] (dstW*dstH).
+// resampling with cv::resize's pixel-centre mapping, and its gray 0.299 R + 0.587 G + 0.114 B
+// (cv::COLOR_RGBA2GRAY: the CNN's sharp input). First stage of the vision pipeline.
+// Bindings: 0 src uint[] (packed RGBA8, R in the low byte, srcW*srcH), 1 dst vec4[] (dstW*dstH),
+//           2 gray float[] (dstW*dstH; ROW4 stores it as vec4s).
 // Push: srcW, srcH, dstW, dstH.
 // Specialization: 0 ROW4 (dstW a multiple of 4 and srcW <= dstW; the host picks this pipeline per
 // frame): each invocation computes 4 adjacent pixels of a row, whose taps lie in 5 source columns:
-// 10 loads instead of 16 (on lavapipe every buffer access is a loop over the lanes).
+// 10 loads instead of 16, one gray store instead of 4 (on lavapipe every buffer access is a loop
+// over the lanes).
 // Dispatch: ceil(dstW/16) x ceil(dstH/16), or ceil(dstW/64) x ceil(dstH/16) with ROW4.
 #version 450
 #extension GL_EXT_control_flow_attributes : require
@@ -14,6 +17,8 @@ layout(local_size_x = 16, local_size_y = 16) in;
 layout(constant_id = 0) const bool ROW4 = false;
 layout(std430, binding = 0) readonly buffer Src { uint src[]; };
 layout(std430, binding = 1) writeonly buffer Dst { vec4 dst[]; };
+layout(std430, binding = 2) writeonly buffer Gray { float gray[]; };
+layout(std430, binding = 2) writeonly buffer Gray4 { vec4 gray4[]; };  // the same buffer, 4 pixels per element
 layout(push_constant) uniform Push { uint srcW, srcH, dstW, dstH; } pc;
 
 // v[j] for j in 0..4 without indexing a local array by a per-lane value.
@@ -38,11 +43,15 @@ void main() {
       top[k] = unpackRgba8(src[y0 * pc.srcW + c]);
       bot[k] = unpackRgba8(src[y1 * pc.srcW + c]);
     }
+    vec4 g;
     [[unroll]] for (uint i = 0u; i < 4u; ++i) {
       vec4 t = pick5(top, a[i] - a[0]) * (1.0 - wx[i]) + pick5(top, b[i] - a[0]) * wx[i];
       vec4 bt = pick5(bot, a[i] - a[0]) * (1.0 - wx[i]) + pick5(bot, b[i] - a[0]) * wx[i];
-      dst[p.y * pc.dstW + x0 + i] = t * (1.0 - wy) + bt * wy;
+      vec4 pix = t * (1.0 - wy) + bt * wy;
+      dst[p.y * pc.dstW + x0 + i] = pix;
+      g[i] = grayOf(pix);
     }
+    gray4[(p.y * pc.dstW + x0) / 4u] = g;
     return;
   }
   if (p.x >= pc.dstW || p.y >= pc.dstH) return;
@@ -54,5 +63,7 @@ void main() {
   vec4 c = unpackRgba8(src[y1 * pc.srcW + x0]), d = unpackRgba8(src[y1 * pc.srcW + x1]);
   vec4 top = a * (1.0 - wx) + b * wx;
   vec4 bottom = c * (1.0 - wx) + d * wx;
-  dst[p.y * pc.dstW + p.x] = top * (1.0 - wy) + bottom * wy;
+  vec4 pix = top * (1.0 - wy) + bottom * wy;
+  dst[p.y * pc.dstW + p.x] = pix;
+  gray[p.y * pc.dstW + p.x] = grayOf(pix);
 }

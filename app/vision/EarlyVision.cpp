@@ -36,11 +36,11 @@ core::Result<EarlyVision> EarlyVision::create(const gpu::GpuContext& ctx, const 
     k = std::move(r.value());
     return {};
   };
-  SACCADE_TRY(make(ev.m_resizeKernel, "frame_resize", 2, 16));
-  if (ev.row4()) SACCADE_TRY(make(ev.m_resizeRow4Kernel, "frame_resize", 2, 16, {gpu::specUint(0, 1u)}));
+  SACCADE_TRY(make(ev.m_resizeKernel, "frame_resize", 3, 16));
+  if (ev.row4()) SACCADE_TRY(make(ev.m_resizeRow4Kernel, "frame_resize", 3, 16, {gpu::specUint(0, 1u)}));
   SACCADE_TRY(make(ev.m_downsampleKernel, "foveate_downsample", 1, 24));
-  SACCADE_TRY(make(ev.m_blendKernel, "foveate_blend", 2, 24));
-  SACCADE_TRY(make(ev.m_grayKernel, "edges_gray", 2, 4));
+  SACCADE_TRY(make(ev.m_blendKernel, "foveate_blend", 3, 24));
+  if (ev.row4()) SACCADE_TRY(make(ev.m_blendBlock4Kernel, "foveate_blend", 3, 24, {gpu::specUint(0, 1u)}));
   SACCADE_TRY(make(ev.m_sobelKernel, "edges_sobel", 4, 12, {gpu::specUint(0, ev.row4() ? 1u : 0u)}));
 
   const VkDeviceSize px = static_cast<VkDeviceSize>(s.width) * static_cast<VkDeviceSize>(s.height);
@@ -53,7 +53,7 @@ core::Result<EarlyVision> EarlyVision::create(const gpu::GpuContext& ctx, const 
   SACCADE_TRY(alloc(ev.m_input, 960 * 320 * 4, MemoryKind::Host));
   SACCADE_TRY(alloc(ev.m_pyramid, pyramidPixels(s.width, s.height, s.levels) * 16, MemoryKind::Device));
   SACCADE_TRY(alloc(ev.m_fovea, px * 16, MemoryKind::Device));
-  const VkDeviceSize px4 = (px + 3) / 4 * 4;  // edges_gray writes whole vec4s
+  const VkDeviceSize px4 = (px + 3) / 4 * 4;  // read as vec4s by edges_sobel and the dense CNN
   SACCADE_TRY(alloc(ev.m_gray, px4 * 4, MemoryKind::Device));
   SACCADE_TRY(alloc(ev.m_sharpGray, px4 * 4, MemoryKind::Device));
   SACCADE_TRY(alloc(ev.m_magnitude, px * 4, MemoryKind::Device));
@@ -80,11 +80,11 @@ core::Status EarlyVision::record(gpu::ComputeBatch& batch, const core::Frame& fr
   const uint32_t W = static_cast<uint32_t>(m_width), H = static_cast<uint32_t>(m_height);
   struct { uint32_t srcW, srcH, dstW, dstH; } resizePush{static_cast<uint32_t>(frame.width),
                                                           static_cast<uint32_t>(frame.height), W, H};
-  // The resized frame is written straight into pyramid level 0.
+  // The resized frame is written straight into pyramid level 0, its gray into the sharp gray.
   // frame_resize's ROW4 pipeline when the frame is not wider than the working image (its 4 pixels'
   // taps then lie in 5 source columns).
   const bool resizeRow4 = row4() && static_cast<uint32_t>(frame.width) <= W;
-  batch.dispatch(resizeRow4 ? m_resizeRow4Kernel : m_resizeKernel, {m_input, m_pyramid}, resizePush,
+  batch.dispatch(resizeRow4 ? m_resizeRow4Kernel : m_resizeKernel, {m_input, m_pyramid, m_sharpGray}, resizePush,
                  gpu::groupsFor(W, resizeRow4 ? 64 : 16), gpu::groupsFor(H, 16));
   batch.barrier();
   batch.mark("resize");
@@ -100,14 +100,15 @@ core::Status EarlyVision::record(gpu::ComputeBatch& batch, const core::Frame& fr
   }
   struct { uint32_t W, H, levels; float gazeX, gazeY, invRadius; } blendPush{
       W, H, static_cast<uint32_t>(m_levels), gaze.x, gaze.y, 1.0f / std::max(s.radiusPx, 1e-3f)};
-  batch.dispatch(m_blendKernel, {m_pyramid, m_fovea}, blendPush, gpu::groupsFor(W, 16), gpu::groupsFor(H, 16));
+  // foveate_blend's BLOCK4 pipeline when rows are whole vec4s and the fovea is wide enough that a 4x4
+  // block's pixels span less than one level (r > 4.25 px; 6 leaves a margin for log2's rounding).
+  const bool block4 = row4() && s.radiusPx >= 6.0f;
+  const uint32_t blendLocal = block4 ? 64 : 16;
+  batch.dispatch(block4 ? m_blendBlock4Kernel : m_blendKernel, {m_pyramid, m_fovea, m_gray}, blendPush,
+                 gpu::groupsFor(W, blendLocal), gpu::groupsFor(H, blendLocal));
   batch.barrier();
   batch.mark("foveate");
 
-  const uint32_t n = W * H;
-  batch.dispatch(m_grayKernel, {m_fovea, m_gray}, n, gpu::groupsFor(n, 4 * 256));
-  batch.dispatch(m_grayKernel, {m_pyramid, m_sharpGray}, n, gpu::groupsFor(n, 4 * 256));  // level 0 = the first n pixels
-  batch.barrier();
   struct { uint32_t W, H; float threshold; } sobelPush{W, H, s.sobelThreshold};
   batch.dispatch(m_sobelKernel, {m_gray, m_magnitude, m_mask, m_counter}, sobelPush,
                  gpu::groupsFor(W, row4() ? 64 : 16), gpu::groupsFor(H, 16));

@@ -55,15 +55,15 @@ class EarlyVision {
 
  private:
   const gpu::GpuContext* m_ctx = nullptr;
-  // The 4-pixel paths (ROW4) of edges_sobel and frame_resize: rows of a multiple of 4 pixels.
+  // The 4-pixel paths of edges_sobel and frame_resize (ROW4) and foveate_blend (BLOCK4): rows of a multiple of 4 pixels.
   bool row4() const { return m_width % 4 == 0; }
   int m_width = 0, m_height = 0, m_levels = 0;
-  gpu::Kernel m_resizeKernel, m_resizeRow4Kernel, m_downsampleKernel, m_blendKernel, m_grayKernel, m_sobelKernel;
+  gpu::Kernel m_resizeKernel, m_resizeRow4Kernel, m_downsampleKernel, m_blendKernel, m_blendBlock4Kernel, m_sobelKernel;
   gpu::Buffer m_input;    // Host: the frame's RGBA8 pixels, grown as needed
   gpu::Buffer m_pyramid;  // all levels, vec4 per pixel; level 0 is the resized frame
   gpu::Buffer m_fovea;    // foveated image, vec4
-  gpu::Buffer m_gray;     // float per pixel
-  gpu::Buffer m_sharpGray;  // float per pixel, gray of pyramid level 0
+  gpu::Buffer m_gray;     // float per pixel, gray of the foveated image (written by foveate_blend)
+  gpu::Buffer m_sharpGray;  // float per pixel, gray of pyramid level 0 (written by frame_resize)
   gpu::Buffer m_magnitude;
   gpu::Buffer m_mask;
   gpu::Buffer m_counter;  // Host: uint edge count

@@ -28,6 +28,9 @@ int reflect101(int i, int n) {
   return i;
 }
 
+// Luminance, cv::COLOR_RGBA2GRAY's weights in its order (the CPU reference's grayOf).
+float grayOf(vec4 c) { return c.r * 0.299 + c.g * 0.587 + c.b * 0.114; }
+
 vec4 unpackRgba8(uint p) {
   return vec4(float(p & 0xffu), float((p >> 8) & 0xffu), float((p >> 16) & 0xffu), float(p >> 24)) * (1.0 / 255.0);
 }

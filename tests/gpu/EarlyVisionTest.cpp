@@ -130,6 +130,7 @@ TEST_CASE("GPU matches the OpenCV reference on random frames of several sizes") 
       {1023, 257, 1024, 256, 6, {0.0f, 0.0f}, 20.0f},      // odd input, gaze in a corner
       {37, 23, 64, 32, 3, {50.0f, 5.0f}, 4.0f},            // upscale
       {50, 50, 67, 33, 6, {33.0f, 16.0f}, 2.0f},           // odd working size, tiny top levels
+      {100, 60, 64, 30, 5, {20.0f, 29.0f}, 8.0f},          // foveate_blend's 4x4 blocks, the last one cut at H
   };
   uint64_t seed = 100;
   for (const Case& c : cases) {

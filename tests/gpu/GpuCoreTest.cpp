@@ -93,12 +93,12 @@ TEST_CASE("fill, copy and storage images in one batch, with stage timestamps") {
 
 TEST_CASE("kernels are built from embedded SPIR-V, unknown names and bad push sizes are errors") {
   ValidationGuard guard;
-  auto ok = gpu::Kernel::create(gpuContext(), {"edges_gray", 2, 0, 4, {}});
+  auto ok = gpu::Kernel::create(gpuContext(), {"foveate_downsample", 1, 0, 24, {}});
   CHECK(ok.ok());
   auto missing = gpu::Kernel::create(gpuContext(), {"no_such_kernel", 1, 0, 0, {}});
   REQUIRE_FALSE(missing.ok());
   CHECK(missing.error().message == "no embedded kernel named 'no_such_kernel'");
-  auto badPush = gpu::Kernel::create(gpuContext(), {"edges_gray", 2, 0, 6, {}});
+  auto badPush = gpu::Kernel::create(gpuContext(), {"foveate_downsample", 1, 0, 26, {}});
   CHECK_FALSE(badPush.ok());
 }
 

@@ -35,7 +35,7 @@ std::vector<LinearTap> linearTaps(int nSrc, int nDst) {
   return taps;
 }
 
-// cv::COLOR_RGBA2GRAY's weights, in its order (edges_gray.comp uses the same):
+// cv::COLOR_RGBA2GRAY's weights, in its order (shaders/common/image.glsl grayOf uses the same):
 // (0.299 R + 0.587 G) + 0.114 B with separate multiplies and adds.
 inline float grayOf(__m128 rgba) {
   const __m128 m = _mm_mul_ps(rgba, _mm_set_ps(0.0f, 0.114f, 0.587f, 0.299f));
