@@ -1,10 +1,12 @@
 // aim_minmax: min and max of each of several maps (the K feature maps, or the one smoothed
-// information map) as order-preserving uint keys (aim.glsl), reduced in shared memory and folded
-// with one atomicMin/atomicMax per workgroup; deterministic.
+// information map) as order-preserving uint keys (aim.glsl), reduced per subgroup and folded with
+// one atomicMin/atomicMax per subgroup (no shared memory or barriers, which lavapipe runs as
+// coroutine switches); deterministic.
 // Bindings: 0 data float[] (maps back to back, `count` each), 1 minKeys uint[maps] (host fills
 // 0xFFFFFFFF), 2 maxKeys uint[maps] (host fills 0). Push: count.
 // Dispatch: G x maps, any G >= 1 (grid-stride loop over the map).
 #version 450
+#extension GL_KHR_shader_subgroup_arithmetic : require
 #include "aim.glsl"
 
 layout(local_size_x = 256) in;
@@ -12,9 +14,6 @@ layout(std430, binding = 0) readonly buffer Data { float data[]; };
 layout(std430, binding = 1) buffer MinKeys { uint minKeys[]; };
 layout(std430, binding = 2) buffer MaxKeys { uint maxKeys[]; };
 layout(push_constant) uniform Push { uint count; } pc;
-
-shared uint sMin[256];
-shared uint sMax[256];
 
 void main() {
   uint t = gl_LocalInvocationID.x, map = gl_WorkGroupID.y;
@@ -25,18 +24,10 @@ void main() {
     lo = min(lo, k);
     hi = max(hi, k);
   }
-  sMin[t] = lo;
-  sMax[t] = hi;
-  barrier();
-  for (uint s = 128u; s > 0u; s >>= 1) {
-    if (t < s) {
-      sMin[t] = min(sMin[t], sMin[t + s]);
-      sMax[t] = max(sMax[t], sMax[t + s]);
-    }
-    barrier();
-  }
-  if (t == 0u) {
-    atomicMin(minKeys[map], sMin[0]);
-    atomicMax(maxKeys[map], sMax[0]);
+  lo = subgroupMin(lo);
+  hi = subgroupMax(hi);
+  if (subgroupElect()) {
+    atomicMin(minKeys[map], lo);
+    atomicMax(maxKeys[map], hi);
   }
 }

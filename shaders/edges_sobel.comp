@@ -1,5 +1,6 @@
 // edges_sobel: 3x3 Sobel gradient magnitude sqrt(gx^2 + gy^2) of the gray image (BORDER_REFLECT_101,
-// as cv::Sobel), the edge mask magnitude > threshold, and the edge count (one atomic per workgroup).
+// as cv::Sobel), the edge mask magnitude > threshold, and the edge count (a subgroup sum, one atomic
+// per subgroup: no shared memory or barrier, which lavapipe runs as coroutine switches).
 // Bindings: 0 gray float[] (W*H), 1 magnitude float[] (W*H), 2 mask uint[] (W*H, 0 or 1),
 // 3 counter uint[1] (zeroed by the host). Push: W, H, threshold.
 // Specialization: 0 ROW4 (W is a multiple of 4: each invocation computes 4 adjacent pixels of a row
@@ -7,6 +8,7 @@
 // accesses instead of 40 for 4 pixels: on lavapipe each one is a loop over the lanes).
 // Dispatch: ceil(W/16) x ceil(H/16), or ceil(W/64) x ceil(H/16) with ROW4.
 #version 450
+#extension GL_KHR_shader_subgroup_arithmetic : require
 #include "image.glsl"
 
 layout(local_size_x = 16, local_size_y = 16) in;
@@ -19,8 +21,6 @@ layout(std430, binding = 2) writeonly buffer Mask { uint mask[]; };
 layout(std430, binding = 2) writeonly buffer Mask4 { uvec4 mask4[]; };
 layout(std430, binding = 3) buffer Counter { uint edgeCount; };
 layout(push_constant) uniform Push { uint W, H; float threshold; } pc;
-
-shared uint groupCount;
 
 float g(int x, int y) {
   return gray[uint(reflect101(y, int(pc.H))) * pc.W + uint(reflect101(x, int(pc.W)))];
@@ -39,8 +39,7 @@ void row6(int x0, int y, out float v[6]) {
 }
 
 void main() {
-  if (gl_LocalInvocationIndex == 0u) groupCount = 0u;
-  barrier();
+  uint edges = 0u;
   uvec2 p = gl_GlobalInvocationID.xy;
   if (ROW4) {
     int x0 = int(p.x) * 4, y = int(p.y);
@@ -59,8 +58,7 @@ void main() {
       mag4[i4] = m;
       uvec4 e = uvec4(greaterThan(m, vec4(pc.threshold)));
       mask4[i4] = e;
-      uint edges = e.x + e.y + e.z + e.w;
-      if (edges != 0u) atomicAdd(groupCount, edges);
+      edges = e.x + e.y + e.z + e.w;
     }
   } else if (p.x < pc.W && p.y < pc.H) {
     int x = int(p.x), y = int(p.y);
@@ -71,8 +69,8 @@ void main() {
     mag[i] = m;
     uint e = m > pc.threshold ? 1u : 0u;
     mask[i] = e;
-    if (e != 0u) atomicAdd(groupCount, 1u);
+    edges = e;
   }
-  barrier();
-  if (gl_LocalInvocationIndex == 0u && groupCount != 0u) atomicAdd(edgeCount, groupCount);
+  uint sum = subgroupAdd(edges);
+  if (subgroupElect() && sum != 0u) atomicAdd(edgeCount, sum);
 }

@@ -94,6 +94,14 @@ DeviceInfo describe(VkPhysicalDevice pd, bool& usable, std::string& whyNot) {
     whyNot = "needs Vulkan 1.2";
     return info;
   }
+  // The kernels' reductions and compaction use subgroup operations (no shared memory or barriers).
+  constexpr VkSubgroupFeatureFlags kSubgroupOps =
+      VK_SUBGROUP_FEATURE_BASIC_BIT | VK_SUBGROUP_FEATURE_ARITHMETIC_BIT | VK_SUBGROUP_FEATURE_BALLOT_BIT;
+  if (!(subgroup.supportedStages & VK_SHADER_STAGE_COMPUTE_BIT) || (subgroup.supportedOperations & kSubgroupOps) != kSubgroupOps) {
+    usable = false;
+    whyNot = "lacks subgroup basic, arithmetic and ballot operations in compute shaders";
+    return info;
+  }
   if (!hasDeviceExtension(pd, VK_KHR_PUSH_DESCRIPTOR_EXTENSION_NAME)) {
     usable = false;
     whyNot = "lacks VK_KHR_push_descriptor";
