@@ -131,6 +131,7 @@ TEST_CASE("GPU matches the OpenCV reference on random frames of several sizes") 
       {37, 23, 64, 32, 3, {50.0f, 5.0f}, 4.0f},            // upscale
       {50, 50, 67, 33, 6, {33.0f, 16.0f}, 2.0f},           // odd working size, tiny top levels
       {100, 60, 64, 30, 5, {20.0f, 29.0f}, 8.0f},          // foveate_blend's 4x4 blocks, the last one cut at H
+      {40, 8, 16, 2, 1, {3.0f, 1.0f}, 8.0f},              // two rows: foveate_blend's 4x4 blocks cut at H = 2
   };
   uint64_t seed = 100;
   for (const Case& c : cases) {
