@@ -4,7 +4,7 @@
 //   Q_m(y,x) = (S_m(y,x) + S_m(y,x+1) + S_m(y+1,x) + S_m(y+1,x+1)) / 4 (2x2 mean at stride 1).
 // G is the padded gray image (cnn_pad.comp): a patch at top-left (cx, cy) reads its pooled map
 // (r, c) at Q(cy+2r, cx+2c). S is never stored: each invocation computes 4 adjacent outputs in
-// rows y and y+1 (x0 = 4*gid.x, y = 2*gid.y) from the 3 x 5 S values they pool, reading 7 rows of G
+// rows y .. y+3 (x0 = 4*gid.x, y = 4*gid.y) from the 5 x 5 S values they pool, reading 9 rows of G
 // as 3 aligned vec4s each, and stores one vec4 per map and row.
 // Bindings: 0 G vec4[] (rows of GP floats), 1 weights: uniform buffer (common/cnn.glsl),
 //           2 Q vec4[] (M1 planes of SH rows of QP floats; valid (SW-1) x (SH-1)),
@@ -12,7 +12,7 @@
 // Push: SW = W+P-K1, SH = H+P-K1 (the dense map extents), GP4 = GP/4, QP4 = QP/4 (row strides in
 //       vec4), tileBase.
 // Specialization: 0 local X (8), 1 local Y (4), 2 M1 (5), 3 K1 (5).
-// Dispatch: one workgroup per listed tile (local X x 4 outputs by local Y x 2 rows: 8x4 -> 32x8).
+// Dispatch: one workgroup per listed tile (local X x 4 outputs by local Y x 4 rows: 8x2 -> 32x8).
 #version 450
 #extension GL_EXT_control_flow_attributes : require
 #define CNN_WEIGHTS_BINDING 1
@@ -29,7 +29,7 @@ layout(push_constant) uniform Push { uint SW, SH, GP4, QP4, tileBase; } pc;
 
 const uint R = 4u;                       // outputs per invocation along x (one vec4)
 const uint NV = (R + K1 + 3u) / 4u;      // vec4s per G row: R + 1 S columns need R + K1 values
-const uint ROWS = 2u;                    // output rows per invocation (they share S row y + 1)
+const uint ROWS = 4u;                    // output rows per invocation (neighbours share an S row)
 const uint SR = ROWS + 1u;               // S rows computed
 
 void main() {
@@ -37,7 +37,7 @@ void main() {
   uvec2 gid = uvec2((tile & 0xffffu) * gl_WorkGroupSize.x, (tile >> 16) * gl_WorkGroupSize.y) + gl_LocalInvocationID.xy;
   uint x0 = gid.x * R, y = gid.y * ROWS;
   if (x0 + 1u >= pc.SW || y + 1u >= pc.SH) return;
-  bool second = y + 2u < pc.SH;  // row y + 1 valid (else its G rows are clamped and it is not stored)
+  // Rows y + r with y + r + 1 >= SH are not valid: their G rows are clamped and they are not stored.
   uint lastRow = pc.SH + K1 - 2u;  // the last row of G (cnn_pad: SH + K1 - 1 rows)
   float win[(K1 + SR - 1u) * 4u * NV];
   [[unroll]] for (uint u = 0u; u < K1 + SR - 1u; ++u)
@@ -59,7 +59,7 @@ void main() {
     float sv[SR * (R + 1u)];
     [[unroll]] for (uint i = 0u; i < SR * (R + 1u); ++i) sv[i] = 1.0 / (1.0 + exp(-(z[i] + b)));
     [[unroll]] for (uint r = 0u; r < ROWS; ++r) {
-      if (r > 0u && !second) break;
+      if (y + r + 1u >= pc.SH) break;
       vec4 o;
       [[unroll]] for (uint i = 0u; i < R; ++i) {
         uint a = r * (R + 1u) + i;

@@ -40,8 +40,8 @@ uint32_t padRows(uint32_t H) { return denseH(H) + kCnnK1 - 1u; }
 // Floats after the last map plane: cnn_conv2 reads up to 8 floats past a row's end for outputs
 // beyond the valid width (not stored).
 constexpr uint32_t kMapSlackFloats = 16;
-// Dense tiles: 32 x 8 map positions, one workgroup of cnn_conv1 (8 x 4 invocations of 4 outputs x
-// 2 rows) and of cnn_conv2 (4 x 4 invocations of 8 outputs x 2 rows). Smaller tiles compute less
+// Dense tiles: 32 x 8 map positions, one workgroup of cnn_conv1 (8 x 2 invocations of 4 outputs x
+// 4 rows) and of cnn_conv2 (4 x 4 invocations of 8 outputs x 2 rows). Smaller tiles compute less
 // outside the samples' patches: 64 x 16 tiles covered ~2x the area around a lone sample.
 constexpr uint32_t kTileW = 32, kTileH = 8;
 // A sample at clamped centre (cx, cy) reads conv2 outputs T in [c, c+19) and pooled maps Q in
@@ -96,7 +96,7 @@ core::Result<CnnStage> CnnStage::create(const gpu::GpuContext& ctx, const CnnWei
   SACCADE_TRY(makeKernel(ctx, st.m_padKernel, {"cnn_pad", 3, 0, 20, {specUint(0, kCnnPatch), specUint(1, kTileW), specUint(2, kTileH)}}));
   SACCADE_TRY(makeKernel(ctx, st.m_conv1Kernel,
                          {"cnn_conv1", 4, 0, 20,
-                          {specUint(0, kTileW / 4), specUint(1, kTileH / 2), specUint(2, kCnnMaps1), specUint(3, kCnnK1)},
+                          {specUint(0, kTileW / 4), specUint(1, kTileH / 4), specUint(2, kCnnMaps1), specUint(3, kCnnK1)},
                           kWeightsUniform}));
   SACCADE_TRY(makeKernel(ctx, st.m_conv2Kernel,
                          {"cnn_conv2", 4, 0, 16,
