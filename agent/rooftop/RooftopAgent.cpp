@@ -8,6 +8,8 @@
 #include <cstdlib>
 #include <cmath>
 #include <cstdio>
+#include <deque>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -43,6 +45,7 @@ enum Layer : int32_t { kLayerLines = 1, kLayerObjects = 2, kLayerPlan = 3, kLaye
 struct Roof {
   float x0 = 0, x1 = 0, y = 0;  // the top edge, working px
   int length = 0;
+  float ceilingY = -1;  // a hallway: its ceiling's underside over the start, working px (< 0: none seen)
 };
 
 struct Obstacle {
@@ -97,6 +100,8 @@ class RooftopAgent final : public Agent {
     h.declareFloat("shift_min_frac", 0.5, 0.0, 1.0, "", "With shift_skip_repeats: the smallest shift searched, as a fraction of one game frame of motion at the current speed (0: from no motion).");
     h.declareFloat("speed_cue_gain", 19.5, 0, 100, "1/s", "Camera-lag cue: the runner's screen x predicts the speed as gain * x + offset (0: off); the pixel shift is searched around it.");
     h.declareInt("speed_cue_persist_frames", 2, 1, 30, "frames", "The camera-lag cue replaces the estimate (beyond speed_cue_trust) only after this many frames in a row of disagreement (the run cycle moves the runner blob for single frames; 1: at once). A stale estimate yields at once.");
+    h.declareInt("plan_cue_frames", 10, 0, 60, "frames", "A jump is planned at no more than the median camera-lag cue of this many frames (0: off) ...");
+    h.declareFloat("plan_cue_margin", 0.05, 0.0, 1.0, "", "... times 1 + this: the pixel-shift estimate runs 8-20% fast for a while after crate hits and landings (a fast estimate plans the landing too early: a wall), the cue's median does not; a slow one only lands farther.");
     h.declareFloat("speed_cue_offset", -251, -2000, 2000, "px/s", "Camera-lag cue: the offset of the prediction.");
     h.declareFloat("speed_cue_trust", 0.2, 0.0, 10.0, "", "The speed used is the pixel-shift estimate within this fraction of the camera-lag cue, else the cue.");
     h.declareFloat("speed_cue_low", 0.6, 0.0, 1.0, "", "Camera-lag cue: the smallest shift searched, as a fraction of the predicted one.");
@@ -146,6 +151,14 @@ class RooftopAgent final : public Agent {
     h.declareFloat("sink_window_s", 0.1, 0.01, 2, "s", "The rise is measured over this long, with the runner on the ground.");
     h.declareFloat("sink_landing_margin_px", 10, 0, 200, "px", "On a collapsing roof: aim this far past the next roof's start (landing_margin_px elsewhere).");
     h.declareFloat("sink_clearance_px", 4, 0, 60, "px", "On a collapsing roof: clear the next roof's edge by this (clearance_px elsewhere).");
+    h.declareBool("hallway_check", true, "A next roof with a hallway's window over its start (interior_colour up to a ceiling): the jump passes the window under the ceiling (JumpPlanner window target) instead of aiming over the floor's edge.");
+    h.declareInt("interior_colour", 0x2e2e37, 0, 0xffffff, "rgb", "A hallway's interior colour seen through its window (0xRRGGBB).");
+    h.declareInt("hallway_probe_px", 6, 0, 64, "screen px", "The window is probed this far right of the next roof's start (past the glass).");
+    h.declareInt("hallway_min_px", 24, 1, 300, "screen px", "At least this much interior over the floor line: a window.");
+    h.declareFloat("runner_height_px", 23, 1, 100, "px", "The runner's height (feet to head) under a ceiling.");
+    h.declareFloat("window_lead_s", 0.8, 0.0, 3.0, "s", "A window jump is planned within this time before the take-off edge (its best take-off can lie before max_lead_s).");
+    h.declareFloat("window_margin_px", 4, 0, 60, "px", "A window jump passes the wall at least this far above the floor's edge and below the ceiling - runner_height_px ...");
+    h.declareFloat("window_speed_error", 0.05, 0, 0.5, "", "... with the speed this fraction off either way (a descent at 480 px/s passes 20 px off for 5%); the passage nearest the middle wins.");
     h.declareBool("log_perception", false, "Write the perception log for saccade fit-jumps (file from SACCADE_PERCEPTION_LOG).");
     auto physics = loadJumpPhysics(std::string(SACCADE_ASSET_DIR) + "/rooftop/physics.toml");
     if (physics) m_physics = physics.value();
@@ -186,6 +199,7 @@ class RooftopAgent final : public Agent {
     m_landingHitRun = 0;
     m_landingHits = 0;
     m_cueDisagreeFrames = 0;
+    m_cueRecent.clear();
     m_sinkSamples.clear();
     m_sinking = false;
   }
@@ -330,6 +344,18 @@ class RooftopAgent final : public Agent {
     }
     updateScroll(p, v);
     m_lastSpeed = v;
+    // The speed a jump is planned at: the estimate, at most the recent cue's median (plan_cue_*).
+    double vPlan = v;
+    if (m_planCueFrames > 0 && m_cueGain > 0 && runner) {
+      m_cueRecent.push_back(m_cueGain * runner->x + m_cueOffset);
+      while (m_cueRecent.size() > static_cast<size_t>(m_planCueFrames)) m_cueRecent.pop_front();
+      if (m_cueRecent.size() == static_cast<size_t>(m_planCueFrames)) {
+        std::vector<double> c(m_cueRecent.begin(), m_cueRecent.end());
+        std::nth_element(c.begin(), c.begin() + static_cast<std::ptrdiff_t>(c.size() / 2), c.end());
+        const double cap = c[c.size() / 2] * (1.0 + m_planCueMargin);
+        if (cap > 1.0) vPlan = std::min(v, cap);
+      }
+    }
     updateSinking(nowS, v, onRoofLine);
 
     // 4. The first obstacle ahead on this roof (FIFO): an object on the roof, else the roof's end.
@@ -371,31 +397,33 @@ class RooftopAgent final : public Agent {
     const bool bobbing = runner && m_roofUnderNow && m_roof && m_groundSeenS > m_pressEndS && nowS - m_groundSeenS <= m_groundStickyS &&
                          runner->footY >= m_roof->y - m_groundBobPx && runner->footY <= m_roof->y + m_groundTolPx;
     const bool grounded = !m_requireGround || onRoofLine || bobbing;
-    if (obstacle && m_runner && m_roof && !airborne && grounded && !p.keyHeld(SACCADE_ACTION_JUMP) && v > 1.0) {
+    if (obstacle && m_runner && m_roof && !airborne && grounded && !p.keyHeld(SACCADE_ACTION_JUMP) && vPlan > 1.0) {
       JumpTarget t;
       t.runnerFrontX = m_runner->x + m_runnerHalfW;
       // A crate too close to the roof's end: the smallest jump over it would come down in the gap.
       // Jump the gap instead, taking off before the crate.
       float takeoffLimit = m_roof->x1;
       if (obstacle->kind == Obstacle::Crate && m_roof->x1 < W - 4 && m_crateRunupS <= 0) {
-        const double curv = std::min(-1.0, m_physics.curvature(v)), h0 = m_physics.heightForPress(m_physics.minPressS, v);
+        const double curv = std::min(-1.0, m_physics.curvature(vPlan)), h0 = m_physics.heightForPress(m_physics.minPressS, vPlan);
         const double flight = std::sqrt(-4.0 * curv * h0) / -curv;  // y(t) = a t^2 + b t back at 0
-        if (obstacle->x0 + v * flight + m_crateGapMarginPx > m_roof->x1) {
+        if (obstacle->x0 + vPlan * flight + m_crateGapMarginPx > m_roof->x1) {
           takeoffLimit = obstacle->x0;
           obstacle = Obstacle{Obstacle::Gap, m_roof->x1, m_roof->y};
         }
       }
       std::optional<Obstacle> crateAhead;  // a crate planned around (landing-aware, below)
       if (obstacle->kind == Obstacle::Crate && m_crateRunupS > 0) crateAhead = obstacle;
+      // The landing: the next roof's start (a hallway: through its window), or, not visible (far below
+      // the screen or beyond its right edge), unseen_landing_px past the edge on a level roof.
+      auto aimAtNextRoof = [&](JumpTarget& g) {
+        g.landingX = m_nextRoof ? m_nextRoof->x0 : m_roof->x1 + m_unseenLandingPx;
+        g.heightPx = m_nextRoof ? m_roof->y - m_nextRoof->y : 0.0;
+        g.ceilingPx = m_nextRoof && m_nextRoof->ceilingY >= 0 ? m_roof->y - m_nextRoof->ceilingY - m_runnerHeightPx
+                                                             : std::numeric_limits<double>::infinity();
+      };
       if (obstacle->kind == Obstacle::Gap) {
         t.takeoffEndX = takeoffLimit;
-        if (m_nextRoof) {
-          t.landingX = m_nextRoof->x0;
-          t.heightPx = m_roof->y - m_nextRoof->y;
-        } else {  // the next roof is not visible (far below the screen or beyond its right edge)
-          t.landingX = m_roof->x1 + m_unseenLandingPx;
-          t.heightPx = 0;
-        }
+        aimAtNextRoof(t);
       } else {
         const float half = obstacle->kind == Obstacle::Bomb ? m_bombHalfW : m_crateHalfW;
         const bool box = obstacle->x1 > obstacle->x0;
@@ -405,24 +433,18 @@ class RooftopAgent final : public Agent {
                      : box ? (m_roof->y - obstacle->top) + m_crateClearance
                            : 2.0 * (m_roof->y - obstacle->y) + m_crateClearance;
       }
-      JumpPlan plan = m_planner.plan(v, t);
+      JumpPlan plan = m_planner.plan(vPlan, t);
       if (crateAhead && plan.decision != JumpDecision::NotYet && m_roof->x1 < W - 4) {
         // Landing-aware crate jump: the jump must come down on this roof with crate_runup_s of roof
         // left for the gap's take-off; else one jump over the crate and the gap from before the crate
         // if that reaches the next roof; else no jump (run into the crate: x0.7, not lethal).
-        const double curv = std::min(-1.0, m_physics.curvature(v)), h = m_physics.heightForPress(plan.pressS, v);
-        const double landX = t.runnerFrontX + v * (m_planner.params().latencyS + std::sqrt(-4.0 * curv * h) / -curv);
-        if (landX + v * m_crateRunupS > m_roof->x1) {
+        const double curv = std::min(-1.0, m_physics.curvature(vPlan)), h = m_physics.heightForPress(plan.pressS, vPlan);
+        const double landX = t.runnerFrontX + vPlan * (m_planner.params().latencyS + std::sqrt(-4.0 * curv * h) / -curv);
+        if (landX + vPlan * m_crateRunupS > m_roof->x1) {
           JumpTarget g = t;
           g.takeoffEndX = crateAhead->x0;
-          if (m_nextRoof) {
-            g.landingX = m_nextRoof->x0;
-            g.heightPx = m_roof->y - m_nextRoof->y;
-          } else {
-            g.landingX = m_roof->x1 + m_unseenLandingPx;
-            g.heightPx = 0;
-          }
-          plan = m_planner.plan(v, g);
+          aimAtNextRoof(g);
+          plan = m_planner.plan(vPlan, g);
           if (plan.decision != JumpDecision::Press || !m_nextRoof) plan = JumpPlan{};
           else t = g;
         }
@@ -433,20 +455,20 @@ class RooftopAgent final : public Agent {
         sp.maxLeadS = 1e9;
         sp.landingMarginPx = m_sinkLandingMarginPx;
         sp.clearancePx = m_sinkClearancePx;
-        const JumpPlan early = JumpPlanner(m_physics, sp).plan(v, t);
+        const JumpPlan early = JumpPlanner(m_physics, sp).plan(vPlan, t);
         if (early.decision == JumpDecision::Press) plan = early;
       }
       if (m_underCeiling && obstacle->kind == Obstacle::Gap &&
-          (t.takeoffEndX - t.runnerFrontX - v * m_planner.params().latencyS) / v > m_ceilingLeadS)
+          (t.takeoffEndX - t.runnerFrontX - vPlan * m_planner.params().latencyS) / vPlan > m_ceilingLeadS)
         plan = JumpPlan{};  // not yet: the ceiling ends with the roof
       if (obstacle->kind == Obstacle::Gap && !m_nextRoof && m_unseenMaxJump) {
         // Nothing to aim at: the biggest jump, as late as possible (the last decision before the edge).
-        const double x0 = t.runnerFrontX + v * m_planner.params().latencyS;
+        const double x0 = t.runnerFrontX + vPlan * m_planner.params().latencyS;
         plan = JumpPlan{};
-        plan.speedPxPerS = v;
-        if ((t.takeoffEndX - x0) / v <= m_planner.params().framePeriodS) {
+        plan.speedPxPerS = vPlan;
+        if ((t.takeoffEndX - x0) / vPlan <= m_planner.params().framePeriodS) {
           plan.decision = JumpDecision::MaxJump;
-          plan.pressS = m_physics.maxPress(v);
+          plan.pressS = m_physics.maxPress(vPlan);
         }
       }
       m_lastPlan = plan;
@@ -488,11 +510,13 @@ class RooftopAgent final : public Agent {
     // 7. Debug output: overlays, notepad (tWM), perception log.
     drawOverlays(p, a, obstacle);
     m_pad.set("speed_px_s", v, 1);
+    m_pad.set("plan_speed_px_s", vPlan, 1);
     m_pad.set("speed_valid", m_speed.valid() ? "yes" : "no");
     m_pad.set("runner", m_runner ? fmt("%.0f,%.0f%s", m_runner->x, m_runner->y, runner ? "" : " (remembered)") : "not found");
     m_pad.set("runner_foot", m_runner ? m_runner->footY : 0.0, 0);
     m_pad.set("roof", m_roof ? fmt("%.0f..%.0f @%.0f", m_roof->x0, m_roof->x1, m_roof->y) : "-");
     m_pad.set("next_roof", m_nextRoof ? fmt("%.0f..%.0f @%.0f", m_nextRoof->x0, m_nextRoof->x1, m_nextRoof->y) : "-");
+    m_pad.set("next_ceiling", m_nextRoof ? m_nextRoof->ceilingY : -1.0, 0);
     m_pad.set("obstacle", obstacle ? fmt("%s at %.0f", obstacleName(obstacle->kind), obstacle->x) : "-");
     m_pad.set("airborne", airborne ? "yes" : "no");
     m_pad.set("ceiling", m_underCeiling ? "yes" : "no");
@@ -562,6 +586,8 @@ class RooftopAgent final : public Agent {
     m_skipRepeats = h.flag("shift_skip_repeats", true);
     m_cueGain = h.number("speed_cue_gain", 19.5);
     m_cuePersistFrames = static_cast<int>(h.integer("speed_cue_persist_frames", 2));
+    m_planCueFrames = static_cast<int>(h.integer("plan_cue_frames", 10));
+    m_planCueMargin = h.number("plan_cue_margin", 0.05);
     m_cueOffset = h.number("speed_cue_offset", -251);
     m_cueLow = h.number("speed_cue_low", 0.6);
     m_cueTrust = h.number("speed_cue_trust", 0.2);
@@ -639,6 +665,14 @@ class RooftopAgent final : public Agent {
     m_unseenMaxJump = h.flag("unseen_max_jump", true);
     m_unseenLandingPx = static_cast<float>(h.number("unseen_landing_px", 40));
     jp.maxLeadS = h.number("max_lead_s", 0.30);
+    jp.windowLeadS = h.number("window_lead_s", 0.8);
+    jp.windowMarginPx = h.number("window_margin_px", 4);
+    jp.windowSpeedError = h.number("window_speed_error", 0.05);
+    m_hallwayCheck = h.flag("hallway_check", true);
+    m_interiorColour = static_cast<uint32_t>(h.integer("interior_colour", 0x2e2e37));
+    m_hallwayProbePx = static_cast<int>(h.integer("hallway_probe_px", 6));
+    m_hallwayMinPx = static_cast<int>(h.integer("hallway_min_px", 24));
+    m_runnerHeightPx = h.number("runner_height_px", 23);
     m_planner.setPhysics(m_physics);
     m_planner.setParams(jp);
     SpeedEstimatorParams sp = m_speed.params();
@@ -903,8 +937,22 @@ class RooftopAgent final : public Agent {
         continue;
       }
       m_nextRoof = next;
+      if (m_hallwayCheck) m_nextRoof->ceilingY = windowTop(f, fw, fh, best->x, best->y, sy).value_or(-1.0f);
       return;
     }
+  }
+
+  // A hallway (the next building's window): its interior colour over the floor line near its start,
+  // for at least hallway_min_px up to the ceiling line (the pillar colour, 4 screen px: its top row is
+  // the ceiling's underside). The ceiling's underside in working px, or none.
+  std::optional<float> windowTop(const uint8_t* f, int fw, int fh, int x0, int floorRow, float sy) const {
+    const int x = x0 + m_hallwayProbePx;
+    if (x < 0 || x >= fw || floorRow >= fh) return std::nullopt;
+    const ColourSet interior{std::span<const uint32_t>(&m_interiorColour, 1), m_roofTolerance};
+    int y = floorRow - 1;
+    while (y >= 0 && interior.matches(f + (static_cast<size_t>(y) * static_cast<size_t>(fw) + static_cast<size_t>(x)) * 4)) --y;
+    if (floorRow - 1 - y < m_hallwayMinPx || y < 3) return std::nullopt;
+    return static_cast<float>(y - 3) * sy;
   }
 
   // Row y between columns x0 and x1 (screen px) keeps the colour found at x0 - 2 (the facade just
@@ -969,6 +1017,13 @@ class RooftopAgent final : public Agent {
   bool m_skipRepeats = true;
   double m_cueGain = 19.5, m_cueOffset = -251, m_cueLow = 0.6, m_cueHigh = 1.5, m_cueTrust = 0.2;
   int m_cuePersistFrames = 2, m_cueDisagreeFrames = 0;  // speed_cue_persist_frames; frames in a row the cue disagreed
+  int m_planCueFrames = 10;
+  bool m_hallwayCheck = true;
+  uint32_t m_interiorColour = 0x2e2e37;
+  int m_hallwayProbePx = 6, m_hallwayMinPx = 24;
+  double m_runnerHeightPx = 23;
+  double m_planCueMargin = 0.05;
+  std::deque<double> m_cueRecent;  // the camera-lag cue of the last plan_cue_frames frames with the runner found
   bool m_roofUnderNow = false;
   float m_groundTolPx = 3, m_groundBobPx = 5;
   double m_groundStickyS = 0.15, m_groundSeenS = -1;  // the last frame with the feet on the roof line after a press

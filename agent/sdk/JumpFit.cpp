@@ -85,6 +85,20 @@ std::vector<JumpSequence> findJumps(std::span<const PerceptionRecord> log, const
     for (size_t k = 0; k < pts.size(); ++k)
       if (s.fit.inlierMask[k]) apex = std::max(apex, pts[k].y);
     s.apexPx = apex;
+    // The fall's speed: the steepest descent of a least-squares line through fallWindowFrames
+    // consecutive points past the peak, in jumps that fall for at least fallMinS (a long fall reaches
+    // the terminal speed).
+    size_t top = 0;
+    for (size_t k = 0; k < pts.size(); ++k)
+      if (pts[k].y > pts[top].y) top = k;
+    const size_t win = static_cast<size_t>(std::max(3, p.fallWindowFrames));
+    if (pts.back().t - pts[top].t >= p.fallMinS)
+      for (size_t k = top; k + win <= pts.size(); ++k) {
+        double st = 0, sy = 0, stt = 0, sty = 0;
+        for (size_t m = k; m < k + win; ++m) { st += pts[m].t; sy += pts[m].y; stt += pts[m].t * pts[m].t; sty += pts[m].t * pts[m].y; }
+        const double n = static_cast<double>(win), den = n * stt - st * st;
+        if (den > 0) s.descentPxPerS = std::max(s.descentPxPerS, -(n * sty - st * sy) / den);
+      }
     out.push_back(std::move(s));
   }
   if (discarded) *discarded = dropped;
@@ -172,6 +186,15 @@ core::Result<JumpFitResult> fitJumps(std::span<const PerceptionRecord> log, cons
     eff[i] = std::min(press[i], lim);
     if (press[i] >= lim - 1e-9) { satV.push_back(v[i]); satH.push_back(h[i]); }
   }
+  // The terminal descent speed: the median late-fall rate (the defaults' value without long falls).
+  std::vector<double> falls;
+  for (const JumpSequence& s : res.jumps)
+    if (s.descentPxPerS > 0) falls.push_back(s.descentPxPerS);
+  if (falls.size() >= 3) {
+    std::nth_element(falls.begin(), falls.begin() + static_cast<std::ptrdiff_t>(falls.size() / 2), falls.end());
+    ph.maxFallPxPerS = falls[falls.size() / 2];
+  }
+  res.fallJumps = static_cast<int>(falls.size());
   ph.corrPressHeight = pearson(eff, h);
   ph.corrSpeedHeight = satV.size() >= 3 ? pearson(satV, satH) : 0.0;
   res.physics = ph;

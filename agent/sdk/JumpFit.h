@@ -20,6 +20,7 @@ struct JumpSequence {
   double pressS = 0;           // press duration (press_ns, else the held frames)
   double apexPx = 0;           // highest observed height above take-off (RANSAC inliers)
   double landingS = 0;         // time from press to landing
+  double descentPxPerS = 0;    // steepest descent rate (JumpFitParams::fallWindowFrames points); 0: too short a fall
   ParabolaFit fit;             // y(t) = a t^2 + b t + c, t in s from the press, y height in px
   int frames = 0;
 };
@@ -29,6 +30,8 @@ struct JumpFitParams {
   double maxJumpS = 2.5;            // a sequence longer than this is not a jump
   double landedStillPx = 0.75;      // |dy| below this for landedFrames frames = landed
   int landedFrames = 3;
+  double fallMinS = 0.4;            // jumps falling this long from their peak measure the fall's speed cap ...
+  int fallWindowFrames = 10;        // ... as their steepest line through this many consecutive points
   RansacParams ransac{2.5, 200, 0.99, 6};
   uint64_t seed = 1;
   int curvatureOrder = 2;           // highest power of v in a(v) (2: thesis eq. 3; a quadratic can
@@ -40,6 +43,7 @@ struct JumpFitResult {
   int discarded = 0;                // too short / no fit
   JumpPhysics physics;
   double corrSpeedCurvature = 0;    // r(speed, a)
+  int fallJumps = 0;                // jumps with a long enough fall for the descent speed cap
 };
 
 std::vector<JumpSequence> findJumps(std::span<const PerceptionRecord> log, const JumpFitParams& params, int* discarded);

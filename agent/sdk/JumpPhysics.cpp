@@ -29,6 +29,12 @@ double JumpPhysics::pressForHeight(double heightPx) const {
   return heightPerPress > 0 ? (heightPx - heightAtZeroPress) / heightPerPress : maxPressS;
 }
 
+double JumpPhysics::heightAt(double a, double b, double t) const {
+  const double tCap = a < 0 && maxFallPxPerS > 0 ? (b + maxFallPxPerS) / (-2.0 * a) : t;  // y' = 2 a t + b = -maxFall
+  if (t <= tCap) return a * t * t + b * t;
+  return a * tCap * tCap + b * tCap - maxFallPxPerS * (t - tCap);
+}
+
 JumpPhysics defaultRooftopPhysics() {
   // Spec, logical px: a press rises at 0.65*300 px/s for 0.08 s, then at 300 px/s, then decelerates
   // from 300 px/s at 1200 px/s^2 (+37.5 px): h = 300 p + 29.1 logical = 480 p + 46.6 working (x1.6).
@@ -49,6 +55,7 @@ JumpPhysics defaultRooftopPhysics() {
   p.pressPerSpeed = 1.0 / (2000.0 * 2.0 * 1024.0 / 960.0);
   p.maxPressS = 0.35;
   p.minPressS = 0.1;
+  p.maxFallPxPerS = 300.0 * 1.6;  // vertical speed cap 300 logical px/s
   return p;
 }
 
@@ -81,6 +88,7 @@ core::Result<JumpPhysics> parseJumpPhysics(const std::string& text, const std::s
   num("press_per_speed", p.pressPerSpeed);
   num("max_press_s", p.maxPressS);
   num("min_press_s", p.minPressS);
+  num("max_fall_px_s", p.maxFallPxPerS);
   num("corr_press_height", p.corrPressHeight);
   num("corr_speed_height", p.corrSpeedHeight);
   double jumps = 0;
@@ -89,6 +97,7 @@ core::Result<JumpPhysics> parseJumpPhysics(const std::string& text, const std::s
   if (!bad.empty()) return core::makeError(core::ErrorCode::BadInput, sourceName + ": jump." + bad + " is not a number");
   if (!(p.maxPressS > 0) || !(p.minPressS > 0) || p.minPressS > p.maxPressS)
     return core::makeError(core::ErrorCode::BadInput, sourceName + ": need 0 < min_press_s <= max_press_s");
+  if (!(p.maxFallPxPerS > 0)) return core::makeError(core::ErrorCode::BadInput, sourceName + ": max_fall_px_s must be > 0");
   if (!(p.heightPerPress > 0)) return core::makeError(core::ErrorCode::BadInput, sourceName + ": height_per_press must be > 0");
   return p;
 }
@@ -121,6 +130,7 @@ std::string toToml(const JumpPhysics& p) {
     << "press_per_speed = " << f(p.pressPerSpeed) << "  # press limit = min(max_press_s, this * v), s per px/s\n"
     << "max_press_s = " << f(p.maxPressS) << "\n"
     << "min_press_s = " << f(p.minPressS) << "\n"
+    << "max_fall_px_s = " << f(p.maxFallPxPerS) << "  # the descent's speed cap, px/s\n"
     << "fitted_jumps = " << p.fittedJumps << "\n"
     << "corr_press_height = " << f(p.corrPressHeight) << "\n"
     << "corr_speed_height = " << f(p.corrSpeedHeight) << "\n";

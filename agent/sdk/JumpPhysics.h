@@ -23,6 +23,9 @@ struct JumpPhysics {
   double pressPerSpeed = 2.34375e-4;
   double maxPressS = 0.35;          // thesis: pressing longer than 350 ms has no effect
   double minPressS = 0.1;           // shorter presses do not follow the height line (rooftop: 6 frames)
+  // The descent never gets faster than this (working px/s; a terminal speed): past it the path falls
+  // on a line, above the parabola. fit-jumps: the median descent rate late in long jumps.
+  double maxFallPxPerS = 480.0;
   // Fit provenance (0 / empty for the built-in defaults).
   int fittedJumps = 0;
   double corrPressHeight = 0.0;     // Pearson r, effective press vs apex height
@@ -35,6 +38,8 @@ struct JumpPhysics {
   double heightForPress(double pressS, double speedPxPerS) const;  // apex, working px
   double maxHeight(double speedPxPerS) const { return heightForPress(maxPressS, speedPxPerS); }
   double pressForHeight(double heightPx) const;                 // s (unclamped inverse)
+  // Height at t s after take-off of the path y = a t^2 + b t with its descent capped at maxFallPxPerS.
+  double heightAt(double a, double b, double t) const;
 };
 
 // The rooftop defaults, derived from shared/spec/rooftop.md (gravity 1200 logical px/s^2, rise

@@ -38,6 +38,42 @@ JumpPlan JumpPlanner::plan(double v, const JumpTarget& tg) const {
     p.apexY = p.reachableY;
     return p;
   };
+  if (std::isfinite(tg.ceilingPx) && tDeadline <= m_params.windowLeadS) {
+    // A window: each press is a parabola through the take-off point with curvature a and its apex.
+    const double lo = tg.heightPx + m_params.windowMarginPx, hi = tg.ceilingPx - m_params.windowMarginPx;
+    struct Fit { double press = -1, miss = 0; };
+    auto bestFrom = [&](double from) {  // the press passing the wall nearest the window's middle, from x = from
+      Fit f;
+      const double tWall = (tg.landingX - from) / v;
+      constexpr int kSteps = 16;
+      for (int i = 0; i <= kSteps && tWall > 0 && lo <= hi; ++i) {
+        const double press = m_physics.minPressS + (fullPress - m_physics.minPressS) * i / kSteps;
+        const double h = m_physics.heightForPress(press, v), b = std::sqrt(std::max(0.0, -4.0 * a * h));
+        const double y = m_physics.heightAt(a, b, tWall);  // past the apex the fall is capped
+        const double highest = -b / (2 * a) > tWall ? h : y;  // the path's highest point from the wall on
+        // A speed error of windowSpeedError moves the passage by that fraction of tWall along the path.
+        const double slope = std::max(2 * a * tWall + b, -m_physics.maxFallPxPerS);
+        const double err = std::abs(slope) * tWall * m_params.windowSpeedError;
+        if (y - err < lo || std::max(highest, y + err) > hi) continue;
+        const double miss = std::abs(y - 0.5 * (lo + hi)) + err;
+        if (f.press < 0 || miss < f.miss) f = {press, miss};
+      }
+      return f;
+    };
+    const Fit now = bestFrom(x0), next = bestFrom(x0 + v * m_params.framePeriodS);
+    // Take off at the best moment: feasible now, and the next decision would not pass nearer the middle.
+    if (now.press >= 0 && (next.press < 0 || now.miss <= next.miss || tDeadline <= m_params.framePeriodS)) {
+      p.decision = JumpDecision::Press;
+      p.pressS = now.press;
+      p.apexY = m_physics.heightForPress(now.press, v);
+      p.b = std::sqrt(std::max(0.0, -4.0 * a * p.apexY));
+      p.apexT = -p.b / (2 * a);
+      p.targetT = (tg.landingX - x0) / v;
+      p.targetY = lo;
+      return p;
+    }
+    if (tDeadline > m_params.framePeriodS) return p;  // not yet: a better (or any) window passage comes
+  }
   if (tDeadline > m_params.maxLeadS) return p;  // far from the edge: not yet
   if (tTarget <= 1e-3) return maxJump();
   p.b = (p.targetY - a * tTarget * tTarget) / tTarget;  // eq. (4)

@@ -4,6 +4,7 @@
 // Units: working px (x right; heights above the take-off point, up positive), s, px/s.
 #pragma once
 
+#include <limits>
 #include <vector>
 
 #include "sdk/JumpPhysics.h"
@@ -16,6 +17,9 @@ struct JumpTarget {
   double takeoffEndX = 0;   // working px: where the current rooftop ends (the last take-off point)
   double landingX = 0;      // working px: where the next rooftop starts (its edge must be cleared)
   double heightPx = 0;      // working px: next rooftop top above the current one (negative: lower)
+  // A hallway's window: the feet must pass landingX at most this high and stay under it from there on
+  // (the ceiling's underside minus the runner's height, above the current roof). Infinite: no ceiling.
+  double ceilingPx = std::numeric_limits<double>::infinity();
 };
 
 struct JumpPlannerParams {
@@ -24,6 +28,9 @@ struct JumpPlannerParams {
   double latencyS = 0.0;        // time until the press takes effect (capture-to-key latency)
   double framePeriodS = 1.0 / 60.0;  // time to the next decision: take off now if waiting misses the edge
   double maxLeadS = 0.30;       // plan only within this time before the take-off edge ("close enough")
+  double windowLeadS = 0.8;     // a window (finite ceilingPx): plan within this time before the edge
+  double windowMarginPx = 4.0;  // a window: pass landingX at least this far inside it (floor .. ceiling)
+  double windowSpeedError = 0.05;  // a window: the passage must fit with the speed this fraction off
 };
 
 enum class JumpDecision {
@@ -54,6 +61,10 @@ class JumpPlanner {
   const JumpPhysics& physics() const { return m_physics; }
   const JumpPlannerParams& params() const { return m_params; }
 
+  // A finite target.ceilingPx: the press in [min, max] whose path passes landingX nearest the middle
+  // of the window (heightPx .. ceilingPx, windowMarginPx inside both, with the speed windowSpeedError
+  // off either way) and stays under the ceiling after it, at the decision where it passes nearest;
+  // not yet while none does and the edge is more than a decision away, then the plan without it.
   JumpPlan plan(double speedPxPerS, const JumpTarget& target) const;
   // The expected path in working-image coordinates (Point2::t holds x, y down), from the take-off point (x0, y0 = the
   // runner's feet) until it falls dropPx below take-off; n points. Empty for NotYet.

@@ -40,6 +40,8 @@ int runFitJumps(const FitJumpsOptions& o) {
               p.heightAtZeroPress, p.maxPressS, p.pressPerSpeed);
   std::printf("  correlation press-height %.1f%% (thesis 95%%), speed-height %.1f%% (thesis 97%%)\n",
               100.0 * p.corrPressHeight, 100.0 * p.corrSpeedHeight);
+  std::printf("  descent capped at %.4g px/s (median of %d long falls%s)\n", p.maxFallPxPerS, r.fallJumps,
+              r.fallJumps >= 3 ? "" : ": too few, the default kept");
   std::printf("wrote %s\n", o.out.c_str());
   return 0;
 }

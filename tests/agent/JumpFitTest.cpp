@@ -52,6 +52,10 @@ TEST_CASE("fit-jumps recovers the rooftop jump physics from a simulated percepti
     CHECK(p.curvature(v) > -1000);
   }
   CHECK(p.curvature(1500) > p.curvature(400));
+  // The descent's speed cap (spec: 300 logical = 480 working px/s), from the long falls of big jumps.
+  MESSAGE("descent cap " << p.maxFallPxPerS << " px/s from " << r.fallJumps << " falls");
+  CHECK(r.fallJumps >= 3);
+  CHECK(p.maxFallPxPerS == doctest::Approx(480).epsilon(0.10));
   // --curvature-order 1: a line through the same jumps (no v^2 term), in the same range.
   JumpFitParams linear;
   linear.curvatureOrder = 1;
@@ -71,6 +75,7 @@ TEST_CASE("fit-jumps recovers the rooftop jump physics from a simulated percepti
   REQUIRE(loaded.ok());
   CHECK(loaded->heightPerPress == doctest::Approx(p.heightPerPress));
   CHECK(loaded->fittedJumps == p.fittedJumps);
+  CHECK(loaded->maxFallPxPerS == doctest::Approx(p.maxFallPxPerS));
   const JumpPlanner planner(loaded.value());
   for (double vLogical : {300.0, 500.0, 750.0}) {
     const double v = vLogical * kWorkPerLogicalX;

@@ -4,6 +4,7 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -83,4 +84,49 @@ TEST_CASE("the planner clears the gaps of real rooftop levels and lands near the
   CHECK(o.scored >= 60);
   CHECK(o.landed >= 0.9 * o.scored);
   CHECK(o.maxSpeed > 2.0 * o.minSpeed);  // several speeds were exercised
+}
+
+TEST_CASE("the descent is capped: past the cap the path falls on a line, above the parabola") {
+  const JumpPhysics ph = defaultRooftopPhysics();
+  const double a = -900, b = 500;  // apex at 0.28 s; y' = -480 at (500 + 480) / 1800 = 0.544 s
+  CHECK(ph.heightAt(a, b, 0.3) == doctest::Approx(a * 0.09 + b * 0.3));
+  const double tCap = (b + ph.maxFallPxPerS) / (-2 * a);
+  CHECK(ph.heightAt(a, b, tCap + 0.2) == doctest::Approx(ph.heightAt(a, b, tCap) - 0.2 * ph.maxFallPxPerS));
+  CHECK(ph.heightAt(a, b, tCap + 0.2) > a * (tCap + 0.2) * (tCap + 0.2) + b * (tCap + 0.2));
+}
+
+TEST_CASE("a hallway's window: the press passes the wall inside it, where the plan without the ceiling is too high") {
+  const JumpPlanner planner;
+  const JumpPhysics& ph = planner.physics();
+  const double v = 750;  // working px/s; decisions every 12 ms
+  // The floor 102 px below the take-off, the feet must stay under -48 (the ceiling minus the runner).
+  auto firstPress = [&](JumpTarget tg) {
+    for (double front = 0; front < tg.takeoffEndX; front += v * 0.012) {
+      tg.runnerFrontX = front;
+      const JumpPlan p = planner.plan(v, tg);
+      if (p.decision != JumpDecision::NotYet) return std::make_pair(p, (tg.landingX - front) / v);
+    }
+    return std::make_pair(JumpPlan{}, 0.0);
+  };
+  JumpTarget window{0, 600, 740, -102, -48};
+  const auto [p, tWall] = firstPress(window);
+  REQUIRE(std::string(toString(p.decision)) == toString(JumpDecision::Press));
+  const double y = ph.heightAt(p.a, p.b, tWall);
+  MESSAGE("window passage " << y << " px at " << tWall << " s, press " << p.pressS << " s");
+  CHECK(y >= -102 + planner.params().windowMarginPx);
+  CHECK(y <= -48 - planner.params().windowMarginPx);
+  CHECK((p.apexT <= tWall || p.apexY <= -48));  // and under the ceiling from the wall on
+  // Without the ceiling the same target is planned over the floor's edge: it misses the window.
+  JumpTarget open = window;
+  open.ceilingPx = std::numeric_limits<double>::infinity();
+  const auto [q, tq] = firstPress(open);
+  REQUIRE(std::string(toString(q.decision)) != toString(JumpDecision::NotYet));
+  const double hOpen = ph.heightForPress(q.pressS, v), bOpen = std::sqrt(-4 * q.a * hOpen);  // the press's own path
+  const double yOpen = ph.heightAt(q.a, bOpen, tq), highestOpen = -bOpen / (2 * q.a) > tq ? hOpen : yOpen;
+  MESSAGE("without the ceiling: " << yOpen << " px at " << tq << " s, highest from there " << highestOpen);
+  CHECK(highestOpen > -48);
+  // A window no press fits (a floor 90 px below, the ceiling 4 px above it): the plan without it, at the edge.
+  const auto [r, tr] = firstPress(JumpTarget{0, 600, 740, -90, -86});
+  CHECK(std::string(toString(r.decision)) != toString(JumpDecision::NotYet));
+  CHECK(tr <= (740.0 - 600.0) / v + 0.03);
 }
