@@ -20,10 +20,15 @@ core::Status declareMeanShiftParams(core::ParamRegistry& r) {
   SACCADE_TRY(r.declareInt("meanshift.runner_head_px", 6, 1, 64, "px", "Rows at the top of the silhouette that make up the head anchor."));
   SACCADE_TRY(r.declareFloat("meanshift.runner_head_dx_px", -5.3, -64.0, 64.0, "px", "Runner middle minus head centre, x (working px; the rooftop sprite: 2.5 logical px = 5.3 working px)."));
   SACCADE_TRY(r.declareFloat("meanshift.runner_head_dy_px", 17.6, -64.0, 64.0, "px", "Runner middle minus silhouette top, y (working px; the rooftop sprite: 11 logical px = 17.6 working px)."));
+  SACCADE_TRY(r.declareFloat("meanshift.runner_dark_min", 0.13, 0.0, 1.0, "", "Gray (sharp image, [0,1]) at or above which a pixel can belong to a silhouette (the rooftop runner is 0.145; the darker girders, 0.116, are not it and would merge with it)."));
   SACCADE_TRY(r.declareFloat("meanshift.runner_dark_max", 0.16, 0.0, 1.0, "", "Gray (sharp image, [0,1]) at or below which a pixel belongs to a silhouette."));
   SACCADE_TRY(r.declareInt("meanshift.runner_min_pixels", 40, 1, 100000, "px", "Dark components with fewer pixels are not a silhouette."));
   SACCADE_TRY(r.declareFloat("meanshift.runner_max_width_px", 50.0, 1.0, 1024.0, "px", "Dark components wider than this are background, not the runner."));
   SACCADE_TRY(r.declareFloat("meanshift.runner_max_height_px", 44.0, 1.0, 1024.0, "px", "Dark components taller than this are background, not the runner."));
+  SACCADE_TRY(r.declareFloat("meanshift.runner_wide_ratio", 1.3, 0.1, 10.0, "", "A silhouette wider than this times its height (the rooftop runner stumbling: 47 x 30 working px; running at most 38 x 34) has no head on top: its middle is the box centre plus runner_wide_dx/dy_px."));
+  SACCADE_TRY(r.declareFloat("meanshift.runner_wide_min_height_px", 24.0, 1.0, 1024.0, "px", "A wide silhouette lower than this is a fragment (the runner cut by an occluder or by glass shards), not the stumble pose: it keeps the head anchor (the stumble sprite is 30 working px tall)."));
+  SACCADE_TRY(r.declareFloat("meanshift.runner_wide_dx_px", -2.1, -64.0, 64.0, "px", "Runner middle minus silhouette box centre of a wide silhouette, x (working px; the rooftop stumble sprite: -1 logical px = -2.1 working px)."));
+  SACCADE_TRY(r.declareFloat("meanshift.runner_wide_dy_px", -4.0, -64.0, 64.0, "px", "The same, y (the stumble sprite: -2.5 logical px = -4.0 working px)."));
   SACCADE_TRY(r.declareFloat("meanshift.runner_prime_x_px", 256.0, 0.0, 8192.0, "px", "The runner prime: runner objects lie left of this x (working px; 0 = anywhere). Runner clusters beyond it are dropped; with no runner left of it, the silhouette is searched around the salient points there (needs runner_localize = silhouette)."));
   SACCADE_TRY(r.declareInt("meanshift.crate_recheck_samples", 100, 0, 400, "", "The crate recheck: a non-lethal cluster that the other-fraction rule drops gets this many more samples drawn around its centroid (salient.sample_sigma_px), classified by a second CNN pass; then every class is clustered again (0 = off)."));
   SACCADE_TRY(r.declareFloat("meanshift.crate_recheck_min_fraction", 0.5, 0.0, 1.0, "", "A rechecked cluster's new samples join the clustering only if at least this share of them is classified non-lethal (the second look confirms the crate); otherwise they are discarded and the cluster stays dropped."));
@@ -39,6 +44,7 @@ MeanShiftSettings MeanShiftSettings::from(const core::ParamRegistry& r) {
   s.minSupport = r.integer32("meanshift.min_support");
   s.runnerSilhouette = r.choice("meanshift.runner_localize") == "silhouette";
   s.runnerWindowPx = r.real("meanshift.runner_window_px");
+  s.runnerDarkMin = r.real("meanshift.runner_dark_min");
   s.runnerDarkMax = r.real("meanshift.runner_dark_max");
   s.runnerLinkPx = r.integer32("meanshift.runner_link_px");
   s.runnerHeadPx = r.integer32("meanshift.runner_head_px");
@@ -47,6 +53,10 @@ MeanShiftSettings MeanShiftSettings::from(const core::ParamRegistry& r) {
   s.runnerMinPixels = r.integer32("meanshift.runner_min_pixels");
   s.runnerMaxWidthPx = r.real("meanshift.runner_max_width_px");
   s.runnerMaxHeightPx = r.real("meanshift.runner_max_height_px");
+  s.runnerWideRatio = r.real("meanshift.runner_wide_ratio");
+  s.runnerWideMinHeightPx = r.real("meanshift.runner_wide_min_height_px");
+  s.runnerWideDxPx = r.real("meanshift.runner_wide_dx_px");
+  s.runnerWideDyPx = r.real("meanshift.runner_wide_dy_px");
   s.runnerPrimeXPx = r.real("meanshift.runner_prime_x_px");
   s.crateRecheckSamples = r.integer32("meanshift.crate_recheck_samples");
   s.crateRecheckMinFraction = r.real("meanshift.crate_recheck_min_fraction");
@@ -120,7 +130,18 @@ MeanShiftResult meanShift(const std::vector<core::Point2f>& pts, float h, int ma
   return r;
 }
 
-std::optional<core::Point2f> silhouetteMiddle(const GrayView& g, core::Point2f c, const MeanShiftSettings& s) {
+namespace {
+// The silhouette found in the window around a point: its box (working px, inclusive), its head
+// centre x (the mean x of its top runnerHeadPx rows) and whether it touches a side of the window
+// that is not the image's edge (the window cut it).
+struct Silhouette {
+  int x0, y0, x1, y1;
+  double headX;
+  bool cut;
+  int pixels;
+};
+
+std::optional<Silhouette> findSilhouette(const GrayView& g, core::Point2f c, const MeanShiftSettings& s) {
   if (!g.valid()) return std::nullopt;
   const int r = static_cast<int>(s.runnerWindowPx);
   const int cx = static_cast<int>(std::lround(c.x)), cy = static_cast<int>(std::lround(c.y));
@@ -131,7 +152,10 @@ std::optional<core::Point2f> silhouetteMiddle(const GrayView& g, core::Point2f c
   // 0 = not dark, 1 = dark and not yet reached, 2 = reached.
   std::vector<uint8_t> m(static_cast<size_t>(ww) * static_cast<size_t>(wh));
   for (int y = 0; y < wh; ++y)
-    for (int x = 0; x < ww; ++x) m[static_cast<size_t>(y * ww + x)] = g.at(x0 + x, y0 + y) <= s.runnerDarkMax ? 1 : 0;
+    for (int x = 0; x < ww; ++x) {
+      const float v = g.at(x0 + x, y0 + y);
+      m[static_cast<size_t>(y * ww + x)] = v >= s.runnerDarkMin && v <= s.runnerDarkMax ? 1 : 0;
+    }
   std::vector<int> stack, comp, best;
   for (int start = 0; start < ww * wh; ++start) {
     if (m[static_cast<size_t>(start)] != 1) continue;
@@ -157,27 +181,52 @@ std::optional<core::Point2f> silhouetteMiddle(const GrayView& g, core::Point2f c
   if (best.empty()) return std::nullopt;
   int bx0 = ww, bx1 = -1, by0 = wh, by1 = -1;
   for (int i : best) bx0 = std::min(bx0, i % ww), bx1 = std::max(bx1, i % ww), by0 = std::min(by0, i / ww), by1 = std::max(by1, i / ww);
-  // A silhouette wider than tall (the runner stumbling, bent forward) has no head on top: its
-  // box centre is the better estimate there.
-  if (bx1 - bx0 > by1 - by0) return core::Point2f{static_cast<float>(x0) + 0.5f * static_cast<float>(bx0 + bx1), static_cast<float>(y0) + 0.5f * static_cast<float>(by0 + by1)};
-  // Otherwise anchor on the head: the top `runnerHeadPx` rows of the silhouette (arms and legs
-  // swing, the head does not); the runner's middle lies at a fixed offset from it.
   double sx = 0;
   int n = 0;
   for (int i : best)
     if (i / ww < by0 + s.runnerHeadPx) sx += i % ww, ++n;
-  return core::Point2f{static_cast<float>(x0 + sx / n) + s.runnerHeadDxPx, static_cast<float>(y0 + by0) + s.runnerHeadDyPx};
+  const bool cut = (bx0 == 0 && x0 > 0) || (by0 == 0 && y0 > 0) || (bx1 == ww - 1 && x1 < g.width - 1) || (by1 == wh - 1 && y1 < g.height - 1);
+  return Silhouette{x0 + bx0, y0 + by0, x0 + bx1, y0 + by1, x0 + sx / n, cut, static_cast<int>(best.size())};
+}
+
+core::Point2f middleOf(const Silhouette& sil, const MeanShiftSettings& s) {
+  // A wide silhouette (the runner stumbling, bent forward) has no head on top: its box centre, at
+  // the pose's fixed offset from the middle, is the better estimate there. A wide but low one is
+  // a fragment (the rest hidden by an occluder) and keeps the head anchor.
+  const float boxW = static_cast<float>(sil.x1 - sil.x0 + 1), boxH = static_cast<float>(sil.y1 - sil.y0 + 1);
+  if (boxW > s.runnerWideRatio * boxH && boxH >= s.runnerWideMinHeightPx)
+    return {0.5f * static_cast<float>(sil.x0 + sil.x1) + s.runnerWideDxPx, 0.5f * static_cast<float>(sil.y0 + sil.y1) + s.runnerWideDyPx};
+  // Otherwise anchor on the head: the top `runnerHeadPx` rows of the silhouette (arms and legs
+  // swing, the head does not); the runner's middle lies at a fixed offset from it.
+  return {static_cast<float>(sil.headX) + s.runnerHeadDxPx, static_cast<float>(sil.y0) + s.runnerHeadDyPx};
+}
+}  // namespace
+
+std::optional<core::Point2f> silhouetteMiddle(const GrayView& g, core::Point2f c, const MeanShiftSettings& s) {
+  const auto sil = findSilhouette(g, c, s);
+  if (!sil) return std::nullopt;
+  return middleOf(*sil, s);
 }
 
 namespace {
 // The silhouette found around `around`, searched again around the middle it gives: the first
 // window (around a cluster centroid or a salient point, often on the torso, the feet or the floor
-// edge) can cut off the head, the second one holds the whole figure.
-std::optional<core::Point2f> runnerMiddle(const GrayView& gray, core::Point2f around, const MeanShiftSettings& s) {
-  auto m = silhouetteMiddle(gray, around, s);
-  if (m)
-    if (const auto again = silhouetteMiddle(gray, *m, s)) m = again;
-  return m;
+// edge) can cut off the head, the second one holds the whole figure. A silhouette that the first
+// window cut (one around the feet holds only the legs, whose top is no head) is searched again
+// around its box centre before its middle is taken. Also returns the pixels of the silhouette
+// that gave the middle.
+struct RunnerFix {
+  core::Point2f middle;
+  int pixels;
+};
+std::optional<RunnerFix> runnerMiddle(const GrayView& gray, core::Point2f around, const MeanShiftSettings& s) {
+  auto sil = findSilhouette(gray, around, s);
+  if (!sil) return std::nullopt;
+  if (sil->cut)
+    if (const auto whole = findSilhouette(gray, {0.5f * static_cast<float>(sil->x0 + sil->x1), 0.5f * static_cast<float>(sil->y0 + sil->y1)}, s)) sil = whole;
+  RunnerFix fix{middleOf(*sil, s), sil->pixels};
+  if (const auto again = findSilhouette(gray, fix.middle, s)) fix = {middleOf(*again, s), again->pixels};
+  return fix;
 }
 }  // namespace
 
@@ -266,27 +315,31 @@ std::vector<core::DetectedObject> localizeObjects(const std::vector<core::Sample
       if (c.dropped) continue;
       core::DetectedObject& o = c.object;
       if (cls == core::ObjectClass::Runner && s.runnerSilhouette)
-        if (const auto m = runnerMiddle(gray, {o.x, o.y}, s)) o.x = m->x, o.y = m->y;
+        if (const auto fix = runnerMiddle(gray, {o.x, o.y}, s)) o.x = fix->middle.x, o.y = fix->middle.y;
       if (cls == core::ObjectClass::Runner && !inPrime({o.x, o.y})) continue;
       out.push_back(o);
     }
   // The runner prime's search: no runner cluster in the primed region, so look for the silhouette
-  // around its salient points. Support = the samples (any class) within the runner bandwidth.
+  // around its salient points; the largest one wins (the runner's figure, not a girder's fringe).
+  // Support = the samples (any class) within the runner bandwidth.
   const bool haveRunner = std::any_of(out.begin(), out.end(), [](const auto& o) { return o.cls == core::ObjectClass::Runner; });
-  if (primed && s.runnerSilhouette && gray.valid() && !haveRunner)
+  if (primed && s.runnerSilhouette && gray.valid() && !haveRunner) {
+    std::optional<RunnerFix> best;
     for (const auto& sp : salient) {
       if (!inPrime({sp.x, sp.y})) continue;
-      const auto m = runnerMiddle(gray, {sp.x, sp.y}, s);
-      if (!m || !inPrime(*m)) continue;
+      const auto fix = runnerMiddle(gray, {sp.x, sp.y}, s);
+      if (fix && inPrime(fix->middle) && (!best || fix->pixels > best->pixels)) best = fix;
+    }
+    if (best) {
       core::DetectedObject o;
       o.cls = core::ObjectClass::Runner;
-      o.x = m->x, o.y = m->y;
+      o.x = best->middle.x, o.y = best->middle.y;
       const float h2 = s.bandwidthPx * s.bandwidthPx;
-      o.support = static_cast<int>(std::count_if(samples.begin(), samples.end(), [&](const auto& p) { return dist2({p.x, p.y}, *m) <= h2; }));
+      o.support = static_cast<int>(std::count_if(samples.begin(), samples.end(), [&](const auto& p) { return dist2({p.x, p.y}, best->middle) <= h2; }));
       o.clusterSize = o.support;
       out.push_back(o);
-      break;
     }
+  }
   return out;
 }
 

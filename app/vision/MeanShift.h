@@ -32,7 +32,8 @@ struct MeanShiftSettings {
   // follow saliency, which sits on the head and torso, so the plain centroid is biased up-right).
   bool runnerSilhouette = true;
   float runnerWindowPx = 32.0f;    // half-side of the search window, working px
-  float runnerDarkMax = 0.16f;     // gray at or below which a pixel belongs to a silhouette
+  float runnerDarkMin = 0.13f;     // gray at or above which (darker: the girders, 0.116; the runner 0.145) ...
+  float runnerDarkMax = 0.16f;     // ... and at or below which a pixel belongs to a silhouette
   int runnerLinkPx = 4;            // dark pixels this close are one component
   int runnerHeadPx = 6;            // top rows of the silhouette = the head
   float runnerHeadDxPx = -5.3f;    // runner middle - head centre, working px
@@ -40,10 +41,14 @@ struct MeanShiftSettings {
   int runnerMinPixels = 40;        // smaller dark components are noise
   float runnerMaxWidthPx = 50.0f;  // larger components are background (girders, interiors), working px
   float runnerMaxHeightPx = 44.0f;
+  float runnerWideRatio = 1.3f;    // a silhouette wider than this x its height, and at least
+  float runnerWideMinHeightPx = 24.0f;  // this tall (not a fragment cut by an occluder), is the stumble pose
+  float runnerWideDxPx = -2.1f;    // runner middle - silhouette box centre of that pose, working px
+  float runnerWideDyPx = -4.0f;
   // The runner prime (thesis 3.3.3: the hierarchy is primed to look for the character on the left):
   // runner objects lie at x < runnerPrimeXPx (working px; 0 = anywhere). Runner clusters beyond it
   // are dropped; when the CNN leaves no runner there, the silhouette is searched around the
-  // salient points inside it, most salient first (the launch hallway's dark-on-dark runner, which
+  // salient points inside it, the largest silhouette winning (the launch hallway's dark-on-dark runner, which
   // the CNN does not recognise). Needs runnerSilhouette and the gray image.
   float runnerPrimeXPx = 256.0f;
   // The crate recheck: the salient points sit on a crate's edges, so about half of the samples
@@ -90,10 +95,12 @@ std::vector<core::DetectedObject> localizeObjects(const std::vector<core::Sample
                                                   const MeanShiftSettings& settings, const GrayView& gray = {},
                                                   const std::vector<core::SalientPoint>& salient = {});
 
-// The runner's middle from the largest dark component (gray <= runnerDarkMax; pixels within
-// runnerLinkPx of each other are one component) inside the window around `around` whose box fits
-// the size limits: head centre x + runnerHeadDxPx, silhouette top + runnerHeadDyPx, or the box
-// centre for a component wider than tall. Nothing if no component qualifies. Working px.
+// The runner's middle from the largest dark component (runnerDarkMin <= gray <= runnerDarkMax;
+// pixels within runnerLinkPx of each other are one component) inside the window around `around`
+// whose box fits the size limits: head centre x + runnerHeadDxPx, silhouette top + runnerHeadDyPx,
+// or for a component wider than runnerWideRatio x its height and at least runnerWideMinHeightPx
+// tall the box centre + runnerWideDx/DyPx.
+// Nothing if no component qualifies. Working px.
 std::optional<core::Point2f> silhouetteMiddle(const GrayView& gray, core::Point2f around, const MeanShiftSettings& s);
 
 }  // namespace saccade::vision

@@ -105,34 +105,55 @@ TEST_CASE("the runner's localize step moves the centroid onto the silhouette's h
   CHECK(std::abs(objs[0].y - (30.0f + s.runnerHeadDyPx)) < 0.01f);
   CHECK(objs[0].support == 40);
 
+  // A cluster on the legs: its window (y 52..116) cuts the figure, so it is searched again around
+  // the cut part's box first (else the legs' top would be taken for the head).
+  std::vector<core::SamplePoint> feet;
+  addCluster(feet, 97, 84, ObjectClass::Runner, 40, rng, 2);
+  const auto fromFeet = vision::localizeObjects(feet, s, gray);
+  REQUIRE(fromFeet.size() == 1);
+  CHECK(std::abs(fromFeet[0].x - (100.0f + s.runnerHeadDxPx)) < 0.01f);
+  CHECK(std::abs(fromFeet[0].y - (30.0f + s.runnerHeadDyPx)) < 0.01f);
+
   // Turned off by the parameter: the centroid again.
   s.runnerSilhouette = false;
   CHECK(std::abs(vision::localizeObjects(samples, s, gray)[0].x - plain[0].x) < 1e-4f);
 }
 
-TEST_CASE("the localize step keeps the centroid when the dark region is background, and uses the box when lying") {
+TEST_CASE("the localize step keeps the centroid when the dark region is background or girder-dark, and uses the box when lying") {
   const int W = 200, H = 100;
   vision::MeanShiftSettings s;
   core::Rng rng(6);
   std::vector<core::SamplePoint> samples;
   addCluster(samples, 100, 50, ObjectClass::Runner, 30, rng, 3);
   const auto centroid = vision::localizeObjects(samples, s)[0];
-  // A dark girder wider than any runner: not a silhouette.
-  std::vector<float> girder(static_cast<size_t>(W) * H, 0.7f);
-  for (int y = 0; y < H; ++y)
-    for (int x = 70; x < 130; ++x) girder[static_cast<size_t>(y * W + x)] = 0.1f;
-  const auto g = vision::localizeObjects(samples, s, {girder.data(), W, H});
-  REQUIRE(g.size() == 1);
-  CHECK(g[0].x == doctest::Approx(centroid.x));
-  CHECK(g[0].y == doctest::Approx(centroid.y));
-  // A blob wider than tall (20 x 12 at x 90..109, y 45..56): its box centre.
-  std::vector<float> lying(static_cast<size_t>(W) * H, 0.7f);
-  for (int y = 45; y <= 56; ++y)
-    for (int x = 90; x <= 109; ++x) lying[static_cast<size_t>(y * W + x)] = 0.1f;
-  const auto l = vision::localizeObjects(samples, s, {lying.data(), W, H});
-  REQUIRE(l.size() == 1);
-  CHECK(l[0].x == doctest::Approx(99.5f));
-  CHECK(l[0].y == doctest::Approx(50.5f));
+  auto blobImage = [&](int x0, int y0, int x1, int y1, float v) {
+    std::vector<float> img(static_cast<size_t>(W) * H, 0.7f);
+    for (int y = y0; y <= y1; ++y)
+      for (int x = x0; x <= x1; ++x) img[static_cast<size_t>(y * W + x)] = v;
+    return img;
+  };
+  auto localized = [&](const std::vector<float>& img) {
+    const auto objs = vision::localizeObjects(samples, s, {img.data(), W, H});
+    REQUIRE(objs.size() == 1);
+    return core::Point2f{objs[0].x, objs[0].y};
+  };
+  // A dark region wider than any runner: background, not a silhouette.
+  const auto wide = localized(blobImage(70, 0, 129, H - 1, 0.14f));
+  CHECK(wide.x == doctest::Approx(centroid.x));
+  CHECK(wide.y == doctest::Approx(centroid.y));
+  // A runner-sized region darker than the runner (the rooftop girders, 0.116): not a silhouette either.
+  const auto girder = localized(blobImage(90, 35, 109, 70, 0.11f));
+  CHECK(girder.x == doctest::Approx(centroid.x));
+  CHECK(girder.y == doctest::Approx(centroid.y));
+  // A blob 48 x 30 at x 76..123, y 36..65 (wider than runnerWideRatio x its height, the stumble
+  // pose): its box centre plus the pose's offset.
+  const auto lying = localized(blobImage(76, 36, 123, 65, 0.14f));
+  CHECK(lying.x == doctest::Approx(99.5f + s.runnerWideDxPx));
+  CHECK(lying.y == doctest::Approx(50.5f + s.runnerWideDyPx));
+  // Wide but lower than runnerWideMinHeightPx (20 x 12 at x 90..109, y 45..56: a fragment): the head anchor.
+  const auto fragment = localized(blobImage(90, 45, 109, 56, 0.14f));
+  CHECK(fragment.x == doctest::Approx(99.5f + s.runnerHeadDxPx));
+  CHECK(fragment.y == doctest::Approx(45.0f + s.runnerHeadDyPx));
 }
 
 TEST_CASE("per-class bandwidths: a crate cluster beside clutter splits only with the smaller crate bandwidth") {
@@ -150,7 +171,9 @@ TEST_CASE("per-class bandwidths: a crate cluster beside clutter splits only with
 
 TEST_CASE("the runner prime drops runner clusters right of it and finds the silhouette the CNN missed inside it") {
   const int W = 600, H = 100;
-  const auto img = figureImage(W, H, 60.0f, 30, 8);
+  auto img = figureImage(W, H, 60.0f, 30, 8);
+  for (int y = 46; y <= 53; ++y)  // a small dark blob (64 px, a girder's fringe) at (200, 50)
+    for (int x = 196; x <= 203; ++x) img[static_cast<size_t>(y * W + x)] = 0.14f;
   const vision::GrayView gray{img.data(), W, H};
   vision::MeanShiftSettings s;
   REQUIRE(s.runnerPrimeXPx == doctest::Approx(256.0f));
@@ -159,14 +182,15 @@ TEST_CASE("the runner prime drops runner clusters right of it and finds the silh
   std::vector<core::SamplePoint> samples;
   addCluster(samples, 62, 50, ObjectClass::NonLethal, 2, rng, 3);
   addCluster(samples, 400, 50, ObjectClass::Runner, 30, rng, 3);
-  // Salient points, most salient first: one right of the prime, one on the figure's feet (its
-  // window, +-32 px, cuts off the head 40 px above), one on an empty spot inside the prime.
-  const std::vector<core::SalientPoint> salient = {{400, 50, 1.0f}, {58, 70, 0.8f}, {200, 50, 0.7f}};
+  // Salient points, most salient first: one right of the prime, one on the small blob inside the
+  // prime, one on the figure's feet (its window, +-32 px, cuts off the head 40 px above).
+  const std::vector<core::SalientPoint> salient = {{400, 50, 1.0f}, {200, 50, 0.8f}, {58, 70, 0.7f}};
   const auto objs = vision::localizeObjects(samples, s, gray, salient);
   auto runners = std::count_if(objs.begin(), objs.end(), [](const auto& o) { return o.cls == ObjectClass::Runner; });
   REQUIRE(runners == 1);
   const auto runner = *std::find_if(objs.begin(), objs.end(), [](const auto& o) { return o.cls == ObjectClass::Runner; });
-  // Searched again around the first estimate: the whole figure, head centre x 60, top 30.
+  // The largest silhouette wins over the blob; the figure's, cut by the first window, is searched
+  // again: the whole figure, head centre x 60, top 30.
   CHECK(runner.x == doctest::Approx(60.0f + s.runnerHeadDxPx));
   CHECK(runner.y == doctest::Approx(30.0f + s.runnerHeadDyPx));
   CHECK(runner.support == 2);  // the samples within the runner bandwidth, any class
