@@ -19,6 +19,7 @@ core::Status declareMeanShiftParams(core::ParamRegistry& r) {
   SACCADE_TRY(r.declareInt("meanshift.runner_link_px", 4, 1, 16, "px", "Dark pixels this close (Chebyshev, working px) belong to one silhouette (joins the head across the neck)."));
   SACCADE_TRY(r.declareInt("meanshift.runner_head_px", 6, 1, 64, "px", "Rows at the top of the silhouette that make up the head anchor."));
   SACCADE_TRY(r.declareFloat("meanshift.runner_head_dx_px", -5.3, -64.0, 64.0, "px", "Runner middle minus head centre, x (working px; the rooftop sprite: 2.5 logical px = 5.3 working px)."));
+  SACCADE_TRY(r.declareFloat("meanshift.runner_head_half_width_px", 4.8, 0.0, 64.0, "px", "Head centre minus its left edge pixel (working px; the rooftop head is 5 logical px = 10.7 working px wide): used from the visible edge when an occluder darker than the runner hides the head's other side."));
   SACCADE_TRY(r.declareFloat("meanshift.runner_head_dy_px", 17.6, -64.0, 64.0, "px", "Runner middle minus silhouette top, y (working px; the rooftop sprite: 11 logical px = 17.6 working px)."));
   SACCADE_TRY(r.declareFloat("meanshift.runner_dark_min", 0.13, 0.0, 1.0, "", "Gray (sharp image, [0,1]) at or above which a pixel can belong to a silhouette (the rooftop runner is 0.145; the darker girders, 0.116, are not it and would merge with it)."));
   SACCADE_TRY(r.declareFloat("meanshift.runner_dark_max", 0.16, 0.0, 1.0, "", "Gray (sharp image, [0,1]) at or below which a pixel belongs to a silhouette."));
@@ -50,6 +51,7 @@ MeanShiftSettings MeanShiftSettings::from(const core::ParamRegistry& r) {
   s.runnerHeadPx = r.integer32("meanshift.runner_head_px");
   s.runnerHeadDxPx = r.real("meanshift.runner_head_dx_px");
   s.runnerHeadDyPx = r.real("meanshift.runner_head_dy_px");
+  s.runnerHeadHalfWidthPx = r.real("meanshift.runner_head_half_width_px");
   s.runnerMinPixels = r.integer32("meanshift.runner_min_pixels");
   s.runnerMaxWidthPx = r.real("meanshift.runner_max_width_px");
   s.runnerMaxHeightPx = r.real("meanshift.runner_max_height_px");
@@ -181,12 +183,29 @@ std::optional<Silhouette> findSilhouette(const GrayView& g, core::Point2f c, con
   if (best.empty()) return std::nullopt;
   int bx0 = ww, bx1 = -1, by0 = wh, by1 = -1;
   for (int i : best) bx0 = std::min(bx0, i % ww), bx1 = std::max(bx1, i % ww), by0 = std::min(by0, i / ww), by1 = std::max(by1, i / ww);
+  // The head: the top `runnerHeadPx` rows. Its centre is their mean x, unless an occluder darker
+  // than the silhouette (a girder drawn in front of the runner) borders the head on one side
+  // only: then the head's visible far edge -+ runnerHeadHalfWidthPx (the mean of the visible part
+  // lies off-centre there).
   double sx = 0;
-  int n = 0;
+  int n = 0, hx0 = ww, hx1 = -1;
   for (int i : best)
-    if (i / ww < by0 + s.runnerHeadPx) sx += i % ww, ++n;
+    if (i / ww < by0 + s.runnerHeadPx) sx += i % ww, ++n, hx0 = std::min(hx0, i % ww), hx1 = std::max(hx1, i % ww);
+  auto occluderBeside = [&](int side) {  // side -1: left of the head, +1: right of it
+    const int edge = side < 0 ? hx0 : hx1;
+    for (int y = by0; y < std::min(wh, by0 + s.runnerHeadPx); ++y)
+      for (int d = 1; d <= 2; ++d) {
+        const int x = x0 + edge + side * d;
+        if (x >= 0 && x < g.width && g.at(x, y0 + y) < s.runnerDarkMin) return true;
+      }
+    return false;
+  };
+  const bool occludedLeft = occluderBeside(-1), occludedRight = occluderBeside(1);
+  double headX = sx / n;
+  if (occludedRight && !occludedLeft) headX = static_cast<double>(hx0) + static_cast<double>(s.runnerHeadHalfWidthPx);
+  if (occludedLeft && !occludedRight) headX = static_cast<double>(hx1) - static_cast<double>(s.runnerHeadHalfWidthPx);
   const bool cut = (bx0 == 0 && x0 > 0) || (by0 == 0 && y0 > 0) || (bx1 == ww - 1 && x1 < g.width - 1) || (by1 == wh - 1 && y1 < g.height - 1);
-  return Silhouette{x0 + bx0, y0 + by0, x0 + bx1, y0 + by1, x0 + sx / n, cut, static_cast<int>(best.size())};
+  return Silhouette{x0 + bx0, y0 + by0, x0 + bx1, y0 + by1, x0 + headX, cut, static_cast<int>(best.size())};
 }
 
 core::Point2f middleOf(const Silhouette& sil, const MeanShiftSettings& s) {

@@ -114,6 +114,18 @@ TEST_CASE("the runner's localize step moves the centroid onto the silhouette's h
   CHECK(std::abs(fromFeet[0].x - (100.0f + s.runnerHeadDxPx)) < 0.01f);
   CHECK(std::abs(fromFeet[0].y - (30.0f + s.runnerHeadDyPx)) < 0.01f);
 
+  // A girder (darker than the runner) in front of the head's right side: the head centre is its
+  // visible left edge + the half width (the test head is 7 px wide), not the visible part's mean.
+  auto hidden = img;
+  for (int y = 20; y < 80; ++y)
+    for (int x = 101; x < 112; ++x) hidden[static_cast<size_t>(y * W + x)] = 0.11f;
+  vision::MeanShiftSettings headHalf3 = s;
+  headHalf3.runnerHeadHalfWidthPx = 3.0f;
+  const auto behind = vision::localizeObjects(samples, headHalf3, {hidden.data(), W, H});
+  REQUIRE(behind.size() == 1);
+  CHECK(std::abs(behind[0].x - (100.0f + s.runnerHeadDxPx)) < 0.01f);
+  CHECK(std::abs(behind[0].y - (30.0f + s.runnerHeadDyPx)) < 0.01f);
+
   // Turned off by the parameter: the centroid again.
   s.runnerSilhouette = false;
   CHECK(std::abs(vision::localizeObjects(samples, s, gray)[0].x - plain[0].x) < 1e-4f);
