@@ -28,7 +28,7 @@ TEST_CASE("mean-shift recovers separate clusters per class with their centroids"
   addCluster(s, 100, 150, ObjectClass::Runner, 50, rng);
   addCluster(s, 400, 160, ObjectClass::NonLethal, 40, rng);
   addCluster(s, 600, 160, ObjectClass::NonLethal, 40, rng);
-  addCluster(s, 800, 120, ObjectClass::Lethal, 30, rng);
+  addCluster(s, 800, 120, ObjectClass::Lethal, 60, rng);
   const auto objs = vision::localizeObjects(s, vision::MeanShiftSettings{});
   REQUIRE(objs.size() == 4);
   auto find = [&](ObjectClass c, float x) {
@@ -179,6 +179,22 @@ TEST_CASE("per-class bandwidths: a crate cluster beside clutter splits only with
   vision::MeanShiftSettings narrow = wide;
   narrow.crateBandwidthPx = 8;
   CHECK(vision::localizeObjects(s, narrow).size() == 2);
+}
+
+TEST_CASE("lethal clusters need bomb_min_support points, the other classes min_support") {
+  core::Rng rng(9);
+  std::vector<core::SamplePoint> s;
+  addCluster(s, 100, 100, ObjectClass::Lethal, 30, rng, 3);  // lethal clutter: too few for a bomb
+  addCluster(s, 300, 100, ObjectClass::Lethal, 50, rng, 3);
+  addCluster(s, 500, 100, ObjectClass::NonLethal, 30, rng, 3);
+  vision::MeanShiftSettings ms;
+  REQUIRE(ms.bombMinSupport == 40);
+  const auto objs = vision::localizeObjects(s, ms);
+  REQUIRE(objs.size() == 2);
+  CHECK(std::count_if(objs.begin(), objs.end(), [](const auto& o) { return o.cls == ObjectClass::Lethal && o.x > 290 && o.x < 310; }) == 1);
+  CHECK(std::count_if(objs.begin(), objs.end(), [](const auto& o) { return o.cls == ObjectClass::NonLethal; }) == 1);
+  ms.bombMinSupport = ms.minSupport;
+  CHECK(vision::localizeObjects(s, ms).size() == 3);
 }
 
 TEST_CASE("the runner prime drops runner clusters right of it and finds the silhouette the CNN missed inside it") {
