@@ -14,7 +14,7 @@ core::Status declareMeanShiftParams(core::ParamRegistry& r) {
   SACCADE_TRY(r.declareFloat("meanshift.bomb_bandwidth_px", 20.0, 2.0, 200.0, "px", "The same for lethal (bomb) points."));
   SACCADE_TRY(r.declareFloat("meanshift.max_other_fraction", 0.6, 0.0, 1.0, "", "Clusters with more than this share of 'other' points around them are dropped (the thesis: 0.5; 0.6 measured better with the shipped rooftop weights, assets/rooftop/cnn.md)."));
   SACCADE_TRY(r.declareInt("meanshift.min_support", 3, 1, 1000, "", "Clusters with fewer points of their class are dropped."));
-  SACCADE_TRY(r.declareInt("meanshift.bomb_min_support", 40, 1, 1000, "", "The same for lethal (bomb) clusters: a bomb is large (the rooftop's 42 x 77 working px get ~200 samples), the lethal clutter clusters are small."));
+  SACCADE_TRY(r.declareInt("meanshift.bomb_min_support", 20, 1, 1000, "", "The same for lethal (bomb) clusters: a bomb is large (the rooftop's 42 x 77 working px get ~200 samples), the lethal clutter clusters are small."));
   SACCADE_TRY(r.declareChoice("meanshift.runner_localize", {"centroid", "silhouette"}, "silhouette", "Runner position: the cluster centroid, or (the localize step) a fixed offset from the head of the dark silhouette found around it on the sharp gray image."));
   SACCADE_TRY(r.declareFloat("meanshift.runner_window_px", 32.0, 4.0, 128.0, "px", "Half-side of the window around a runner centroid searched for its silhouette."));
   SACCADE_TRY(r.declareInt("meanshift.runner_link_px", 4, 1, 16, "px", "Dark pixels this close (Chebyshev, working px) belong to one silhouette (joins the head across the neck)."));

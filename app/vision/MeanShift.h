@@ -26,7 +26,7 @@ struct MeanShiftSettings {
   float bombBandwidthPx = 20.0f;
   float maxOtherFraction = 0.6f;   // drop a cluster if other points exceed this share within its bandwidth (thesis 0.5)
   int minSupport = 3;              // clusters with fewer points of their class are noise
-  int bombMinSupport = 40;        // the same for lethal clusters (bombs are large, lethal clutter small)
+  int bombMinSupport = 20;        // the same for lethal clusters (bombs are large, lethal clutter small)
   int maxIterations = 30;
   // The runner's localize step: the runner centroid moves to the point `runnerHeadDx/Dy` from the
   // head of the dark silhouette found inside a window around it on the sharp gray image (samples

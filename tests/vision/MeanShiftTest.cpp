@@ -184,11 +184,11 @@ TEST_CASE("per-class bandwidths: a crate cluster beside clutter splits only with
 TEST_CASE("lethal clusters need bomb_min_support points, the other classes min_support") {
   core::Rng rng(9);
   std::vector<core::SamplePoint> s;
-  addCluster(s, 100, 100, ObjectClass::Lethal, 30, rng, 3);  // lethal clutter: too few for a bomb
-  addCluster(s, 300, 100, ObjectClass::Lethal, 50, rng, 3);
+  addCluster(s, 100, 100, ObjectClass::Lethal, 12, rng, 3);  // lethal clutter: too few for a bomb
+  addCluster(s, 300, 100, ObjectClass::Lethal, 30, rng, 3);
   addCluster(s, 500, 100, ObjectClass::NonLethal, 30, rng, 3);
   vision::MeanShiftSettings ms;
-  REQUIRE(ms.bombMinSupport == 40);
+  REQUIRE(ms.bombMinSupport == 20);
   const auto objs = vision::localizeObjects(s, ms);
   REQUIRE(objs.size() == 2);
   CHECK(std::count_if(objs.begin(), objs.end(), [](const auto& o) { return o.cls == ObjectClass::Lethal && o.x > 290 && o.x < 310; }) == 1);
