@@ -32,6 +32,7 @@ core::Status declareMeanShiftParams(core::ParamRegistry& r) {
   SACCADE_TRY(r.declareFloat("meanshift.runner_wide_dx_px", -2.1, -64.0, 64.0, "px", "Runner middle minus silhouette box centre of a wide silhouette, x (working px; the rooftop stumble sprite: -1 logical px = -2.1 working px)."));
   SACCADE_TRY(r.declareFloat("meanshift.runner_wide_dy_px", -4.0, -64.0, 64.0, "px", "The same, y (the stumble sprite: -2.5 logical px = -4.0 working px)."));
   SACCADE_TRY(r.declareFloat("meanshift.runner_prime_x_px", 256.0, 0.0, 8192.0, "px", "The runner prime: runner objects lie left of this x (working px; 0 = anywhere). Runner clusters beyond it are dropped; with no runner left of it, the silhouette is searched around the salient points there (needs runner_localize = silhouette)."));
+  SACCADE_TRY(r.declareInt("meanshift.runner_prime_whole_px", 150, 1, 100000, "px", "The prime's search ends at the first silhouette with at least this many pixels (the whole rooftop runner: 240-330 working px); with none that large, the largest found is the runner."));
   SACCADE_TRY(r.declareInt("meanshift.crate_recheck_samples", 100, 0, 400, "", "The crate recheck: a non-lethal cluster that the other-fraction rule drops gets this many more samples drawn around its centroid (salient.sample_sigma_px), classified by a second CNN pass; then every class is clustered again (0 = off)."));
   SACCADE_TRY(r.declareFloat("meanshift.crate_recheck_min_fraction", 0.5, 0.0, 1.0, "", "A rechecked cluster's new samples join the clustering only if at least this share of them is classified non-lethal (the second look confirms the crate); otherwise they are discarded and the cluster stays dropped."));
   return {};
@@ -62,6 +63,7 @@ MeanShiftSettings MeanShiftSettings::from(const core::ParamRegistry& r) {
   s.runnerWideDxPx = r.real("meanshift.runner_wide_dx_px");
   s.runnerWideDyPx = r.real("meanshift.runner_wide_dy_px");
   s.runnerPrimeXPx = r.real("meanshift.runner_prime_x_px");
+  s.runnerPrimeWholePixels = r.integer32("meanshift.runner_prime_whole_px");
   s.crateRecheckSamples = r.integer32("meanshift.crate_recheck_samples");
   s.crateRecheckMinFraction = r.real("meanshift.crate_recheck_min_fraction");
   return s;
@@ -234,19 +236,19 @@ namespace {
 // window (around a cluster centroid or a salient point, often on the torso, the feet or the floor
 // edge) can cut off the head, the second one holds the whole figure. A silhouette that the first
 // window cut (one around the feet holds only the legs, whose top is no head) is searched again
-// around its box centre before its middle is taken. Also returns the pixels of the silhouette
-// that gave the middle.
+// around its box centre before its middle is taken. Also returns the silhouette that gave the
+// middle.
 struct RunnerFix {
   core::Point2f middle;
-  int pixels;
+  Silhouette silhouette;
 };
 std::optional<RunnerFix> runnerMiddle(const GrayView& gray, core::Point2f around, const MeanShiftSettings& s) {
   auto sil = findSilhouette(gray, around, s);
   if (!sil) return std::nullopt;
   if (sil->cut)
     if (const auto whole = findSilhouette(gray, {0.5f * static_cast<float>(sil->x0 + sil->x1), 0.5f * static_cast<float>(sil->y0 + sil->y1)}, s)) sil = whole;
-  RunnerFix fix{middleOf(*sil, s), sil->pixels};
-  if (const auto again = findSilhouette(gray, fix.middle, s)) fix = {middleOf(*again, s), again->pixels};
+  RunnerFix fix{middleOf(*sil, s), *sil};
+  if (const auto again = findSilhouette(gray, fix.middle, s)) fix = {middleOf(*again, s), *again};
   return fix;
 }
 }  // namespace
@@ -341,15 +343,21 @@ std::vector<core::DetectedObject> localizeObjects(const std::vector<core::Sample
       out.push_back(o);
     }
   // The runner prime's search: no runner cluster in the primed region, so look for the silhouette
-  // around its salient points; the largest one wins (the runner's figure, not a girder's fringe).
-  // Support = the samples (any class) within the runner bandwidth.
+  // around its salient points, most salient first: the first with at least runnerPrimeWholePixels
+  // pixels (a whole figure) ends the search, else the largest one wins (the runner's figure, not a
+  // girder's blended fringe). A salient point inside the best silhouette's box so far would find
+  // that silhouette again: skipped. Support = the samples (any class) within the runner bandwidth.
   const bool haveRunner = std::any_of(out.begin(), out.end(), [](const auto& o) { return o.cls == core::ObjectClass::Runner; });
   if (primed && s.runnerSilhouette && gray.valid() && !haveRunner) {
     std::optional<RunnerFix> best;
     for (const auto& sp : salient) {
       if (!inPrime({sp.x, sp.y})) continue;
+      if (best && sp.x >= static_cast<float>(best->silhouette.x0) && sp.x <= static_cast<float>(best->silhouette.x1) &&
+          sp.y >= static_cast<float>(best->silhouette.y0) && sp.y <= static_cast<float>(best->silhouette.y1))
+        continue;
       const auto fix = runnerMiddle(gray, {sp.x, sp.y}, s);
-      if (fix && inPrime(fix->middle) && (!best || fix->pixels > best->pixels)) best = fix;
+      if (fix && inPrime(fix->middle) && (!best || fix->silhouette.pixels > best->silhouette.pixels)) best = fix;
+      if (best && best->silhouette.pixels >= s.runnerPrimeWholePixels) break;
     }
     if (best) {
       core::DetectedObject o;

@@ -50,9 +50,10 @@ struct MeanShiftSettings {
   // The runner prime (thesis 3.3.3: the hierarchy is primed to look for the character on the left):
   // runner objects lie at x < runnerPrimeXPx (working px; 0 = anywhere). Runner clusters beyond it
   // are dropped; when the CNN leaves no runner there, the silhouette is searched around the
-  // salient points inside it, the largest silhouette winning (the launch hallway's dark-on-dark runner, which
+  // salient points inside it, the first whole-figure-sized (else the largest) silhouette winning (the launch hallway's dark-on-dark runner, which
   // the CNN does not recognise). Needs runnerSilhouette and the gray image.
   float runnerPrimeXPx = 256.0f;
+  int runnerPrimeWholePixels = 150;  // the prime's search stops at a silhouette this large (a whole figure)
   // The crate recheck: the salient points sit on a crate's edges, so about half of the samples
   // around them land beside the crate and are (rightly) "other", and the other-fraction rule drops
   // the crate's cluster. Each dropped non-lethal cluster gets this many more samples around its
