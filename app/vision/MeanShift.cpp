@@ -20,6 +20,7 @@ core::Status declareMeanShiftParams(core::ParamRegistry& r) {
   SACCADE_TRY(r.declareInt("meanshift.runner_link_px", 4, 1, 16, "px", "Dark pixels this close (Chebyshev, working px) belong to one silhouette (joins the head across the neck)."));
   SACCADE_TRY(r.declareInt("meanshift.runner_head_px", 6, 1, 64, "px", "Rows at the top of the silhouette that make up the head anchor."));
   SACCADE_TRY(r.declareFloat("meanshift.runner_head_dx_px", -5.3, -64.0, 64.0, "px", "Runner middle minus head centre, x (working px; the rooftop sprite: 2.5 logical px = 5.3 working px)."));
+  SACCADE_TRY(r.declareFloat("meanshift.runner_feet_dy_px", 16.8, -64.0, 64.0, "px", "Silhouette bottom minus runner middle, for a silhouette cut by the image's top edge (working px; the rooftop poses' feet 9-12 logical px below the sprite middle, mean 10.5 = 16.8 working px)."));
   SACCADE_TRY(r.declareFloat("meanshift.runner_head_half_width_px", 4.8, 0.0, 64.0, "px", "Head centre minus its left edge pixel (working px; the rooftop head is 5 logical px = 10.7 working px wide): used from the visible edge when an occluder darker than the runner hides the head's other side."));
   SACCADE_TRY(r.declareFloat("meanshift.runner_head_dy_px", 17.6, -64.0, 64.0, "px", "Runner middle minus silhouette top, y (working px; the rooftop sprite: 11 logical px = 17.6 working px)."));
   SACCADE_TRY(r.declareFloat("meanshift.runner_dark_min", 0.13, 0.0, 1.0, "", "Gray (sharp image, [0,1]) at or above which a pixel can belong to a silhouette (the rooftop runner is 0.145; the darker girders, 0.116, are not it and would merge with it)."));
@@ -55,6 +56,7 @@ MeanShiftSettings MeanShiftSettings::from(const core::ParamRegistry& r) {
   s.runnerHeadDxPx = r.real("meanshift.runner_head_dx_px");
   s.runnerHeadDyPx = r.real("meanshift.runner_head_dy_px");
   s.runnerHeadHalfWidthPx = r.real("meanshift.runner_head_half_width_px");
+  s.runnerFeetDyPx = r.real("meanshift.runner_feet_dy_px");
   s.runnerMinPixels = r.integer32("meanshift.runner_min_pixels");
   s.runnerMaxWidthPx = r.real("meanshift.runner_max_width_px");
   s.runnerMaxHeightPx = r.real("meanshift.runner_max_height_px");
@@ -220,8 +222,11 @@ core::Point2f middleOf(const Silhouette& sil, const MeanShiftSettings& s) {
   if (boxW > s.runnerWideRatio * boxH && boxH >= s.runnerWideMinHeightPx)
     return {0.5f * static_cast<float>(sil.x0 + sil.x1) + s.runnerWideDxPx, 0.5f * static_cast<float>(sil.y0 + sil.y1) + s.runnerWideDyPx};
   // Otherwise anchor on the head: the top `runnerHeadPx` rows of the silhouette (arms and legs
-  // swing, the head does not); the runner's middle lies at a fixed offset from it.
-  return {static_cast<float>(sil.headX) + s.runnerHeadDxPx, static_cast<float>(sil.y0) + s.runnerHeadDyPx};
+  // swing, the head does not); the runner's middle lies at a fixed offset from it. A silhouette
+  // that starts at the image's top row has its head (partly) off screen: its bottom, the feet, at
+  // the poses' mean offset, is the better estimate of the height there.
+  const float y = sil.y0 == 0 ? static_cast<float>(sil.y1 + 1) - s.runnerFeetDyPx : static_cast<float>(sil.y0) + s.runnerHeadDyPx;
+  return {static_cast<float>(sil.headX) + s.runnerHeadDxPx, y};
 }
 }  // namespace
 

@@ -40,6 +40,7 @@ struct MeanShiftSettings {
   float runnerHeadDxPx = -5.3f;    // runner middle - head centre, working px
   float runnerHeadDyPx = 17.6f;    // runner middle - silhouette top, working px
   float runnerHeadHalfWidthPx = 4.8f;  // head centre - its edge pixel, working px (one side occluded)
+  float runnerFeetDyPx = 16.8f;    // silhouette bottom - runner middle, working px (head off the top edge)
   int runnerMinPixels = 40;        // smaller dark components are noise
   float runnerMaxWidthPx = 50.0f;  // larger components are background (girders, interiors), working px
   float runnerMaxHeightPx = 44.0f;

@@ -126,6 +126,15 @@ TEST_CASE("the runner's localize step moves the centroid onto the silhouette's h
   CHECK(std::abs(behind[0].x - (100.0f + s.runnerHeadDxPx)) < 0.01f);
   CHECK(std::abs(behind[0].y - (30.0f + s.runnerHeadDyPx)) < 0.01f);
 
+  // The figure 5 px above the image's top edge (its head cut off): the middle's height comes from
+  // the feet (the bottom row, 31) instead of the visible top.
+  const auto atTop = figureImage(W, H, 100.0f, -5, 8);
+  std::vector<core::SamplePoint> high;
+  addCluster(high, 103, 14, ObjectClass::Runner, 40, rng, 2);
+  const auto topObjs = vision::localizeObjects(high, s, {atTop.data(), W, H});
+  REQUIRE(topObjs.size() == 1);
+  CHECK(std::abs(topObjs[0].y - (32.0f - s.runnerFeetDyPx)) < 0.01f);
+
   // Turned off by the parameter: the centroid again.
   s.runnerSilhouette = false;
   CHECK(std::abs(vision::localizeObjects(samples, s, gray)[0].x - plain[0].x) < 1e-4f);
