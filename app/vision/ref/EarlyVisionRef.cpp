@@ -1,14 +1,16 @@
 // Implementation of the early-vision CPU reference (EarlyVisionRef.h). The cpu backend's hot path:
-// resize straight from the RGBA8 frame (with the sharp gray in the same pass), the foveation with
-// the fovea's gray in the same pass, and one fused Sobel pass (magnitude, mask and count); rows
-// split over cv::parallel_for_, buffers reused between frames when the caller keeps the result.
+// resize straight from the RGBA8 frame (with the sharp gray of each row while it is in cache), the
+// foveation with the fovea's gray the same way, and one fused Sobel pass (magnitude, mask and
+// count); SSE, with AVX2 for the horizontal resampling, the blends and the gray where the CPU has
+// it (bit-identical); rows split over cv::parallel_for_, buffers reused between frames when the
+// caller keeps the result.
 #include "vision/ref/EarlyVisionRef.h"
 
 #include <algorithm>
 #include <cmath>
 #include <cstring>
 
-#include <emmintrin.h>
+#include <immintrin.h>
 
 #include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>
@@ -35,7 +37,7 @@ std::vector<LinearTap> linearTaps(int nSrc, int nDst) {
   return taps;
 }
 
-// cv::COLOR_RGBA2GRAY's weights, in its order (edges_gray.comp uses the same):
+// cv::COLOR_RGBA2GRAY's weights, in its order (shaders/common/image.glsl grayOf uses the same):
 // (0.299 R + 0.587 G) + 0.114 B with separate multiplies and adds.
 inline float grayOf(__m128 rgba) {
   const __m128 m = _mm_mul_ps(rgba, _mm_set_ps(0.0f, 0.114f, 0.587f, 0.299f));
@@ -56,23 +58,81 @@ inline __m128 loadRgba8(const uint8_t* p, __m128 scale) {
   return _mm_mul_ps(_mm_cvtepi32_ps(i32), scale);
 }
 
-// log2 of 4 normal floats > 0: exponent + Cephes' logf polynomial on the mantissa in
-// [sqrt(1/2), sqrt(2)) (~1 ulp), in SSE2.
-inline __m128 log2Fast4(__m128 x) {
-  const __m128i bits = _mm_castps_si128(x);
-  __m128i e = _mm_sub_epi32(_mm_srli_epi32(bits, 23), _mm_set1_epi32(127));
-  __m128 m = _mm_castsi128_ps(_mm_or_si128(_mm_and_si128(bits, _mm_set1_epi32(0x007fffff)), _mm_set1_epi32(0x3f800000)));
-  const __m128 big = _mm_cmpgt_ps(m, _mm_set1_ps(1.41421356f));
-  m = _mm_mul_ps(m, _mm_or_ps(_mm_and_ps(big, _mm_set1_ps(0.5f)), _mm_andnot_ps(big, _mm_set1_ps(1.0f))));
-  e = _mm_sub_epi32(e, _mm_castps_si128(big));  // +1 where halved
-  const __m128 f = _mm_sub_ps(m, _mm_set1_ps(1.0f));
-  const __m128 z = _mm_mul_ps(f, f);
-  __m128 y = _mm_set1_ps(7.0376836292e-2f);
+// GCC vector types: the lod and Sobel rows below are one source for SSE2 (4 lanes) and AVX2 (8 lanes).
+typedef float v4f __attribute__((vector_size(16)));
+typedef int32_t v4i __attribute__((vector_size(16)));
+typedef float v8f __attribute__((vector_size(32)));
+typedef int32_t v8i __attribute__((vector_size(32)));
+
+// x = log2(x) for normal floats > 0: exponent + Cephes' logf polynomial on the mantissa in
+// [sqrt(1/2), sqrt(2)) (~1 ulp). In place: a 32-byte vector return would change the ABI.
+template <typename V, typename I>
+inline __attribute__((always_inline)) void log2Fast(V& x) {
+  const I bits = (I)x;
+  I e = (bits >> 23) - 127;
+  V m = (V)((bits & 0x007fffff) | 0x3f800000);
+  const I big = m > 1.41421356f;
+  m = m * (big ? V{} + 0.5f : V{} + 1.0f);
+  e = e - big;  // +1 where halved
+  const V f = m - 1.0f;
+  const V z = f * f;
+  V y = V{} + 7.0376836292e-2f;
   for (float c : {-1.1514610310e-1f, 1.1676998740e-1f, -1.2420140846e-1f, 1.4249322787e-1f, -1.6668057665e-1f,
                   2.0000714765e-1f, -2.4999993993e-1f, 3.3333331174e-1f})
-    y = _mm_add_ps(_mm_mul_ps(y, f), _mm_set1_ps(c));
-  y = _mm_sub_ps(_mm_mul_ps(_mm_mul_ps(y, f), z), _mm_mul_ps(_mm_set1_ps(0.5f), z));
-  return _mm_add_ps(_mm_mul_ps(_mm_add_ps(f, y), _mm_set1_ps(1.44269504088896341f)), _mm_cvtepi32_ps(e));
+    y = y * f + c;
+  y = y * f * z - 0.5f * z;
+  x = (f + y) * 1.44269504088896341f + __builtin_convertvector(e, V);
+}
+
+// lod = clamp(log2(dist / r), 0, L-1) = 0.5 log2(dist^2) - log2(r) of pixels [0, W) of one row (0
+// at the gaze itself) into lod (room for W rounded up to 8), and their min and max.
+template <typename V, typename I>
+inline __attribute__((always_inline)) void lodRow(float dy2, float gx, float logRadius, float maxLod, int W, float* lod,
+                                                  float& lodMin, float& lodMax) {
+  constexpr int N = static_cast<int>(sizeof(V) / sizeof(float));
+  V lane;
+  for (int k = 0; k < N; ++k) lane[k] = static_cast<float>(k);
+  V lo = V{} + maxLod, hi = V{};
+  for (int x = 0; x < W; x += N) {
+    const V dx = (static_cast<float>(x) + lane) - gx;
+    const V d2 = dx * dx + dy2;
+    const I pos = d2 > 0.0f;
+    V v = pos ? d2 : V{} + 1.0f;
+    log2Fast<V, I>(v);
+    v = 0.5f * v - logRadius;
+    v = v > 0.0f ? v : V{};
+    v = v < maxLod ? v : V{} + maxLod;
+    v = pos ? v : V{};
+    std::memcpy(lod + x, &v, sizeof v);
+    for (int k = W - x; k < N; ++k) v[k] = v[0];  // the last lanes past W do not count
+    lo = lo < v ? lo : v;
+    hi = hi > v ? hi : v;
+  }
+  lodMin = lo[0], lodMax = hi[0];
+  for (int k = 1; k < N; ++k) lodMin = std::min(lodMin, lo[k]), lodMax = std::max(lodMax, hi[k]);
+}
+
+inline void sqrtInPlace(v4f& x) { x = (v4f)_mm_sqrt_ps((__m128)x); }
+__attribute__((target("avx2"))) inline void sqrtInPlace(v8f& x) { x = (v8f)_mm256_sqrt_ps((__m256)x); }
+
+// Sobel magnitudes of the interior pixels [x, W - 1) of row b between rows a and c, a vector at a
+// time (returns where it stopped); explicit SIMD, as std::sqrt's errno path keeps the compiler scalar.
+template <typename V>
+inline __attribute__((always_inline)) int sobelRow(const float* a, const float* b, const float* c, float* mag, int x,
+                                                   int W) {
+  constexpr int N = static_cast<int>(sizeof(V) / sizeof(float));
+  for (; x + N <= W - 1; x += N) {
+    V al, am, ar, bl, br, cl, cm, cr;
+    std::memcpy(&al, a + x - 1, sizeof al), std::memcpy(&am, a + x, sizeof am), std::memcpy(&ar, a + x + 1, sizeof ar);
+    std::memcpy(&bl, b + x - 1, sizeof bl), std::memcpy(&br, b + x + 1, sizeof br);
+    std::memcpy(&cl, c + x - 1, sizeof cl), std::memcpy(&cm, c + x, sizeof cm), std::memcpy(&cr, c + x + 1, sizeof cr);
+    const V gx = ((ar - al) + 2.0f * (br - bl)) + (cr - cl);
+    const V gy = ((cl - al) + 2.0f * (cm - am)) + (cr - ar);
+    V m = gx * gx + gy * gy;
+    sqrtInPlace(m);
+    std::memcpy(mag + x, &m, sizeof m);
+  }
+  return x;
 }
 
 inline int reflect101(int i, int n) {
@@ -80,6 +140,100 @@ inline int reflect101(int i, int n) {
   if (i < 0) i = -i;
   if (i >= n) i = 2 * n - 2 - i;
   return i;
+}
+
+// AVX2 versions of the per-pixel steps, two RGBA pixels per register: the same operations in the
+// same order per channel as lerp4 and grayOf (no FMA), so the values are bit-identical.
+bool hasAvx2() {
+  static const bool has = __builtin_cpu_supports("avx2");
+  return has;
+}
+
+// A bilinear tap along x of a pyramid level's interpolated row: offsets in floats, weight of o1.
+struct Tap { int o0, o1; float w; };
+
+// Pixels k = 0, 1: a_k * (1 - w_k) + b_k * w_k.
+__attribute__((target("avx2"))) inline __m256 lerp4x2(const float* a0, const float* b0, float w0, const float* a1,
+                                                      const float* b1, float w1) {
+  const __m256 w = _mm256_set_m128(_mm_set1_ps(w1), _mm_set1_ps(w0));
+  return _mm256_add_ps(_mm256_mul_ps(_mm256_loadu2_m128(a1, a0), _mm256_sub_ps(_mm256_set1_ps(1.0f), w)),
+                       _mm256_mul_ps(_mm256_loadu2_m128(b1, b0), w));
+}
+
+// Pixels [x, xe) (pairs; returns where it stopped) of a span blending levels l1 >= 1 and l1 + 1:
+// each level's horizontal sample, then the blend by m = lod - l1, as foveateInto's scalar loop
+// (whose blend is skipped where m = 0: m = 0 gives the same value, the samples being finite).
+__attribute__((target("avx2"))) int blendSpanAvx2(const Tap* t1, const float* v1, const Tap* t2, const float* v2,
+                                                  const float* lod, float f1, float* dst, int x, int xe) {
+  const __m256 one = _mm256_set1_ps(1.0f);
+  const __m256i rep = _mm256_setr_epi32(0, 0, 0, 0, 1, 1, 1, 1);
+  for (; x + 2 <= xe; x += 2) {
+    const Tap &a1 = t1[x], &b1 = t1[x + 1], &a2 = t2[x], &b2 = t2[x + 1];
+    const __m256 s1 = lerp4x2(v1 + a1.o0, v1 + a1.o1, a1.w, v1 + b1.o0, v1 + b1.o1, b1.w);
+    const __m256 s2 = lerp4x2(v2 + a2.o0, v2 + a2.o1, a2.w, v2 + b2.o0, v2 + b2.o1, b2.w);
+    const __m128 m2 = _mm_sub_ps(_mm_setr_ps(lod[x], lod[x + 1], 0.0f, 0.0f), _mm_set1_ps(f1));
+    const __m256 m = _mm256_permutevar8x32_ps(_mm256_castps128_ps256(m2), rep);
+    _mm256_storeu_ps(dst + 4 * x, _mm256_add_ps(_mm256_mul_ps(s1, _mm256_sub_ps(one, m)), _mm256_mul_ps(s2, m)));
+  }
+  return x;
+}
+
+// Pixels [0, n) (pairs; returns where it stopped) of a row resampled along x by `taps` (pixel indices).
+__attribute__((target("avx2"))) int resampleRowAvx2(const float* row, const LinearTap* taps, float* dst, int n) {
+  int x = 0;
+  for (; x + 2 <= n; x += 2) {
+    const LinearTap &a = taps[x], &b = taps[x + 1];
+    _mm256_storeu_ps(dst + 4 * x, lerp4x2(row + 4 * a.i0, row + 4 * a.i1, a.w, row + 4 * b.i0, row + 4 * b.i1, b.w));
+  }
+  return x;
+}
+
+__attribute__((target("avx2"))) int sobelRowAvx2(const float* a, const float* b, const float* c, float* mag, int x,
+                                                 int W) {
+  return sobelRow<v8f>(a, b, c, mag, x, W);
+}
+
+__attribute__((target("avx2"))) void lodRowAvx2(float dy2, float gx, float logRadius, float maxLod, int W, float* lod,
+                                                float& lodMin, float& lodMax) {
+  lodRow<v8f, v8i>(dy2, gx, logRadius, maxLod, W, lod, lodMin, lodMax);
+}
+
+// Source pixels [0, sw) (pairs; returns where it stopped) of the resize's vertical pass: RGBA8 rows
+// r0 and r1 to floats times `scale`, lerped by w (resizeFrameInto's operations, bit-identical).
+__attribute__((target("avx2"))) int verticalRowAvx2(const uint8_t* r0, const uint8_t* r1, float w, float* row, int sw) {
+  const __m256 scale = _mm256_set1_ps(1.0f / 255.0f), wa = _mm256_set1_ps(1.0f - w), wb = _mm256_set1_ps(w);
+  int sx = 0;
+  for (; sx + 2 <= sw; sx += 2) {
+    const __m256 p0 = _mm256_cvtepi32_ps(_mm256_cvtepu8_epi32(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(r0 + 4 * sx))));
+    const __m256 p1 = _mm256_cvtepi32_ps(_mm256_cvtepu8_epi32(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(r1 + 4 * sx))));
+    _mm256_storeu_ps(row + 4 * sx, _mm256_add_ps(_mm256_mul_ps(_mm256_mul_ps(p0, scale), wa), _mm256_mul_ps(_mm256_mul_ps(p1, scale), wb)));
+  }
+  return sx;
+}
+
+// n floats of r0 * (1 - w) + r1 * w into v.
+__attribute__((target("avx2"))) void lerpRowAvx2(const float* r0, const float* r1, float w, float* v, int n) {
+  const __m256 wa = _mm256_set1_ps(1.0f - w), wb = _mm256_set1_ps(w);
+  int i = 0;
+  for (; i + 8 <= n; i += 8)
+    _mm256_storeu_ps(v + i, _mm256_add_ps(_mm256_mul_ps(_mm256_loadu_ps(r0 + i), wa), _mm256_mul_ps(_mm256_loadu_ps(r1 + i), wb)));
+  for (; i < n; i += 4) _mm_storeu_ps(v + i, lerp4(_mm_loadu_ps(r0 + i), _mm_loadu_ps(r1 + i), w));
+}
+
+// The gray of n RGBA pixels, 4 at a time: channels gathered by unpacks, then grayOf's sums.
+__attribute__((target("avx2"))) void grayRowAvx2(const float* rgba, float* g, int n) {
+  const __m256 wrg = _mm256_setr_ps(0.299f, 0.299f, 0.587f, 0.587f, 0.299f, 0.299f, 0.587f, 0.587f);
+  const __m256 wb = _mm256_set1_ps(0.114f);
+  const __m256i order = _mm256_setr_epi32(0, 4, 1, 5, 0, 0, 0, 0);
+  int x = 0;
+  for (; x + 4 <= n; x += 4) {
+    const __m256 p01 = _mm256_loadu_ps(rgba + 4 * x), p23 = _mm256_loadu_ps(rgba + 4 * x + 8);
+    const __m256 rg = _mm256_mul_ps(_mm256_unpacklo_ps(p01, p23), wrg);  // R0 R2 G0 G2 | R1 R3 G1 G3, weighted
+    const __m256 b = _mm256_mul_ps(_mm256_unpackhi_ps(p01, p23), wb);    // B0 B2 A0 A2 | B1 B3 A1 A3, weighted
+    const __m256 sum = _mm256_add_ps(_mm256_add_ps(rg, _mm256_permute_ps(rg, _MM_SHUFFLE(1, 0, 3, 2))), b);
+    _mm_storeu_ps(g + x, _mm256_castps256_ps128(_mm256_permutevar8x32_ps(sum, order)));
+  }
+  for (; x < n; ++x) g[x] = grayOf(_mm_loadu_ps(rgba + 4 * x));
 }
 
 }  // namespace
@@ -91,6 +245,7 @@ void resizeFrameInto(const core::Frame& frame, int width, int height, cv::Mat& o
   if (gray) gray->create(height, width, CV_32FC1);
   const auto tx = linearTaps(frame.width, width), ty = linearTaps(frame.height, height);
   const int sw = frame.width;
+  const bool avx2 = hasAvx2();
   cv::parallel_for_(cv::Range(0, height), [&](const cv::Range& range) {
     std::vector<float> row(static_cast<size_t>(sw) * 4);
     const __m128 scale = _mm_set1_ps(1.0f / 255.0f);
@@ -98,7 +253,7 @@ void resizeFrameInto(const core::Frame& frame, int width, int height, cv::Mat& o
       const LinearTap& b = ty[static_cast<size_t>(y)];
       const uint8_t* r0 = frame.rgba.data() + static_cast<size_t>(b.i0) * static_cast<size_t>(sw) * 4;
       const uint8_t* r1 = frame.rgba.data() + static_cast<size_t>(b.i1) * static_cast<size_t>(sw) * 4;
-      int sx = 0;
+      int sx = avx2 ? verticalRowAvx2(r0, r1, b.w, row.data(), sw) : 0;
       const __m128i z = _mm_setzero_si128();
       for (; sx + 4 <= sw; sx += 4) {  // 4 pixels (16 bytes) per step
         const __m128i p0 = _mm_loadu_si128(reinterpret_cast<const __m128i*>(r0 + 4 * sx));
@@ -115,12 +270,14 @@ void resizeFrameInto(const core::Frame& frame, int width, int height, cv::Mat& o
         _mm_storeu_ps(row.data() + 4 * sx, lerp4(loadRgba8(r0 + 4 * sx, scale), loadRgba8(r1 + 4 * sx, scale), b.w));
       float* dst = out.ptr<float>(y);
       float* g = gray ? gray->ptr<float>(y) : nullptr;
-      for (int x = 0; x < width; ++x) {
+      for (int x = avx2 ? resampleRowAvx2(row.data(), tx.data(), dst, width) : 0; x < width; ++x) {
         const LinearTap& a = tx[static_cast<size_t>(x)];
-        const __m128 pix = lerp4(_mm_loadu_ps(row.data() + 4 * a.i0), _mm_loadu_ps(row.data() + 4 * a.i1), a.w);
-        _mm_storeu_ps(dst + 4 * x, pix);
-        if (g) g[x] = grayOf(pix);
+        _mm_storeu_ps(dst + 4 * x, lerp4(_mm_loadu_ps(row.data() + 4 * a.i0), _mm_loadu_ps(row.data() + 4 * a.i1), a.w));
       }
+      if (g && avx2)
+        grayRowAvx2(dst, g, width);
+      else if (g)
+        for (int x = 0; x < width; ++x) g[x] = grayOf(_mm_loadu_ps(dst + 4 * x));
     }
   });
 }
@@ -165,8 +322,7 @@ void foveateInto(const std::vector<cv::Mat>& pyramid, core::Point2f gaze, float 
   // sampling each level bilinearly at the pixel (foveate_blend.comp), within float rounding.
   const int W = pyramid[0].cols, H = pyramid[0].rows;
   const int L = static_cast<int>(pyramid.size());
-  // Horizontal taps of every level, flat: level l's tap for pixel x at [l * W + x], indices in floats.
-  struct Tap { int o0, o1; float w; };
+  // Horizontal taps of every level, flat: level l's tap for pixel x at [l * W + x].
   std::vector<Tap> tx(static_cast<size_t>(L) * static_cast<size_t>(W));
   std::vector<std::vector<LinearTap>> ty(static_cast<size_t>(L));
   for (int l = 0; l < L; ++l) {
@@ -177,40 +333,20 @@ void foveateInto(const std::vector<cv::Mat>& pyramid, core::Point2f gaze, float 
   }
   const float maxLod = static_cast<float>(L - 1);
   const float logRadius = std::log2(radiusPx);
+  const bool avx2 = hasAvx2();
   out.create(H, W, CV_32FC4);
   if (gray) gray->create(H, W, CV_32FC1);
   cv::parallel_for_(cv::Range(0, H), [&](const cv::Range& range) {
-    std::vector<float> lod(static_cast<size_t>(W + 3));
+    std::vector<float> lod(static_cast<size_t>(W + 7));
     std::vector<std::vector<float>> vrow(static_cast<size_t>(L));
     for (int l = 1; l < L; ++l) vrow[static_cast<size_t>(l)].resize(static_cast<size_t>(pyramid[static_cast<size_t>(l)].cols) * 4);
     for (int y = range.start; y < range.end; ++y) {
       const float dy = static_cast<float>(y) - gaze.y;
-      // lod = clamp(log2(dist / r), 0, L-1) = 0.5 log2(dist^2) - log2(r); 0 at the gaze itself.
-      __m128 lo4 = _mm_set1_ps(maxLod), hi4 = _mm_setzero_ps();
-      const __m128 dy2 = _mm_set1_ps(dy * dy), gx = _mm_set1_ps(gaze.x), lr = _mm_set1_ps(logRadius);
-      const __m128 zero = _mm_setzero_ps(), top = _mm_set1_ps(maxLod), half = _mm_set1_ps(0.5f);
-      for (int x = 0; x < W; x += 4) {  // lod has room for W rounded up to 4
-        const __m128 dx = _mm_sub_ps(_mm_add_ps(_mm_set1_ps(static_cast<float>(x)), _mm_set_ps(3, 2, 1, 0)), gx);
-        const __m128 d2 = _mm_add_ps(_mm_mul_ps(dx, dx), dy2);
-        const __m128 pos = _mm_cmpgt_ps(d2, zero);
-        const __m128 safe = _mm_or_ps(_mm_and_ps(pos, d2), _mm_andnot_ps(pos, _mm_set1_ps(1.0f)));
-        __m128 v = _mm_sub_ps(_mm_mul_ps(half, log2Fast4(safe)), lr);
-        v = _mm_and_ps(pos, _mm_min_ps(_mm_max_ps(v, zero), top));
-        _mm_storeu_ps(lod.data() + x, v);
-        if (x + 4 > W) {  // the last lanes past W do not count
-          alignas(16) float t[4];
-          _mm_store_ps(t, v);
-          for (int k = W - x; k < 4; ++k) t[k] = t[0];
-          v = _mm_load_ps(t);
-        }
-        lo4 = _mm_min_ps(lo4, v);
-        hi4 = _mm_max_ps(hi4, v);
-      }
-      alignas(16) float los[4], his[4];
-      _mm_store_ps(los, lo4);
-      _mm_store_ps(his, hi4);
-      const float lodMin = std::min({los[0], los[1], los[2], los[3]});
-      const float lodMax = std::max({his[0], his[1], his[2], his[3]});
+      float lodMin = 0, lodMax = 0;
+      if (avx2)
+        lodRowAvx2(dy * dy, gaze.x, logRadius, maxLod, W, lod.data(), lodMin, lodMax);
+      else
+        lodRow<v4f, v4i>(dy * dy, gaze.x, logRadius, maxLod, W, lod.data(), lodMin, lodMax);
       const int l1Min = static_cast<int>(lodMin), lMax = std::min(L - 1, static_cast<int>(lodMax) + 1);
       for (int l = std::max(1, l1Min); l <= lMax; ++l) {
         const cv::Mat& lv = pyramid[static_cast<size_t>(l)];
@@ -218,7 +354,10 @@ void foveateInto(const std::vector<cv::Mat>& pyramid, core::Point2f gaze, float 
         const float* r0 = lv.ptr<float>(b.i0);
         const float* r1 = lv.ptr<float>(b.i1);
         float* v = vrow[static_cast<size_t>(l)].data();
-        for (int x = 0; x < lv.cols; ++x) _mm_storeu_ps(v + 4 * x, lerp4(_mm_loadu_ps(r0 + 4 * x), _mm_loadu_ps(r1 + 4 * x), b.w));
+        if (avx2)
+          lerpRowAvx2(r0, r1, b.w, v, 4 * lv.cols);
+        else
+          for (int x = 0; x < lv.cols; ++x) _mm_storeu_ps(v + 4 * x, lerp4(_mm_loadu_ps(r0 + 4 * x), _mm_loadu_ps(r1 + 4 * x), b.w));
       }
       const float* base = pyramid[0].ptr<float>(y);
       float* dst = out.ptr<float>(y);
@@ -240,14 +379,18 @@ void foveateInto(const std::vector<cv::Mat>& pyramid, core::Point2f gaze, float 
         const float* v1 = vr[l1];
         const float* v2 = l2 == 0 ? base : vr[l2];
         const float f1 = static_cast<float>(l1);
+        if (avx2 && l1 > 0) x = blendSpanAvx2(t1, v1, t2, v2, lod.data(), f1, dst, x, xe);
         for (; x < xe; ++x) {
           const float m = lod[static_cast<size_t>(x)] - f1;
           __m128 pix = l1 == 0 ? _mm_loadu_ps(base + 4 * x) : sample(t1, v1, x);
           if (m > 0.0f) pix = lerp4(pix, sample(t2, v2, x), m);
           _mm_storeu_ps(dst + 4 * x, pix);
-          if (g) g[x] = grayOf(pix);
         }
       }
+      if (g && avx2)
+        grayRowAvx2(dst, g, W);
+      else if (g)
+        for (int x = 0; x < W; ++x) g[x] = grayOf(_mm_loadu_ps(dst + 4 * x));
     }
   });
 }
@@ -257,7 +400,9 @@ void sobelEdgesInto(const cv::Mat& gray, float threshold, EdgesRef& e) {
   const int W = gray.cols, H = gray.rows;
   e.magnitude.create(H, W, CV_32FC1);
   e.mask.create(H, W, CV_8UC1);
+  e.words.resize(static_cast<size_t>(W) * static_cast<size_t>(H));
   std::vector<uint32_t> counts(static_cast<size_t>(H), 0);
+  const bool avx2 = hasAvx2();
   cv::parallel_for_(cv::Range(0, H), [&](const cv::Range& range) {
     for (int y = range.start; y < range.end; ++y) {
       const float* __restrict a = gray.ptr<float>(reflect101(y - 1, H));
@@ -265,6 +410,7 @@ void sobelEdgesInto(const cv::Mat& gray, float threshold, EdgesRef& e) {
       const float* __restrict c = gray.ptr<float>(reflect101(y + 1, H));
       float* __restrict mag = e.magnitude.ptr<float>(y);
       uint8_t* __restrict mask = e.mask.ptr<uint8_t>(y);
+      uint32_t* __restrict words = e.words.data() + static_cast<size_t>(y) * static_cast<size_t>(W);
       auto at = [&](int x) {
         const int xl = reflect101(x - 1, W), xr = reflect101(x + 1, W);
         const float gx = (a[xr] - a[xl]) + 2.0f * (b[xr] - b[xl]) + (c[xr] - c[xl]);
@@ -272,30 +418,24 @@ void sobelEdgesInto(const cv::Mat& gray, float threshold, EdgesRef& e) {
         mag[x] = std::sqrt(gx * gx + gy * gy);
       };
       at(0);
-      // Interior 4 pixels per step (explicit SSE: std::sqrt's errno path keeps the compiler scalar).
-      int x = 1;
-      const __m128 two = _mm_set1_ps(2.0f);
-      for (; x + 4 <= W - 1; x += 4) {
-        const __m128 al = _mm_loadu_ps(a + x - 1), am = _mm_loadu_ps(a + x), ar = _mm_loadu_ps(a + x + 1);
-        const __m128 bl = _mm_loadu_ps(b + x - 1), br = _mm_loadu_ps(b + x + 1);
-        const __m128 cl = _mm_loadu_ps(c + x - 1), cm = _mm_loadu_ps(c + x), cr = _mm_loadu_ps(c + x + 1);
-        const __m128 gx = _mm_add_ps(_mm_add_ps(_mm_sub_ps(ar, al), _mm_mul_ps(two, _mm_sub_ps(br, bl))), _mm_sub_ps(cr, cl));
-        const __m128 gy = _mm_add_ps(_mm_add_ps(_mm_sub_ps(cl, al), _mm_mul_ps(two, _mm_sub_ps(cm, am))), _mm_sub_ps(cr, ar));
-        _mm_storeu_ps(mag + x, _mm_sqrt_ps(_mm_add_ps(_mm_mul_ps(gx, gx), _mm_mul_ps(gy, gy))));
-      }
+      // Interior pixels 8 (AVX2) and 4 at a time.
+      int x = sobelRow<v4f>(a, b, c, mag, avx2 ? sobelRowAvx2(a, b, c, mag, 1, W) : 1, W);
       for (; x < W - 1; ++x) at(x);
       if (W > 1) at(W - 1);
       uint32_t n = 0;
       const __m128 thr = _mm_set1_ps(threshold);
       x = 0;
       for (; x + 4 <= W; x += 4) {
-        const int bits = _mm_movemask_ps(_mm_cmpgt_ps(_mm_loadu_ps(mag + x), thr));
+        const __m128 gt = _mm_cmpgt_ps(_mm_loadu_ps(mag + x), thr);
+        _mm_storeu_si128(reinterpret_cast<__m128i*>(words + x), _mm_srli_epi32(_mm_castps_si128(gt), 31));
+        const int bits = _mm_movemask_ps(gt);
         for (int k = 0; k < 4; ++k) mask[x + k] = static_cast<uint8_t>((bits >> k) & 1);
         n += static_cast<uint32_t>((0x4332322132212110ull >> (4 * bits)) & 0xfu);  // popcount of 4 bits (no popcnt in baseline x86-64)
       }
       for (; x < W; ++x) {
         const uint8_t m = mag[x] > threshold ? 1 : 0;
         mask[x] = m;
+        words[x] = m;
         n += m;
       }
       counts[static_cast<size_t>(y)] = n;
