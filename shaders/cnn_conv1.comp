@@ -1,31 +1,31 @@
-// cnn_conv1: dense first CNN layer and first pooling over the listed tiles (the shortcut of
+// cnn_conv1: dense first CNN layer and first pooling over the listed blocks (the shortcut of
 // algorithms.md section 5), every patch position at once:
 //   S_m(y,x) = sigmoid(b1_m + sum_uv G(y+u, x+v) k1_m(u,v)),
 //   Q_m(y,x) = (S_m(y,x) + S_m(y,x+1) + S_m(y+1,x) + S_m(y+1,x+1)) / 4 (2x2 mean at stride 1).
 // G is the padded gray image (cnn_pad.comp): a patch at top-left (cx, cy) reads its pooled map
 // (r, c) at Q(cy+2r, cx+2c). S is never stored: each invocation computes 4 adjacent outputs in
-// rows y .. y+3 (x0 = 4*gid.x, y = 4*gid.y) from the 5 x 5 S values they pool, reading 9 rows of G
-// as 3 aligned vec4s each, and stores one vec4 per map and row.
+// rows y .. y+3 of one listed 4x4 block (x0 = 4 bx, y = 4 by) from the 5 x 5 S values they pool,
+// reading 9 rows of G as 3 aligned vec4s each, and stores one vec4 per map and row.
 // Bindings: 0 G vec4[] (rows of GP floats), 1 weights: uniform buffer (common/cnn.glsl),
 //           2 Q vec4[] (M1 planes of SH rows of QP floats; valid (SW-1) x (SH-1)),
-//           3 tiles uint[] (x | y << 16: tiles of Q some sample reads, from tileBase).
+//           3 blocks uint[] (bx | by << 16: the 4x4 blocks of Q some sample reads, from blockBase).
 // Push: SW = W+P-K1, SH = H+P-K1 (the dense map extents), GP4 = GP/4, QP4 = QP/4 (row strides in
-//       vec4), tileBase.
-// Specialization: 0 local X (8), 1 local Y (4), 2 M1 (5), 3 K1 (5).
-// Dispatch: one workgroup per listed tile (local X x 4 outputs by local Y x 4 rows: 8x2 -> 32x8).
+//       vec4), blockBase, count (listed blocks).
+// Specialization: 0 local size (32), 2 M1 (5), 3 K1 (5).
+// Dispatch: ceil(count / local size) workgroups, one invocation per listed block.
 #version 450
 #extension GL_EXT_control_flow_attributes : require
 #define CNN_WEIGHTS_BINDING 1
 #include "cnn.glsl"
 
-layout(local_size_x_id = 0, local_size_y_id = 1) in;
+layout(local_size_x_id = 0) in;
 layout(constant_id = 2) const uint M1 = 5;
 layout(constant_id = 3) const uint K1 = 5;
 
 layout(std430, binding = 0) readonly buffer G { vec4 g[]; };
 layout(std430, binding = 2) writeonly buffer Q { vec4 q[]; };
-layout(std430, binding = 3) readonly buffer Tiles { uint tiles[]; };
-layout(push_constant) uniform Push { uint SW, SH, GP4, QP4, tileBase; } pc;
+layout(std430, binding = 3) readonly buffer Blocks { uint blocks[]; };
+layout(push_constant) uniform Push { uint SW, SH, GP4, QP4, blockBase, count; } pc;
 
 const uint R = 4u;                       // outputs per invocation along x (one vec4)
 const uint NV = (R + K1 + 3u) / 4u;      // vec4s per G row: R + 1 S columns need R + K1 values
@@ -33,9 +33,9 @@ const uint ROWS = 4u;                    // output rows per invocation (neighbou
 const uint SR = ROWS + 1u;               // S rows computed
 
 void main() {
-  uint tile = tiles[pc.tileBase + gl_WorkGroupID.x];
-  uvec2 gid = uvec2((tile & 0xffffu) * gl_WorkGroupSize.x, (tile >> 16) * gl_WorkGroupSize.y) + gl_LocalInvocationID.xy;
-  uint x0 = gid.x * R, y = gid.y * ROWS;
+  if (gl_GlobalInvocationID.x >= pc.count) return;
+  uint block = blocks[pc.blockBase + gl_GlobalInvocationID.x];
+  uint x0 = (block & 0xffffu) * R, y = (block >> 16) * ROWS;
   if (x0 + 1u >= pc.SW || y + 1u >= pc.SH) return;
   // Rows y + r with y + r + 1 >= SH are not valid: their G rows are clamped and they are not stored.
   uint lastRow = pc.SH + K1 - 2u;  // the last row of G (cnn_pad: SH + K1 - 1 rows)

@@ -3,21 +3,21 @@
 // reads its conv2 output (a, b) at T(cy+2a, cx+2b).
 // Bindings: 0 Q vec4[] (M1 planes of SH rows of QP floats), 1 weights: uniform buffer
 //           (common/cnn.glsl), 2 T vec4[] (M2 planes, same strides; valid (SW-1-2(K2-1)) x
-//           (SH-1-2(K2-1))), 3 tiles uint[] (x | y << 16: tiles of T some sample reads,
-//           from tileBase).
-// Push: SW, SH (dense map extents), QP4 = QP/4 (row stride in vec4), tileBase.
-// Specialization: 0 local X (4), 1 local Y (4), 2 M1 (5), 3 K1 (5), 4 M2 (4), 5 K2 (4).
-// Each invocation computes R = 8 adjacent outputs (x0 = 8*gid.x) of every map in rows y and y+2,
-// which share K2-1 of their K2 Q rows (the dilation): per Q row it loads the R + 2(K2-1) values as
-// aligned vec4s (reads past a row's end only feed outputs that are not valid) and stores two vec4s
-// per map and row.
-// Dispatch: one workgroup per listed tile (local X x 8 outputs by local Y x 2 rows: 4x4 -> 32x8).
+//           (SH-1-2(K2-1))), 3 blocks uint[] (bx | by << 16: the 8x4 blocks of T some sample
+//           reads, from blockBase).
+// Push: SW, SH (dense map extents), QP4 = QP/4 (row stride in vec4), blockBase, count (listed blocks).
+// Specialization: 0 local size (32), 2 M1 (5), 3 K1 (5), 4 M2 (4), 5 K2 (4).
+// Two invocations per listed 8x4 block (x0 = 8 bx; y = 4 by + i % 2 for invocation i): each
+// computes R = 8 adjacent outputs of every map in rows y and y+2, which share K2-1 of their K2 Q
+// rows (the dilation): per Q row it loads the R + 2(K2-1) values as aligned vec4s (reads past a
+// row's end only feed outputs that are not valid) and stores two vec4s per map and row.
+// Dispatch: ceil(2 * count / local size) workgroups.
 #version 450
 #extension GL_EXT_control_flow_attributes : require
 #define CNN_WEIGHTS_BINDING 1
 #include "cnn.glsl"
 
-layout(local_size_x_id = 0, local_size_y_id = 1) in;
+layout(local_size_x_id = 0) in;
 layout(constant_id = 2) const uint M1 = 5;
 layout(constant_id = 3) const uint K1 = 5;
 layout(constant_id = 4) const uint M2 = 4;
@@ -28,18 +28,19 @@ const uint OB2 = OW2 + M2 * M1 * K2 * K2;
 
 layout(std430, binding = 0) readonly buffer Q { vec4 q[]; };
 layout(std430, binding = 2) writeonly buffer T { vec4 t[]; };
-layout(std430, binding = 3) readonly buffer Tiles { uint tiles[]; };
-layout(push_constant) uniform Push { uint SW, SH, QP4, tileBase; } pc;
+layout(std430, binding = 3) readonly buffer Blocks { uint blocks[]; };
+layout(push_constant) uniform Push { uint SW, SH, QP4, blockBase, count; } pc;
 
 const uint R = 8u;
 const uint ROWS = 2u;                            // output rows y and y + 2
 const uint NV = (R + 2u * (K2 - 1u) + 3u) / 4u;  // vec4s per Q row
 
 void main() {
-  uint tile = tiles[pc.tileBase + gl_WorkGroupID.x];
-  uvec2 gid = uvec2((tile & 0xffffu) * gl_WorkGroupSize.x, (tile >> 16) * gl_WorkGroupSize.y) + gl_LocalInvocationID.xy;
+  uint i = gl_GlobalInvocationID.x;
+  if (i / 2u >= pc.count) return;
+  uint block = blocks[pc.blockBase + i / 2u];
   uint reach = 1u + 2u * (K2 - 1u);
-  uint x0 = gid.x * R, y = (gid.y / 2u) * 4u + gid.y % 2u;
+  uint x0 = (block & 0xffffu) * R, y = (block >> 16) * 4u + i % 2u;
   if (x0 + reach >= pc.SW || y + reach >= pc.SH) return;
   bool second = y + 2u + reach < pc.SH;  // row y + 2 valid (else its loads stay in row y's range)
   uint plane4 = pc.QP4 * pc.SH;

@@ -2,32 +2,27 @@
 // clamp(x - P/2)), the edge replicated (the CnnSample border rule: a patch centred on (cx, cy) is
 // the P x P window of G at top-left (cx, cy)). Rows of GP floats (a multiple of 4) so cnn_conv1
 // reads aligned vec4s with no clamping; columns and rows past the pad repeat the edge.
-// Only the part of G that cnn_conv1 reads for the listed Q tiles is written: per TW x TH tile, the
-// TW/4 + 2 vec4 columns and TH + 5 rows from its top-left (neighbouring tiles write the same
-// values).
-// Bindings: 0 gray float[W*H], 1 G vec4[GH * GP/4], 2 tiles uint[] (x | y << 16: the Q tiles of
-//           cnn_conv1, from tileBase).
-// Push: W, H, GP4 = GP/4, GH, tileBase. Specialization: 0 P (30), 1 TW (32), 2 TH (8).
-// Dispatch: listed tiles x ceil((TW/4 + 2)/8) x ceil((TH + 5)/8) workgroups of 8x8.
+// Only the part of G that cnn_conv1 reads for its listed blocks is written: the listed G blocks of
+// one vec4 by 4 rows (the host lists every G block some listed conv1 block reads).
+// Bindings: 0 gray float[W*H], 1 G vec4[GH * GP/4], 2 blocks uint[] (x | y << 16: G blocks, vec4
+//           column x, rows 4y..4y+3, from blockBase).
+// Push: W, H, GP4 = GP/4, GH, blockBase, count (listed blocks). Specialization: 0 P (30).
+// Dispatch: ceil(4 * count / 64) workgroups of 64; invocation i writes row i % 4 of block i / 4.
 #version 450
 
-layout(local_size_x = 8, local_size_y = 8) in;
+layout(local_size_x = 64) in;
 layout(constant_id = 0) const uint P = 30;
-layout(constant_id = 1) const uint TW = 32;
-layout(constant_id = 2) const uint TH = 8;
 
 layout(std430, binding = 0) readonly buffer Gray { float gray[]; };
 layout(std430, binding = 1) writeonly buffer G { vec4 g[]; };
-layout(std430, binding = 2) readonly buffer Tiles { uint tiles[]; };
-layout(push_constant) uniform Push { uint W, H, GP4, GH, tileBase; } pc;
-
-const uint kTileVec4s = TW / 4u + 2u, kTileRows = TH + 5u;  // the G region one Q tile reads (cnn_conv1)
+layout(std430, binding = 2) readonly buffer Blocks { uint blocks[]; };
+layout(push_constant) uniform Push { uint W, H, GP4, GH, blockBase, count; } pc;
 
 void main() {
-  uint tile = tiles[pc.tileBase + gl_WorkGroupID.x];
-  uvec2 local = gl_WorkGroupID.yz * 8u + gl_LocalInvocationID.xy;
-  if (local.x >= kTileVec4s || local.y >= kTileRows) return;
-  uint q = (tile & 0xffffu) * (TW / 4u) + local.x, y = (tile >> 16) * TH + local.y;
+  uint i = gl_GlobalInvocationID.x;
+  if (i / 4u >= pc.count) return;
+  uint block = blocks[pc.blockBase + i / 4u];
+  uint q = block & 0xffffu, y = (block >> 16) * 4u + i % 4u;
   if (q >= pc.GP4 || y >= pc.GH) return;
   uint row = uint(clamp(int(y) - int(P / 2u), 0, int(pc.H) - 1)) * pc.W;
   vec4 v;

@@ -40,40 +40,60 @@ uint32_t padRows(uint32_t H) { return denseH(H) + kCnnK1 - 1u; }
 // Floats after the last map plane: cnn_conv2 reads up to 8 floats past a row's end for outputs
 // beyond the valid width (not stored).
 constexpr uint32_t kMapSlackFloats = 16;
-// Dense tiles: 32 x 8 map positions, one workgroup of cnn_conv1 (8 x 2 invocations of 4 outputs x
-// 4 rows) and of cnn_conv2 (4 x 4 invocations of 8 outputs x 2 rows). Smaller tiles compute less
-// outside the samples' patches: 64 x 16 tiles covered ~2x the area around a lone sample.
-constexpr uint32_t kTileW = 32, kTileH = 8;
+// Dense blocks, the unit the host lists and one invocation computes: 4 x 4 positions of Q
+// (cnn_conv1), 8 x 4 of T (cnn_conv2, two invocations of 8 outputs x 2 rows) and one vec4 x 4 rows
+// of G (cnn_pad). Listing blocks instead of 32 x 8 tiles computes ~1.2x the map area the samples
+// read instead of ~1.9x (a simulation of the eval preset's 30 x 20 samples, sigma 6 px).
+constexpr uint32_t kQBlockW = 4, kTBlockW = 8, kBlockH = 4;
+constexpr uint32_t kConvLocal = 32;  // invocations per cnn_conv1 / cnn_conv2 workgroup
+constexpr uint32_t kPadLocal = 64;   // cnn_pad.comp's local size
 // A sample at clamped centre (cx, cy) reads conv2 outputs T in [c, c+19) and pooled maps Q in
-// [c, c+25) per axis (see cnn_conv1.comp; ref/CnnRef.cpp).
+// [c, c+25) per axis (see cnn_conv1.comp; ref/CnnRef.cpp); a Q block at (bx, by) reads G vec4
+// columns bx .. bx+2 and rows 4 by .. 4 by + 8 (G blocks by .. by+2).
 constexpr uint32_t kSpanT = 2 * (kCnnConv2 - 1) + 1, kSpanQ = kSpanT + 2 * (kCnnK2 - 1);
-constexpr int kLevels = 2;  // tile lists: Q (cnn_conv1), T (cnn_conv2)
+constexpr uint32_t kGReach = 2;
+enum Level { kG = 0, kQ = 1, kT = 2, kLevels = 3 };
 
-// The tile lists of the two maps (Q, T) written back to back into `out` (capacity 2 * the tile
-// grid); counts[2]. Without samples (null) every tile of the grid is listed.
-void buildTileLists(const CnnSample* samples, uint32_t n, uint32_t W, uint32_t H, uint32_t SW, uint32_t SH,
-                    uint32_t* out, uint32_t counts[kLevels]) {
-  const uint32_t tx = (SW + kTileW - 1) / kTileW, ty = (SH + kTileH - 1) / kTileH;
-  const uint32_t spans[kLevels] = {kSpanQ, kSpanT};
-  std::vector<uint8_t> mark(static_cast<size_t>(tx) * ty);
-  uint32_t* dst = out;
-  for (int level = 0; level < kLevels; ++level) {
-    if (samples) {
-      std::fill(mark.begin(), mark.end(), uint8_t{0});
-      for (uint32_t i = 0; i < n; ++i) {
-        const uint32_t cx = std::min(samples[i].x, W - 1), cy = std::min(samples[i].y, H - 1);
-        const uint32_t x1 = std::min((cx + spans[level] - 1) / kTileW, tx - 1);
-        const uint32_t y1 = std::min((cy + spans[level] - 1) / kTileH, ty - 1);
-        for (uint32_t y = cy / kTileH; y <= y1; ++y)
-          for (uint32_t x = cx / kTileW; x <= x1; ++x) mark[static_cast<size_t>(y) * tx + x] = 1;
+struct BlockGrid {
+  uint32_t w[kLevels], h[kLevels];
+  uint32_t size(int level) const { return w[level] * h[level]; }
+  uint32_t base(int level) const { return level == 0 ? 0 : base(level - 1) + size(level - 1); }
+};
+BlockGrid blockGrid(uint32_t SW, uint32_t SH, uint32_t GP, uint32_t GH) {
+  return {{GP / 4, (SW + kQBlockW - 1) / kQBlockW, (SW + kTBlockW - 1) / kTBlockW},
+          {(GH + kBlockH - 1) / kBlockH, (SH + kBlockH - 1) / kBlockH, (SH + kBlockH - 1) / kBlockH}};
+}
+
+// The G, Q and T block lists (x | y << 16, row-major) written at their grid bases into `out`;
+// counts[kLevels]. Without samples (null) every Q and T block is listed.
+void buildBlockLists(const CnnSample* samples, uint32_t n, uint32_t W, uint32_t H, const BlockGrid& grid,
+                     std::vector<uint8_t> marks[kLevels], uint32_t* out, uint32_t counts[kLevels]) {
+  for (int level = 0; level < kLevels; ++level) marks[level].assign(grid.size(level), static_cast<uint8_t>(samples ? 0 : 1));
+  if (samples) {
+    const uint32_t spans[kLevels] = {0, kSpanQ, kSpanT}, widths[kLevels] = {0, kQBlockW, kTBlockW};
+    for (uint32_t i = 0; i < n; ++i) {
+      const uint32_t cx = std::min(samples[i].x, W - 1), cy = std::min(samples[i].y, H - 1);
+      for (int level = kQ; level <= kT; ++level) {
+        const uint32_t x1 = std::min((cx + spans[level] - 1) / widths[level], grid.w[level] - 1);
+        const uint32_t y1 = std::min((cy + spans[level] - 1) / kBlockH, grid.h[level] - 1);
+        for (uint32_t y = cy / kBlockH; y <= y1; ++y)
+          std::fill_n(marks[level].begin() + y * grid.w[level] + cx / widths[level], x1 - cx / widths[level] + 1, uint8_t{1});
       }
     }
+  }
+  for (uint32_t y = 0; y < grid.h[kQ]; ++y)  // G: what the marked Q blocks read
+    for (uint32_t x = 0; x < grid.w[kQ]; ++x) {
+      if (!marks[kQ][y * grid.w[kQ] + x]) continue;
+      for (uint32_t gy = y; gy <= std::min(y + kGReach, grid.h[kG] - 1); ++gy)
+        std::fill_n(marks[kG].begin() + gy * grid.w[kG] + x, std::min(kGReach + 1, grid.w[kG] - x), uint8_t{1});
+    }
+  for (int level = 0; level < kLevels; ++level) {
+    uint32_t* dst = out + grid.base(level);
     uint32_t count = 0;
-    for (uint32_t y = 0; y < ty; ++y)
-      for (uint32_t x = 0; x < tx; ++x)
-        if (!samples || mark[static_cast<size_t>(y) * tx + x]) dst[count++] = x | (y << 16);
+    for (uint32_t y = 0; y < grid.h[level]; ++y)
+      for (uint32_t x = 0; x < grid.w[level]; ++x)
+        if (marks[level][y * grid.w[level] + x]) dst[count++] = x | (y << 16);
     counts[level] = count;
-    dst += static_cast<size_t>(tx) * ty;
   }
 }
 }  // namespace
@@ -93,14 +113,13 @@ core::Result<CnnStage> CnnStage::create(const gpu::GpuContext& ctx, const CnnWei
                          {"cnn_forward", 4, 0, 4,
                           {specUint(0, workgroupSize), specUint(1, kCnnPatch), specUint(2, kCnnMaps1), specUint(3, kCnnK1),
                            specUint(4, kCnnMaps2), specUint(5, kCnnK2), specUint(6, kCnnClasses)}}));
-  SACCADE_TRY(makeKernel(ctx, st.m_padKernel, {"cnn_pad", 3, 0, 20, {specUint(0, kCnnPatch), specUint(1, kTileW), specUint(2, kTileH)}}));
+  SACCADE_TRY(makeKernel(ctx, st.m_padKernel, {"cnn_pad", 3, 0, 24, {specUint(0, kCnnPatch)}}));
   SACCADE_TRY(makeKernel(ctx, st.m_conv1Kernel,
-                         {"cnn_conv1", 4, 0, 20,
-                          {specUint(0, kTileW / 4), specUint(1, kTileH / 4), specUint(2, kCnnMaps1), specUint(3, kCnnK1)},
+                         {"cnn_conv1", 4, 0, 24, {specUint(0, kConvLocal), specUint(2, kCnnMaps1), specUint(3, kCnnK1)},
                           kWeightsUniform}));
   SACCADE_TRY(makeKernel(ctx, st.m_conv2Kernel,
-                         {"cnn_conv2", 4, 0, 16,
-                          {specUint(0, kTileW / 8), specUint(1, kTileH / 2), specUint(2, kCnnMaps1), specUint(3, kCnnK1),
+                         {"cnn_conv2", 4, 0, 20,
+                          {specUint(0, kConvLocal), specUint(2, kCnnMaps1), specUint(3, kCnnK1),
                            specUint(4, kCnnMaps2), specUint(5, kCnnK2)},
                           kWeightsUniform}));
   SACCADE_TRY(makeKernel(ctx, st.m_classifyKernel,
@@ -178,24 +197,24 @@ core::Status CnnStage::recordImpl(gpu::ComputeBatch& batch, const Buffer& gray, 
     m_denseW = W;
     m_denseH = H;
   }
-  // Tile lists from the host's copy of the samples (every tile without one).
-  const uint32_t grid = ((SW + kTileW - 1) / kTileW) * ((SH + kTileH - 1) / kTileH);
-  if (!m_tiles.valid()) SACCADE_TRY(alloc(*m_ctx, m_tiles, static_cast<VkDeviceSize>(grid) * kLevels * 4, MemoryKind::Host));
+  // Block lists from the host's copy of the samples (every block without one).
+  const BlockGrid grid = blockGrid(SW, SH, GP, GH);
+  if (!m_blocks.valid())
+    SACCADE_TRY(alloc(*m_ctx, m_blocks, static_cast<VkDeviceSize>(grid.base(kLevels)) * 4, MemoryKind::Host));
   uint32_t counts[kLevels];
-  buildTileLists(hostSamples, count, W, H, SW, SH,
-                 static_cast<uint32_t*>(m_tiles.mapped()), counts);
-  struct { uint32_t W, H, GP4, GH, tileBase; } padPush{W, H, GP / 4, GH, 0};
-  if (counts[0] > 0)
-    batch.dispatch(m_padKernel, {gray, m_g, m_tiles}, padPush, counts[0], gpu::groupsFor(kTileW / 4 + 2, 8),
-                   gpu::groupsFor(kTileH + kCnnK1, 8));
+  buildBlockLists(hostSamples, count, W, H, grid, m_blockMarks, static_cast<uint32_t*>(m_blocks.mapped()), counts);
+  struct { uint32_t W, H, GP4, GH, blockBase, count; } padPush{W, H, GP / 4, GH, grid.base(kG), counts[kG]};
+  if (counts[kG] > 0) batch.dispatch(m_padKernel, {gray, m_g, m_blocks}, padPush, gpu::groupsFor(counts[kG] * kBlockH, kPadLocal));
   batch.barrier();
   if (m_detailedMarks) batch.mark("cnn.pad");
-  struct { uint32_t SW, SH, GP4, QP4, tileBase; } conv1Push{SW, SH, GP / 4, QP / 4, 0};
-  if (counts[0] > 0) batch.dispatch(m_conv1Kernel, {m_g, m_weights, m_q, m_tiles}, conv1Push, counts[0]);
+  struct { uint32_t SW, SH, GP4, QP4, blockBase, count; } conv1Push{SW, SH, GP / 4, QP / 4, grid.base(kQ), counts[kQ]};
+  if (counts[kQ] > 0)
+    batch.dispatch(m_conv1Kernel, {m_g, m_weights, m_q, m_blocks}, conv1Push, gpu::groupsFor(counts[kQ], kConvLocal));
   batch.barrier();
   if (m_detailedMarks) batch.mark("cnn.conv1");
-  struct { uint32_t SW, SH, QP4, tileBase; } conv2Push{SW, SH, QP / 4, grid};
-  if (counts[1] > 0) batch.dispatch(m_conv2Kernel, {m_q, m_weights, m_t, m_tiles}, conv2Push, counts[1]);
+  struct { uint32_t SW, SH, QP4, blockBase, count; } conv2Push{SW, SH, QP / 4, grid.base(kT), counts[kT]};
+  if (counts[kT] > 0)
+    batch.dispatch(m_conv2Kernel, {m_q, m_weights, m_t, m_blocks}, conv2Push, gpu::groupsFor(2 * counts[kT], kConvLocal));
   batch.barrier();
   // cnn_classify reads T with row stride "SW" and planes of SW*SH: the padded stride QP.
   struct { uint32_t W, H, SW, SH, N; } classifyPush{W, H, QP, SH, count};

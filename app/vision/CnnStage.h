@@ -19,9 +19,9 @@ namespace saccade::vision {
 
 // How the stage computes the network (cnn.mode):
 // - Dense: the padded gray image (cnn_pad), then conv1 + pool1 (stride 1, one kernel: cnn_conv1)
-//   and conv2 (dilated 2: cnn_conv2) once over it, only on the 32x8 tiles some sample's patch
-//   reads (tile lists built on the host from the samples; every tile when the samples come in a
-//   caller's buffer), then pool2 + FC per sample (cnn_classify). At most ~0.13 G MAC at 1024x256;
+//   and conv2 (dilated 2: cnn_conv2) once over it, only on the 4x4 (Q) and 8x4 (T) blocks some
+//   sample's patch reads (block lists built on the host from the samples; every block when the
+//   samples come in a caller's buffer), then pool2 + FC per sample (cnn_classify). At most ~0.13 G MAC at 1024x256;
 //   the fast path on lavapipe.
 // - PerPatch: cut each patch (cnn_patches), then the whole network per patch, one workgroup each
 //   with weights in shared memory (cnn_forward). 117 k MAC per sample; better for small N.
@@ -66,7 +66,7 @@ class CnnStage {
   uint32_t maxSamples() const { return m_maxSamples; }
 
  private:
-  // hostSamples: the same samples on the host (tile lists), or null (every tile).
+  // hostSamples: the same samples on the host (block lists), or null (every block).
   core::Status recordImpl(gpu::ComputeBatch& batch, const gpu::Buffer& gray, int width, int height,
                           const gpu::Buffer& samples, uint32_t count, const CnnSample* hostSamples);
 
@@ -81,7 +81,8 @@ class CnnStage {
   gpu::Kernel m_patchKernel, m_forwardKernel, m_padKernel, m_conv1Kernel, m_conv2Kernel, m_classifyKernel;
   uint32_t m_denseW = 0, m_denseH = 0;  // image size the dense maps are allocated for
   gpu::Buffer m_g, m_q, m_t;  // Device: padded gray, dense pooled-conv1 and conv2 maps (Dense)
-  gpu::Buffer m_tiles;        // Host: the Q and T tile lists back to back, x | y << 16 (Dense)
+  gpu::Buffer m_blocks;       // Host: the G, Q and T block lists back to back, x | y << 16 (Dense)
+  std::vector<uint8_t> m_blockMarks[3];  // the G, Q and T block marks the lists are built from
   gpu::Buffer m_samples;  // Host: uvec2 per sample
   gpu::Buffer m_patches;  // Device: 900 floats per sample (PerPatch, or on readPatches)
   gpu::Buffer m_weights;  // Device: 858 floats
