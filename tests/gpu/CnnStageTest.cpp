@@ -94,7 +94,7 @@ TEST_CASE("cnn kernels match the CPU forward pass within 1e-5 (random weights, b
   for (CnnMode mode : {CnnMode::Dense, CnnMode::PerPatch}) {
     checkAgainstReference({97, 41, 64, 64, mode}, 21);
     checkAgainstReference({1024, 256, 300, 64, mode}, 22);
-    checkAgainstReference({1024, 256, 12, 64, mode}, 25);  // sparse: dense mode computes a few tiles only
+    checkAgainstReference({1024, 256, 12, 64, mode}, 25);  // sparse: dense mode computes a few blocks only
     checkAgainstReference({35, 31, 20, 32, mode}, 23);   // workgroup size is a specialization constant
     checkAgainstReference({20, 12, 9, 128, mode}, 24);   // image smaller than a patch
   }
