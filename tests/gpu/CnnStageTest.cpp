@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <fstream>
 
 #include "core/Rng.h"
@@ -84,6 +85,15 @@ void checkAgainstReference(const Case& c, uint64_t seed) {
   CHECK(patchErr == 0.0f);
   CHECK(scoreErr <= 1e-5f);
   CHECK(classMismatch == 0);
+
+  // The same samples from a buffer (no host copy: dense mode computes every block) give the same
+  // bits as the listed blocks.
+  const std::vector<float> listed(stage->scores().begin(), stage->scores().end());
+  REQUIRE(batch->begin().ok());
+  REQUIRE(stage->record(*batch, *grayBuf, c.W, c.H, stage->samplesBuffer(), static_cast<uint32_t>(samples.size())).ok());
+  REQUIRE(batch->submitAndWait().ok());
+  REQUIRE(stage->scores().size() == listed.size());
+  CHECK(std::memcmp(stage->scores().data(), listed.data(), listed.size() * sizeof(float)) == 0);
 }
 
 }  // namespace
