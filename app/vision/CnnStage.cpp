@@ -65,7 +65,7 @@ BlockGrid blockGrid(uint32_t SW, uint32_t SH, uint32_t GP, uint32_t GH) {
 }
 
 // The G, Q and T block lists (x | y << 16, row-major) written at their grid bases into `out`;
-// counts[kLevels]. Without samples (null) every Q and T block is listed.
+// counts[kLevels]. Without samples (null) every block is listed.
 void buildBlockLists(const CnnSample* samples, uint32_t n, uint32_t W, uint32_t H, const BlockGrid& grid,
                      std::vector<uint8_t> marks[kLevels], uint32_t* out, uint32_t counts[kLevels]) {
   for (int level = 0; level < kLevels; ++level) marks[level].assign(grid.size(level), static_cast<uint8_t>(samples ? 0 : 1));
