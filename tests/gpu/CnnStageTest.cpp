@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <fstream>
 
 #include "core/Rng.h"
@@ -84,6 +85,15 @@ void checkAgainstReference(const Case& c, uint64_t seed) {
   CHECK(patchErr == 0.0f);
   CHECK(scoreErr <= 1e-5f);
   CHECK(classMismatch == 0);
+
+  // The same samples from a buffer (no host copy: dense mode computes every block) give the same
+  // bits as the listed blocks.
+  const std::vector<float> listed(stage->scores().begin(), stage->scores().end());
+  REQUIRE(batch->begin().ok());
+  REQUIRE(stage->record(*batch, *grayBuf, c.W, c.H, stage->samplesBuffer(), static_cast<uint32_t>(samples.size())).ok());
+  REQUIRE(batch->submitAndWait().ok());
+  REQUIRE(stage->scores().size() == listed.size());
+  CHECK(std::memcmp(stage->scores().data(), listed.data(), listed.size() * sizeof(float)) == 0);
 }
 
 }  // namespace
@@ -94,7 +104,7 @@ TEST_CASE("cnn kernels match the CPU forward pass within 1e-5 (random weights, b
   for (CnnMode mode : {CnnMode::Dense, CnnMode::PerPatch}) {
     checkAgainstReference({97, 41, 64, 64, mode}, 21);
     checkAgainstReference({1024, 256, 300, 64, mode}, 22);
-    checkAgainstReference({1024, 256, 12, 64, mode}, 25);  // sparse: dense mode computes a few tiles only
+    checkAgainstReference({1024, 256, 12, 64, mode}, 25);  // sparse: dense mode computes a few blocks only
     checkAgainstReference({35, 31, 20, 32, mode}, 23);   // workgroup size is a specialization constant
     checkAgainstReference({20, 12, 9, 128, mode}, 24);   // image smaller than a patch
   }
