@@ -75,10 +75,9 @@ class RooftopAgent final : public Agent {
     h.declareFloat("bomb_half_width_px", 24, 2, 80, "px", "Half a bomb's width.");
     h.declareFloat("crate_clearance_px", 10, 0, 100, "px", "Height cleared over a crate's top.");
     h.declareFloat("bomb_height_px", 90, 10, 200, "px", "Height to clear over a bomb (its hitbox stands high above the roof).");
-    h.declareBool("jump_crates", true, "Jump over crates, under a ceiling only with ceiling_crate_jumps (a hit costs 30% of the speed and the next gap was sized for the old speed); see crate_jump_after_hit_s: jumping every crate lost (seeds 1-20 at cap 5000: 2667 -> 2004 m mean).");
+    h.declareBool("jump_crates", true, "Jump over crates, never under a ceiling (a hit costs 30% of the speed and the next gap was sized for the old speed); see crate_jump_after_hit_s: jumping every crate lost (seeds 1-20 at cap 5000: 2667 -> 2004 m mean).");
     h.declareFloat("crate_gap_margin_px", 40, 0, 400, "px", "With crate_runup_s 0: a crate whose smallest jump would land within this of the roof's end (or past it) is jumped together with the gap.");
     h.declareFloat("crate_jump_after_hit_s", 3, 0, 30, "s", "jump_crates: jump a crate only within this long after a crate hit (a second hit is what leaves the runner too slow for the next gap; a single one costs 30% of the speed and is survivable; 0: every crate). 100 seeds at cap 50000: 2716 m (no crate jumps) -> 3419 m.");
-    h.declareBool("ceiling_crate_jumps", true, "jump_crates under a ceiling (a hallway: 1.95 crates on average) where the smallest press's apex fits under the ceiling seen straight above the head (interior_colour): the tall hallways of the fast part (off: no crate jumps under a ceiling).");
     h.declareFloat("crate_runup_s", 0.25, 0.0, 2.0, "s", "Landing-aware crate jumps (jump_crates): the planned jump must land this long (at the speed) before the roof's end, else one jump over crate and gap if it reaches, else none (0: the crate_gap_margin_px rule).");
     h.declareFloat("clearance_px", 16, 0, 60, "px", "Extra height over the next roof's edge.");
     h.declareFloat("landing_margin_px", 40, 0, 200, "px", "Aim this far past the start of the next roof.");
@@ -264,14 +263,6 @@ class RooftopAgent final : public Agent {
       bool open = false;
       for (int dx = -8; dx <= 24 && !open; dx += 8) open = scanDown(p.frameRgba(), p.frameWidth(), p.frameHeight(), cx + dx, 0, head, sky).has_value();
       m_underCeiling = !open && head > 0;
-      // The headroom: the hallway's interior colour straight above the head, up to the ceiling.
-      m_headroomPx = 0;
-      if (m_underCeiling && cx >= 0 && cx < p.frameWidth()) {
-        const ColourSet interior{std::span<const uint32_t>(&m_interiorColour, 1), m_roofTolerance};
-        int y = std::min(head, p.frameHeight()) - 1;
-        while (y >= 0 && interior.matches(p.frameRgba() + (static_cast<size_t>(y) * static_cast<size_t>(p.frameWidth()) + static_cast<size_t>(cx)) * 4)) --y;
-        m_headroomPx = static_cast<float>(head - 1 - y) * sy;
-      }
     }
 
     // 3. Speed (thesis 3.4.1): landmark displacements with timestamps. The default landmark is the
@@ -454,7 +445,7 @@ class RooftopAgent final : public Agent {
           g.takeoffEndX = crateAhead->x0;
           aimAtNextRoof(g);
           plan = m_planner.plan(vPlan, g);
-          if (plan.decision != JumpDecision::Press || !m_nextRoof || m_underCeiling) plan = JumpPlan{};  // no gap jump under a ceiling before its end
+          if (plan.decision != JumpDecision::Press || !m_nextRoof) plan = JumpPlan{};
           else t = g;
         }
       }
@@ -529,7 +520,6 @@ class RooftopAgent final : public Agent {
     m_pad.set("obstacle", obstacle ? fmt("%s at %.0f", obstacleName(obstacle->kind), obstacle->x) : "-");
     m_pad.set("airborne", airborne ? "yes" : "no");
     m_pad.set("ceiling", m_underCeiling ? "yes" : "no");
-    m_pad.set("headroom_px", m_headroomPx, 0);
     m_pad.set("sinking", m_sinking ? "yes" : "no");
     m_pad.set("crate_hits", static_cast<double>(m_crateHits), 0);
     m_pad.set("landing_hits", static_cast<double>(m_landingHits), 0);
@@ -638,7 +628,6 @@ class RooftopAgent final : public Agent {
     m_crateGapMarginPx = h.number("crate_gap_margin_px", 40);
     m_crateRunupS = h.number("crate_runup_s", 0.25);
     m_crateJumpAfterHitS = h.number("crate_jump_after_hit_s", 3);
-    m_ceilingCrateJumps = h.flag("ceiling_crate_jumps", true);
     m_scanStep = static_cast<float>(h.number("scan_step_px", 60));
     m_airborneTimeout = h.number("airborne_timeout_s", 1.6);
     m_groundTolPx = static_cast<float>(h.number("ground_tolerance_px", 3));
@@ -705,17 +694,11 @@ class RooftopAgent final : public Agent {
   std::optional<Obstacle> findObstacleFromPixels(const Percept& p, float sx, float sy) const {
     std::optional<Obstacle> best;
     for (Obstacle::Kind k : {Obstacle::Crate, Obstacle::Bomb}) {
-      if (k == Obstacle::Crate && (!m_jumpCrates || (m_underCeiling && !crateJumpFitsUnderCeiling()) || !m_crateJumpArmed)) continue;
+      if (k == Obstacle::Crate && (!m_jumpCrates || m_underCeiling || !m_crateJumpArmed)) continue;  // no crate jumps in a hallway
       const auto o = findObjectFromPixels(p, sx, sy, k, m_runner->x + m_runnerHalfW);
       if (o && (!best || o->x0 < best->x0)) best = o;
     }
     return best;
-  }
-
-  // Under a ceiling a crate is jumped only where the smallest press's apex fits under it (a head
-  // bump ends the rise early: the planned landing is then wrong).
-  bool crateJumpFitsUnderCeiling() const {
-    return m_ceilingCrateJumps && m_headroomPx >= m_physics.heightForPress(m_physics.minPressS, std::max(1.0, m_lastSpeed));
   }
 
   // The leftmost crate (or bomb) by its colours in a band just above the current roof's line, from
@@ -1076,8 +1059,7 @@ class RooftopAgent final : public Agent {
   std::vector<EdgeMark> m_edgesPrev;  // the previous frame's roof edges (scroll matching)
   int64_t m_edgesPrevNs = 0;
   double m_scrollMatchPx = 12;
-  bool m_ceilingCheck = true, m_underCeiling = false, m_ceilingCrateJumps = true;
-  float m_headroomPx = 0;  // under a ceiling: from the head to it (working px)
+  bool m_ceilingCheck = true, m_underCeiling = false;
   uint32_t m_skyColour = 0xb0b0bf;
   int m_skyTolerance = 6;
   double m_ceilingLeadS = 0.03;
