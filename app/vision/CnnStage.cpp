@@ -187,6 +187,7 @@ core::Status CnnStage::recordImpl(gpu::ComputeBatch& batch, const Buffer& gray, 
     return {};
   }
   const uint32_t SW = denseW(W), SH = denseH(H), QP = denseStride(W), GP = padStride(W), GH = padRows(H);
+  const BlockGrid grid = blockGrid(SW, SH, GP, GH);
   if (m_denseW != 0 && (W != m_denseW || H != m_denseH))
     return core::makeError(core::ErrorCode::Runtime, "cnn: image size changed; recreate the stage");
   if (m_denseW == 0) {  // first record: the dense maps are sized for this image (fixed from now on)
@@ -194,13 +195,11 @@ core::Status CnnStage::recordImpl(gpu::ComputeBatch& batch, const Buffer& gray, 
     SACCADE_TRY(alloc(*m_ctx, m_g, static_cast<VkDeviceSize>(GP) * GH * 4, MemoryKind::Device));
     SACCADE_TRY(alloc(*m_ctx, m_q, (plane * kCnnMaps1 + kMapSlackFloats) * 4, MemoryKind::Device));
     SACCADE_TRY(alloc(*m_ctx, m_t, (plane * kCnnMaps2 + kMapSlackFloats) * 4, MemoryKind::Device));
+    SACCADE_TRY(alloc(*m_ctx, m_blocks, static_cast<VkDeviceSize>(grid.base(kLevels)) * 4, MemoryKind::Host));
     m_denseW = W;
     m_denseH = H;
   }
   // Block lists from the host's copy of the samples (every block without one).
-  const BlockGrid grid = blockGrid(SW, SH, GP, GH);
-  if (!m_blocks.valid())
-    SACCADE_TRY(alloc(*m_ctx, m_blocks, static_cast<VkDeviceSize>(grid.base(kLevels)) * 4, MemoryKind::Host));
   uint32_t counts[kLevels];
   buildBlockLists(hostSamples, count, W, H, grid, m_blockMarks, static_cast<uint32_t*>(m_blocks.mapped()), counts);
   struct { uint32_t W, H, GP4, GH, blockBase, count; } padPush{W, H, GP / 4, GH, grid.base(kG), counts[kG]};
