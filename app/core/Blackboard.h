@@ -1,5 +1,6 @@
 // Blackboard (visual working memory, vWM): what the vision pipeline saw in one frame — line
-// segments, recognized objects, salient points and classified samples — plus timing. Produced by
+// segments, recognized objects, salient points and classified samples, the runner track — plus
+// timing. Produced by
 // VisionPipeline::run, read by the agent host, the UI and the evaluator. Coordinates are
 // working-image px (1024x256 by default; see workScaleX/Y to convert to source-frame px).
 #pragma once
@@ -44,6 +45,18 @@ struct DetectedObject {
   int clusterSize = 0;  // all points in the cluster
 };
 
+// The runner carried across frames (vision/RunnerTrack.h): the runner object it follows this frame,
+// or, while none is found, its constant-velocity prediction (`predicted`, support 0).
+struct RunnerTrack {
+  bool valid = false;         // a track exists this frame
+  bool predicted = false;     // not seen this frame: x, y are the prediction
+  float x = 0, y = 0;         // working px
+  float vx = 0, vy = 0;       // working px per Frame::index unit (per game tick headless)
+  int64_t lastSeenFrame = 0;  // Frame::index of the last frame with its runner object
+  int unseenFrames = 0;       // frames since then (0 when seen)
+  int support = 0;            // the followed runner object's support (0 when predicted)
+};
+
 struct StageTiming {
   std::string name;
   double gpuMs = 0;  // GPU timestamps (0 for the cpu backend)
@@ -61,6 +74,7 @@ struct Blackboard {
   std::vector<SalientPoint> salient;
   std::vector<SamplePoint> samples;
   std::vector<DetectedObject> objects;
+  RunnerTrack runnerTrack;
   std::vector<StageTiming> stages;
   double totalGpuMs = 0, totalWallMs = 0;
 

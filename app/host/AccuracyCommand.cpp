@@ -1,8 +1,9 @@
 // `saccade accuracy --game rooftop --frames N --seed S [--json FILE]`: the vision pipeline over
 // frames of played games (the oracle plays, so every object type comes up) against ground truth:
-// runner detection (a runner centroid within 5 px of the runner's middle, thesis 4.1), crate and
-// bomb detection (a centroid of the class inside the object's box), false positives per frame,
-// and the recall of building top edges by the Hough segments. An evaluation tool: it reads truth.
+// runner detection (a runner centroid, or the runner track's prediction on a frame without one,
+// within 5 px of the runner's middle, thesis 4.1), crate and bomb detection (a centroid of the
+// class inside the object's box), false positives per frame, and the recall of building top edges
+// by the Hough segments. An evaluation tool: it reads truth.
 // Diagnostics explain the misses: per object, whether any sample point fell on it, whether its
 // samples were classified as it, and (runner) how far and in which direction the nearest runner
 // centroid lay; the CNN's confusion matrix on the pipeline's own samples, labelled by the
@@ -37,6 +38,10 @@ struct Counts {
   // Diagnostics. Runner misses: no sample on the sprite / samples but no runner centroid within
   // 24 px / a centroid within 24 px but more than 5 px off.
   int runnerNoSamples = 0, runnerNoCluster = 0, runnerOffset = 0;
+  // Frames where the runner track was predicted (no runner object), and of them those whose
+  // prediction hit the runner.
+  int runnerPredicted = 0, runnerPredictedHits = 0;
+  int runnerTrackHits = 0;  // frames whose track alone (seen or predicted) lies within 5 px
   // The no-cluster misses by how many of the sprite's samples the CNN called runner: none, fewer
   // than meanshift.min_support, enough (then mean-shift merged or dropped the cluster).
   std::array<int, 3> noClusterByRunnerSamples{};
@@ -74,7 +79,7 @@ void addAccuracyCommand(CLI::App& root, CommandList& out) {
   cmd->add_option("--aim-basis", o->aimBasis, "AIM basis file (default: shipped)");
   cmd->add_option("--cnn-weights", o->cnnWeights, "CNN weights file (default: shipped)");
   cmd->add_option("--json", o->json, "Write the rates as JSON to FILE");
-  cmd->add_option("--misses", o->misses, "Write one JSON line per missed runner frame and per missed crate to FILE. Runner (kind runner): seed, tick, runner middle, state (0 running, 1 jumping, 2 falling, 3 stumbling), samples on the sprite and of them classified runner, runner centroids, salient points within 60 px (frame px). Crate (kind crate): seed, tick, look, box, samples inside the box and within 20 px of it by CNN class (runner, non-lethal, lethal, other), objects within 60 px (class, x, y, support, cluster size), salient points within 12 px of the box, and whether mean-shift without its drop rules puts a crate centroid inside");
+  cmd->add_option("--misses", o->misses, "Write one JSON line per missed runner frame and per missed crate to FILE. Runner (kind runner): seed, tick, runner middle, state (0 running, 1 jumping, 2 falling, 3 stumbling), samples on the sprite and of them classified runner, runner centroids (a predicted runner track's position included), salient points within 60 px (frame px), the share of the sprite box the foreground girders cover, the runner track (position, predicted, frames unseen; null when none). Crate (kind crate): seed, tick, look, box, samples inside the box and within 20 px of it by CNN class (runner, non-lethal, lethal, other), objects within 60 px (class, x, y, support, cluster size), salient points within 12 px of the box, and whether mean-shift without its drop rules puts a crate centroid inside");
   o->params.addTo(*cmd);
   out.push_back({cmd, [o]() -> int {
     core::ParamRegistry params;
@@ -96,6 +101,7 @@ void addAccuracyCommand(CLI::App& root, CommandList& out) {
     frame.width = games::kFrameWidth;
     frame.height = games::kFrameHeight;
     frame.rgba.resize(games::kFrameBytes);
+    std::vector<uint8_t> clean(games::kFrameBytes);  // a missed runner's frame rendered without the girders
     Counts c;
     const int minSupport = params.integer32("meanshift.min_support");
     std::unique_ptr<std::FILE, int (*)(std::FILE*)> misses(nullptr, &std::fclose);
@@ -132,6 +138,12 @@ void addAccuracyCommand(CLI::App& root, CommandList& out) {
         if (ob.cls == core::ObjectClass::NonLethal) crates.push_back(p);
         if (ob.cls == core::ObjectClass::Lethal) bombs.push_back(p);
       }
+      // A predicted runner track (no runner object this frame) is the pipeline's runner position:
+      // scored like a runner centroid, a false positive when far off.
+      const auto& track = bb->runnerTrack;
+      const bool predicted = track.valid && track.predicted;
+      const core::Point2f trackAt = bb->toFrame({track.x, track.y});
+      if (predicted) runners.push_back(trackAt);
       // Samples in frame px with their CNN class; the confusion matrix by the training label rule.
       const FrameObjects truthW(truth, W, H);
       std::vector<std::pair<core::Point2f, int>> samples;
@@ -163,6 +175,9 @@ void addAccuracyCommand(CLI::App& root, CommandList& out) {
           c.nearDx += nearest->x - rx, c.nearDy += nearest->y - ry, c.nearDist += nearestD;
           ++c.nearCount;
         }
+        c.runnerTrackHits += track.valid && std::hypot(trackAt.x - rx, trackAt.y - ry) <= 5.0f;
+        c.runnerPredicted += predicted;
+        c.runnerPredictedHits += predicted && hit;
         if (hit) ++c.runnerHits;
         else if (on == 0) ++c.runnerNoSamples;
         else if (!nearest) ++c.runnerNoCluster, ++c.noClusterByRunnerSamples[asRunner == 0 ? 0 : asRunner < minSupport ? 1 : 2];
@@ -172,9 +187,32 @@ void addAccuracyCommand(CLI::App& root, CommandList& out) {
           for (const auto& p : runners) runnerCentroids.push_back({std::lround(p.x), std::lround(p.y)});
           for (const auto& sp : bb->salient)
             if (const auto p = bb->toFrame({sp.x, sp.y}); std::hypot(p.x - rx, p.y - ry) <= 60.0f) salient.push_back({std::lround(p.x), std::lround(p.y)});
+          // How much of the sprite the foreground girders hide: the share of its box's pixels that
+          // a render without them changes.
+          games::rooftop::RenderOptions noGirders;
+          noGirders.girders = false;
+          game.setOptions(noGirders);
+          game.render(clean);
+          game.setOptions({});
+          int covered = 0, boxPixels = 0;
+          const int sx0 = std::max(0, static_cast<int>(truth.runnerSprite.x * 2)), sy0 = std::max(0, static_cast<int>(truth.runnerSprite.y * 2));
+          const int sx1 = std::min(games::kFrameWidth, static_cast<int>((truth.runnerSprite.x + truth.runnerSprite.w) * 2));
+          const int sy1 = std::min(games::kFrameHeight, static_cast<int>((truth.runnerSprite.y + truth.runnerSprite.h) * 2));
+          for (int y = sy0; y < sy1; ++y)
+            for (int x = sx0; x < sx1; ++x) {
+              const size_t i = (static_cast<size_t>(y) * games::kFrameWidth + static_cast<size_t>(x)) * 4;
+              ++boxPixels;
+              covered += !std::equal(clean.begin() + static_cast<std::ptrdiff_t>(i), clean.begin() + static_cast<std::ptrdiff_t>(i + 3),
+                                     frame.rgba.begin() + static_cast<std::ptrdiff_t>(i));
+            }
+          const nlohmann::json trackJson =
+              track.valid ? nlohmann::json{{"at", {std::lround(trackAt.x), std::lround(trackAt.y)}},
+                                           {"predicted", track.predicted}, {"unseen", track.unseenFrames}}
+                          : nlohmann::json(nullptr);
           const nlohmann::json line{{"kind", "runner"}, {"seed", seed}, {"tick", tick}, {"runner", {rx, ry}}, {"state", static_cast<int>(truth.state)},
                                     {"sprite_samples", on}, {"sprite_as_runner", asRunner}, {"runner_centroids", runnerCentroids},
-                                    {"salient_within_60", salient}};
+                                    {"salient_within_60", salient}, {"girder_cover", boxPixels ? static_cast<double>(covered) / boxPixels : 0.0},
+                                    {"track", trackJson}};
           std::fprintf(misses.get(), "%s\n", line.dump().c_str());
         }
       }
@@ -261,6 +299,8 @@ void addAccuracyCommand(CLI::App& root, CommandList& out) {
     std::printf("diagnostics:\n");
     std::printf("  runner misses: %d no sample on the sprite, %d samples but no runner centroid within 24 px, %d centroid 5-24 px off\n",
                 c.runnerNoSamples, c.runnerNoCluster, c.runnerOffset);
+    std::printf("  runner track predicted on %d frames (no runner object), %d of them within 5 px; the track alone within 5 px on %.2f%%\n",
+                c.runnerPredicted, c.runnerPredictedHits, 100 * rate(c.runnerTrackHits, c.runnerFrames));
     std::printf("  runner no-cluster misses by sprite samples classified runner: %d none, %d fewer than min_support, %d enough (merged or dropped)\n",
                 c.noClusterByRunnerSamples[0], c.noClusterByRunnerSamples[1], c.noClusterByRunnerSamples[2]);
     std::printf("  runner samples: %.1f per frame on the sprite, %.1f%% of them classified runner\n",
@@ -295,6 +335,8 @@ void addAccuracyCommand(CLI::App& root, CommandList& out) {
                        {"diagnostics",
                         {{"runner_miss_no_samples", c.runnerNoSamples}, {"runner_miss_no_cluster", c.runnerNoCluster},
                          {"runner_miss_offset", c.runnerOffset},
+                         {"runner_predicted_frames", c.runnerPredicted}, {"runner_predicted_hits", c.runnerPredictedHits},
+                         {"runner_track_rate", rate(c.runnerTrackHits, c.runnerFrames)},
                          {"crate_miss_no_samples", c.objNoSamples[0]}, {"crate_miss_no_cluster", c.objNoCluster[0]},
                          {"bomb_miss_no_samples", c.objNoSamples[1]}, {"bomb_miss_no_cluster", c.objNoCluster[1]},
                          {"false_pos_per_frame_by_class", {static_cast<double>(c.fpByClass[0]) / c.frames,

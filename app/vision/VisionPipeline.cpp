@@ -18,6 +18,7 @@
 #include "vision/EarlyVision.h"
 #include "vision/Hough.h"
 #include "vision/MeanShift.h"
+#include "vision/RunnerTrack.h"
 #include "vision/SalientPoints.h"
 #include "vision/VisionParams.h"
 #include "vision/ref/AimRef.h"
@@ -54,10 +55,15 @@ namespace {
 
 double msSince(int64_t t0) { return static_cast<double>(core::monotonicNs() - t0) * 1e-6; }
 
-// Host-side steps shared by both backends: salient selection + sampling, and the blackboard's
-// object list from classified samples.
+// Host-side steps shared by both backends: salient selection + sampling, the blackboard's
+// object list from classified samples, and the runner track across frames.
 struct HostSteps {
   uint64_t seed;
+  RunnerTracker tracker;
+  void restart(uint64_t s) { seed = s, tracker.reset(); }
+  void track(core::Blackboard& bb, const core::ParamRegistry& p) {
+    bb.runnerTrack = tracker.update(bb.objects, bb.frameIndex, bb.workWidth, bb.workHeight, RunnerTrackSettings::from(p));
+  }
   std::vector<core::SamplePoint> sample(std::vector<SalientCandidate> candidates, float maxValue, int64_t frameIndex,
                                         int W, int H, const SalientSettings& s, core::Blackboard& bb) const {
     bb.salient = selectSalientPoints(std::move(candidates), maxValue, s);
@@ -108,7 +114,7 @@ void startBlackboard(core::Blackboard& bb, const core::Frame& frame, core::Point
 class GpuPipeline final : public VisionPipeline {
  public:
   GpuPipeline(std::unique_ptr<gpu::GpuContext> owned, const gpu::GpuContext& ctx, PipelineModels models, uint64_t seed)
-      : m_ownedCtx(std::move(owned)), m_ctx(ctx), m_models(std::move(models)), m_host{seed} {}
+      : m_ownedCtx(std::move(owned)), m_ctx(ctx), m_models(std::move(models)), m_host{seed, {}} {}
 
   core::Status build(const core::ParamRegistry& p) {
     m_early = EarlyVisionSettings::from(p);
@@ -202,6 +208,7 @@ class GpuPipeline final : public VisionPipeline {
       sharp = {m_sharpGray.data(), W, H};
     }
     bb.objects = localizeObjects(bb.samples, meanShift, sharp, bb.salient);
+    m_host.track(bb, p);
     bb.stages.push_back({"meanshift", 0.0, msSince(th)});
 
     if (taps) SACCADE_TRY(fillTaps(*taps));
@@ -211,7 +218,7 @@ class GpuPipeline final : public VisionPipeline {
   }
 
   Backend backend() const override { return Backend::Vulkan; }
-  void reseed(uint64_t seed) override { m_host.seed = seed; }
+  void reseed(uint64_t seed) override { m_host.restart(seed); }
   std::string deviceName() const override { return m_ctx.info().name; }
 
  private:
@@ -256,7 +263,7 @@ class GpuPipeline final : public VisionPipeline {
 // ---------------------------------------------------------------------------------------------
 class CpuPipeline final : public VisionPipeline {
  public:
-  CpuPipeline(PipelineModels models, uint64_t seed) : m_models(std::move(models)), m_host{seed} {}
+  CpuPipeline(PipelineModels models, uint64_t seed) : m_models(std::move(models)), m_host{seed, {}} {}
 
   core::Result<core::Blackboard> run(const core::Frame& frame, core::Point2f gaze, const core::ParamRegistry& p,
                                      DebugTaps* taps) override {
@@ -333,6 +340,7 @@ class CpuPipeline final : public VisionPipeline {
     }
     ts = core::monotonicNs();
     bb.objects = localizeObjects(bb.samples, meanShift, {ev.sharpGray.ptr<float>(), W, H}, bb.salient);
+    m_host.track(bb, p);
     bb.stages.push_back({"meanshift", 0.0, msSince(ts)});
 
     if (taps) {
@@ -354,7 +362,7 @@ class CpuPipeline final : public VisionPipeline {
     return bb;
   }
   Backend backend() const override { return Backend::Cpu; }
-  void reseed(uint64_t seed) override { m_host.seed = seed; }
+  void reseed(uint64_t seed) override { m_host.restart(seed); }
   std::string deviceName() const override { return "cpu (OpenCV reference)"; }
 
  private:

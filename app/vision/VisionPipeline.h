@@ -1,8 +1,9 @@
 // VisionPipeline: one frame in, one Blackboard out (thesis 3.3.3). Sequences every stage —
 // resize, foveation, Sobel edges, Hough lines, AIM saliency, salient points and samples, CNN,
-// mean-shift — on the Vulkan device (`vulkan`) or through the CPU references (`cpu`, for machines
-// without a GPU and fast headless evaluation). Both give the same Blackboard within tolerance.
-// Per-stage GPU timestamps and wall times; named debug taps for the UI. Owned by one thread.
+// mean-shift, the runner track — on the Vulkan device (`vulkan`) or through the CPU references
+// (`cpu`, for machines without a GPU and fast headless evaluation). Both give the same Blackboard
+// within tolerance. Per-stage GPU timestamps and wall times; named debug taps for the UI. Owned by
+// one thread.
 #pragma once
 
 #include <memory>
@@ -62,7 +63,7 @@ class VisionPipeline {
   virtual core::Result<core::Blackboard> run(const core::Frame& frame, core::Point2f gaze,
                                              const core::ParamRegistry& params, DebugTaps* taps = nullptr) = 0;
   // Restarts the sampling streams from `seed` (a headless game seeds them with its own seed, so its
-  // result does not depend on which worker or shard plays it).
+  // result does not depend on which worker or shard plays it) and drops the runner track (a new game).
   virtual void reseed(uint64_t seed) = 0;
   virtual Backend backend() const = 0;
   virtual std::string deviceName() const = 0;

@@ -210,4 +210,43 @@ TEST_CASE("with the shipped models the crate recheck runs on both backends and g
   CHECK(crates >= 3);
 }
 
+TEST_CASE("with the shipped models both backends keep the same runner track, predicted through a frame without the runner") {
+  ValidationGuard guard;
+  core::ParamRegistry params;
+  REQUIRE(vision::declareVisionParams(params).ok());
+  REQUIRE(params.applyOverride("salient.max_points=30").ok());  // the eval preset's sampling: fast on lavapipe
+  REQUIRE(params.applyOverride("salient.samples_per_point=20").ok());
+  const ShippedBackends p = shippedBackends(params, 4);
+  // Every 7th tick of oracle play on the roofs; the 4th frame is replaced by a flat sky-gray
+  // frame (no runner object on either backend: the track is predicted there).
+  int frames = 0, seen = 0, predicted = 0;
+  forOracleFrames(1, 335, [](int tick) { return tick >= 300 && tick % 7 == 0; }, [&](const core::Frame& game) {
+    core::Frame f = game;
+    if (frames == 3)
+      for (size_t i = 0; i < f.rgba.size(); i += 4) f.rgba[i] = 0xb0, f.rgba[i + 1] = 0xb0, f.rgba[i + 2] = 0xbf, f.rgba[i + 3] = 0xff;
+    ++frames;
+    const core::Point2f gaze{300, 128};
+    auto g = p.gpu->run(f, gaze, params);
+    auto c = p.cpu->run(f, gaze, params);
+    REQUIRE(g.ok());
+    REQUIRE(c.ok());
+    CAPTURE(f.index);
+    const core::RunnerTrack &tg = g->runnerTrack, &tc = c->runnerTrack;
+    CHECK(tg.valid == tc.valid);
+    CHECK(tg.predicted == tc.predicted);
+    CHECK(tg.lastSeenFrame == tc.lastSeenFrame);
+    CHECK(tg.unseenFrames == tc.unseenFrames);
+    CHECK(std::abs(tg.x - tc.x) <= 1.0f);
+    CHECK(std::abs(tg.y - tc.y) <= 1.0f);
+    CHECK(std::abs(tg.vx - tc.vx) <= 0.3f);
+    CHECK(std::abs(tg.vy - tc.vy) <= 0.3f);
+    seen += tc.valid && !tc.predicted;
+    predicted += tc.valid && tc.predicted;
+  });
+  MESSAGE("frames " << frames << ": track seen on " << seen << ", predicted on " << predicted);
+  CHECK(frames == 5);
+  CHECK(seen == 4);
+  CHECK(predicted == 1);
+}
+
 }  // TEST_SUITE
