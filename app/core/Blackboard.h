@@ -1,8 +1,8 @@
 // Blackboard (visual working memory, vWM): what the vision pipeline saw in one frame — line
 // segments, recognized objects, salient points and classified samples, the runner track — plus
-// timing. Produced by
-// VisionPipeline::run, read by the agent host, the UI and the evaluator. Coordinates are
-// working-image px (1024x256 by default; see workScaleX/Y to convert to source-frame px).
+// timing. Produced by VisionPipeline::run, read by the agent host, the UI and the evaluator.
+// Coordinates are working-image px (1024x256 by default; see workScaleX/Y to convert to
+// source-frame px).
 #pragma once
 
 #include <cstdint>
