@@ -1,6 +1,7 @@
 // FrameView: the source frame with the live overlays of thesis Fig. 20 (sample dots by class,
-// object crosses, rooftop lines, speed/fps, the pink key cross) plus gaze/fovea and the planned
-// jump; other views (fovea, edges, Hough, saliency, patches), zoom and a pixel inspector.
+// object crosses, the runner track, rooftop lines, speed/fps, the pink key cross) plus gaze/fovea
+// and the planned jump; other views (fovea, edges, Hough, saliency, patches), zoom and a pixel
+// inspector.
 // Coordinates: frame px (960x320 source) -> screen via imageX/Y + scale; working px -> frame px
 // through Blackboard::toFrame.
 //
@@ -192,6 +193,16 @@ void drawOverlays(UiContext& c, const Mapper& m) {
       cross(dl, q, 9.0f * m.s, IM_COL32(0, 0, 0, 255), 4.0f);
       cross(dl, q, 9.0f * m.s, classColor(static_cast<int>(o.cls)), 2.0f);
     }
+  if (st.layerObjects && s.bb.runnerTrack.valid) {
+    // The runner track: a ring at its position and its velocity over 7 ticks; gray when predicted
+    // (no runner object this frame).
+    const auto& t = s.bb.runnerTrack;
+    const ImU32 col = t.predicted ? IM_COL32(200, 200, 200, 255) : classColor(static_cast<int>(core::ObjectClass::Runner));
+    const ImVec2 q = m.work(t.x, t.y);
+    dl->AddCircle(q, 14.0f * m.s, IM_COL32(0, 0, 0, 255), 24, 4.0f);
+    dl->AddCircle(q, 14.0f * m.s, col, 24, 2.0f);
+    dl->AddLine(q, m.work(t.x + 7.0f * t.vx, t.y + 7.0f * t.vy), col, 2.0f);
+  }
   if (st.layerGaze) {
     // The gaze this frame was foveated at, and the fovea (fovea.angle_deg at the viewing distance
     // on the configured monitor, in source px).
