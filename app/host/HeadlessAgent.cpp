@@ -132,6 +132,10 @@ core::Result<games::GameResult> HeadlessAgent::play(uint64_t seed) {
       nlohmann::json edges = nlohmann::json::array();
       for (const auto& e : truth.edges) edges.push_back({e.x0 * 2, e.x1 * 2, e.y * 2});
       j["truth_edges_frame_px"] = edges;
+      nlohmann::json crates = nlohmann::json::array();  // [hit, x, y, w, h] of each crate, frame px
+      for (const auto& o : truth.objects)
+        if (o.cls == games::rooftop::ObjectClass::Crate) crates.push_back({o.hit, o.box.x * 2, o.box.y * 2, o.box.w * 2, o.box.h * 2});
+      j["truth_crates_frame_px"] = crates;
       j["objects"] = objs;
       j["lines"] = lines;
       j["notes"] = notes;
