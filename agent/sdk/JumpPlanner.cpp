@@ -97,6 +97,82 @@ JumpPlan JumpPlanner::plan(double v, const JumpTarget& tg) const {
   return maxJump();
 }
 
+CratePlan JumpPlanner::planCrate(double v, const RoofProfile& roof, const CratePlannerParams& cp) const {
+  CratePlan best;
+  best.jump.speedPxPerS = v;
+  const bool crateJump = !roof.crates.empty();  // else a gap jump that must land clear of the next roof's crates
+  if (!(v > 1.0) || (!crateJump && !roof.nextSeen)) return best;
+  const double x0 = roof.runnerFrontX + v * m_params.latencyS;  // where a press now takes effect
+  if (((crateJump ? roof.crates[0].x0 : roof.roofEndX) - x0) / v > cp.leadS) return best;  // far: not yet
+  const double a = std::min(-1.0, m_physics.curvature(v)), fullPress = m_physics.maxPress(v);
+  const bool gapOk = roof.nextSeen && !std::isfinite(roof.next.ceilingPx);
+  const double nextH = roof.next.heightPx;
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  struct Candidate { double press = -1, slack = 0, landX = 0; bool overGap = false; };
+  // The path's height with the rise no faster than the game allows (the parabola's is, near take-off).
+  auto rising = [&](double b, double t) {
+    return std::min(m_physics.heightAt(a, b, t), m_physics.maxFallPxPerS * std::max(0.0, t - cp.riseDelayS));
+  };
+  // The worst margin (px) of one press taken off at `from` (press -1: a test fails).
+  auto evaluate = [&](double from, double press) {
+    Candidate c{press, kInf, 0, false};
+    if (from > roof.roofEndX) return Candidate{};  // no roof left to take off from
+    const double h = m_physics.heightForPress(press, v), b = std::sqrt(std::max(0.0, -4.0 * a * h));
+    for (const double vv : {v * (1.0 - cp.speedError), v * (1.0 + cp.speedError)}) {
+      double landX = from + vv * m_physics.timeToHeight(a, b, 0.0), end = roof.roofEndX;
+      const bool onRoof = landX - cp.runnerWidthPx < roof.roofEndX;
+      if (onRoof ? !crateJump : (!gapOk || nextH >= h)) return Candidate{};
+      if (!onRoof) {  // over the gap: clear the next roof's wall, land on it
+        c.slack = std::min(c.slack, rising(b, (roof.next.landingX - from) / vv) - nextH - m_params.clearancePx);
+        landX = from + vv * m_physics.timeToHeight(a, b, nextH);
+        end = roof.nextEndX;
+      }
+      double nextCrate = kInf;  // the first crate ahead of the landing
+      auto boxes = [&](const std::vector<RoofBox>& list, double base, bool landedOn) {
+        for (const RoofBox& box : list) {
+          const bool toJump = &list == &roof.crates && &box == &list.front();  // cleared in any case
+          if (landedOn && box.x0 >= landX && !toJump) { nextCrate = std::min(nextCrate, box.x0); continue; }
+          const double tFront = (box.x0 - from) / vv, tBack = (box.x1 + cp.runnerWidthPx - from) / vv;
+          if (tFront <= 0) { c.slack = -kInf; continue; }  // already at it
+          c.slack = std::min(c.slack, std::min(rising(b, tFront), rising(b, tBack)) - base - box.heightPx - cp.clearancePx);
+        }
+      };
+      boxes(roof.crates, 0.0, onRoof);
+      if (!onRoof) boxes(roof.nextCrates, nextH, true);
+      c.slack = std::min({c.slack, end - vv * cp.runupS - landX, nextCrate - vv * cp.runupS - landX});
+      if (vv < v) c.landX = landX;
+      c.overGap = !onRoof;
+    }
+    return c.slack >= 0 ? c : Candidate{};
+  };
+  auto bestFrom = [&](double from) {
+    Candidate f;
+    for (int i = 0; i <= cp.pressSteps; ++i) {
+      const double press = m_physics.minPressS + (fullPress - m_physics.minPressS) * i / std::max(1, cp.pressSteps);
+      const Candidate c = evaluate(from, press);
+      if (c.press >= 0 && (f.press < 0 || c.slack > f.slack)) f = c;
+    }
+    return f;
+  };
+  const Candidate now = bestFrom(x0), next = bestFrom(x0 + v * m_params.framePeriodS);
+  best.feasible = now.press >= 0 || next.press >= 0;
+  if (now.press < 0 || (next.press >= 0 && next.slack > now.slack)) return best;  // not yet (or none fits)
+  JumpPlan& p = best.jump;
+  p.decision = JumpDecision::Press;
+  p.pressS = now.press;
+  p.a = a;
+  p.apexY = m_physics.heightForPress(now.press, v);
+  p.b = std::sqrt(std::max(0.0, -4.0 * a * p.apexY));
+  p.apexT = -p.b / (2 * a);
+  p.reachableY = m_physics.maxHeight(v);
+  p.targetT = (now.landX - x0) / v;
+  p.targetY = now.overGap ? nextH : roof.crates[0].heightPx + cp.clearancePx;
+  best.overGap = now.overGap;
+  best.landingX = now.landX;
+  best.slackPx = now.slack;
+  return best;
+}
+
 std::vector<Point2> JumpPlanner::trajectory(const JumpPlan& plan, double x0, double y0, double dropPx, int n) const {
   std::vector<Point2> out;
   if (plan.decision == JumpDecision::NotYet || n < 2 || plan.a >= 0) return out;

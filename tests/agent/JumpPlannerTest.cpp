@@ -130,3 +130,58 @@ TEST_CASE("a hallway's window: the press passes the wall inside it, where the pl
   CHECK(std::string(toString(r.decision)) != toString(JumpDecision::NotYet));
   CHECK(tr <= (740.0 - 600.0) / v + 0.03);
 }
+
+TEST_CASE("planCrate: a crate jump lands clear of the next crate and the roof's end, else over the gap, else none") {
+  const JumpPlanner planner;
+  const CratePlannerParams cp;
+  const double v = 1000;  // working px/s
+  // A long roof, one crate 300 px ahead: pressed at some decision as the crate comes closer, clearing it by the
+  // model with the speed 5% off, and landing runupS before the next crate.
+  RoofProfile roof;
+  roof.roofEndX = 2000;
+  roof.crates = {{400, 430, 30}, {1500, 1530, 30}};
+  JumpPlan pressed;
+  double landing = 0;
+  for (double front = 100; front < 400 && pressed.decision == JumpDecision::NotYet; front += v / 60) {
+    roof.runnerFrontX = front;
+    const CratePlan p = planner.planCrate(v, roof, cp);
+    pressed = p.jump;
+    landing = p.landingX;
+    if (p.jump.decision == JumpDecision::Press) {
+      CHECK_FALSE(p.overGap);
+      CHECK(p.slackPx >= 0);
+      // The path over the crate's near and far edges (the runner's back: 26 px behind the front).
+      const JumpPhysics& ph = planner.physics();
+      const double a = ph.curvature(v), h = ph.heightForPress(p.jump.pressS, v), b = std::sqrt(-4 * a * h);
+      for (double x : {400.0 - front, 430.0 + cp.runnerWidthPx - front})
+        CHECK(std::min(ph.heightAt(a, b, x / v), ph.maxFallPxPerS * (x / v - cp.riseDelayS)) >= 30 + cp.clearancePx);
+    }
+  }
+  REQUIRE(std::string(toString(pressed.decision)) == toString(JumpDecision::Press));
+  CHECK(landing > 430);
+  CHECK(landing < 1500 - v * cp.runupS);
+  // The same crate 40 px before the roof's end, no next roof in view: no jump fits (run into the crate).
+  RoofProfile shortRoof;
+  shortRoof.roofEndX = 470;
+  shortRoof.crates = {{400, 430, 30}};
+  for (double front = 100; front < 400; front += v / 60) {
+    shortRoof.runnerFrontX = front;
+    CHECK(std::string(toString(planner.planCrate(v, shortRoof, cp).jump.decision)) == toString(JumpDecision::NotYet));
+  }
+  // With the next roof 150 px past the end and 20 px lower: one jump over the crate and the gap.
+  shortRoof.nextSeen = true;
+  shortRoof.next.landingX = 620;
+  shortRoof.next.heightPx = -20;
+  shortRoof.nextEndX = 3000;
+  bool overGap = false;
+  for (double front = 100; front < 400 && !overGap; front += v / 60) {
+    shortRoof.runnerFrontX = front;
+    const CratePlan p = planner.planCrate(v, shortRoof, cp);
+    overGap = p.jump.decision == JumpDecision::Press && p.overGap;
+  }
+  CHECK(overGap);
+  // A crate 80 px ahead: the parabola would clear it, the game's rise (at most maxFallPxPerS after riseDelayS) does not.
+  RoofProfile close = roof;
+  close.runnerFrontX = 320;
+  CHECK_FALSE(planner.planCrate(v, close, cp).feasible);
+}
