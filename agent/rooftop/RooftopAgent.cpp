@@ -77,12 +77,6 @@ class RooftopAgent final : public Agent {
     h.declareFloat("bomb_height_px", 90, 10, 200, "px", "Height to clear over a bomb (its hitbox stands high above the roof).");
     h.declareBool("jump_crates", true, "Jump over crates, never under a ceiling (a hit costs 30% of the speed and the next gap was sized for the old speed); see crate_jump_after_hit_s: jumping every crate lost (seeds 1-20 at cap 5000: 2667 -> 2004 m mean).");
     h.declareFloat("crate_gap_margin_px", 40, 0, 400, "px", "With crate_runup_s 0: a crate whose smallest jump would land within this of the roof's end (or past it) is jumped together with the gap.");
-    h.declareBool("crate_planner", true, "Crate jumps by JumpPlanner::planCrate: every press now or at the next decision against the roof profile (its end, every crate on it, the next roof), with the speed crate_speed_error off either way; a jump must clear the crates and land crate_runup_s before the next crate and the roof's end, or clear crate and gap in one; none: run into the crate (else the crate_runup_s rule: one plan, its landing checked).");
-    h.declareFloat("crate_speed_error", 0.05, 0, 0.5, "", "crate_planner: every test holds with the speed this fraction off either way.");
-    h.declareFloat("crate_lead_s", 0.8, 0.05, 3, "s", "crate_planner: take off at most this long before the crate.");
-    h.declareFloat("crate_unseen_end_px", 0, 0, 2000, "px", "crate_planner: a roof whose end is out of view is taken to end this far past the screen's right edge.");
-    h.declareBool("crate_plan_gaps", true, "crate_planner: gap jumps with crates on the next roof in view land clear of them when a press fits (else plan()).");
-    h.declareFloat("crate_float_px", 4, 0, 100, "px", "A crate-coloured blob whose bottom is more than this above the roof line is a crate flying off after a hit, not an obstacle (0: off).");
     h.declareFloat("crate_jump_after_hit_s", 2, 0, 30, "s", "jump_crates: jump a crate only within this long after a crate hit (a second hit is what leaves the runner too slow for the next gap; a single one costs 30% of the speed and is survivable; 0: every crate). 100 seeds at cap 50000: 2716 m (no crate jumps) -> 3419 m (3 s); 3 -> 2 s: 6211.0 -> 6699.3 m.");
     h.declareFloat("crate_runup_s", 0.25, 0.0, 2.0, "s", "Landing-aware crate jumps (jump_crates): the planned jump must land this long (at the speed) before the roof's end, else one jump over crate and gap if it reaches, else none (0: the crate_gap_margin_px rule).");
     h.declareFloat("clearance_px", 16, 0, 60, "px", "Extra height over the next roof's edge.");
@@ -418,7 +412,7 @@ class RooftopAgent final : public Agent {
         }
       }
       std::optional<Obstacle> crateAhead;  // a crate planned around (landing-aware, below)
-      if (obstacle->kind == Obstacle::Crate && (m_crateRunupS > 0 || m_cratePlanner)) crateAhead = obstacle;
+      if (obstacle->kind == Obstacle::Crate && m_crateRunupS > 0) crateAhead = obstacle;
       // The landing: the next roof's start (a hallway: through its window), or, not visible (far below
       // the screen or beyond its right edge), unseen_landing_px past the edge on a level roof.
       auto aimAtNextRoof = [&](JumpTarget& g) {
@@ -440,33 +434,7 @@ class RooftopAgent final : public Agent {
                            : 2.0 * (m_roof->y - obstacle->y) + m_crateClearance;
       }
       JumpPlan plan = m_planner.plan(vPlan, t);
-      // The roof profile planner (crate_planner): every press now or at the next decision against this
-      // roof's end, the crates on it, the next roof and its crates. A crate: none safe, run into it
-      // (x0.7, not lethal). A gap with crates on the next roof: land clear of them, none safe: plan().
-      std::optional<CratePlan> profilePlan;
-      if (m_cratePlanner && (crateAhead || (m_cratePlanGaps && obstacle->kind == Obstacle::Gap && m_nextRoof && !m_sinking && !m_underCeiling))) {
-        RoofProfile rp;
-        rp.runnerFrontX = t.runnerFrontX;
-        rp.roofEndX = m_roof->x1 < W - 4 ? m_roof->x1 : W + m_crateUnseenEndPx;
-        if (crateAhead) rp.crates = cratesFrom(p, sx, sy, *m_roof, *crateAhead);
-        rp.nextSeen = m_nextRoof.has_value();
-        aimAtNextRoof(rp.next);
-        if (m_nextRoof) {
-          rp.nextEndX = m_nextRoof->x1 < W - 4 ? m_nextRoof->x1 : W + m_crateUnseenEndPx;
-          if (auto c = findObjectFromPixels(p, sx, sy, Obstacle::Crate, m_nextRoof->x0, *m_nextRoof)) rp.nextCrates = cratesFrom(p, sx, sy, *m_nextRoof, *c);
-        }
-        if (crateAhead || !rp.nextCrates.empty()) profilePlan = m_planner.planCrate(vPlan, rp, m_cratePlan);
-      }
-      if (profilePlan && (crateAhead || profilePlan->feasible)) {
-        const CratePlan& cp = *profilePlan;
-        plan = cp.jump;
-        if (plan.decision != JumpDecision::NotYet)
-          m_pad.set("crate_plan", fmt(cp.overGap ? "over-gap land %.0f slack %.0f" : "on-roof land %.0f slack %.0f", cp.landingX, cp.slackPx));
-        if (cp.overGap && crateAhead) {  // for the overlay: the gap's target
-          t.takeoffEndX = crateAhead->x0;
-          aimAtNextRoof(t);
-        }
-      } else if (crateAhead && plan.decision != JumpDecision::NotYet && m_roof->x1 < W - 4) {
+      if (crateAhead && plan.decision != JumpDecision::NotYet && m_roof->x1 < W - 4) {
         // Landing-aware crate jump: the jump must come down on this roof with crate_runup_s of roof
         // left for the gap's take-off; else one jump over the crate and the gap from before the crate
         // if that reaches the next roof; else no jump (run into the crate: x0.7, not lethal).
@@ -660,15 +628,6 @@ class RooftopAgent final : public Agent {
     m_crateGapMarginPx = h.number("crate_gap_margin_px", 40);
     m_crateRunupS = h.number("crate_runup_s", 0.25);
     m_crateJumpAfterHitS = h.number("crate_jump_after_hit_s", 2);
-    m_cratePlanner = h.flag("crate_planner", true);
-    m_cratePlan.clearancePx = h.number("crate_clearance_px", 10);
-    m_cratePlan.runnerWidthPx = 2.0 * h.number("runner_half_width_px", 12);
-    m_cratePlan.runupS = m_crateRunupS;
-    m_cratePlan.speedError = h.number("crate_speed_error", 0.05);
-    m_cratePlan.leadS = h.number("crate_lead_s", 0.8);
-    m_crateUnseenEndPx = static_cast<float>(h.number("crate_unseen_end_px", 0));
-    m_crateFloatPx = static_cast<float>(h.number("crate_float_px", 4));
-    m_cratePlanGaps = h.flag("crate_plan_gaps", true);
     m_scanStep = static_cast<float>(h.number("scan_step_px", 60));
     m_airborneTimeout = h.number("airborne_timeout_s", 1.6);
     m_groundTolPx = static_cast<float>(h.number("ground_tolerance_px", 3));
@@ -742,32 +701,18 @@ class RooftopAgent final : public Agent {
     return best;
   }
 
-  // The crates on the current roof from `first` (the obstacle) on, left to right, as boxes above the roof line.
-  std::vector<RoofBox> cratesFrom(const Percept& p, float sx, float sy, const Roof& roof, const Obstacle& first) const {
-    std::vector<RoofBox> out;
-    for (std::optional<Obstacle> o = first; o && out.size() < 4; o = findObjectFromPixels(p, sx, sy, Obstacle::Crate, o->x1 + 1, roof))
-      out.push_back({o->x0, o->x1, roof.y - o->top});
-    return out;
-  }
-
   // The leftmost crate (or bomb) by its colours in a band just above the current roof's line, from
   // fromX (working px) to the roof's end.
   std::optional<Obstacle> findObjectFromPixels(const Percept& p, float sx, float sy, Obstacle::Kind kind, float fromX) const {
-    return findObjectFromPixels(p, sx, sy, kind, fromX, *m_roof);
-  }
-  std::optional<Obstacle> findObjectFromPixels(const Percept& p, float sx, float sy, Obstacle::Kind kind, float fromX, const Roof& roof) const {
-    const int x0 = static_cast<int>(fromX / sx), x1 = static_cast<int>(roof.x1 / sx) + 2;
-    const int roofRow = static_cast<int>(roof.y / sy), y0 = roofRow - static_cast<int>(m_objectOnRoof / sy);
+    const int x0 = static_cast<int>(fromX / sx), x1 = static_cast<int>(m_roof->x1 / sx) + 2;
+    const int roofRow = static_cast<int>(m_roof->y / sy), y0 = roofRow - static_cast<int>(m_objectOnRoof / sy);
     const ColourSet set = kind == Obstacle::Crate ? ColourSet{std::span<const uint32_t>(m_crateColours, 2), m_objectTolerance}
                                                   : ColourSet{std::span<const uint32_t>(&m_bombColour, 1), m_objectTolerance};
     // detectCrateHit and the obstacle search ask for the same crate in one tick: scanned once.
     BlobMemo& memo = m_blobMemo[kind == Obstacle::Crate ? 0 : 1];
     if (memo.tick != m_tick || memo.x0 != x0 || memo.x1 != x1 || memo.y0 != y0 || memo.y1 != roofRow)
       memo = {m_tick, x0, x1, y0, roofRow, findBlobRight(p.frameRgba(), p.frameWidth(), p.frameHeight(), x0, x1, y0, roofRow, set, m_objectMinPixels, 6)};
-    std::optional<BlobBox> b = memo.box;
-    // A crate hit flies off with the runner (spec: up at 120 px/s, then down): not on the roof, skipped.
-    while (b && kind == Obstacle::Crate && m_crateFloatPx > 0 && static_cast<float>(roofRow - 1 - b->y1) * sy > m_crateFloatPx)
-      b = findBlobRight(p.frameRgba(), p.frameWidth(), p.frameHeight(), b->x1 + 1, x1, y0, roofRow, set, m_objectMinPixels, 6);
+    const auto& b = memo.box;
     if (!b) return std::nullopt;
     Obstacle o;
     o.kind = kind;
@@ -1125,9 +1070,6 @@ class RooftopAgent final : public Agent {
   double m_lastSpeed = 0;
   bool m_requireGround = true;
   double m_crateGapMarginPx = 40, m_crateRunupS = 0.25;
-  bool m_cratePlanner = true, m_cratePlanGaps = true;
-  CratePlannerParams m_cratePlan;  // crate_planner
-  float m_crateUnseenEndPx = 0, m_crateFloatPx = 4;
   bool m_hitDetect = true;
   double m_hitSpeedFactor = 0.7, m_hitHoldS = 0.4, m_speedStaleS = 0.25, m_hitReachPx = 16;
   double m_crateAheadPx = -1, m_crateTrackPx = -1;  // the crate ahead: distance from the front now and when first seen

@@ -33,37 +33,6 @@ struct JumpPlannerParams {
   double windowSpeedError = 0.05;  // a window: the passage must fit with the speed this fraction off
 };
 
-// A crate (any box to jump over) standing on the current roof: working px, its top above the roof.
-struct RoofBox {
-  double x0 = 0, x1 = 0;  // working px
-  double heightPx = 0;    // its top above the roof line (up positive)
-};
-
-// The current roof ahead of the runner as perceived, for a jump over its first crate (planCrate).
-struct RoofProfile {
-  double runnerFrontX = 0;      // working px
-  double roofEndX = 0;          // this roof's end; endInView false: the last px of it in view (it goes on)
-  bool endInView = true;
-  std::vector<RoofBox> crates;  // on this roof ahead of the runner, left to right; crates[0] is the one to jump
-                                // (none: a jump over the gap, landing clear of nextCrates)
-  bool nextSeen = false;        // the next roof is in view: next.landingX (its start), next.heightPx (above this one)
-  JumpTarget next;              // (runnerFrontX, takeoffEndX unused; a finite ceilingPx: no jump over the gap)
-  double nextEndX = 0;          // the next roof's end, or the last px of it in view
-  std::vector<RoofBox> nextCrates;  // on the next roof, left to right (heightPx above the next roof)
-};
-
-struct CratePlannerParams {
-  double clearancePx = 10;   // over a crate's top, all along the runner's width
-  double runnerWidthPx = 26; // the runner's back is this far behind its front (working px)
-  double runupS = 0.25;      // a landing on this roof leaves this much roof (at the speed) before its end
-                             // and before the next crate (time to take off again)
-  double riseDelayS = 0.03;  // the rise: at most maxFallPxPerS (spec: the rise speed is the fall cap) after this
-                             // delay (spec: a slower first 0.08 s); a fitted parabola rises too fast at take-off
-  double speedError = 0.05;  // every test holds with the speed this fraction off either way
-  double leadS = 0.8;        // take off at most this long before the crate
-  int pressSteps = 16;       // presses tried: min .. max in this many steps
-};
-
 enum class JumpDecision {
   NotYet,   // too early: wait (thesis: the function returns 0)
   Press,    // press now for pressS
@@ -83,15 +52,6 @@ struct JumpPlan {
   double speedPxPerS = 0;
 };
 
-// planCrate's answer: the jump (NotYet: wait, or no safe jump: run into the crate) and where it comes down.
-struct CratePlan {
-  JumpPlan jump;
-  bool feasible = false;  // some press fits now or at the next decision
-  bool overGap = false;   // the jump clears the crate and the gap in one (lands on the next roof)
-  double landingX = 0;    // working px: where the front comes down on this roof (overGap: the next roof's start)
-  double slackPx = 0;     // the smallest margin of all its tests (px), with the speed off either way
-};
-
 class JumpPlanner {
  public:
   explicit JumpPlanner(JumpPhysics physics = defaultRooftopPhysics(), JumpPlannerParams params = {})
@@ -106,15 +66,6 @@ class JumpPlanner {
   // off either way) and stays under the ceiling after it, at the decision where it passes nearest;
   // not yet while none does and the edge is more than a decision away, then the plan without it.
   JumpPlan plan(double speedPxPerS, const JumpTarget& target) const;
-  // A jump against the roof profile (thesis 3.4.2 on the percepts, the oracle's idea without a world
-  // copy): each press in [min, max], taking off now or at the next decision, with the speed off by
-  // speedError either way, must clear every crate it passes over (back and front clearancePx above
-  // its top, the rise capped as riseDelayS says) and come down runupS before the next crate and the
-  // end of the roof it lands on (or its last px in view): this roof (a crate jump: roof.crates
-  // not empty) or the next one, reached over the gap (clearancePx over its wall). The press with the
-  // most slack is taken now unless the next decision has more; NotYet while none fits (feasible
-  // false: a crate is run into, a gap left to plan()).
-  CratePlan planCrate(double speedPxPerS, const RoofProfile& roof, const CratePlannerParams& cp) const;
   // The expected path in working-image coordinates (Point2::t holds x, y down), from the take-off point (x0, y0 = the
   // runner's feet) until it falls dropPx below take-off; n points. Empty for NotYet.
   std::vector<Point2> trajectory(const JumpPlan& plan, double x0, double y0, double dropPx, int n) const;
