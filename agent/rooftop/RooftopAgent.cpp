@@ -145,6 +145,7 @@ class RooftopAgent final : public Agent {
     h.declareBool("ceiling_check", true, "Look for sky above the runner; without it (a hallway) jump a gap only at the last moment, and no crates.");
     h.declareInt("sky_colour", 0xb0b0bf, 0, 0xffffff, "rgb", "The sky's colour (0xRRGGBB).");
     h.declareInt("sky_colour_tolerance", 6, 0, 64, "", "Per-channel tolerance of the sky colour.");
+    h.declareFloat("ledge_px", 20, 0, 100, "px", "A roof's last take-off point is this far past its visible end: the solid goes on past the art (rooftop: the 2 px shaded side and the 8 px ledge, 21 working px), and the runner stays on it until its back leaves it. At most ~20: the roof under the runner is seen while its end is within 8 screen px behind the runner's middle (35 lost the take-off: falls). Seeds 1-20 at cap 5000: 0 -> 20 px 4005.8 -> 4145.2 m, held out 101-140 3652.9 -> 3812.8 m.");
     h.declareFloat("ceiling_lead_s", 0.03, 0.0, 0.5, "s", "Under a ceiling: take off at most this long before the roof's end.");
     h.declareBool("sink_detect", true, "A collapsing roof: the next roof rising against the one under the runner (both screen y; shake and the camera move both) by sink_min_px_s for sink_window_s. On it, waiting only makes the gap higher: jump as soon as a jump with the sink_* margins reaches the next roof.");
     h.declareFloat("sink_min_px_s", 40, 1, 1000, "px/s", "The least rate of the next roof rising against the current one that is a collapse (it sinks at 96 px/s and more).");
@@ -402,7 +403,8 @@ class RooftopAgent final : public Agent {
       t.runnerFrontX = m_runner->x + m_runnerHalfW;
       // A crate too close to the roof's end: the smallest jump over it would come down in the gap.
       // Jump the gap instead, taking off before the crate.
-      float takeoffLimit = m_roof->x1;
+      // The last take-off point: past the visible end by the invisible ledge (ledge_px).
+      float takeoffLimit = m_roof->x1 + m_ledgePx;
       if (obstacle->kind == Obstacle::Crate && m_roof->x1 < W - 4 && m_crateRunupS <= 0) {
         const double curv = std::min(-1.0, m_physics.curvature(vPlan)), h0 = m_physics.heightForPress(m_physics.minPressS, vPlan);
         const double flight = std::sqrt(-4.0 * curv * h0) / -curv;  // y(t) = a t^2 + b t back at 0
@@ -638,6 +640,7 @@ class RooftopAgent final : public Agent {
     m_skyColour = static_cast<uint32_t>(h.integer("sky_colour", 0xb0b0bf));
     m_skyTolerance = static_cast<int>(h.integer("sky_colour_tolerance", 6));
     m_ceilingLeadS = h.number("ceiling_lead_s", 0.03);
+    m_ledgePx = static_cast<float>(h.number("ledge_px", 20));
     m_roofOcclusionPx = static_cast<int>(h.integer("roof_occlusion_px", 200));
     m_facadeProbePx = static_cast<int>(h.integer("facade_probe_px", 6));
     m_roofEndJumpPx = static_cast<float>(h.number("roof_end_jump_px", 24));
@@ -1063,6 +1066,7 @@ class RooftopAgent final : public Agent {
   uint32_t m_skyColour = 0xb0b0bf;
   int m_skyTolerance = 6;
   double m_ceilingLeadS = 0.03;
+  float m_ledgePx = 20;  // ledge_px
   int m_roofOcclusionPx = 200, m_facadeProbePx = 6, m_facadeTolerance = 12, m_roofEndHoldFrames = 60, m_roofEndHeld = 0;
   float m_roofEndJumpPx = 24, m_sameRoofDyPx = 6, m_nextRoofMinWidthPx = 64;
   int64_t m_roofPrevNs = 0;
