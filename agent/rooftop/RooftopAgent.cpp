@@ -84,6 +84,9 @@ class RooftopAgent final : public Agent {
     h.declareFloat("latency_s", 0.0, 0, 0.2, "s", "Extra time from capture to the press taking effect (the frame's own processing time, now - capture, is always added).");
     h.declareBool("unseen_max_jump", true, "No next roof in view at a gap: the biggest jump at the last moment (else plan for a level roof unseen_landing_px past the edge).");
     h.declareFloat("unseen_landing_px", 40, 0, 1024, "px", "With unseen_max_jump off: the assumed landing distance past the edge.");
+    h.declareFloat("max_jump_extra_s", 3.0 / 60.0, 0.0, 0.35, "s", "The biggest jump holds the key this long past the press limit at the plan speed (the game ends the rise at its own limit; a hold ending early, the plan speed up to ~10% low or one 60 Hz step fewer, loses ~8 px of rise per step).");
+    h.declareFloat("tap_press_s", 0.06, 0.0, 0.1, "s", "A jump needing at most tap_height_px presses this long (a tap: 1-5 frames held rise at the slow speed only, 25-45 px; the 0.1 s min press rises 85 px and flies far past a lower roof's start); 0: no taps.");
+    h.declareFloat("tap_height_px", 35, 0, 85, "px", "The least apex of a tap_press_s press (3-4 frames held: 35-40 px).");
     h.declareFloat("max_lead_s", 0.30, 0.02, 2.0, "s", "Plan a jump only this close (in time) to the take-off edge.");
     h.declareFloat("scan_step_px", 60, 5, 400, "px", "How far the gaze moves right per frame while scanning the roof.");
     h.declareFloat("airborne_timeout_s", 1.6, 0.2, 5.0, "s", "Longest a jump is assumed to last before the runner is searched for again.");
@@ -470,7 +473,7 @@ class RooftopAgent final : public Agent {
         plan.speedPxPerS = vPlan;
         if ((t.takeoffEndX - x0) / vPlan <= m_planner.params().framePeriodS) {
           plan.decision = JumpDecision::MaxJump;
-          plan.pressS = m_physics.maxPress(vPlan);
+          plan.pressS = m_planner.maxJumpPressS(vPlan);
         }
       }
       m_lastPlan = plan;
@@ -668,6 +671,9 @@ class RooftopAgent final : public Agent {
     m_unseenMaxJump = h.flag("unseen_max_jump", true);
     m_unseenLandingPx = static_cast<float>(h.number("unseen_landing_px", 40));
     jp.maxLeadS = h.number("max_lead_s", 0.30);
+    jp.maxJumpExtraS = h.number("max_jump_extra_s", 3.0 / 60.0);
+    jp.tapPressS = h.number("tap_press_s", 0.06);
+    jp.tapHeightPx = h.number("tap_height_px", 35);
     jp.windowLeadS = h.number("window_lead_s", 0.8);
     jp.windowMarginPx = h.number("window_margin_px", 4);
     jp.windowSpeedError = h.number("window_speed_error", 0.05);

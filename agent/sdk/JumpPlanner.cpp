@@ -15,6 +15,11 @@ const char* toString(JumpDecision d) {
   return "?";
 }
 
+double JumpPlanner::apexOf(double pressS, double v) const {
+  if (m_params.tapPressS > 0 && pressS <= m_params.tapPressS) return m_params.tapHeightPx;
+  return m_physics.heightForPress(pressS, v);
+}
+
 JumpPlan JumpPlanner::plan(double v, const JumpTarget& tg) const {
   JumpPlan p;
   p.speedPxPerS = v;
@@ -31,7 +36,7 @@ JumpPlan JumpPlanner::plan(double v, const JumpTarget& tg) const {
   const double fullPress = m_physics.maxPress(v);
   auto maxJump = [&] {
     p.decision = JumpDecision::MaxJump;
-    p.pressS = fullPress;
+    p.pressS = maxJumpPressS(v);
     // The parabola of the biggest jump: apex reachableY, curvature a.
     p.b = std::sqrt(std::max(0.0, -4.0 * a * p.reachableY));
     p.apexT = -p.b / (2 * a);
@@ -46,9 +51,9 @@ JumpPlan JumpPlanner::plan(double v, const JumpTarget& tg) const {
       Fit f;
       const double tWall = (tg.landingX - from) / v;
       constexpr int kSteps = 16;
-      for (int i = 0; i <= kSteps && tWall > 0 && lo <= hi; ++i) {
-        const double press = m_physics.minPressS + (fullPress - m_physics.minPressS) * i / kSteps;
-        const double h = m_physics.heightForPress(press, v), b = std::sqrt(std::max(0.0, -4.0 * a * h));
+      for (int i = m_params.tapPressS > 0 ? -1 : 0; i <= kSteps && tWall > 0 && lo <= hi; ++i) {  // -1: the tap
+        const double press = i < 0 ? m_params.tapPressS : m_physics.minPressS + (fullPress - m_physics.minPressS) * i / kSteps;
+        const double h = apexOf(press, v), b = std::sqrt(std::max(0.0, -4.0 * a * h));
         const double y = m_physics.heightAt(a, b, tWall);  // past the apex the fall is capped
         const double highest = -b / (2 * a) > tWall ? h : y;  // the path's highest point from the wall on
         // A speed error of windowSpeedError moves the passage by that fraction of tWall along the path.
@@ -65,7 +70,7 @@ JumpPlan JumpPlanner::plan(double v, const JumpTarget& tg) const {
     if (now.press >= 0 && (next.press < 0 || now.miss <= next.miss || tDeadline <= m_params.framePeriodS)) {
       p.decision = JumpDecision::Press;
       p.pressS = now.press;
-      p.apexY = m_physics.heightForPress(now.press, v);
+      p.apexY = apexOf(now.press, v);
       p.b = std::sqrt(std::max(0.0, -4.0 * a * p.apexY));
       p.apexT = -p.b / (2 * a);
       p.targetT = (tg.landingX - x0) / v;
@@ -87,7 +92,9 @@ JumpPlan JumpPlanner::plan(double v, const JumpTarget& tg) const {
   }
   if (p.apexY <= p.reachableY) {
     p.decision = JumpDecision::Press;
-    p.pressS = std::clamp(m_physics.pressForHeight(p.apexY), m_physics.minPressS, fullPress);
+    p.pressS = m_params.tapPressS > 0 && p.apexY <= m_params.tapHeightPx
+                   ? m_params.tapPressS
+                   : std::clamp(m_physics.pressForHeight(p.apexY), m_physics.minPressS, fullPress);
     return p;
   }
   // Not reachable. Needed apex height is smallest at tStar = sqrt(-y/a): farther than that,

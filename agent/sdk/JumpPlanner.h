@@ -31,6 +31,17 @@ struct JumpPlannerParams {
   double windowLeadS = 0.8;     // a window (finite ceilingPx): plan within this time before the edge
   double windowMarginPx = 4.0;  // a window: pass landingX at least this far inside it (floor .. ceiling)
   double windowSpeedError = 0.05;  // a window: the passage must fit with the speed this fraction off
+  // The biggest jump holds the key this long past the press limit at the estimated speed: the game
+  // ends the rise at its own limit, so holding longer costs nothing, while a hold that ends early
+  // (the speed estimate up to ~10% low, a press spanning one 60 Hz step fewer than its length) loses
+  // ~8 px of rise per step.
+  double maxJumpExtraS = 3.0 / 60.0;
+  // A tap: a press shorter than the physics' min press rises at the slow speed only and stops far
+  // below the press-height line (rooftop: 1-5 frames held give 25-45 px, 6 frames 85 px). A plan
+  // needing at most tapHeightPx presses tapPressS instead of the min press (a shorter, lower flight
+  // lands nearer its target); 0: no taps.
+  double tapPressS = 0.0;
+  double tapHeightPx = 0.0;  // the least apex of a tapPressS press (working px)
 };
 
 enum class JumpDecision {
@@ -66,6 +77,10 @@ class JumpPlanner {
   // off either way) and stays under the ceiling after it, at the decision where it passes nearest;
   // not yet while none does and the edge is more than a decision away, then the plan without it.
   JumpPlan plan(double speedPxPerS, const JumpTarget& target) const;
+  // The hold of the biggest jump at this speed estimate (MaxJump's pressS).
+  double maxJumpPressS(double speedPxPerS) const { return m_physics.maxPress(speedPxPerS) + m_params.maxJumpExtraS; }
+  // The apex of a press (working px): a tap's tapHeightPx, else the press-height line.
+  double apexOf(double pressS, double speedPxPerS) const;
   // The expected path in working-image coordinates (Point2::t holds x, y down), from the take-off point (x0, y0 = the
   // runner's feet) until it falls dropPx below take-off; n points. Empty for NotYet.
   std::vector<Point2> trajectory(const JumpPlan& plan, double x0, double y0, double dropPx, int n) const;

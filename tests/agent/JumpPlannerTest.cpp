@@ -34,7 +34,7 @@ TEST_CASE("decision logic: far -> not yet, reachable -> press, too close -> bigg
   JumpTarget high{590, 600, 700, 500};
   const JumpPlan m = planner.plan(v, high);
   CHECK(std::string(toString(m.decision)) == toString(JumpDecision::MaxJump));
-  CHECK(m.pressS == doctest::Approx(planner.physics().maxPress(v)));
+  CHECK(m.pressS == doctest::Approx(planner.maxJumpPressS(v)));
   // The same high target far before the edge (but within the lead): wait.
   JumpTarget highFar{420, 600, 1400, 20};
   CHECK(std::string(toString(planner.plan(v, highFar).decision)) == toString(JumpDecision::NotYet));
@@ -73,6 +73,66 @@ TEST_CASE("planned presses reproduce the apex heights of the game (flat roof, se
   MESSAGE("largest apex error " << worst << " working px (frame quantization: 1/60 s of rise = 8 px)");
 }
 
+TEST_CASE("a tap for a target the min press overflies: the game's tap rises as high as planned, lower than the min press") {
+  JumpPlannerParams params;
+  params.tapPressS = 0.06;
+  params.tapHeightPx = 35;
+  const JumpPlanner planner(defaultRooftopPhysics(), params);
+  const double vLogical = 300, v = vLogical * kWorkPerLogicalX;
+  // A roof 60 px lower, 0.1 s before the edge: no rise needed, the smallest jump is a tap.
+  const JumpPlan p = planner.plan(v, JumpTarget{100, 100 + 0.1 * v, 200 + 0.1 * v, -60});
+  REQUIRE(std::string(toString(p.decision)) == toString(JumpDecision::Press));
+  CHECK(p.pressS == doctest::Approx(0.06));
+  CHECK(planner.apexOf(p.pressS, v) == doctest::Approx(35));
+  // Without taps: the min press.
+  CHECK(JumpPlanner().plan(v, JumpTarget{100, 100 + 0.1 * v, 200 + 0.1 * v, -60}).pressS == doctest::Approx(0.1));
+  // In the game a 0.06 s press spans 3 or 4 steps: at least tapHeightPx, well below the 6-step min press.
+  auto apexOfHold = [&](int frames) {
+    rt::RooftopWorld w = rt::RooftopWorld::flatArena(vLogical);
+    const double y0 = w.runner().y;
+    double apex = 0;
+    for (int i = 0; i < 200; ++i) {
+      w.step(i < frames);
+      apex = std::max(apex, (y0 - w.runner().y) * kWorkPerLogicalY);
+      if (i > 3 && w.runner().onGround) break;
+    }
+    return apex;
+  };
+  for (int frames : {static_cast<int>(std::floor(p.pressS * 60.0)), static_cast<int>(std::ceil(p.pressS * 60.0))}) {
+    CAPTURE(frames);
+    CHECK(apexOfHold(frames) >= params.tapHeightPx);
+    CHECK(apexOfHold(frames) < apexOfHold(6) - 30);
+  }
+}
+
+TEST_CASE("the biggest jump rises as high as the game allows with the speed estimate up to 10% low") {
+  const JumpPlanner planner;
+  // The game's own limit ends the rise; the hold of a biggest jump may span one 60 Hz step fewer
+  // than its length (the press's phase against the game's steps): count the fewest steps.
+  auto apexOfHold = [](double vLogical, int frames) {
+    rt::RooftopWorld w = rt::RooftopWorld::flatArena(vLogical);
+    const double y0 = w.runner().y;
+    double apex = 0;
+    for (int i = 0; i < 200; ++i) {
+      w.step(i < frames);
+      apex = std::max(apex, (y0 - w.runner().y) * kWorkPerLogicalY);
+      if (i > 3 && w.runner().onGround) break;
+    }
+    return apex;
+  };
+  for (double vLogical : {250.0, 350.0, 500.0, 650.0}) {
+    const double full = apexOfHold(vLogical, 60);  // held far past any limit
+    for (double low : {0.0, 0.05, 0.10}) {
+      const double vEstimate = vLogical * kWorkPerLogicalX * (1.0 - low);
+      const JumpPlan m = planner.plan(vEstimate, JumpTarget{590, 600, 700, 500});
+      REQUIRE(std::string(toString(m.decision)) == toString(JumpDecision::MaxJump));
+      const int fewest = static_cast<int>(std::floor(m.pressS * 60.0));
+      CAPTURE(vLogical);
+      CAPTURE(low);
+      CHECK(apexOfHold(vLogical, fewest) == doctest::Approx(full));
+    }
+  }
+}
 
 TEST_CASE("the planner clears the gaps of real rooftop levels and lands near the next roof's start") {
   const JumpPlanner planner;
