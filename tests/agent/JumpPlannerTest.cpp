@@ -18,6 +18,20 @@ using namespace saccade::agent::sdk;
 namespace rt = saccade::games::rooftop;
 using saccade::games::GameKeys;
 
+// The apex (working px above take-off) of a jump with the key held for `frames` game steps on a
+// flat roof at vLogical (logical px/s).
+static double apexOfHold(double vLogical, int frames) {
+  rt::RooftopWorld w = rt::RooftopWorld::flatArena(vLogical);
+  const double y0 = w.runner().y;
+  double apex = 0;
+  for (int i = 0; i < 200; ++i) {
+    w.step(i < frames);
+    apex = std::max(apex, (y0 - w.runner().y) * kWorkPerLogicalY);
+    if (i > 3 && w.runner().onGround) break;
+  }
+  return apex;
+}
+
 TEST_CASE("decision logic: far -> not yet, reachable -> press, too close -> biggest jump") {
   const JumpPlanner planner;
   const double v = 800;  // working px/s
@@ -57,15 +71,7 @@ TEST_CASE("planned presses reproduce the apex heights of the game (flat roof, se
       if (needed > ph.maxHeight(v)) continue;
       const double press = ph.pressForHeight(needed);
       if (press < ph.minPressS) continue;
-      rt::RooftopWorld w = rt::RooftopWorld::flatArena(vLogical);
-      const double y0 = w.runner().y;
-      const int frames = static_cast<int>(std::lround(press * 60.0));
-      double apex = 0;
-      for (int i = 0; i < 200; ++i) {
-        w.step(i < frames);
-        apex = std::max(apex, (y0 - w.runner().y) * kWorkPerLogicalY);
-        if (i > 3 && w.runner().onGround) break;
-      }
+      const double apex = apexOfHold(vLogical, static_cast<int>(std::lround(press * 60.0)));
       worst = std::max(worst, std::abs(apex - needed));
       CHECK(apex == doctest::Approx(needed).epsilon(0.12));
     }
@@ -87,21 +93,10 @@ TEST_CASE("a tap for a target the min press overflies: the game's tap rises as h
   // Without taps: the min press.
   CHECK(JumpPlanner().plan(v, JumpTarget{100, 100 + 0.1 * v, 200 + 0.1 * v, -60}).pressS == doctest::Approx(0.1));
   // In the game a 0.06 s press spans 3 or 4 steps: at least tapHeightPx, well below the 6-step min press.
-  auto apexOfHold = [&](int frames) {
-    rt::RooftopWorld w = rt::RooftopWorld::flatArena(vLogical);
-    const double y0 = w.runner().y;
-    double apex = 0;
-    for (int i = 0; i < 200; ++i) {
-      w.step(i < frames);
-      apex = std::max(apex, (y0 - w.runner().y) * kWorkPerLogicalY);
-      if (i > 3 && w.runner().onGround) break;
-    }
-    return apex;
-  };
   for (int frames : {static_cast<int>(std::floor(p.pressS * 60.0)), static_cast<int>(std::ceil(p.pressS * 60.0))}) {
     CAPTURE(frames);
-    CHECK(apexOfHold(frames) >= params.tapHeightPx);
-    CHECK(apexOfHold(frames) < apexOfHold(6) - 30);
+    CHECK(apexOfHold(vLogical, frames) >= params.tapHeightPx);
+    CHECK(apexOfHold(vLogical, frames) < apexOfHold(vLogical, 6) - 30);
   }
 }
 
@@ -109,17 +104,6 @@ TEST_CASE("the biggest jump rises as high as the game allows with the speed esti
   const JumpPlanner planner;
   // The game's own limit ends the rise; the hold of a biggest jump may span one 60 Hz step fewer
   // than its length (the press's phase against the game's steps): count the fewest steps.
-  auto apexOfHold = [](double vLogical, int frames) {
-    rt::RooftopWorld w = rt::RooftopWorld::flatArena(vLogical);
-    const double y0 = w.runner().y;
-    double apex = 0;
-    for (int i = 0; i < 200; ++i) {
-      w.step(i < frames);
-      apex = std::max(apex, (y0 - w.runner().y) * kWorkPerLogicalY);
-      if (i > 3 && w.runner().onGround) break;
-    }
-    return apex;
-  };
   for (double vLogical : {250.0, 350.0, 500.0, 650.0}) {
     const double full = apexOfHold(vLogical, 60);  // held far past any limit
     for (double low : {0.0, 0.05, 0.10}) {
