@@ -84,6 +84,9 @@ class RooftopAgent final : public Agent {
     h.declareFloat("latency_s", 0.0, 0, 0.2, "s", "Extra time from capture to the press taking effect (the frame's own processing time, now - capture, is always added).");
     h.declareBool("unseen_max_jump", true, "No next roof in view at a gap: the biggest jump at the last moment (else plan for a level roof unseen_landing_px past the edge).");
     h.declareFloat("unseen_landing_px", 40, 0, 1024, "px", "With unseen_max_jump off: the assumed landing distance past the edge.");
+    h.declareFloat("max_jump_extra_s", 3.0 / 60.0, 0.0, 0.35, "s", "The biggest jump holds the key this long past the press limit at the plan speed (the game ends the rise at its own limit; a hold ending early, the plan speed up to ~10% low or one 60 Hz step fewer, loses ~8 px of rise per step).");
+    h.declareFloat("tap_press_s", 0.06, 0.0, 0.1, "s", "A jump needing at most tap_height_px presses this long (a tap: 1-5 frames held rise at the slow speed only, 25-45 px; the 0.1 s min press rises 85 px and flies far past a lower roof's start); 0: no taps.");
+    h.declareFloat("tap_height_px", 35, 0, 85, "px", "The least apex of a tap_press_s press (3-4 frames held: 35-40 px).");
     h.declareFloat("max_lead_s", 0.30, 0.02, 2.0, "s", "Plan a jump only this close (in time) to the take-off edge.");
     h.declareFloat("scan_step_px", 60, 5, 400, "px", "How far the gaze moves right per frame while scanning the roof.");
     h.declareFloat("airborne_timeout_s", 1.6, 0.2, 5.0, "s", "Longest a jump is assumed to last before the runner is searched for again.");
@@ -145,6 +148,7 @@ class RooftopAgent final : public Agent {
     h.declareBool("ceiling_check", true, "Look for sky above the runner; without it (a hallway) jump a gap only at the last moment, and no crates.");
     h.declareInt("sky_colour", 0xb0b0bf, 0, 0xffffff, "rgb", "The sky's colour (0xRRGGBB).");
     h.declareInt("sky_colour_tolerance", 6, 0, 64, "", "Per-channel tolerance of the sky colour.");
+    h.declareFloat("ledge_px", 20, 0, 100, "px", "A roof's last take-off point is this far past its visible end: the solid goes on past the art (rooftop: the 2 px shaded side and the 8 px ledge, 21 working px), and the runner stays on it until its back leaves it. At most ~20: the roof under the runner is seen while its end is within 8 screen px behind the runner's middle (35 lost the take-off: falls). Seeds 1-20 at cap 5000: 0 -> 20 px 4005.8 -> 4145.2 m, held out 101-140 3652.9 -> 3812.8 m.");
     h.declareFloat("ceiling_lead_s", 0.03, 0.0, 0.5, "s", "Under a ceiling: take off at most this long before the roof's end.");
     h.declareBool("sink_detect", true, "A collapsing roof: the next roof rising against the one under the runner (both screen y; shake and the camera move both) by sink_min_px_s for sink_window_s. On it, waiting only makes the gap higher: jump as soon as a jump with the sink_* margins reaches the next roof.");
     h.declareFloat("sink_min_px_s", 40, 1, 1000, "px/s", "The least rate of the next roof rising against the current one that is a collapse (it sinks at 96 px/s and more).");
@@ -402,7 +406,8 @@ class RooftopAgent final : public Agent {
       t.runnerFrontX = m_runner->x + m_runnerHalfW;
       // A crate too close to the roof's end: the smallest jump over it would come down in the gap.
       // Jump the gap instead, taking off before the crate.
-      float takeoffLimit = m_roof->x1;
+      // The last take-off point: past the visible end by the invisible ledge (ledge_px).
+      float takeoffLimit = m_roof->x1 + m_ledgePx;
       if (obstacle->kind == Obstacle::Crate && m_roof->x1 < W - 4 && m_crateRunupS <= 0) {
         const double curv = std::min(-1.0, m_physics.curvature(vPlan)), h0 = m_physics.heightForPress(m_physics.minPressS, vPlan);
         const double flight = std::sqrt(-4.0 * curv * h0) / -curv;  // y(t) = a t^2 + b t back at 0
@@ -468,7 +473,7 @@ class RooftopAgent final : public Agent {
         plan.speedPxPerS = vPlan;
         if ((t.takeoffEndX - x0) / vPlan <= m_planner.params().framePeriodS) {
           plan.decision = JumpDecision::MaxJump;
-          plan.pressS = m_physics.maxPress(vPlan);
+          plan.pressS = m_planner.maxJumpPressS(vPlan);
         }
       }
       m_lastPlan = plan;
@@ -638,6 +643,7 @@ class RooftopAgent final : public Agent {
     m_skyColour = static_cast<uint32_t>(h.integer("sky_colour", 0xb0b0bf));
     m_skyTolerance = static_cast<int>(h.integer("sky_colour_tolerance", 6));
     m_ceilingLeadS = h.number("ceiling_lead_s", 0.03);
+    m_ledgePx = static_cast<float>(h.number("ledge_px", 20));
     m_roofOcclusionPx = static_cast<int>(h.integer("roof_occlusion_px", 200));
     m_facadeProbePx = static_cast<int>(h.integer("facade_probe_px", 6));
     m_roofEndJumpPx = static_cast<float>(h.number("roof_end_jump_px", 24));
@@ -665,6 +671,9 @@ class RooftopAgent final : public Agent {
     m_unseenMaxJump = h.flag("unseen_max_jump", true);
     m_unseenLandingPx = static_cast<float>(h.number("unseen_landing_px", 40));
     jp.maxLeadS = h.number("max_lead_s", 0.30);
+    jp.maxJumpExtraS = h.number("max_jump_extra_s", 3.0 / 60.0);
+    jp.tapPressS = h.number("tap_press_s", 0.06);
+    jp.tapHeightPx = h.number("tap_height_px", 35);
     jp.windowLeadS = h.number("window_lead_s", 0.8);
     jp.windowMarginPx = h.number("window_margin_px", 4);
     jp.windowSpeedError = h.number("window_speed_error", 0.05);
@@ -1063,6 +1072,7 @@ class RooftopAgent final : public Agent {
   uint32_t m_skyColour = 0xb0b0bf;
   int m_skyTolerance = 6;
   double m_ceilingLeadS = 0.03;
+  float m_ledgePx = 20;  // ledge_px
   int m_roofOcclusionPx = 200, m_facadeProbePx = 6, m_facadeTolerance = 12, m_roofEndHoldFrames = 60, m_roofEndHeld = 0;
   float m_roofEndJumpPx = 24, m_sameRoofDyPx = 6, m_nextRoofMinWidthPx = 64;
   int64_t m_roofPrevNs = 0;
