@@ -1,5 +1,5 @@
 // `saccade train-cnn PATCHES -o WEIGHTS [--epochs 400] [--batch 50] [--alpha 1.0] [--seed S]
-// [--test-fraction 0.2] [--threads 2] [--loss mse|logistic|softmax] [--alpha-end A] [--init W]`: the in-tree CNN trainer (vision/CnnTrainer.h).
+// [--test-fraction 0.2] [--threads 2] [--loss mse|logistic|softmax] [--alpha-end A] [--adam] [--init W]`: the in-tree CNN trainer (vision/CnnTrainer.h).
 // Holds out a stratified test split, prints the loss per epoch, the final test accuracy and the
 // confusion matrix, and writes the weights with their test accuracy recorded in the file.
 #include <algorithm>
@@ -40,6 +40,7 @@ void addTrainCnnCommand(CLI::App& root, CommandList& out) {
   cmd->add_option("--split", o->splitBy, "Hold out whole games (game, default) or random patches per class (patch)")
       ->check(CLI::IsMember({"game", "patch"}));
   cmd->add_option("--momentum", o->train.momentum, "SGD momentum (default 0: plain SGD, the thesis)")->check(CLI::Range(0.0, 0.999));
+  cmd->add_flag("--adam", o->train.adam, "Adam instead of SGD (--alpha is then Adam's step size, e.g. 0.003; --momentum is ignored)");
   cmd->add_option("--loss", o->loss, "Training loss: mse (default, the thesis), logistic (cross-entropy per sigmoid output) or softmax (cross-entropy over the classes)")
       ->check(CLI::IsMember({"mse", "logistic", "softmax"}));
   cmd->add_option("--alpha-end", o->train.alphaEnd, "Decay the learning rate geometrically from --alpha to this over the epochs (default 0: constant)")
@@ -97,8 +98,8 @@ void addTrainCnnCommand(CLI::App& root, CommandList& out) {
                 "(split by %s; test runner %zu, non-lethal %zu, lethal %zu, other %zu)\n",
                 set->size(), counts[0], counts[1], counts[2], counts[3], train.size(), test.size(), o->splitBy.c_str(),
                 testCounts[0], testCounts[1], testCounts[2], testCounts[3]);
-    std::printf("train-cnn: epochs %d, batch %d, alpha %g -> %g, momentum %g, loss %s, normalize %s, seed %llu, threads %d\n",
-                o->train.epochs, o->train.batch, static_cast<double>(o->train.alpha),
+    std::printf("train-cnn: epochs %d, batch %d, %s alpha %g -> %g, momentum %g, loss %s, normalize %s, seed %llu, threads %d\n",
+                o->train.epochs, o->train.batch, o->train.adam ? "adam" : "sgd", static_cast<double>(o->train.alpha),
                 static_cast<double>(o->train.alphaEnd > 0 ? o->train.alphaEnd : o->train.alpha),
                 static_cast<double>(o->train.momentum), vision::cnnLossName(o->train.loss), o->train.normalize ? "on" : "off",
                 static_cast<unsigned long long>(o->train.seed), o->train.threads);

@@ -364,7 +364,10 @@ core::Result<CnnWeights> trainCnn(const PatchSet& train, const CnnWeights& init,
     return out;
   };
   CnnWeights w = opt.normalize ? fold(init, false) : init;
-  std::vector<float> velocity(CnnLayout::kCount, 0.0f);
+  std::vector<float> velocity(CnnLayout::kCount, 0.0f);  // SGD momentum, or Adam's first moment
+  std::vector<float> second(CnnLayout::kCount, 0.0f);    // Adam's second moment
+  constexpr double kBeta1 = 0.9, kBeta2 = 0.999;
+  uint64_t step = 0;
   core::Rng rng = core::Rng(opt.seed).fork(0x7261696eull);  // "rain": the permutation stream
   const size_t nThreads = static_cast<size_t>(opt.threads);
   std::vector<std::vector<float>> grads(nThreads, std::vector<float>(CnnLayout::kCount));
@@ -404,11 +407,20 @@ core::Result<CnnWeights> trainCnn(const PatchSet& train, const CnnWeights& init,
       for (size_t t = 0; t < nThreads; ++t) L += losses[t];
       L /= static_cast<float>(batch);
       const float scale = alpha / static_cast<float>(batch);
+      ++step;
+      const double c1 = 1.0 - std::pow(kBeta1, static_cast<double>(step)), c2 = 1.0 - std::pow(kBeta2, static_cast<double>(step));
       for (size_t i = 0; i < static_cast<size_t>(CnnLayout::kCount); ++i) {
         float gsum = 0.0f;
         for (size_t t = 0; t < nThreads; ++t) gsum += grads[t][i];
-        velocity[i] = opt.momentum * velocity[i] - scale * gsum;
-        w.params[i] += velocity[i];
+        if (opt.adam) {
+          const float g = gsum / static_cast<float>(batch);
+          velocity[i] = static_cast<float>(kBeta1 * velocity[i] + (1.0 - kBeta1) * g);
+          second[i] = static_cast<float>(kBeta2 * second[i] + (1.0 - kBeta2) * g * g);
+          w.params[i] -= static_cast<float>(alpha * (velocity[i] / c1) / (std::sqrt(second[i] / c2) + 1e-8));
+        } else {
+          velocity[i] = opt.momentum * velocity[i] - scale * gsum;
+          w.params[i] += velocity[i];
+        }
       }
       lossSum += L;
       rL = rL < 0.0 ? L : 0.99 * rL + 0.01 * L;

@@ -66,6 +66,10 @@ struct CnnTrainOptions {
   float momentum = 0.0f;  // classical momentum on the SGD step (0 = plain SGD as the thesis)
   CnnLoss loss = CnnLoss::Mse;
   float alphaEnd = 0.0f;  // > 0: the learning rate decays geometrically from alpha to alphaEnd over the epochs
+  // Adam (Kingma & Ba) instead of SGD: per-parameter steps alpha * m / (sqrt(v) + eps) from the
+  // batch-mean gradient's running moments (beta1 0.9, beta2 0.999, eps 1e-8, bias-corrected);
+  // alpha is then the step size (~1e-3), not the SGD rate. momentum is ignored.
+  bool adam = false;
 };
 
 struct EpochReport {

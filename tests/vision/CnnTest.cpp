@@ -240,6 +240,25 @@ TEST_CASE("the trainer lowers the loss on a separable synthetic set, determinist
   MESSAGE("softmax loss " << ceBefore << " -> " << ceAfter << ", test accuracy " << evaluateCnn(ce.value(), test).accuracy());
   CHECK(ceAfter < 0.5 * ceBefore);
   CHECK(evaluateCnn(ce.value(), test).accuracy() > 0.95);
+  // Adam (alpha is its step size, not the SGD rate) learns it too, deterministically; the same
+  // small step as plain SGD barely moves the loss.
+  o.loss = CnnLoss::Mse;
+  o.alpha = 0.01f;
+  o.alphaEnd = 0.001f;
+  auto sgdSmall = trainCnn(train, init, o);
+  REQUIRE(sgdSmall.ok());
+  o.adam = true;
+  auto adam = trainCnn(train, init, o);
+  REQUIRE(adam.ok());
+  const double sgdSmallAfter = cnnLoss(sgdSmall.value(), train), adamAfter = cnnLoss(adam.value(), train);
+  MESSAGE("adam loss " << before << " -> " << adamAfter << " (sgd at the same alpha " << sgdSmallAfter
+                       << "), test accuracy " << evaluateCnn(adam.value(), test).accuracy());
+  CHECK(adamAfter < 0.5 * before);
+  CHECK(adamAfter < 0.5 * sgdSmallAfter);
+  CHECK(evaluateCnn(adam.value(), test).accuracy() > 0.95);
+  auto adamAgain = trainCnn(train, init, o);
+  REQUIRE(adamAgain.ok());
+  CHECK(adamAgain->params == adam->params);
 }
 
 TEST_CASE("patch file round trip and corruption") {
