@@ -1,6 +1,6 @@
 // `saccade collect-patches --game rooftop --games N --seed S -o PATCHES [--agent oracle|random]
 // [--max-frames F] [--every K] [--max-per-class M] [--inset I] [--margin D] [--runner-inset-x X]
-// [--pipeline-samples K]`: the CNN's
+// [--pipeline-samples K] [--max-occluded F]`: the CNN's
 // training-data tool. Plays games headless, runs every K-th frame through the CPU early-vision
 // reference exactly as the pipeline does (resize to the working size, foveate around a gaze, gray),
 // samples patch centres and labels each from the game's ground truth. A training tool: the only
@@ -17,7 +17,9 @@
 //   other       at least --margin px (default 12) outside every runner-sprite/crate/bomb box, so an
 //               "other" patch (30x30, half-width 15) holds at most a 3 px strip of any object.
 // Centres between --inset inside a box and --margin outside it are never sampled: their patches
-// look alike on both sides of the box edge (ambiguous labels).
+// look alike on both sides of the box edge (ambiguous labels). Object centres whose 11x11 working-px
+// neighbourhood is more than --max-occluded (0.5) hidden by the foreground girders are not taken
+// either (the truth boxes list what a girder hides; a second render without girders marks it).
 // Frames: every K-th, and every frame while a bomb is on screen (bombs are rare). Sampling per kept
 // frame: 4 points uniform in the runner box, 4 per crate, 12 per bomb (centres inside the image),
 // and 8 "other" candidates uniform over the image, 8 on Sobel edges (the salient-ish places the
@@ -58,7 +60,7 @@ void addCollectPatchesCommand(CLI::App& root, CommandList& out) {
     std::string game = "rooftop", agent = "oracle", output;
     int games = 20, maxFrames = 3600, every = 6, maxPerClass = 100000, pipelineSamples = 0;
     PatchLabelRule rule;
-    double sharpFraction = 0.25, otherRatio = 3.0;
+    double sharpFraction = 0.25, otherRatio = 3.0, maxOccluded = 0.5;
     uint64_t seed = 1;
     ParamOptions params;
   };
@@ -79,6 +81,8 @@ void addCollectPatchesCommand(CLI::App& root, CommandList& out) {
       ->check(CLI::Range(0.0, 25.0));
   cmd->add_option("--pipeline-samples", o->pipelineSamples, "Also take this many of the cpu pipeline's own CNN samples per kept frame, any label (default 0; the shipped AIM basis and CNN weights)")
       ->check(CLI::Range(0, 100000));
+  cmd->add_option("--max-occluded", o->maxOccluded, "Object centres whose 11x11 working-px neighbourhood is more than this fraction hidden by the foreground girders get no label (default 0.5; 1 = the truth boxes alone)")
+      ->check(CLI::Range(0.0, 1.0));
   cmd->add_option("--other-ratio", o->otherRatio, "Keep this many times as many 'other' patches as per object class (default 3, the thesis)")
       ->check(CLI::Range(0.1, 100.0));
   cmd->add_option("--sharp-fraction", o->sharpFraction, "With cnn.input=fovea: fraction of frames taken without foveation blur (default 0.25); with sharp every patch is unblurred")
@@ -111,12 +115,15 @@ void addCollectPatchesCommand(CLI::App& root, CommandList& out) {
     }
     vision::PatchSet all;
     float patch[vision::kCnnPatchPixels];
-    size_t framesUsed = 0, fromPipeline = 0;
+    size_t framesUsed = 0, fromPipeline = 0, occludedSkipped = 0;
     rt::RooftopGame game;
     core::Frame frame;
     frame.width = games::kFrameWidth;
     frame.height = games::kFrameHeight;
     frame.rgba.resize(games::kFrameBytes);
+    std::vector<uint8_t> unoccluded(games::kFrameBytes);
+    rt::RenderOptions withoutGirders;
+    withoutGirders.girders = false;
     for (int g = 0; g < o->games; ++g) {
       const uint64_t seed = o->seed + static_cast<uint64_t>(g);
       game.reset(seed);
@@ -133,6 +140,15 @@ void addCollectPatchesCommand(CLI::App& root, CommandList& out) {
         if (!bombVisible && f % o->every != 0) continue;
         game.render(frame.rgba);
         frame.index = f;
+        // The truth boxes list objects that a foreground girder hides: the pixels a render without
+        // the girders changes are the hidden ones.
+        OcclusionMask occluded;
+        if (o->maxOccluded < 1.0) {
+          game.setOptions(withoutGirders);
+          game.render(unoccluded);
+          game.setOptions(rt::RenderOptions{});
+          occluded = OcclusionMask(frame.rgba, unoccluded, games::kFrameWidth, games::kFrameHeight);
+        }
         const FrameObjects objects(truth, W, H);
         const WorkingBox& runner = objects.runner;
         const auto& crates = objects.crates;
@@ -158,6 +174,10 @@ void addCollectPatchesCommand(CLI::App& root, CommandList& out) {
           if (rx < 0 || ry < 0 || rx > static_cast<float>(W - 1) || ry > static_cast<float>(H - 1)) return;
           const int label = objects.label(rx, ry, o->rule);
           if (label < 0 || (wantLabel >= 0 && label != wantLabel)) return;
+          if (label != 3 && occluded.hiddenFraction(rx, ry, W, H) > o->maxOccluded) {
+            ++occludedSkipped;
+            return;
+          }
           const vision::CnnSample s{static_cast<uint32_t>(rx), static_cast<uint32_t>(ry)};
           vision::ref::extractPatch(sharpInput ? ev.sharpGray : ev.gray, s, patch);
           all.add(patch, static_cast<uint32_t>(label),
@@ -202,8 +222,8 @@ void addCollectPatchesCommand(CLI::App& root, CommandList& out) {
     std::fprintf(stderr, "\n");
     const auto counts = all.classCounts();
     std::printf("collect-patches: %zu frames from %d games; raw counts runner %zu, non-lethal %zu, lethal %zu, other %zu"
-                " (%zu of them the pipeline's samples)\n",
-                framesUsed, o->games, counts[0], counts[1], counts[2], counts[3], fromPipeline);
+                " (%zu of them the pipeline's samples); %zu object centres hidden by girders left out\n",
+                framesUsed, o->games, counts[0], counts[1], counts[2], counts[3], fromPipeline, occludedSkipped);
     // Balanced over the object classes that occur (short games, e.g. only the launch hallway, have
     // no bombs: that class then stays empty instead of emptying the file).
     size_t keep = static_cast<size_t>(o->maxPerClass);

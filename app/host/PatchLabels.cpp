@@ -1,6 +1,9 @@
 // Implementation of the CNN labelling rule (PatchLabels.h).
 #include "host/PatchLabels.h"
 
+#include <algorithm>
+#include <cstring>
+
 namespace saccade::host {
 
 namespace {
@@ -33,6 +36,25 @@ int FrameObjects::label(float x, float y, const PatchLabelRule& rule) const {
   for (const auto& b : crates)
     if (b.contains(x, y, rule.margin)) return -1;
   return 3;
+}
+
+OcclusionMask::OcclusionMask(std::span<const uint8_t> drawn, std::span<const uint8_t> withoutOccluders, int width,
+                             int height)
+    : m_hidden(static_cast<size_t>(width) * static_cast<size_t>(height)), m_width(width), m_height(height) {
+  for (size_t i = 0; i < m_hidden.size(); ++i)
+    m_hidden[i] = std::memcmp(&drawn[4 * i], &withoutOccluders[4 * i], 4) != 0 ? 1 : 0;
+}
+
+double OcclusionMask::hiddenFraction(float x, float y, int workW, int workH) const {
+  if (m_hidden.empty()) return 0.0;
+  const float sx = static_cast<float>(m_width) / static_cast<float>(workW);
+  const float sy = static_cast<float>(m_height) / static_cast<float>(workH);
+  const int x0 = std::max(0, static_cast<int>((x - 5) * sx)), x1 = std::min(m_width, static_cast<int>((x + 6) * sx));
+  const int y0 = std::max(0, static_cast<int>((y - 5) * sy)), y1 = std::min(m_height, static_cast<int>((y + 6) * sy));
+  size_t n = 0, hidden = 0;
+  for (int yy = y0; yy < y1; ++yy)
+    for (int xx = x0; xx < x1; ++xx, ++n) hidden += m_hidden[static_cast<size_t>(yy) * static_cast<size_t>(m_width) + static_cast<size_t>(xx)];
+  return n ? static_cast<double>(hidden) / static_cast<double>(n) : 0.0;
 }
 
 }  // namespace saccade::host

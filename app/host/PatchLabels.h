@@ -3,6 +3,8 @@
 // samples with it). Reads truth: host-side training/evaluation code only, never vision/agent code.
 #pragma once
 
+#include <cstdint>
+#include <span>
 #include <vector>
 
 #include "rooftop/RooftopGame.h"
@@ -37,6 +39,23 @@ struct FrameObjects {
   // priority), 3 other, or -1 for an ambiguous centre (between `inset` inside a box and `margin`
   // outside it, or on the runner sprite's sides beyond `runnerInsetX`) that gets no label.
   int label(float x, float y, const PatchLabelRule& rule) const;
+};
+
+// The pixels of a frame that foreground occluders (the rooftop girders) hide: those where the
+// frame as drawn differs from a render of the same state without them (both RGBA, frame px). The
+// truth boxes still list a hidden object; `collect-patches` takes no object label where most of a
+// centre's neighbourhood is hidden (its patch shows the girder, not the object).
+class OcclusionMask {
+ public:
+  OcclusionMask() = default;
+  OcclusionMask(std::span<const uint8_t> drawn, std::span<const uint8_t> withoutOccluders, int width, int height);
+  // Fraction of the 11x11 working-px neighbourhood of (x, y) that is hidden; the working image is
+  // workW x workH for the whole frame. 0 for an empty mask.
+  double hiddenFraction(float x, float y, int workW, int workH) const;
+
+ private:
+  std::vector<uint8_t> m_hidden;
+  int m_width = 0, m_height = 0;
 };
 
 }  // namespace saccade::host

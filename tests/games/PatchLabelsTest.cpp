@@ -2,6 +2,8 @@
 // `collect-patches` (training labels) and `accuracy` (the confusion matrix on the pipeline's samples).
 #include <doctest/doctest.h>
 
+#include <vector>
+
 #include "host/PatchLabels.h"
 
 using namespace saccade;
@@ -30,6 +32,21 @@ TEST_CASE("runner centres lie inside the figure's columns, the sprite's sides an
   old.runnerInsetX = 3;  // the rule before: every centre 3 px inside the sprite box is runner
   CHECK(objects.label(226.0f, 99.2f, old) == 0);
   CHECK(objects.label(262.0f, 99.2f, old) == -1);
+}
+
+// An occluder over frame px x [400, 440): a second render without it differs there (one channel).
+// Working px 1024x256 -> frame px x 0.9375, y 1.25.
+TEST_CASE("the occlusion mask gives the hidden fraction of a centre's 11x11 working-px neighbourhood") {
+  const int w = 960, h = 320;
+  std::vector<uint8_t> drawn(static_cast<size_t>(w) * h * 4, 50), clear = drawn;
+  for (int y = 0; y < h; ++y)
+    for (int x = 400; x < 440; ++x) drawn[(static_cast<size_t>(y) * w + static_cast<size_t>(x)) * 4 + 1] = 29;
+  const OcclusionMask mask(drawn, clear, w, h);
+  CHECK(mask.hiddenFraction(448.0f, 100.0f, 1024, 256) == 1.0);  // frame x 415..425: all hidden
+  CHECK(mask.hiddenFraction(300.0f, 100.0f, 1024, 256) == 0.0);
+  CHECK(mask.hiddenFraction(427.0f, 100.0f, 1024, 256) == doctest::Approx(0.5));  // frame x 395..404: 5 of 10 columns
+  CHECK(mask.hiddenFraction(448.0f, 0.0f, 1024, 256) == 1.0);     // clipped at the top edge
+  CHECK(OcclusionMask().hiddenFraction(448.0f, 100.0f, 1024, 256) == 0.0);
 }
 
 }  // TEST_SUITE
