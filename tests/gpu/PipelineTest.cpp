@@ -71,6 +71,12 @@ template <class Keep, class Use> void forOracleFrames(int firstTick, int lastTic
   }
 }
 
+// The eval preset's sampling (30 points x 20 samples): fast on lavapipe.
+void useEvalSampling(core::ParamRegistry& params) {
+  REQUIRE(params.applyOverride("salient.max_points=30").ok());
+  REQUIRE(params.applyOverride("salient.samples_per_point=20").ok());
+}
+
 // Distance from (x, y) to the nearest object of class `cls` (1e9 when there is none).
 float nearestOfClass(const core::Blackboard& bb, core::ObjectClass cls, float x, float y) {
   float best = 1e9f;
@@ -152,8 +158,7 @@ TEST_CASE("with the shipped models both backends localize the same runner on its
   ValidationGuard guard;
   core::ParamRegistry params;
   REQUIRE(vision::declareVisionParams(params).ok());
-  REQUIRE(params.applyOverride("salient.max_points=30").ok());  // the eval preset's sampling: fast on lavapipe
-  REQUIRE(params.applyOverride("salient.samples_per_point=20").ok());
+  useEvalSampling(params);
   const ShippedBackends p = shippedBackends(params, 4);
   int compared = 0;
   forOracleFrames(1, 900, [](int tick) { return tick % 150 == 0; }, [&](const core::Frame& f) {
@@ -214,8 +219,7 @@ TEST_CASE("with the shipped models both backends keep the same runner track, pre
   ValidationGuard guard;
   core::ParamRegistry params;
   REQUIRE(vision::declareVisionParams(params).ok());
-  REQUIRE(params.applyOverride("salient.max_points=30").ok());  // the eval preset's sampling: fast on lavapipe
-  REQUIRE(params.applyOverride("salient.samples_per_point=20").ok());
+  useEvalSampling(params);
   const ShippedBackends p = shippedBackends(params, 4);
   // Every 7th tick of oracle play on the roofs; the 4th frame is replaced by a flat sky-gray
   // frame (no runner object on either backend: the track is predicted there).
