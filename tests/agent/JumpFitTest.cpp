@@ -9,13 +9,11 @@
 
 #include "JumpLogSim.h"
 #include "PlannerPlay.h"
-#include "rooftop/RooftopWorld.h"
 #include "sdk/JumpFit.h"
 #include "sdk/JumpPlanner.h"
 
 using namespace saccade::agent::sdk;
 namespace fs = std::filesystem;
-namespace rt = saccade::games::rooftop;
 
 namespace {
 fs::path scratch(const char* name) {
@@ -82,15 +80,7 @@ TEST_CASE("fit-jumps recovers the rooftop jump physics from a simulated percepti
     for (double needed : {100.0, 140.0, 180.0}) {
       if (needed > planner.physics().maxHeight(v)) continue;
       const int frames = static_cast<int>(std::lround(planner.physics().pressForHeight(needed) * 60));
-      rt::RooftopWorld w = rt::RooftopWorld::flatArena(vLogical);
-      const double y0 = w.runner().y;
-      double apex = 0;
-      for (int i = 0; i < 200; ++i) {
-        w.step(i < frames);
-        apex = std::max(apex, (y0 - w.runner().y) * kWorkPerLogicalY);
-        if (i > 3 && w.runner().onGround) break;
-      }
-      CHECK(apex == doctest::Approx(needed).epsilon(0.12));
+      CHECK(saccade::tests::apexOfHold(vLogical, frames) == doctest::Approx(needed).epsilon(0.12));
     }
   }
   // And it plays real levels of the game it was fitted to as well as with the defaults.

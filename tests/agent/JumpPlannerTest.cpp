@@ -15,22 +15,8 @@
 #include "PlannerPlay.h"
 
 using namespace saccade::agent::sdk;
-namespace rt = saccade::games::rooftop;
 using saccade::games::GameKeys;
-
-// The apex (working px above take-off) of a jump with the key held for `frames` game steps on a
-// flat roof at vLogical (logical px/s).
-static double apexOfHold(double vLogical, int frames) {
-  rt::RooftopWorld w = rt::RooftopWorld::flatArena(vLogical);
-  const double y0 = w.runner().y;
-  double apex = 0;
-  for (int i = 0; i < 200; ++i) {
-    w.step(i < frames);
-    apex = std::max(apex, (y0 - w.runner().y) * kWorkPerLogicalY);
-    if (i > 3 && w.runner().onGround) break;
-  }
-  return apex;
-}
+using saccade::tests::apexOfHold;
 
 TEST_CASE("decision logic: far -> not yet, reachable -> press, too close -> biggest jump") {
   const JumpPlanner planner;

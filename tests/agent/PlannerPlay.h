@@ -21,6 +21,20 @@ using agent::sdk::kWorkPerLogicalX;
 using agent::sdk::kWorkPerLogicalY;
 using games::GameKeys;
 
+// The apex (working px above take-off) of a jump with the key held for `frames` game steps on a
+// flat roof at vLogical (logical px/s).
+inline double apexOfHold(double vLogical, int frames) {
+  rt::RooftopWorld w = rt::RooftopWorld::flatArena(vLogical);
+  const double y0 = w.runner().y;
+  double apex = 0;
+  for (int i = 0; i < 200; ++i) {
+    w.step(i < frames);
+    apex = std::max(apex, (y0 - w.runner().y) * kWorkPerLogicalY);
+    if (i > 3 && w.runner().onGround) break;
+  }
+  return apex;
+}
+
 struct JumpOutcome {
   int scored = 0, landed = 0, walls = 0, falls = 0;
   double minSpeed = 1e9, maxSpeed = 0;
