@@ -5,7 +5,7 @@
 // Bindings: 0 T float[M2][SH][SW], 1 samples uvec2[N], 2 weights: uniform buffer (common/cnn.glsl), 3 scores float[N*CLS],
 //           4 classes uint[N] (first maximum wins).
 // Push: W, H, SW, SH, N. Specialization: 0 local X (64), 1 M1 (5), 2 K1 (5), 3 M2 (4), 4 K2 (4),
-//       5 CLS (4), 6 P2 final map side (5).
+//       5 CLS (4), 6 P2 final map side (5), 7 weight vec4s (common/cnn.glsl).
 // Dispatch: ceil(N/64).
 #version 450
 #extension GL_EXT_control_flow_attributes : require

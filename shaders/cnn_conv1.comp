@@ -11,7 +11,7 @@
 //           3 blocks uint[] (bx | by << 16: the 4x4 blocks of Q some sample reads, from blockBase).
 // Push: SW = W+P-K1, SH = H+P-K1 (the dense map extents), GP4 = GP/4, QP4 = QP/4 (row strides in
 //       vec4), blockBase, count (listed blocks).
-// Specialization: 0 local size (32), 2 M1 (5), 3 K1 (5).
+// Specialization: 0 local size (32), 2 M1 (5), 3 K1 (5), 7 weight vec4s (common/cnn.glsl).
 // Dispatch: ceil(count / local size) workgroups, one invocation per listed block.
 #version 450
 #extension GL_EXT_control_flow_attributes : require

@@ -6,7 +6,8 @@
 //           (SH-1-2(K2-1))), 3 blocks uint[] (bx | by << 16: the 8x4 blocks of T some sample
 //           reads, from blockBase).
 // Push: SW, SH (dense map extents), QP4 = QP/4 (row stride in vec4), blockBase, count (listed blocks).
-// Specialization: 0 local size (32), 2 M1 (5), 3 K1 (5), 4 M2 (4), 5 K2 (4).
+// Specialization: 0 local size (32), 2 M1 (5), 3 K1 (5), 4 M2 (4), 5 K2 (4), 7 weight vec4s
+// (common/cnn.glsl).
 // Two invocations per listed 8x4 block (x0 = 8 bx; y = 4 by + i % 2 for invocation i): each
 // computes R = 8 adjacent outputs of every map in rows y and y+2, which share K2-1 of their K2 Q
 // rows (the dilation): per Q row it loads the R + 2(K2-1) values as aligned vec4s (reads past a

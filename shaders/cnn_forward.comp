@@ -1,7 +1,7 @@
 // cnn_forward: the whole thesis network for one 30x30 patch per workgroup (DeepLearnToolbox
 // semantics: valid correlation with pre-flipped kernels, sigmoid, 2x2 mean pooling without bias or
 // nonlinearity, fully connected sigmoid outputs). Weights and activations live in shared memory.
-// Bindings: 0 patches float[N*P*P], 1 weights float[858] (CnnWeights.h flat layout), 2 scores
+// Bindings: 0 patches float[N*P*P], 1 weights float[NPARAM] (CnnWeights.h flat layout; 858 for 5/4 maps), 2 scores
 //           float[N*CLS] (sigmoid outputs), 3 classes uint[N] (argmax, first maximum wins).
 // Push: N. Specialization: 0 local size X (64), 1 P (30), 2 M1 conv1 maps (5), 3 K1 (5),
 //       4 M2 conv2 maps (4), 5 K2 (4), 6 CLS classes (4). Pooling is fixed at 2.

@@ -1,5 +1,6 @@
 // `saccade train-cnn PATCHES -o WEIGHTS [--epochs 400] [--batch 50] [--alpha 1.0] [--seed S]
-// [--test-fraction 0.2] [--threads 2] [--loss mse|logistic|softmax] [--alpha-end A] [--adam] [--init W]`: the in-tree CNN trainer (vision/CnnTrainer.h).
+// [--test-fraction 0.2] [--threads 2] [--loss mse|logistic|softmax] [--alpha-end A] [--adam] [--init W]
+// [--maps1 5 --maps2 4]`: the in-tree CNN trainer (vision/CnnTrainer.h).
 // Holds out a stratified test split, prints the loss per epoch, the final test accuracy and the
 // confusion matrix, and writes the weights with their test accuracy recorded in the file.
 #include <algorithm>
@@ -25,6 +26,7 @@ void addTrainCnnCommand(CLI::App& root, CommandList& out) {
     std::string loss = "mse";
     std::string checkOut;
     int limitPerClass = 0;
+    vision::CnnLayout layout;
     bool checkpoint = false;
     bool evalOnly = false;
   };
@@ -51,8 +53,12 @@ void addTrainCnnCommand(CLI::App& root, CommandList& out) {
   cmd->add_flag("--eval-only", o->evalOnly, "Only evaluate --init on the test split (confusion matrix); writes nothing");
   cmd->add_flag("--checkpoint", o->checkpoint, "Write the weights to the output at every report (a stopped run keeps them)");
   cmd->add_option("--init", o->init, "Start from these weights instead of a random initialisation");
+  auto* maps1 = cmd->add_option("--maps1", o->layout.maps1, "conv1 maps of a net trained from scratch (default 5, the thesis)")
+                    ->check(CLI::Range(1, vision::kCnnMaxMaps));
+  auto* maps2 = cmd->add_option("--maps2", o->layout.maps2, "conv2 maps of a net trained from scratch (default 4, the thesis)")
+                    ->check(CLI::Range(1, vision::kCnnMaxMaps));
   cmd->add_option("--report-every", o->reportEvery, "Print test accuracy every N epochs (default 10)")->check(CLI::Range(1, 100000));
-  out.push_back({cmd, [o]() -> int {
+  out.push_back({cmd, [o, maps1, maps2]() -> int {
     o->train.loss = o->loss == "logistic" ? vision::CnnLoss::Logistic
                     : o->loss == "softmax"  ? vision::CnnLoss::Softmax
                                             : vision::CnnLoss::Mse;
@@ -106,12 +112,19 @@ void addTrainCnnCommand(CLI::App& root, CommandList& out) {
     vision::CnnWeights init;
     if (o->init.empty()) {
       core::Rng rng = seedRng.fork(2);
-      init = vision::CnnWeights::randomInit(rng);
+      init = vision::CnnWeights::randomInit(rng, o->layout);
     } else {
       auto w = vision::loadCnnWeights(o->init);
       if (!w) return reportError(w.error());
       init = std::move(w.value());
+      if ((maps1->count() > 0 || maps2->count() > 0) && !(init.layout == o->layout))
+        return reportError(core::makeError(
+            core::ErrorCode::Usage, "train-cnn: --maps1 " + std::to_string(o->layout.maps1) + " --maps2 " +
+                                        std::to_string(o->layout.maps2) + " differ from --init's " +
+                                        std::to_string(init.layout.maps1) + " and " + std::to_string(init.layout.maps2) +
+                                        " maps"));
     }
+    std::printf("train-cnn: net %d/%d maps, %zu parameters\n", init.layout.maps1, init.layout.maps2, init.params.size());
     if (o->evalOnly) {
       if (o->init.empty())
         return reportError(core::makeError(core::ErrorCode::Usage, "train-cnn: --eval-only needs --init WEIGHTS"));

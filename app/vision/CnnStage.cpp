@@ -108,30 +108,50 @@ core::Result<CnnStage> CnnStage::create(const gpu::GpuContext& ctx, const CnnWei
   st.m_ctx = &ctx;
   st.m_maxSamples = maxSamples;
   st.m_mode = mode;
+  const CnnLayout& L = weights.layout;
+  if (!L.valid()) return core::makeError(core::ErrorCode::BadInput, "cnn: unsupported map counts");
+  st.m_layout = L;
+  const uint32_t M1 = static_cast<uint32_t>(L.maps1), M2 = static_cast<uint32_t>(L.maps2);
+  // The weights as a uniform buffer of vec4s (common/cnn.glsl: its length is specialization 7).
+  const uint32_t weightVec4s = (static_cast<uint32_t>(L.count()) + 3u) / 4u;
+  const auto& limits = ctx.info().limits;
+  if (weightVec4s * 16u > limits.maxUniformBufferRange)
+    return core::makeError(core::ErrorCode::BadInput, "cnn: " + std::to_string(L.count()) +
+                                                          " weights exceed the device's uniform buffer range");
   SACCADE_TRY(makeKernel(ctx, st.m_patchKernel, {"cnn_patches", 3, 0, 12, {specUint(0, kPatchLocal), specUint(1, kCnnPatch)}}));
-  SACCADE_TRY(makeKernel(ctx, st.m_forwardKernel,
-                         {"cnn_forward", 4, 0, 4,
-                          {specUint(0, workgroupSize), specUint(1, kCnnPatch), specUint(2, kCnnMaps1), specUint(3, kCnnK1),
-                           specUint(4, kCnnMaps2), specUint(5, kCnnK2), specUint(6, kCnnClasses)}}));
-  SACCADE_TRY(makeKernel(ctx, st.m_padKernel, {"cnn_pad", 3, 0, 24, {specUint(0, kCnnPatch)}}));
-  SACCADE_TRY(makeKernel(ctx, st.m_conv1Kernel,
-                         {"cnn_conv1", 4, 0, 24, {specUint(0, kConvLocal), specUint(2, kCnnMaps1), specUint(3, kCnnK1)},
-                          kWeightsUniform}));
-  SACCADE_TRY(makeKernel(ctx, st.m_conv2Kernel,
-                         {"cnn_conv2", 4, 0, 20,
-                          {specUint(0, kConvLocal), specUint(2, kCnnMaps1), specUint(3, kCnnK1),
-                           specUint(4, kCnnMaps2), specUint(5, kCnnK2)},
-                          kWeightsUniform}));
-  SACCADE_TRY(makeKernel(ctx, st.m_classifyKernel,
-                         {"cnn_classify", 5, 0, 20,
-                          {specUint(0, kClassifyLocal), specUint(1, kCnnMaps1), specUint(2, kCnnK1), specUint(3, kCnnMaps2),
-                           specUint(4, kCnnK2), specUint(5, kCnnClasses), specUint(6, kCnnPool2)},
-                          1u << 2}));  // weights at binding 2: a uniform buffer
+  if (mode == CnnMode::PerPatch) {
+    // cnn_forward's shared memory: the patch, the weights, the pooled conv1 maps, features, outputs.
+    const uint32_t sharedBytes = 4u * (kCnnPatchPixels + static_cast<uint32_t>(L.count()) + M1 * kCnnPool1 * kCnnPool1 +
+                                       static_cast<uint32_t>(L.features()) + kCnnClasses);
+    if (sharedBytes > limits.maxComputeSharedMemorySize)
+      return core::makeError(core::ErrorCode::BadInput, "cnn: per_patch mode needs " + std::to_string(sharedBytes) +
+                                                            " bytes of shared memory for this net; use cnn.mode = dense");
+    SACCADE_TRY(makeKernel(ctx, st.m_forwardKernel,
+                           {"cnn_forward", 4, 0, 4,
+                            {specUint(0, workgroupSize), specUint(1, kCnnPatch), specUint(2, M1), specUint(3, kCnnK1),
+                             specUint(4, M2), specUint(5, kCnnK2), specUint(6, kCnnClasses)}}));
+  } else {
+    SACCADE_TRY(makeKernel(ctx, st.m_padKernel, {"cnn_pad", 3, 0, 24, {specUint(0, kCnnPatch)}}));
+    SACCADE_TRY(makeKernel(ctx, st.m_conv1Kernel,
+                           {"cnn_conv1", 4, 0, 24,
+                            {specUint(0, kConvLocal), specUint(2, M1), specUint(3, kCnnK1), specUint(7, weightVec4s)},
+                            kWeightsUniform}));
+    SACCADE_TRY(makeKernel(ctx, st.m_conv2Kernel,
+                           {"cnn_conv2", 4, 0, 20,
+                            {specUint(0, kConvLocal), specUint(2, M1), specUint(3, kCnnK1), specUint(4, M2),
+                             specUint(5, kCnnK2), specUint(7, weightVec4s)},
+                            kWeightsUniform}));
+    SACCADE_TRY(makeKernel(ctx, st.m_classifyKernel,
+                           {"cnn_classify", 5, 0, 20,
+                            {specUint(0, kClassifyLocal), specUint(1, M1), specUint(2, kCnnK1), specUint(3, M2),
+                             specUint(4, kCnnK2), specUint(5, kCnnClasses), specUint(6, kCnnPool2), specUint(7, weightVec4s)},
+                            1u << 2}));  // weights at binding 2: a uniform buffer
+  }
   const VkDeviceSize n = maxSamples;
   SACCADE_TRY(alloc(ctx, st.m_samples, n * sizeof(CnnSample), MemoryKind::Host));
   if (mode == CnnMode::PerPatch) SACCADE_TRY(alloc(ctx, st.m_patches, n * kCnnPatchPixels * 4, MemoryKind::Device));
   // Bound as a storage buffer (cnn_forward) and as a uniform buffer of vec4s (the dense kernels).
-  SACCADE_TRY(alloc(ctx, st.m_weights, (CnnLayout::kCount + 3) / 4 * 16, MemoryKind::Device, VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT));
+  SACCADE_TRY(alloc(ctx, st.m_weights, VkDeviceSize{weightVec4s} * 16, MemoryKind::Device, VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT));
   SACCADE_TRY(alloc(ctx, st.m_scores, n * kCnnClasses * 4, MemoryKind::Host));
   SACCADE_TRY(alloc(ctx, st.m_classes, n * 4, MemoryKind::Host));
   SACCADE_TRY(st.setWeights(weights));
@@ -139,8 +159,8 @@ core::Result<CnnStage> CnnStage::create(const gpu::GpuContext& ctx, const CnnWei
 }
 
 core::Status CnnStage::setWeights(const CnnWeights& w) {
-  if (w.params.size() != static_cast<size_t>(CnnLayout::kCount))
-    return core::makeError(core::ErrorCode::BadInput, "cnn: weights have the wrong parameter count");
+  if (!(w.layout == m_layout) || w.params.size() != static_cast<size_t>(m_layout.count()))
+    return core::makeError(core::ErrorCode::BadInput, "cnn: the weights' map counts differ from the stage's; recreate the stage");
   return gpu::uploadSpan(*m_ctx, m_weights, std::span<const float>(w.params));
 }
 
@@ -193,8 +213,8 @@ core::Status CnnStage::recordImpl(gpu::ComputeBatch& batch, const Buffer& gray, 
   if (m_denseW == 0) {  // first record: the dense maps are sized for this image (fixed from now on)
     const VkDeviceSize plane = static_cast<VkDeviceSize>(QP) * SH;
     SACCADE_TRY(alloc(*m_ctx, m_g, static_cast<VkDeviceSize>(GP) * GH * 4, MemoryKind::Device));
-    SACCADE_TRY(alloc(*m_ctx, m_q, (plane * kCnnMaps1 + kMapSlackFloats) * 4, MemoryKind::Device));
-    SACCADE_TRY(alloc(*m_ctx, m_t, (plane * kCnnMaps2 + kMapSlackFloats) * 4, MemoryKind::Device));
+    SACCADE_TRY(alloc(*m_ctx, m_q, (plane * static_cast<VkDeviceSize>(m_layout.maps1) + kMapSlackFloats) * 4, MemoryKind::Device));
+    SACCADE_TRY(alloc(*m_ctx, m_t, (plane * static_cast<VkDeviceSize>(m_layout.maps2) + kMapSlackFloats) * 4, MemoryKind::Device));
     SACCADE_TRY(alloc(*m_ctx, m_blocks, static_cast<VkDeviceSize>(grid.base(kLevels)) * 4, MemoryKind::Host));
     m_denseW = W;
     m_denseH = H;

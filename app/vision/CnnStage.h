@@ -34,7 +34,8 @@ class CnnStage {
   static core::Result<CnnStage> create(const gpu::GpuContext& ctx, const CnnWeights& weights,
                                        uint32_t maxSamples, CnnMode mode = CnnMode::Dense,
                                        uint32_t workgroupSize = 64);
-  // Replaces the weights (between frames; uploads immediately).
+  // Replaces the weights (between frames; uploads immediately). Their map counts must be the
+  // stage's (the kernels are specialized for them at create()).
   core::Status setWeights(const CnnWeights& weights);
 
   // Copies `samples` (working px) into the stage's Host sample buffer and records patch extraction
@@ -74,6 +75,7 @@ class CnnStage {
   uint32_t m_maxSamples = 0;
   uint32_t m_count = 0;
   CnnMode m_mode = CnnMode::Dense;
+  CnnLayout m_layout;  // map counts the kernels are specialized for
   bool m_detailedMarks = false;
   const gpu::Buffer* m_lastGray = nullptr;  // for readPatches
   const gpu::Buffer* m_lastSamples = nullptr;
@@ -85,7 +87,7 @@ class CnnStage {
   std::vector<uint8_t> m_blockMarks[3];  // the G, Q and T block marks the lists are built from
   gpu::Buffer m_samples;  // Host: uvec2 per sample
   gpu::Buffer m_patches;  // Device: 900 floats per sample (PerPatch, or on readPatches)
-  gpu::Buffer m_weights;  // Device: 858 floats
+  gpu::Buffer m_weights;  // Device: the flat parameters (858 floats for the thesis net), vec4-padded
   gpu::Buffer m_scores;   // Host: 4 floats per sample
   gpu::Buffer m_classes;  // Host: uint per sample
 };

@@ -26,16 +26,17 @@ inline float sigm(float x) { return 1.0f / (1.0f + std::exp(-x)); }
 
 // Activations of one forward pass, kept for the backward pass.
 struct Activations {
-  float a1[kCnnMaps1][kCnnConv1][kCnnConv1];
-  float p1[kCnnMaps1][kCnnPool1][kCnnPool1];
-  float a2[kCnnMaps2][kCnnConv2][kCnnConv2];
-  float fv[kCnnFeatures];
+  float a1[kCnnMaxMaps][kCnnConv1][kCnnConv1];
+  float p1[kCnnMaxMaps][kCnnPool1][kCnnPool1];
+  float a2[kCnnMaxMaps][kCnnConv2][kCnnConv2];
+  float fv[kCnnMaxMaps * kCnnPool2 * kCnnPool2];
   float z[kCnnClasses];  // output pre-activations
   float o[kCnnClasses];  // sigm(z)
 };
 
 void forward(const CnnWeights& w, const float* x, Activations& A) {
-  for (int m = 0; m < kCnnMaps1; ++m) {
+  const int M1 = w.layout.maps1, M2 = w.layout.maps2, NF = w.layout.features();
+  for (int m = 0; m < M1; ++m) {
     const float* k = w.w1() + m * kCnnK1 * kCnnK1;
     for (int y = 0; y < kCnnConv1; ++y) {
       // Row-wise accumulation: the inner loop runs along x and vectorises.
@@ -54,12 +55,12 @@ void forward(const CnnWeights& w, const float* x, Activations& A) {
         A.p1[m][y][xx] = 0.25f * (A.a1[m][2 * y][2 * xx] + A.a1[m][2 * y][2 * xx + 1] + A.a1[m][2 * y + 1][2 * xx] +
                                   A.a1[m][2 * y + 1][2 * xx + 1]);
   }
-  for (int n = 0; n < kCnnMaps2; ++n) {
+  for (int n = 0; n < M2; ++n) {
     float z2[kCnnConv2][kCnnConv2];
     for (auto& row : z2)
       for (float& v : row) v = w.b2()[n];
-    for (int m = 0; m < kCnnMaps1; ++m) {
-      const float* k = w.w2() + (n * kCnnMaps1 + m) * kCnnK2 * kCnnK2;
+    for (int m = 0; m < M1; ++m) {
+      const float* k = w.w2() + (n * M1 + m) * kCnnK2 * kCnnK2;
       for (int u = 0; u < kCnnK2; ++u)
         for (int v = 0; v < kCnnK2; ++v) {
           const float kv = k[u * kCnnK2 + v];
@@ -76,7 +77,7 @@ void forward(const CnnWeights& w, const float* x, Activations& A) {
   }
   for (int j = 0; j < kCnnClasses; ++j) {
     float z = w.bf()[j];
-    for (int f = 0; f < kCnnFeatures; ++f) z += w.wf()[j * kCnnFeatures + f] * A.fv[f];
+    for (int f = 0; f < NF; ++f) z += w.wf()[j * NF + f] * A.fv[f];
     A.z[j] = z;
     A.o[j] = sigm(z);
   }
@@ -115,19 +116,21 @@ float backward(const CnnWeights& w, const float* x, uint32_t label, CnnLoss loss
   forward(w, x, A);
   float od[kCnnClasses];
   const float loss = outputDelta(A, label, lossKind, od);
-  float* gWf = g.data() + CnnLayout::kWf;
-  float* gBf = g.data() + CnnLayout::kBf;
-  float fvd[kCnnFeatures] = {};
+  const CnnLayout& L = w.layout;
+  const int M1 = L.maps1, M2 = L.maps2, NF = L.features();
+  float* gWf = g.data() + L.wf();
+  float* gBf = g.data() + L.bf();
+  float fvd[kCnnMaxMaps * kCnnPool2 * kCnnPool2] = {};
   for (int j = 0; j < kCnnClasses; ++j) {
     gBf[j] += od[j];
-    for (int f = 0; f < kCnnFeatures; ++f) {
-      gWf[j * kCnnFeatures + f] += od[j] * A.fv[f];
-      fvd[f] += w.wf()[j * kCnnFeatures + f] * od[j];
+    for (int f = 0; f < NF; ++f) {
+      gWf[j * NF + f] += od[j] * A.fv[f];
+      fvd[f] += w.wf()[j * NF + f] * od[j];
     }
   }
   // conv2 deltas: sigmoid derivative times the pooled delta spread over its 2x2 block / 4.
-  float d2[kCnnMaps2][kCnnConv2][kCnnConv2];
-  for (int n = 0; n < kCnnMaps2; ++n) {
+  float d2[kCnnMaxMaps][kCnnConv2][kCnnConv2];
+  for (int n = 0; n < M2; ++n) {
     float db = 0.0f;
     for (int y = 0; y < kCnnConv2; ++y)
       for (int xx = 0; xx < kCnnConv2; ++xx) {
@@ -135,13 +138,13 @@ float backward(const CnnWeights& w, const float* x, uint32_t label, CnnLoss loss
         d2[n][y][xx] = a * (1.0f - a) * fvd[cnnFeatureIndex(n, y / 2, xx / 2)] * 0.25f;
         db += d2[n][y][xx];
       }
-    g[static_cast<size_t>(CnnLayout::kB2 + n)] += db;
+    g[static_cast<size_t>(L.b2() + n)] += db;
   }
-  float dp1[kCnnMaps1][kCnnPool1][kCnnPool1] = {};
-  for (int n = 0; n < kCnnMaps2; ++n)
-    for (int m = 0; m < kCnnMaps1; ++m) {
-      const float* k = w.w2() + (n * kCnnMaps1 + m) * kCnnK2 * kCnnK2;
-      float* gk = g.data() + CnnLayout::kW2 + (n * kCnnMaps1 + m) * kCnnK2 * kCnnK2;
+  float dp1[kCnnMaxMaps][kCnnPool1][kCnnPool1] = {};
+  for (int n = 0; n < M2; ++n)
+    for (int m = 0; m < M1; ++m) {
+      const float* k = w.w2() + (n * M1 + m) * kCnnK2 * kCnnK2;
+      float* gk = g.data() + L.w2() + (n * M1 + m) * kCnnK2 * kCnnK2;
       for (int u = 0; u < kCnnK2; ++u)
         for (int v = 0; v < kCnnK2; ++v) {
           const float kv = k[u * kCnnK2 + v];
@@ -156,7 +159,7 @@ float backward(const CnnWeights& w, const float* x, uint32_t label, CnnLoss loss
           gk[u * kCnnK2 + v] += sum;
         }
     }
-  for (int m = 0; m < kCnnMaps1; ++m) {
+  for (int m = 0; m < M1; ++m) {
     float d1[kCnnConv1][kCnnConv1];
     float db = 0.0f;
     for (int y = 0; y < kCnnConv1; ++y)
@@ -165,8 +168,8 @@ float backward(const CnnWeights& w, const float* x, uint32_t label, CnnLoss loss
         d1[y][xx] = a * (1.0f - a) * dp1[m][y / 2][xx / 2] * 0.25f;
         db += d1[y][xx];
       }
-    g[static_cast<size_t>(CnnLayout::kB1 + m)] += db;
-    float* gk = g.data() + CnnLayout::kW1 + m * kCnnK1 * kCnnK1;
+    g[static_cast<size_t>(L.b1() + m)] += db;
+    float* gk = g.data() + L.w1() + m * kCnnK1 * kCnnK1;
     for (int u = 0; u < kCnnK1; ++u)
       for (int v = 0; v < kCnnK1; ++v) {
         float acc[kCnnConv1] = {};  // one partial sum per column: vectorises without reassociation
@@ -201,7 +204,7 @@ const char* cnnLossName(CnnLoss loss) {
 }
 
 float cnnGradient(const CnnWeights& w, const float* patch, uint32_t label, std::vector<float>& grad, CnnLoss loss) {
-  grad.resize(CnnLayout::kCount);
+  grad.resize(static_cast<size_t>(w.layout.count()));
   auto A = std::make_unique<Activations>();
   return backward(w, patch, label, loss, *A, grad);
 }
@@ -350,12 +353,13 @@ core::Result<CnnWeights> trainCnn(const PatchSet& train, const CnnWeights& init,
   }
   auto fold = [&](const CnnWeights& in, bool toRaw) {
     CnnWeights out = in;
-    for (int m2 = 0; m2 < kCnnMaps1; ++m2) {
+    const CnnLayout& L = in.layout;
+    for (int m2 = 0; m2 < L.maps1; ++m2) {
       double sumK = 0.0;
-      for (int i = 0; i < kCnnK1 * kCnnK1; ++i) sumK += in.params[static_cast<size_t>(CnnLayout::kW1 + m2 * kCnnK1 * kCnnK1 + i)];
-      float& b = out.params[static_cast<size_t>(CnnLayout::kB1 + m2)];
+      for (int i = 0; i < kCnnK1 * kCnnK1; ++i) sumK += in.params[static_cast<size_t>(L.w1() + m2 * kCnnK1 * kCnnK1 + i)];
+      float& b = out.params[static_cast<size_t>(L.b1() + m2)];
       for (int i = 0; i < kCnnK1 * kCnnK1; ++i) {
-        float& k = out.params[static_cast<size_t>(CnnLayout::kW1 + m2 * kCnnK1 * kCnnK1 + i)];
+        float& k = out.params[static_cast<size_t>(L.w1() + m2 * kCnnK1 * kCnnK1 + i)];
         k = static_cast<float>(toRaw ? k / stddev : k * stddev);
       }
       // toRaw: b - (mean/std) sum k_norm; from raw: b + mean sum k_raw.
@@ -364,13 +368,14 @@ core::Result<CnnWeights> trainCnn(const PatchSet& train, const CnnWeights& init,
     return out;
   };
   CnnWeights w = opt.normalize ? fold(init, false) : init;
-  std::vector<float> velocity(CnnLayout::kCount, 0.0f);  // SGD momentum, or Adam's first moment
-  std::vector<float> second(CnnLayout::kCount, 0.0f);    // Adam's second moment
+  const size_t nParams = w.params.size();
+  std::vector<float> velocity(nParams, 0.0f);  // SGD momentum, or Adam's first moment
+  std::vector<float> second(nParams, 0.0f);    // Adam's second moment
   constexpr double kBeta1 = 0.9, kBeta2 = 0.999;
   uint64_t step = 0;
   core::Rng rng = core::Rng(opt.seed).fork(0x7261696eull);  // "rain": the permutation stream
   const size_t nThreads = static_cast<size_t>(opt.threads);
-  std::vector<std::vector<float>> grads(nThreads, std::vector<float>(CnnLayout::kCount));
+  std::vector<std::vector<float>> grads(nThreads, std::vector<float>(nParams));
   std::vector<float> losses(nThreads);
   std::vector<size_t> perm(m);
   double rL = -1.0;
@@ -409,7 +414,7 @@ core::Result<CnnWeights> trainCnn(const PatchSet& train, const CnnWeights& init,
       const float scale = alpha / static_cast<float>(batch);
       ++step;
       const double c1 = 1.0 - std::pow(kBeta1, static_cast<double>(step)), c2 = 1.0 - std::pow(kBeta2, static_cast<double>(step));
-      for (size_t i = 0; i < static_cast<size_t>(CnnLayout::kCount); ++i) {
+      for (size_t i = 0; i < nParams; ++i) {
         float gsum = 0.0f;
         for (size_t t = 0; t < nThreads; ++t) gsum += grads[t][i];
         if (opt.adam) {

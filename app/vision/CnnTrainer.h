@@ -86,7 +86,7 @@ struct EpochReport {
 core::Result<CnnWeights> trainCnn(const PatchSet& train, const CnnWeights& init, const CnnTrainOptions& options,
                                   const std::function<bool(const EpochReport&)>& onEpoch = {});
 
-// Gradient of one sample's loss (added to `grad`, flat layout, size 858); returns the loss.
+// Gradient of one sample's loss (added to `grad`, flat layout, w.layout.count() floats); returns the loss.
 // Exposed for the finite-difference test.
 float cnnGradient(const CnnWeights& w, const float* patch, uint32_t label, std::vector<float>& grad,
                   CnnLoss loss = CnnLoss::Mse);

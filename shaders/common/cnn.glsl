@@ -2,11 +2,12 @@
 // vec4 elements, the CnnWeights.h flat layout packed 4 per vec4). On lavapipe a uniform-buffer load
 // at a constant offset (loops over the fixed shapes fully unrolled) is one scalar load and a
 // broadcast, where a storage-buffer load is a loop over the 8 lanes; on GPUs it is constant memory.
-// The including kernel defines CNN_WEIGHTS_BINDING first.
+// The including kernel defines CNN_WEIGHTS_BINDING first. The array length is specialization
+// constant 7 (ceil(parameter count / 4); 215 for the thesis net's 858), set by CnnStage.
 #ifndef SACCADE_CNN_GLSL
 #define SACCADE_CNN_GLSL
 
-const uint kCnnWeightVec4s = 215u;  // ceil(858 / 4): CnnLayout::kCount floats, 4 per vec4
+layout(constant_id = 7) const uint kCnnWeightVec4s = 215u;  // ceil(CnnLayout::count() / 4)
 layout(std140, binding = CNN_WEIGHTS_BINDING) uniform Weights { vec4 weightVecs[kCnnWeightVec4s]; };
 float cnnWeight(uint i) { return weightVecs[i >> 2u][i & 3u]; }
 

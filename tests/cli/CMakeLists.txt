@@ -80,12 +80,14 @@ saccade_cli_test(collect_patches_no_output 2 "output" - ${SACCADE} collect-patch
 saccade_cli_test(collect_patches_pipeline_samples 0 "other [0-9]+ \\([1-9][0-9]* of them the pipeline's samples\\)" ${WORK}/p_ps.bin
   ${SACCADE} collect-patches --games 1 --max-frames 24 --every 12 --pipeline-samples 8 -o ${WORK}/p_ps.bin)
 saccade_cli_test(cnn_bench_garbage_weights 2 "not a usable CNN weights file: bad magic" - ${SACCADE} cnn-bench --weights ${CNN_FX}/garbage.bin)
-saccade_cli_test(cnn_bench_wrong_shape 2 "shape mismatch: file has patch 30, conv1 6x5x5" - ${SACCADE} cnn-bench --weights ${CNN_FX}/wrong_shape.bin)
+saccade_cli_test(cnn_bench_wrong_shape 2 "shape mismatch: file \\(version 1\\) has patch 30, conv1 6x5x5" - ${SACCADE} cnn-bench --weights ${CNN_FX}/wrong_shape.bin)
 saccade_cli_test(cnn_bench_truncated 2 "truncated" - ${SACCADE} cnn-bench --weights ${CNN_FX}/truncated.bin)
 saccade_cli_test(cnn_bench_missing 2 "cannot open CNN weights file" - ${SACCADE} cnn-bench --weights /nonexistent/cnn.bin)
 saccade_cli_test(cnn_bench 0 "max \\|gpu - cpu\\|" - ${SACCADE} cnn-bench --samples 200 --reps 1 --set vision.width=256 --set vision.height=64)
 set_tests_properties(cli/train_cnn_not_a_patch_file cli/train_cnn_bad_epochs cli/train_cnn_bad_split
   cli/cnn_bench_garbage_weights cli/cnn_bench_wrong_shape cli/cnn_bench_truncated PROPERTIES FIXTURES_REQUIRED cnn_fx)
+saccade_cli_test(cnn_bench_wrong_count_v2 2 "shape mismatch: file \\(version 2\\) has patch 30, conv1 10x5x5, conv2 8x4x4" - ${SACCADE} cnn-bench --weights ${CNN_FX}/wrong_count_v2.bin)
+set_tests_properties(cli/cnn_bench_wrong_count_v2 PROPERTIES FIXTURES_REQUIRED cnn_fx)
 set(CNN_CHECK ${PROJECT_SOURCE_DIR}/tests/data/rooftop_cnn_check.bin)
 set(CNN_SHIPPED ${PROJECT_SOURCE_DIR}/assets/rooftop/cnn.bin)
 if(EXISTS ${CNN_CHECK})
@@ -95,6 +97,15 @@ if(EXISTS ${CNN_CHECK})
   saccade_cli_test(train_cnn_eval_only_needs_init 2 "--eval-only needs --init" - ${SACCADE} train-cnn ${CNN_CHECK} --eval-only)
   saccade_cli_test(train_cnn_init_corrupt 2 "not a usable CNN weights file" - ${SACCADE} train-cnn ${CNN_CHECK} -o ${WORK}/w.bin --init ${CNN_FX}/garbage.bin)
   set_tests_properties(cli/train_cnn_init_corrupt PROPERTIES FIXTURES_REQUIRED cnn_fx)
+  # A wider net (--maps1/--maps2, weights file version 2) trains, and its file runs on both backends.
+  saccade_cli_test(train_cnn_wide 0 "net 10/8 maps, 2352 parameters" ${WORK}/cnn_wide.bin
+    ${SACCADE} train-cnn ${CNN_CHECK} -o ${WORK}/cnn_wide.bin --epochs 1 --batch 10 --seed 3 --maps1 10 --maps2 8)
+  set_tests_properties(cli/train_cnn_wide PROPERTIES FIXTURES_SETUP cnn_wide)
+  saccade_cli_test(cnn_bench_wide 0 "max \\|gpu - cpu\\|" - ${SACCADE} cnn-bench --weights ${WORK}/cnn_wide.bin --samples 200 --reps 1 --set vision.width=256 --set vision.height=64)
+  set_tests_properties(cli/cnn_bench_wide PROPERTIES FIXTURES_REQUIRED cnn_wide)
+  saccade_cli_test(train_cnn_maps_differ_from_init 2 "--maps1 10 --maps2 4 differ from --init's 10 and 8 maps" -
+    ${SACCADE} train-cnn ${CNN_CHECK} -o ${WORK}/w.bin --init ${WORK}/cnn_wide.bin --maps2 4 --maps1 10)
+  set_tests_properties(cli/train_cnn_maps_differ_from_init PROPERTIES FIXTURES_REQUIRED cnn_wide)
   saccade_cli_test(train_cnn_unwritable 2 "cannot write CNN weights file" - ${SACCADE} train-cnn ${CNN_CHECK} -o /nonexistent/dir/w.bin)
 endif()
 if(EXISTS ${CNN_SHIPPED} AND EXISTS ${CNN_CHECK})

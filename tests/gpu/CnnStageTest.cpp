@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <utility>
 
 #include "core/Rng.h"
 #include "gpu/ComputeBatch.h"
@@ -21,12 +22,11 @@ using saccade::test::ValidationGuard;
 
 namespace {
 
-CnnWeights randomWeights(uint64_t seed) {
+CnnWeights randomWeights(uint64_t seed, CnnLayout L) {
   core::Rng rng(seed);
-  CnnWeights w = CnnWeights::randomInit(rng);
-  for (int i = 0; i < kCnnMaps1; ++i) w.params[static_cast<size_t>(CnnLayout::kB1 + i)] = static_cast<float>(rng.uniform(-1, 1));
-  for (int i = 0; i < 4; ++i) w.params[static_cast<size_t>(CnnLayout::kB2 + i)] = static_cast<float>(rng.uniform(-1, 1));
-  for (int i = 0; i < 4; ++i) w.params[static_cast<size_t>(CnnLayout::kBf + i)] = static_cast<float>(rng.uniform(-1, 1));
+  CnnWeights w = CnnWeights::randomInit(rng, L);
+  for (auto [at, n] : {std::pair{L.b1(), L.maps1}, {L.b2(), L.maps2}, {L.bf(), kCnnClasses}})
+    for (int i = 0; i < n; ++i) w.params[static_cast<size_t>(at + i)] = static_cast<float>(rng.uniform(-1, 1));
   return w;
 }
 
@@ -35,11 +35,12 @@ struct Case {
   size_t samples;
   uint32_t workgroup;
   CnnMode mode;
+  CnnLayout layout;  // the map counts (the kernels are specialized for them)
 };
 
 void checkAgainstReference(const Case& c, uint64_t seed) {
   ValidationGuard guard;
-  const CnnWeights w = randomWeights(seed);
+  const CnnWeights w = randomWeights(seed, c.layout);
   core::Rng rng(seed + 1);
   std::vector<float> gray(static_cast<size_t>(c.W) * static_cast<size_t>(c.H));
   for (auto& v : gray) v = static_cast<float>(rng.uniform());
@@ -80,7 +81,7 @@ void checkAgainstReference(const Case& c, uint64_t seed) {
     const uint32_t cls = ref::argmaxClass(o.data());
     if (cls != stage->classes()[i] && std::abs(o[cls] - o[stage->classes()[i]]) > 1e-5f) ++classMismatch;
   }
-  MESSAGE(std::string(c.mode == CnnMode::Dense ? "dense " : "per-patch ") << c.W << "x" << c.H << ", " << c.samples << " samples, local " << c.workgroup << ": patch err " << patchErr
+  MESSAGE(std::string(c.mode == CnnMode::Dense ? "dense " : "per-patch ") << c.layout.maps1 << "/" << c.layout.maps2 << " maps, " << c.W << "x" << c.H << ", " << c.samples << " samples, local " << c.workgroup << ": patch err " << patchErr
               << ", score err " << scoreErr << ", GPU " << batch->totalMs() << " ms");
   CHECK(patchErr == 0.0f);
   CHECK(scoreErr <= 1e-5f);
@@ -96,18 +97,26 @@ void checkAgainstReference(const Case& c, uint64_t seed) {
   CHECK(std::memcmp(stage->scores().data(), listed.data(), listed.size() * sizeof(float)) == 0);
 }
 
+std::string setWeightsError(CnnStage& stage, const CnnWeights& w) {
+  auto st = stage.setWeights(w);
+  return st.ok() ? std::string() : st.error().message;
+}
+
 }  // namespace
 
 TEST_SUITE("gpu") {
 
 TEST_CASE("cnn kernels match the CPU forward pass within 1e-5 (random weights, borders included)") {
-  for (CnnMode mode : {CnnMode::Dense, CnnMode::PerPatch}) {
-    checkAgainstReference({97, 41, 64, 64, mode}, 21);
-    checkAgainstReference({1024, 256, 300, 64, mode}, 22);
-    checkAgainstReference({1024, 256, 12, 64, mode}, 25);  // sparse: dense mode computes a few blocks only
-    checkAgainstReference({35, 31, 20, 32, mode}, 23);   // workgroup size is a specialization constant
-    checkAgainstReference({20, 12, 9, 128, mode}, 24);   // image smaller than a patch
-  }
+  // The thesis net (5/4 maps) and a wider one (10/8): the map counts are specialization constants.
+  for (CnnLayout L : {CnnLayout{}, CnnLayout{10, 8}})
+    for (CnnMode mode : {CnnMode::Dense, CnnMode::PerPatch}) {
+      CAPTURE(L.maps1);
+      checkAgainstReference({97, 41, 64, 64, mode, L}, 21);
+      checkAgainstReference({1024, 256, 300, 64, mode, L}, 22);
+      checkAgainstReference({1024, 256, 12, 64, mode, L}, 25);  // sparse: dense mode computes a few blocks only
+      checkAgainstReference({35, 31, 20, 32, mode, L}, 23);   // workgroup size is a specialization constant
+      checkAgainstReference({20, 12, 9, 128, mode, L}, 24);   // image smaller than a patch
+    }
 }
 
 TEST_CASE("cnn stage: zero samples, too many samples, bad arguments") {
@@ -129,6 +138,9 @@ TEST_CASE("cnn stage: zero samples, too many samples, bad arguments") {
   CHECK(stage->count() == 0);
   CHECK(stage->scores().empty());
   CHECK_FALSE(CnnStage::create(gpuContext(), w, 0).ok());
+  // Weights of other map counts than the stage was specialized for are refused.
+  const auto wide = setWeightsError(*stage, randomWeights(6, CnnLayout{10, 8}));
+  CHECK(wide.find("map counts") != std::string::npos);
 }
 
 // Real weights on real patches: the held-out check patches laid side by side in one gray strip,

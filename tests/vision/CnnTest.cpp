@@ -6,8 +6,11 @@
 #include <algorithm>
 
 #include <cmath>
+#include <cstring>
 #include <fstream>
+#include <utility>
 
+#include "core/Bytes.h"
 #include "core/Rng.h"
 #include "vision/CnnTrainer.h"
 #include "vision/CnnWeights.h"
@@ -18,14 +21,24 @@ using namespace saccade::vision;
 
 namespace {
 
-CnnWeights randomWeights(uint64_t seed, float biasRange = 0.5f) {
+CnnWeights randomWeights(uint64_t seed, float biasRange = 0.5f, CnnLayout layout = {}) {
   core::Rng rng(seed);
-  CnnWeights w = CnnWeights::randomInit(rng);
+  CnnWeights w = CnnWeights::randomInit(rng, layout);
   // Non-zero biases too, so the test exercises them.
-  for (int i : {CnnLayout::kB1, CnnLayout::kB2, CnnLayout::kBf})
-    for (int k = 0; k < (i == CnnLayout::kB1 ? kCnnMaps1 : 4); ++k)
-      w.params[static_cast<size_t>(i + k)] = static_cast<float>(rng.uniform(-biasRange, biasRange));
+  for (auto [at, n] : {std::pair{layout.b1(), layout.maps1}, {layout.b2(), layout.maps2}, {layout.bf(), kCnnClasses}})
+    for (int k = 0; k < n; ++k) w.params[static_cast<size_t>(at + k)] = static_cast<float>(rng.uniform(-biasRange, biasRange));
   return w;
+}
+
+// The thesis net and the wider 10/8-map net every shape-generic test runs for.
+const CnnLayout kLayouts[] = {CnnLayout{}, CnnLayout{10, 8}};
+
+// The file bytes with the version field set to `version` and the checksum redone.
+std::string withVersion(std::string bytes, uint32_t version) {
+  std::memcpy(bytes.data() + 4, &version, 4);
+  const uint32_t sum = core::fnv1a32(std::string_view(bytes).substr(0, bytes.size() - 4));
+  std::memcpy(bytes.data() + bytes.size() - 4, &sum, 4);
+  return bytes;
 }
 
 cv::Mat randomGray(int w, int h, uint64_t seed) {
@@ -66,14 +79,32 @@ PatchSet stripes(size_t perClass, uint64_t seed) {
 
 TEST_SUITE("cnn") {
 
-TEST_CASE("weights file round trip keeps every parameter") {
-  const CnnWeights w = randomWeights(3);
-  const std::string path = tempPath("cnn_roundtrip.bin");
-  REQUIRE(saveCnnWeights(path, w).ok());
-  auto r = loadCnnWeights(path);
+TEST_CASE("weights file round trip keeps every parameter and the map counts") {
+  for (const CnnLayout& layout : kLayouts) {
+    CAPTURE(layout.maps1);
+    const CnnWeights w = randomWeights(3, 0.5f, layout);
+    const std::string path = tempPath("cnn_roundtrip.bin");
+    REQUIRE(saveCnnWeights(path, w).ok());
+    auto r = loadCnnWeights(path);
+    REQUIRE(r.ok());
+    CHECK(r->layout == layout);
+    CHECK(r->params == w.params);
+    CHECK(serializeCnnWeights(w).size() == 4 + 4 + 32 + 8 + static_cast<size_t>(layout.count()) * 4 + 4);
+  }
+  CHECK(serializeCnnWeights(randomWeights(3)).size() == 4 + 4 + 32 + 8 + 858 * 4 + 4);
+  CHECK(serializeCnnWeights(randomWeights(3, 0.5f, {10, 8})).size() == 4 + 4 + 32 + 8 + 2352 * 4 + 4);
+}
+
+TEST_CASE("version 1 files (the thesis net only) still load") {
+  const CnnWeights w = randomWeights(14);
+  auto r = parseCnnWeights(withVersion(serializeCnnWeights(w), 1), "v1.bin");
   REQUIRE(r.ok());
+  CHECK(r->layout == CnnLayout{});
   CHECK(r->params == w.params);
-  CHECK(serializeCnnWeights(w).size() == 4 + 4 + 32 + 8 + 858 * 4 + 4);
+  // A version 1 file with other map counts never existed: shape mismatch.
+  auto wide = parseCnnWeights(withVersion(serializeCnnWeights(randomWeights(14, 0.5f, {10, 8})), 1), "v1.bin");
+  REQUIRE_FALSE(wide.ok());
+  CHECK(wide.error().message.find("shape mismatch: file (version 1)") != std::string::npos);
 }
 
 TEST_CASE("corrupt, truncated and mismatched weights files give one clear error") {
@@ -94,10 +125,19 @@ TEST_CASE("corrupt, truncated and mismatched weights files give one clear error"
   CHECK(err(magic).find("magic") != std::string::npos);
   std::string version = good;
   version[4] = 7;
-  CHECK(err(version).find("version 7") != std::string::npos);
+  CHECK(err(version).find("version 7 (expected 1 or 2)") != std::string::npos);
   std::string shape = good;
   shape[8 + 4] = 6;  // conv1 maps 6
-  CHECK(err(shape).find("shape mismatch") != std::string::npos);
+  CHECK(err(shape).find("shape mismatch") != std::string::npos);  // 6 maps with 5 maps' parameters
+  // Map counts of 0 or beyond kCnnMaxMaps, and a parameter count that does not fit the maps.
+  const std::string wide = serializeCnnWeights(randomWeights(4, 0.5f, {10, 8}));
+  for (auto [at, value] : {std::pair{8 + 4, 0u}, {8 + 12, 0u}, {8 + 4, 17u}, {8 + 12, 1000000u}, {8 + 28, 858u}}) {
+    CAPTURE(at);
+    std::string bad = wide;
+    std::memcpy(bad.data() + at, &value, 4);
+    CHECK(err(bad).find("shape mismatch") != std::string::npos);
+  }
+  CHECK(err(wide.substr(0, wide.size() - 8)).find("truncated") != std::string::npos);
   std::string flipped = good;
   flipped[500] = static_cast<char>(flipped[500] ^ 0x10);
   CHECK(err(flipped).find("checksum") != std::string::npos);
@@ -121,7 +161,9 @@ TEST_CASE("patch extraction replicates the image edge") {
 }
 
 TEST_CASE("dense classifyPoints matches the per-patch forward pass, borders included") {
-  const CnnWeights w = randomWeights(5);
+  for (const CnnLayout& layout : kLayouts) {
+  CAPTURE(layout.maps1);
+  const CnnWeights w = randomWeights(5, 0.5f, layout);
   const cv::Mat g = randomGray(120, 64, 6);
   core::Rng rng(7);
   std::vector<CnnSample> samples;
@@ -140,19 +182,20 @@ TEST_CASE("dense classifyPoints matches the per-patch forward pass, borders incl
     for (size_t j = 0; j < 4; ++j) maxErr = std::max(maxErr, std::abs(o[j] - r.scores[i * 4 + j]));
     classMismatch += ref::argmaxClass(o.data()) != r.classes[i] ? 1u : 0u;
   }
-  MESSAGE("max |dense - per-patch| = " << maxErr);
+  MESSAGE(layout.maps1 << "/" << layout.maps2 << " maps: max |dense - per-patch| = " << maxErr);
   CHECK(maxErr < 1e-5f);
   CHECK(classMismatch == 0);
+  }
 }
 
 TEST_CASE("sparse sample clusters: only the covered runs are computed, scratch reuse leaks nothing") {
   // Clusters far apart split the dense maps into separate row runs; a second call with other
   // samples reuses the per-thread scratch (stale maps from the first call must not be read).
-  const CnnWeights w = randomWeights(8);
   const cv::Mat g = randomGray(400, 160, 9);
   core::Rng rng(10);
-  for (int call = 0; call < 3; ++call) {
+  for (int call = 0; call < 4; ++call) {
     CAPTURE(call);
+    const CnnWeights w = randomWeights(8, 0.5f, kLayouts[call % 2]);  // the scratch also changes map counts
     std::vector<CnnSample> samples;
     const int clusters = 2 + call;
     for (int c = 0; c < clusters; ++c) {
@@ -174,19 +217,21 @@ TEST_CASE("sparse sample clusters: only the covered runs are computed, scratch r
   }
 }
 
-TEST_CASE("backward pass matches finite differences, for every loss") {
-  const CnnWeights w = randomWeights(8, 0.3f);
+TEST_CASE("backward pass matches finite differences, for every loss and both nets") {
   const cv::Mat g = randomGray(30, 30, 9);
   PatchSet one;
   one.add(g.ptr<float>(0), 2);
+  for (const CnnLayout& layout : kLayouts)
   for (CnnLoss loss : {CnnLoss::Mse, CnnLoss::Logistic, CnnLoss::Softmax}) {
+    const CnnWeights w = randomWeights(8, 0.3f, layout);
+    CAPTURE(layout.maps1);
     CAPTURE(std::string(cnnLossName(loss)));
-    std::vector<float> grad(CnnLayout::kCount, 0.0f);
+    std::vector<float> grad(static_cast<size_t>(layout.count()), 0.0f);
     const float L = cnnGradient(w, g.ptr<float>(0), 2, grad, loss);
     CHECK(std::abs(L - cnnLoss(w, one, loss)) < 1e-5 * std::max(1.0, std::abs(static_cast<double>(L))));
     int checked = 0;
     double worst = 0;
-    for (int i = 0; i < CnnLayout::kCount; i += 7) {
+    for (int i = 0; i < layout.count(); i += 7) {
       CnnWeights a = w, b = w;
       const float h = 1e-2f;
       a.params[static_cast<size_t>(i)] += h;
@@ -198,11 +243,12 @@ TEST_CASE("backward pass matches finite differences, for every loss") {
       const double err = std::abs(fd - an) / std::max(1e-3, std::abs(fd) + std::abs(an));
       if (std::abs(fd) > 1e-3) worst = std::max(worst, err), ++checked;
     }
-    MESSAGE(std::string(cnnLossName(loss)) << ": checked " << checked << " parameters, worst relative error " << worst);
+    MESSAGE(layout.maps1 << "/" << layout.maps2 << " " << std::string(cnnLossName(loss)) << ": checked " << checked << " parameters, worst relative error " << worst);
     CHECK(checked > 30);
     CHECK(worst < 0.05);
   }
   // The MSE loss is the DeepLearnToolbox one: 1/2 sum (o - y)^2 of the sigmoid outputs.
+  const CnnWeights w = randomWeights(8, 0.3f);
   const auto o = ref::cnnForward(w, g.ptr<float>(0));
   double mse = 0;
   for (uint32_t j = 0; j < 4; ++j) mse += 0.5 * std::pow(o[j] - (j == 2 ? 1.0 : 0.0), 2);

@@ -60,8 +60,9 @@ void extractPatch(const cv::Mat& gray, CnnSample s, float* out) {
 
 std::array<float, kCnnClasses> cnnForward(const CnnWeights& w, const float* x) {
   // conv1 + sigmoid, then 2x2 mean pool.
-  float a1[kCnnMaps1][kCnnConv1][kCnnConv1];
-  for (int m = 0; m < kCnnMaps1; ++m) {
+  const int M1 = w.layout.maps1, M2 = w.layout.maps2, NF = w.layout.features();
+  float a1[kCnnMaxMaps][kCnnConv1][kCnnConv1];
+  for (int m = 0; m < M1; ++m) {
     const float* k = w.w1() + m * kCnnK1 * kCnnK1;
     for (int y = 0; y < kCnnConv1; ++y)
       for (int xx = 0; xx < kCnnConv1; ++xx) {
@@ -71,21 +72,21 @@ std::array<float, kCnnClasses> cnnForward(const CnnWeights& w, const float* x) {
         a1[m][y][xx] = sigm(z + w.b1()[m]);
       }
   }
-  float p1[kCnnMaps1][kCnnPool1][kCnnPool1];
-  for (int m = 0; m < kCnnMaps1; ++m)
+  float p1[kCnnMaxMaps][kCnnPool1][kCnnPool1];
+  for (int m = 0; m < M1; ++m)
     for (int y = 0; y < kCnnPool1; ++y)
       for (int xx = 0; xx < kCnnPool1; ++xx)
         p1[m][y][xx] = 0.25f * (a1[m][2 * y][2 * xx] + a1[m][2 * y][2 * xx + 1] + a1[m][2 * y + 1][2 * xx] +
                                 a1[m][2 * y + 1][2 * xx + 1]);
   // conv2 (every output map sums over all input maps) + sigmoid, then pool into the features.
-  float fv[kCnnFeatures];
-  for (int n = 0; n < kCnnMaps2; ++n) {
+  float fv[kCnnMaxMaps * kCnnPool2 * kCnnPool2];
+  for (int n = 0; n < M2; ++n) {
     float a2[kCnnConv2][kCnnConv2];
     for (int y = 0; y < kCnnConv2; ++y)
       for (int xx = 0; xx < kCnnConv2; ++xx) {
         float z = 0.0f;
-        for (int m = 0; m < kCnnMaps1; ++m) {
-          const float* k = w.w2() + (n * kCnnMaps1 + m) * kCnnK2 * kCnnK2;
+        for (int m = 0; m < M1; ++m) {
+          const float* k = w.w2() + (n * M1 + m) * kCnnK2 * kCnnK2;
           for (int u = 0; u < kCnnK2; ++u)
             for (int v = 0; v < kCnnK2; ++v) z += p1[m][y + u][xx + v] * k[u * kCnnK2 + v];
         }
@@ -99,7 +100,7 @@ std::array<float, kCnnClasses> cnnForward(const CnnWeights& w, const float* x) {
   std::array<float, kCnnClasses> o{};
   for (int j = 0; j < kCnnClasses; ++j) {
     float z = 0.0f;
-    for (int f = 0; f < kCnnFeatures; ++f) z += w.wf()[j * kCnnFeatures + f] * fv[f];
+    for (int f = 0; f < NF; ++f) z += w.wf()[j * NF + f] * fv[f];
     o[static_cast<size_t>(j)] = sigm(z + w.bf()[j]);
   }
   return o;
@@ -184,9 +185,9 @@ struct DenseScratch {
 // The row kernels, compiled for AVX2 and baseline x86-64 (chosen at load time). No FMA: both
 // clones round exactly like the per-patch oracle's separate multiply and add.
 __attribute__((target_clones("avx2", "default")))
-void conv1Row(const float* region, int Rw, const float* w, const float* b, std::span<const Run> runs, float* acc,
-              float* s1, size_t plane) {
-  for (int m = 0; m < kCnnMaps1; ++m) {
+void conv1Row(const float* region, int Rw, int M1, const float* w, const float* b, std::span<const Run> runs,
+              float* acc, float* s1, size_t plane) {
+  for (int m = 0; m < M1; ++m) {
     const float* k = w + m * kCnnK1 * kCnnK1;
     float* out = s1 + plane * static_cast<size_t>(m);
     for (const Run& r : runs) {
@@ -207,8 +208,8 @@ void conv1Row(const float* region, int Rw, const float* w, const float* b, std::
 }
 
 __attribute__((target_clones("avx2", "default")))
-void pool1Row(const float* s1, int Rw, size_t plane, std::span<const Run> runs, float* p1) {
-  for (int m = 0; m < kCnnMaps1; ++m) {
+void pool1Row(const float* s1, int Rw, int M1, size_t plane, std::span<const Run> runs, float* p1) {
+  for (int m = 0; m < M1; ++m) {
     const float* a = s1 + plane * static_cast<size_t>(m);
     const float* c = a + Rw;
     float* dst = p1 + plane * static_cast<size_t>(m);
@@ -218,16 +219,16 @@ void pool1Row(const float* s1, int Rw, size_t plane, std::span<const Run> runs, 
 }
 
 __attribute__((target_clones("avx2", "default")))
-void conv2Row(const float* p1, int Rw, size_t plane, const float* w, const float* b, std::span<const Run> runs,
-              float* acc, float* t2) {
-  for (int n = 0; n < kCnnMaps2; ++n) {
+void conv2Row(const float* p1, int Rw, int M1, int M2, size_t plane, const float* w, const float* b,
+              std::span<const Run> runs, float* acc, float* t2) {
+  for (int n = 0; n < M2; ++n) {
     float* out = t2 + plane * static_cast<size_t>(n);
     for (const Run& r : runs) {
       const int len = r.x1 - r.x0;
       float* a = acc + r.x0;
       for (int x = 0; x < len; ++x) a[x] = 0.0f;
-      for (int m = 0; m < kCnnMaps1; ++m) {
-        const float* k = w + (n * kCnnMaps1 + m) * kCnnK2 * kCnnK2;
+      for (int m = 0; m < M1; ++m) {
+        const float* k = w + (n * M1 + m) * kCnnK2 * kCnnK2;
         const float* pm = p1 + plane * static_cast<size_t>(m) + r.x0;
         for (int u = 0; u < kCnnK2; ++u) {
           const float* src = pm + static_cast<ptrdiff_t>(2 * u) * Rw;
@@ -243,7 +244,8 @@ void conv2Row(const float* p1, int Rw, size_t plane, const float* w, const float
   }
 }
 
-// Register-blocked AVX versions of conv1Row / conv2Row: every output map of 8 (conv1) or 16
+// Register-blocked AVX versions of conv1Row / conv2Row for the thesis net's map counts (other
+// counts take the loops above): every output map of 8 (conv1) or 16
 // (conv2) neighbouring pixels accumulates in registers over the taps, in the oracle's tap order
 // with separate multiplies and adds and the sigmoid on 8 lanes, so each value is bit-identical to
 // the loops above. Blocks may read up to 24 floats past a run (the buffers carry kCnnPad floats of
@@ -425,10 +427,11 @@ CnnClassification classifyPoints(const CnnWeights& w, const cv::Mat& gray, std::
   sc.runsT.build(sc.dT, words, Ch, kSpanT, Cw);
   sc.runsQ.build(sc.dQ, words, Ph, kSpanQ, Pw);
   sc.runsS.build(sc.dS, words, Sh, kSpanS, Sw);
-  DenseScratch::growTo(sc.s1, plane * kCnnMaps1 + kCnnPad);
-  DenseScratch::growTo(sc.p1, plane * kCnnMaps1 + kCnnPad);
-  DenseScratch::growTo(sc.t2, plane * kCnnMaps2 + kCnnPad);
-  const bool avx = hasAvx2();
+  const int M1 = w.layout.maps1, M2 = w.layout.maps2, NF = w.layout.features();
+  DenseScratch::growTo(sc.s1, plane * static_cast<size_t>(M1) + kCnnPad);
+  DenseScratch::growTo(sc.p1, plane * static_cast<size_t>(M1) + kCnnPad);
+  DenseScratch::growTo(sc.t2, plane * static_cast<size_t>(M2) + kCnnPad);
+  const bool avx = hasAvx2() && w.layout.isThesis();
   const int stripes = std::max(1, cv::getNumThreads()) * 4;
   cv::parallel_for_(cv::Range(0, Sh), [&](const cv::Range& r) {
     thread_local std::vector<float> acc;
@@ -438,12 +441,12 @@ CnnClassification classifyPoints(const CnnWeights& w, const cv::Mat& gray, std::
         conv1RowAvx(sc.region.data() + static_cast<size_t>(y) * static_cast<size_t>(Rw), Rw, w.w1(), w.b1(),
                     sc.runsS.row(y), sc.s1.data() + static_cast<size_t>(y) * static_cast<size_t>(Rw), plane);
       else
-        conv1Row(sc.region.data() + static_cast<size_t>(y) * static_cast<size_t>(Rw), Rw, w.w1(), w.b1(),
+        conv1Row(sc.region.data() + static_cast<size_t>(y) * static_cast<size_t>(Rw), Rw, M1, w.w1(), w.b1(),
                sc.runsS.row(y), acc.data(), sc.s1.data() + static_cast<size_t>(y) * static_cast<size_t>(Rw), plane);
   }, stripes);
   cv::parallel_for_(cv::Range(0, Ph), [&](const cv::Range& r) {
     for (int y = r.start; y < r.end; ++y)
-      pool1Row(sc.s1.data() + static_cast<size_t>(y) * static_cast<size_t>(Rw), Rw, plane, sc.runsQ.row(y),
+      pool1Row(sc.s1.data() + static_cast<size_t>(y) * static_cast<size_t>(Rw), Rw, M1, plane, sc.runsQ.row(y),
                sc.p1.data() + static_cast<size_t>(y) * static_cast<size_t>(Rw));
   }, stripes);
   cv::parallel_for_(cv::Range(0, Ch), [&](const cv::Range& r) {
@@ -454,15 +457,15 @@ CnnClassification classifyPoints(const CnnWeights& w, const cv::Mat& gray, std::
         conv2RowAvx(sc.p1.data() + static_cast<size_t>(y) * static_cast<size_t>(Rw), Rw, plane, w.w2(), w.b2(),
                     sc.runsT.row(y), sc.t2.data() + static_cast<size_t>(y) * static_cast<size_t>(Rw));
       else
-        conv2Row(sc.p1.data() + static_cast<size_t>(y) * static_cast<size_t>(Rw), Rw, plane, w.w2(), w.b2(),
+        conv2Row(sc.p1.data() + static_cast<size_t>(y) * static_cast<size_t>(Rw), Rw, M1, M2, plane, w.w2(), w.b2(),
                sc.runsT.row(y), acc.data(), sc.t2.data() + static_cast<size_t>(y) * static_cast<size_t>(Rw));
   }, stripes);
   // Per sample: pool2 at stride 4 (taps 2 apart) into the features, then the FC layer.
   cv::parallel_for_(cv::Range(0, static_cast<int>(N)), [&](const cv::Range& range) {
     for (size_t i = static_cast<size_t>(range.start); i < static_cast<size_t>(range.end); ++i) {
       const int ox = px[i] - x0, oy = py[i] - y0;
-      float fv[kCnnFeatures];
-      for (int n = 0; n < kCnnMaps2; ++n) {
+      float fv[kCnnMaxMaps * kCnnPool2 * kCnnPool2];
+      for (int n = 0; n < M2; ++n) {
         const float* tn = sc.t2.data() + plane * static_cast<size_t>(n);
         for (int r = 0; r < kCnnPool2; ++r)
           for (int c = 0; c < kCnnPool2; ++c) {
@@ -473,7 +476,7 @@ CnnClassification classifyPoints(const CnnWeights& w, const cv::Mat& gray, std::
       float* o = out.scores.data() + i * kCnnClasses;
       for (int j = 0; j < kCnnClasses; ++j) {
         float z = 0.0f;
-        for (int f = 0; f < kCnnFeatures; ++f) z += w.wf()[j * kCnnFeatures + f] * fv[f];
+        for (int f = 0; f < NF; ++f) z += w.wf()[j * NF + f] * fv[f];
         o[j] = sigm(z + w.bf()[j]);
       }
       out.classes[i] = argmaxClass(o);
