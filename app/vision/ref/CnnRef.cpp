@@ -244,8 +244,7 @@ void conv2Row(const float* p1, int Rw, int M1, int M2, size_t plane, const float
   }
 }
 
-// Register-blocked AVX versions of conv1Row / conv2Row for the thesis net's map counts (other
-// counts take the loops above): every output map of 8 (conv1) or 16
+// Register-blocked AVX versions of conv1Row / conv2Row: every output map of 8 (conv1) or 16
 // (conv2) neighbouring pixels accumulates in registers over the taps, in the oracle's tap order
 // with separate multiplies and adds and the sigmoid on 8 lanes, so each value is bit-identical to
 // the loops above. Blocks may read up to 24 floats past a run (the buffers carry kCnnPad floats of
@@ -287,68 +286,87 @@ __attribute__((target("avx2"))) inline void storeSigmoid8(__m256 z, float bias, 
   }
 }
 
-__attribute__((target("avx2"))) void conv1RowAvx(const float* region, int Rw, const float* w, const float* b,
+// conv1 maps [m0, m0 + G) of one run, 8 pixels at a time, G accumulators in registers.
+template <int G>
+__attribute__((target("avx2"))) void conv1MapsAvx(const float* region, int Rw, int m0, const float* w, const float* b,
+                                                  const Run& r, float* s1, size_t plane) {
+  constexpr int kM = kCnnK1 * kCnnK1;
+  for (int x0 = r.x0; x0 < r.x1; x0 += 8) {
+    __m256 a[static_cast<size_t>(G)];
+#pragma GCC unroll 8
+    for (int g = 0; g < G; ++g) a[g] = _mm256_setzero_ps();
+    for (int u = 0; u < kCnnK1; ++u) {
+      const float* src = region + static_cast<ptrdiff_t>(u) * Rw + x0;
+      for (int v = 0; v < kCnnK1; ++v) {
+        const __m256 sv = _mm256_loadu_ps(src + v);
+        const float* k = w + m0 * kM + u * kCnnK1 + v;
+#pragma GCC unroll 8
+        for (int g = 0; g < G; ++g) a[g] = _mm256_add_ps(a[g], _mm256_mul_ps(sv, _mm256_broadcast_ss(k + g * kM)));
+      }
+    }
+#pragma GCC unroll 8
+    for (int g = 0; g < G; ++g) storeSigmoid8(a[g], b[m0 + g], s1 + plane * static_cast<size_t>(m0 + g), x0, r.x1);
+  }
+}
+
+// Maps in groups of up to 5 (the thesis net's conv1 is one group).
+__attribute__((target("avx2"))) void conv1RowAvx(const float* region, int Rw, int M1, const float* w, const float* b,
                                                  std::span<const Run> runs, float* s1, size_t plane) {
-  for (const Run& r : runs) {
-    for (int x0 = r.x0; x0 < r.x1; x0 += 8) {
-      __m256 a0 = _mm256_setzero_ps(), a1 = a0, a2 = a0, a3 = a0, a4 = a0;
-      for (int u = 0; u < kCnnK1; ++u) {
-        const float* src = region + static_cast<ptrdiff_t>(u) * Rw + x0;
-        for (int v = 0; v < kCnnK1; ++v) {
-          const __m256 sv = _mm256_loadu_ps(src + v);
-          const int t = u * kCnnK1 + v;
-          constexpr int kM = kCnnK1 * kCnnK1;
-          a0 = _mm256_add_ps(a0, _mm256_mul_ps(sv, _mm256_broadcast_ss(w + 0 * kM + t)));
-          a1 = _mm256_add_ps(a1, _mm256_mul_ps(sv, _mm256_broadcast_ss(w + 1 * kM + t)));
-          a2 = _mm256_add_ps(a2, _mm256_mul_ps(sv, _mm256_broadcast_ss(w + 2 * kM + t)));
-          a3 = _mm256_add_ps(a3, _mm256_mul_ps(sv, _mm256_broadcast_ss(w + 3 * kM + t)));
-          a4 = _mm256_add_ps(a4, _mm256_mul_ps(sv, _mm256_broadcast_ss(w + 4 * kM + t)));
+  for (const Run& r : runs)
+    for (int m0 = 0; m0 < M1; m0 += 5) switch (std::min(5, M1 - m0)) {
+        case 5: conv1MapsAvx<5>(region, Rw, m0, w, b, r, s1, plane); break;
+        case 4: conv1MapsAvx<4>(region, Rw, m0, w, b, r, s1, plane); break;
+        case 3: conv1MapsAvx<3>(region, Rw, m0, w, b, r, s1, plane); break;
+        case 2: conv1MapsAvx<2>(region, Rw, m0, w, b, r, s1, plane); break;
+        default: conv1MapsAvx<1>(region, Rw, m0, w, b, r, s1, plane); break;
+      }
+}
+
+// conv2 output maps [n0, n0 + G) of one run, 16 pixels at a time (2 x G accumulators).
+template <int G>
+__attribute__((target("avx2"))) void conv2MapsAvx(const float* p1, int Rw, int M1, int n0, size_t plane, const float* w,
+                                                  const float* b, const Run& r, float* t2) {
+  constexpr int kTaps = kCnnK2 * kCnnK2;
+  const int perMap = M1 * kTaps;
+  for (int x0 = r.x0; x0 < r.x1; x0 += 16) {
+    __m256 a[static_cast<size_t>(G)], c[static_cast<size_t>(G)];
+#pragma GCC unroll 8
+    for (int g = 0; g < G; ++g) a[g] = c[g] = _mm256_setzero_ps();
+    for (int m = 0; m < M1; ++m) {
+      const float* pm = p1 + plane * static_cast<size_t>(m) + x0;
+      for (int u = 0; u < kCnnK2; ++u) {
+        const float* src = pm + static_cast<ptrdiff_t>(2 * u) * Rw;
+        for (int v = 0; v < kCnnK2; ++v) {
+          const __m256 s0 = _mm256_loadu_ps(src + 2 * v), s1 = _mm256_loadu_ps(src + 2 * v + 8);
+          const float* k = w + n0 * perMap + m * kTaps + u * kCnnK2 + v;
+#pragma GCC unroll 8
+          for (int g = 0; g < G; ++g) {
+            const __m256 kv = _mm256_broadcast_ss(k + g * perMap);
+            a[g] = _mm256_add_ps(a[g], _mm256_mul_ps(s0, kv));
+            c[g] = _mm256_add_ps(c[g], _mm256_mul_ps(s1, kv));
+          }
         }
       }
-      storeSigmoid8(a0, b[0], s1 + plane * 0, x0, r.x1);
-      storeSigmoid8(a1, b[1], s1 + plane * 1, x0, r.x1);
-      storeSigmoid8(a2, b[2], s1 + plane * 2, x0, r.x1);
-      storeSigmoid8(a3, b[3], s1 + plane * 3, x0, r.x1);
-      storeSigmoid8(a4, b[4], s1 + plane * 4, x0, r.x1);
+    }
+#pragma GCC unroll 8
+    for (int g = 0; g < G; ++g) {
+      float* out = t2 + plane * static_cast<size_t>(n0 + g);
+      storeSigmoid8(a[g], b[n0 + g], out, x0, r.x1);
+      if (x0 + 8 < r.x1) storeSigmoid8(c[g], b[n0 + g], out, x0 + 8, r.x1);
     }
   }
 }
 
-__attribute__((target("avx2"))) void conv2RowAvx(const float* p1, int Rw, size_t plane, const float* w, const float* b,
-                                                 std::span<const Run> runs, float* t2) {
-  static_assert(kCnnMaps2 == 4, "conv2RowAvx keeps 4 output maps in registers");
-  constexpr int kTaps = kCnnK2 * kCnnK2, kPerMap = kCnnMaps1 * kTaps;
-  for (const Run& r : runs) {
-    for (int x0 = r.x0; x0 < r.x1; x0 += 16) {
-      __m256 a0 = _mm256_setzero_ps(), a1 = a0, a2 = a0, a3 = a0, c0 = a0, c1 = a0, c2 = a0, c3 = a0;
-      for (int m = 0; m < kCnnMaps1; ++m) {
-        const float* pm = p1 + plane * static_cast<size_t>(m) + x0;
-        for (int u = 0; u < kCnnK2; ++u) {
-          const float* src = pm + static_cast<ptrdiff_t>(2 * u) * Rw;
-          for (int v = 0; v < kCnnK2; ++v) {
-            const __m256 s0 = _mm256_loadu_ps(src + 2 * v), s1 = _mm256_loadu_ps(src + 2 * v + 8);
-            const int t = m * kTaps + u * kCnnK2 + v;
-            __m256 k = _mm256_broadcast_ss(w + 0 * kPerMap + t);
-            a0 = _mm256_add_ps(a0, _mm256_mul_ps(s0, k));
-            c0 = _mm256_add_ps(c0, _mm256_mul_ps(s1, k));
-            k = _mm256_broadcast_ss(w + 1 * kPerMap + t);
-            a1 = _mm256_add_ps(a1, _mm256_mul_ps(s0, k));
-            c1 = _mm256_add_ps(c1, _mm256_mul_ps(s1, k));
-            k = _mm256_broadcast_ss(w + 2 * kPerMap + t);
-            a2 = _mm256_add_ps(a2, _mm256_mul_ps(s0, k));
-            c2 = _mm256_add_ps(c2, _mm256_mul_ps(s1, k));
-            k = _mm256_broadcast_ss(w + 3 * kPerMap + t);
-            a3 = _mm256_add_ps(a3, _mm256_mul_ps(s0, k));
-            c3 = _mm256_add_ps(c3, _mm256_mul_ps(s1, k));
-          }
-        }
+// Output maps in groups of up to 4 (the thesis net's conv2 is one group).
+__attribute__((target("avx2"))) void conv2RowAvx(const float* p1, int Rw, int M1, int M2, size_t plane, const float* w,
+                                                 const float* b, std::span<const Run> runs, float* t2) {
+  for (const Run& r : runs)
+    for (int n0 = 0; n0 < M2; n0 += 4) switch (std::min(4, M2 - n0)) {
+        case 4: conv2MapsAvx<4>(p1, Rw, M1, n0, plane, w, b, r, t2); break;
+        case 3: conv2MapsAvx<3>(p1, Rw, M1, n0, plane, w, b, r, t2); break;
+        case 2: conv2MapsAvx<2>(p1, Rw, M1, n0, plane, w, b, r, t2); break;
+        default: conv2MapsAvx<1>(p1, Rw, M1, n0, plane, w, b, r, t2); break;
       }
-      const __m256 sums[2][kCnnMaps2] = {{a0, a1, a2, a3}, {c0, c1, c2, c3}};
-      for (int half = 0; half < 2 && x0 + 8 * half < r.x1; ++half)
-        for (int n = 0; n < kCnnMaps2; ++n)
-          storeSigmoid8(sums[half][n], b[n], t2 + plane * static_cast<size_t>(n), x0 + 8 * half, r.x1);
-    }
-  }
 }
 
 bool hasAvx2() {
@@ -431,14 +449,14 @@ CnnClassification classifyPoints(const CnnWeights& w, const cv::Mat& gray, std::
   DenseScratch::growTo(sc.s1, plane * static_cast<size_t>(M1) + kCnnPad);
   DenseScratch::growTo(sc.p1, plane * static_cast<size_t>(M1) + kCnnPad);
   DenseScratch::growTo(sc.t2, plane * static_cast<size_t>(M2) + kCnnPad);
-  const bool avx = hasAvx2() && w.layout.isThesis();
+  const bool avx = hasAvx2();
   const int stripes = std::max(1, cv::getNumThreads()) * 4;
   cv::parallel_for_(cv::Range(0, Sh), [&](const cv::Range& r) {
     thread_local std::vector<float> acc;
     acc.resize(static_cast<size_t>(Rw));
     for (int y = r.start; y < r.end; ++y)
       if (avx)
-        conv1RowAvx(sc.region.data() + static_cast<size_t>(y) * static_cast<size_t>(Rw), Rw, w.w1(), w.b1(),
+        conv1RowAvx(sc.region.data() + static_cast<size_t>(y) * static_cast<size_t>(Rw), Rw, M1, w.w1(), w.b1(),
                     sc.runsS.row(y), sc.s1.data() + static_cast<size_t>(y) * static_cast<size_t>(Rw), plane);
       else
         conv1Row(sc.region.data() + static_cast<size_t>(y) * static_cast<size_t>(Rw), Rw, M1, w.w1(), w.b1(),
@@ -454,7 +472,7 @@ CnnClassification classifyPoints(const CnnWeights& w, const cv::Mat& gray, std::
     acc.resize(static_cast<size_t>(Rw));
     for (int y = r.start; y < r.end; ++y)
       if (avx)
-        conv2RowAvx(sc.p1.data() + static_cast<size_t>(y) * static_cast<size_t>(Rw), Rw, plane, w.w2(), w.b2(),
+        conv2RowAvx(sc.p1.data() + static_cast<size_t>(y) * static_cast<size_t>(Rw), Rw, M1, M2, plane, w.w2(), w.b2(),
                     sc.runsT.row(y), sc.t2.data() + static_cast<size_t>(y) * static_cast<size_t>(Rw));
       else
         conv2Row(sc.p1.data() + static_cast<size_t>(y) * static_cast<size_t>(Rw), Rw, M1, M2, plane, w.w2(), w.b2(),
