@@ -65,7 +65,6 @@ struct CnnLayout {
   constexpr int count() const { return bf() + kCnnClasses; }  // 858 for the thesis net
   constexpr int features() const { return maps2 * kCnnPool2 * kCnnPool2; }  // 100
   constexpr bool valid() const { return maps1 >= 1 && maps1 <= kCnnMaxMaps && maps2 >= 1 && maps2 <= kCnnMaxMaps; }
-  constexpr bool isThesis() const { return maps1 == kCnnMaps1 && maps2 == kCnnMaps2; }
   constexpr bool operator==(const CnnLayout&) const = default;
 };
 static_assert(CnnLayout{}.count() == 858 && CnnLayout{10, 8}.count() == 2352);
