@@ -60,8 +60,9 @@ void extractPatch(const cv::Mat& gray, CnnSample s, float* out) {
 
 std::array<float, kCnnClasses> cnnForward(const CnnWeights& w, const float* x) {
   // conv1 + sigmoid, then 2x2 mean pool.
-  float a1[kCnnMaps1][kCnnConv1][kCnnConv1];
-  for (int m = 0; m < kCnnMaps1; ++m) {
+  const int M1 = w.layout.maps1, M2 = w.layout.maps2, NF = w.layout.features();
+  float a1[kCnnMaxMaps][kCnnConv1][kCnnConv1];
+  for (int m = 0; m < M1; ++m) {
     const float* k = w.w1() + m * kCnnK1 * kCnnK1;
     for (int y = 0; y < kCnnConv1; ++y)
       for (int xx = 0; xx < kCnnConv1; ++xx) {
@@ -71,21 +72,21 @@ std::array<float, kCnnClasses> cnnForward(const CnnWeights& w, const float* x) {
         a1[m][y][xx] = sigm(z + w.b1()[m]);
       }
   }
-  float p1[kCnnMaps1][kCnnPool1][kCnnPool1];
-  for (int m = 0; m < kCnnMaps1; ++m)
+  float p1[kCnnMaxMaps][kCnnPool1][kCnnPool1];
+  for (int m = 0; m < M1; ++m)
     for (int y = 0; y < kCnnPool1; ++y)
       for (int xx = 0; xx < kCnnPool1; ++xx)
         p1[m][y][xx] = 0.25f * (a1[m][2 * y][2 * xx] + a1[m][2 * y][2 * xx + 1] + a1[m][2 * y + 1][2 * xx] +
                                 a1[m][2 * y + 1][2 * xx + 1]);
   // conv2 (every output map sums over all input maps) + sigmoid, then pool into the features.
-  float fv[kCnnFeatures];
-  for (int n = 0; n < kCnnMaps2; ++n) {
+  float fv[kCnnMaxMaps * kCnnPool2 * kCnnPool2];
+  for (int n = 0; n < M2; ++n) {
     float a2[kCnnConv2][kCnnConv2];
     for (int y = 0; y < kCnnConv2; ++y)
       for (int xx = 0; xx < kCnnConv2; ++xx) {
         float z = 0.0f;
-        for (int m = 0; m < kCnnMaps1; ++m) {
-          const float* k = w.w2() + (n * kCnnMaps1 + m) * kCnnK2 * kCnnK2;
+        for (int m = 0; m < M1; ++m) {
+          const float* k = w.w2() + (n * M1 + m) * kCnnK2 * kCnnK2;
           for (int u = 0; u < kCnnK2; ++u)
             for (int v = 0; v < kCnnK2; ++v) z += p1[m][y + u][xx + v] * k[u * kCnnK2 + v];
         }
@@ -99,7 +100,7 @@ std::array<float, kCnnClasses> cnnForward(const CnnWeights& w, const float* x) {
   std::array<float, kCnnClasses> o{};
   for (int j = 0; j < kCnnClasses; ++j) {
     float z = 0.0f;
-    for (int f = 0; f < kCnnFeatures; ++f) z += w.wf()[j * kCnnFeatures + f] * fv[f];
+    for (int f = 0; f < NF; ++f) z += w.wf()[j * NF + f] * fv[f];
     o[static_cast<size_t>(j)] = sigm(z + w.bf()[j]);
   }
   return o;
@@ -184,9 +185,9 @@ struct DenseScratch {
 // The row kernels, compiled for AVX2 and baseline x86-64 (chosen at load time). No FMA: both
 // clones round exactly like the per-patch oracle's separate multiply and add.
 __attribute__((target_clones("avx2", "default")))
-void conv1Row(const float* region, int Rw, const float* w, const float* b, std::span<const Run> runs, float* acc,
-              float* s1, size_t plane) {
-  for (int m = 0; m < kCnnMaps1; ++m) {
+void conv1Row(const float* region, int Rw, int M1, const float* w, const float* b, std::span<const Run> runs,
+              float* acc, float* s1, size_t plane) {
+  for (int m = 0; m < M1; ++m) {
     const float* k = w + m * kCnnK1 * kCnnK1;
     float* out = s1 + plane * static_cast<size_t>(m);
     for (const Run& r : runs) {
@@ -207,8 +208,8 @@ void conv1Row(const float* region, int Rw, const float* w, const float* b, std::
 }
 
 __attribute__((target_clones("avx2", "default")))
-void pool1Row(const float* s1, int Rw, size_t plane, std::span<const Run> runs, float* p1) {
-  for (int m = 0; m < kCnnMaps1; ++m) {
+void pool1Row(const float* s1, int Rw, int M1, size_t plane, std::span<const Run> runs, float* p1) {
+  for (int m = 0; m < M1; ++m) {
     const float* a = s1 + plane * static_cast<size_t>(m);
     const float* c = a + Rw;
     float* dst = p1 + plane * static_cast<size_t>(m);
@@ -218,16 +219,16 @@ void pool1Row(const float* s1, int Rw, size_t plane, std::span<const Run> runs, 
 }
 
 __attribute__((target_clones("avx2", "default")))
-void conv2Row(const float* p1, int Rw, size_t plane, const float* w, const float* b, std::span<const Run> runs,
-              float* acc, float* t2) {
-  for (int n = 0; n < kCnnMaps2; ++n) {
+void conv2Row(const float* p1, int Rw, int M1, int M2, size_t plane, const float* w, const float* b,
+              std::span<const Run> runs, float* acc, float* t2) {
+  for (int n = 0; n < M2; ++n) {
     float* out = t2 + plane * static_cast<size_t>(n);
     for (const Run& r : runs) {
       const int len = r.x1 - r.x0;
       float* a = acc + r.x0;
       for (int x = 0; x < len; ++x) a[x] = 0.0f;
-      for (int m = 0; m < kCnnMaps1; ++m) {
-        const float* k = w + (n * kCnnMaps1 + m) * kCnnK2 * kCnnK2;
+      for (int m = 0; m < M1; ++m) {
+        const float* k = w + (n * M1 + m) * kCnnK2 * kCnnK2;
         const float* pm = p1 + plane * static_cast<size_t>(m) + r.x0;
         for (int u = 0; u < kCnnK2; ++u) {
           const float* src = pm + static_cast<ptrdiff_t>(2 * u) * Rw;
@@ -285,68 +286,87 @@ __attribute__((target("avx2"))) inline void storeSigmoid8(__m256 z, float bias, 
   }
 }
 
-__attribute__((target("avx2"))) void conv1RowAvx(const float* region, int Rw, const float* w, const float* b,
+// conv1 maps [m0, m0 + G) of one run, 8 pixels at a time, G accumulators in registers.
+template <int G>
+__attribute__((target("avx2"))) void conv1MapsAvx(const float* region, int Rw, int m0, const float* w, const float* b,
+                                                  const Run& r, float* s1, size_t plane) {
+  constexpr int kM = kCnnK1 * kCnnK1;
+  for (int x0 = r.x0; x0 < r.x1; x0 += 8) {
+    __m256 a[static_cast<size_t>(G)];
+#pragma GCC unroll 8
+    for (int g = 0; g < G; ++g) a[g] = _mm256_setzero_ps();
+    for (int u = 0; u < kCnnK1; ++u) {
+      const float* src = region + static_cast<ptrdiff_t>(u) * Rw + x0;
+      for (int v = 0; v < kCnnK1; ++v) {
+        const __m256 sv = _mm256_loadu_ps(src + v);
+        const float* k = w + m0 * kM + u * kCnnK1 + v;
+#pragma GCC unroll 8
+        for (int g = 0; g < G; ++g) a[g] = _mm256_add_ps(a[g], _mm256_mul_ps(sv, _mm256_broadcast_ss(k + g * kM)));
+      }
+    }
+#pragma GCC unroll 8
+    for (int g = 0; g < G; ++g) storeSigmoid8(a[g], b[m0 + g], s1 + plane * static_cast<size_t>(m0 + g), x0, r.x1);
+  }
+}
+
+// Maps in groups of up to 5 (the thesis net's conv1 is one group).
+__attribute__((target("avx2"))) void conv1RowAvx(const float* region, int Rw, int M1, const float* w, const float* b,
                                                  std::span<const Run> runs, float* s1, size_t plane) {
-  for (const Run& r : runs) {
-    for (int x0 = r.x0; x0 < r.x1; x0 += 8) {
-      __m256 a0 = _mm256_setzero_ps(), a1 = a0, a2 = a0, a3 = a0, a4 = a0;
-      for (int u = 0; u < kCnnK1; ++u) {
-        const float* src = region + static_cast<ptrdiff_t>(u) * Rw + x0;
-        for (int v = 0; v < kCnnK1; ++v) {
-          const __m256 sv = _mm256_loadu_ps(src + v);
-          const int t = u * kCnnK1 + v;
-          constexpr int kM = kCnnK1 * kCnnK1;
-          a0 = _mm256_add_ps(a0, _mm256_mul_ps(sv, _mm256_broadcast_ss(w + 0 * kM + t)));
-          a1 = _mm256_add_ps(a1, _mm256_mul_ps(sv, _mm256_broadcast_ss(w + 1 * kM + t)));
-          a2 = _mm256_add_ps(a2, _mm256_mul_ps(sv, _mm256_broadcast_ss(w + 2 * kM + t)));
-          a3 = _mm256_add_ps(a3, _mm256_mul_ps(sv, _mm256_broadcast_ss(w + 3 * kM + t)));
-          a4 = _mm256_add_ps(a4, _mm256_mul_ps(sv, _mm256_broadcast_ss(w + 4 * kM + t)));
+  for (const Run& r : runs)
+    for (int m0 = 0; m0 < M1; m0 += 5) switch (std::min(5, M1 - m0)) {
+        case 5: conv1MapsAvx<5>(region, Rw, m0, w, b, r, s1, plane); break;
+        case 4: conv1MapsAvx<4>(region, Rw, m0, w, b, r, s1, plane); break;
+        case 3: conv1MapsAvx<3>(region, Rw, m0, w, b, r, s1, plane); break;
+        case 2: conv1MapsAvx<2>(region, Rw, m0, w, b, r, s1, plane); break;
+        default: conv1MapsAvx<1>(region, Rw, m0, w, b, r, s1, plane); break;
+      }
+}
+
+// conv2 output maps [n0, n0 + G) of one run, 16 pixels at a time (2 x G accumulators).
+template <int G>
+__attribute__((target("avx2"))) void conv2MapsAvx(const float* p1, int Rw, int M1, int n0, size_t plane, const float* w,
+                                                  const float* b, const Run& r, float* t2) {
+  constexpr int kTaps = kCnnK2 * kCnnK2;
+  const int perMap = M1 * kTaps;
+  for (int x0 = r.x0; x0 < r.x1; x0 += 16) {
+    __m256 a[static_cast<size_t>(G)], c[static_cast<size_t>(G)];
+#pragma GCC unroll 8
+    for (int g = 0; g < G; ++g) a[g] = c[g] = _mm256_setzero_ps();
+    for (int m = 0; m < M1; ++m) {
+      const float* pm = p1 + plane * static_cast<size_t>(m) + x0;
+      for (int u = 0; u < kCnnK2; ++u) {
+        const float* src = pm + static_cast<ptrdiff_t>(2 * u) * Rw;
+        for (int v = 0; v < kCnnK2; ++v) {
+          const __m256 s0 = _mm256_loadu_ps(src + 2 * v), s1 = _mm256_loadu_ps(src + 2 * v + 8);
+          const float* k = w + n0 * perMap + m * kTaps + u * kCnnK2 + v;
+#pragma GCC unroll 8
+          for (int g = 0; g < G; ++g) {
+            const __m256 kv = _mm256_broadcast_ss(k + g * perMap);
+            a[g] = _mm256_add_ps(a[g], _mm256_mul_ps(s0, kv));
+            c[g] = _mm256_add_ps(c[g], _mm256_mul_ps(s1, kv));
+          }
         }
       }
-      storeSigmoid8(a0, b[0], s1 + plane * 0, x0, r.x1);
-      storeSigmoid8(a1, b[1], s1 + plane * 1, x0, r.x1);
-      storeSigmoid8(a2, b[2], s1 + plane * 2, x0, r.x1);
-      storeSigmoid8(a3, b[3], s1 + plane * 3, x0, r.x1);
-      storeSigmoid8(a4, b[4], s1 + plane * 4, x0, r.x1);
+    }
+#pragma GCC unroll 8
+    for (int g = 0; g < G; ++g) {
+      float* out = t2 + plane * static_cast<size_t>(n0 + g);
+      storeSigmoid8(a[g], b[n0 + g], out, x0, r.x1);
+      if (x0 + 8 < r.x1) storeSigmoid8(c[g], b[n0 + g], out, x0 + 8, r.x1);
     }
   }
 }
 
-__attribute__((target("avx2"))) void conv2RowAvx(const float* p1, int Rw, size_t plane, const float* w, const float* b,
-                                                 std::span<const Run> runs, float* t2) {
-  static_assert(kCnnMaps2 == 4, "conv2RowAvx keeps 4 output maps in registers");
-  constexpr int kTaps = kCnnK2 * kCnnK2, kPerMap = kCnnMaps1 * kTaps;
-  for (const Run& r : runs) {
-    for (int x0 = r.x0; x0 < r.x1; x0 += 16) {
-      __m256 a0 = _mm256_setzero_ps(), a1 = a0, a2 = a0, a3 = a0, c0 = a0, c1 = a0, c2 = a0, c3 = a0;
-      for (int m = 0; m < kCnnMaps1; ++m) {
-        const float* pm = p1 + plane * static_cast<size_t>(m) + x0;
-        for (int u = 0; u < kCnnK2; ++u) {
-          const float* src = pm + static_cast<ptrdiff_t>(2 * u) * Rw;
-          for (int v = 0; v < kCnnK2; ++v) {
-            const __m256 s0 = _mm256_loadu_ps(src + 2 * v), s1 = _mm256_loadu_ps(src + 2 * v + 8);
-            const int t = m * kTaps + u * kCnnK2 + v;
-            __m256 k = _mm256_broadcast_ss(w + 0 * kPerMap + t);
-            a0 = _mm256_add_ps(a0, _mm256_mul_ps(s0, k));
-            c0 = _mm256_add_ps(c0, _mm256_mul_ps(s1, k));
-            k = _mm256_broadcast_ss(w + 1 * kPerMap + t);
-            a1 = _mm256_add_ps(a1, _mm256_mul_ps(s0, k));
-            c1 = _mm256_add_ps(c1, _mm256_mul_ps(s1, k));
-            k = _mm256_broadcast_ss(w + 2 * kPerMap + t);
-            a2 = _mm256_add_ps(a2, _mm256_mul_ps(s0, k));
-            c2 = _mm256_add_ps(c2, _mm256_mul_ps(s1, k));
-            k = _mm256_broadcast_ss(w + 3 * kPerMap + t);
-            a3 = _mm256_add_ps(a3, _mm256_mul_ps(s0, k));
-            c3 = _mm256_add_ps(c3, _mm256_mul_ps(s1, k));
-          }
-        }
+// Output maps in groups of up to 4 (the thesis net's conv2 is one group).
+__attribute__((target("avx2"))) void conv2RowAvx(const float* p1, int Rw, int M1, int M2, size_t plane, const float* w,
+                                                 const float* b, std::span<const Run> runs, float* t2) {
+  for (const Run& r : runs)
+    for (int n0 = 0; n0 < M2; n0 += 4) switch (std::min(4, M2 - n0)) {
+        case 4: conv2MapsAvx<4>(p1, Rw, M1, n0, plane, w, b, r, t2); break;
+        case 3: conv2MapsAvx<3>(p1, Rw, M1, n0, plane, w, b, r, t2); break;
+        case 2: conv2MapsAvx<2>(p1, Rw, M1, n0, plane, w, b, r, t2); break;
+        default: conv2MapsAvx<1>(p1, Rw, M1, n0, plane, w, b, r, t2); break;
       }
-      const __m256 sums[2][kCnnMaps2] = {{a0, a1, a2, a3}, {c0, c1, c2, c3}};
-      for (int half = 0; half < 2 && x0 + 8 * half < r.x1; ++half)
-        for (int n = 0; n < kCnnMaps2; ++n)
-          storeSigmoid8(sums[half][n], b[n], t2 + plane * static_cast<size_t>(n), x0 + 8 * half, r.x1);
-    }
-  }
 }
 
 bool hasAvx2() {
@@ -425,9 +445,10 @@ CnnClassification classifyPoints(const CnnWeights& w, const cv::Mat& gray, std::
   sc.runsT.build(sc.dT, words, Ch, kSpanT, Cw);
   sc.runsQ.build(sc.dQ, words, Ph, kSpanQ, Pw);
   sc.runsS.build(sc.dS, words, Sh, kSpanS, Sw);
-  DenseScratch::growTo(sc.s1, plane * kCnnMaps1 + kCnnPad);
-  DenseScratch::growTo(sc.p1, plane * kCnnMaps1 + kCnnPad);
-  DenseScratch::growTo(sc.t2, plane * kCnnMaps2 + kCnnPad);
+  const int M1 = w.layout.maps1, M2 = w.layout.maps2, NF = w.layout.features();
+  DenseScratch::growTo(sc.s1, plane * static_cast<size_t>(M1) + kCnnPad);
+  DenseScratch::growTo(sc.p1, plane * static_cast<size_t>(M1) + kCnnPad);
+  DenseScratch::growTo(sc.t2, plane * static_cast<size_t>(M2) + kCnnPad);
   const bool avx = hasAvx2();
   const int stripes = std::max(1, cv::getNumThreads()) * 4;
   cv::parallel_for_(cv::Range(0, Sh), [&](const cv::Range& r) {
@@ -435,15 +456,15 @@ CnnClassification classifyPoints(const CnnWeights& w, const cv::Mat& gray, std::
     acc.resize(static_cast<size_t>(Rw));
     for (int y = r.start; y < r.end; ++y)
       if (avx)
-        conv1RowAvx(sc.region.data() + static_cast<size_t>(y) * static_cast<size_t>(Rw), Rw, w.w1(), w.b1(),
+        conv1RowAvx(sc.region.data() + static_cast<size_t>(y) * static_cast<size_t>(Rw), Rw, M1, w.w1(), w.b1(),
                     sc.runsS.row(y), sc.s1.data() + static_cast<size_t>(y) * static_cast<size_t>(Rw), plane);
       else
-        conv1Row(sc.region.data() + static_cast<size_t>(y) * static_cast<size_t>(Rw), Rw, w.w1(), w.b1(),
+        conv1Row(sc.region.data() + static_cast<size_t>(y) * static_cast<size_t>(Rw), Rw, M1, w.w1(), w.b1(),
                sc.runsS.row(y), acc.data(), sc.s1.data() + static_cast<size_t>(y) * static_cast<size_t>(Rw), plane);
   }, stripes);
   cv::parallel_for_(cv::Range(0, Ph), [&](const cv::Range& r) {
     for (int y = r.start; y < r.end; ++y)
-      pool1Row(sc.s1.data() + static_cast<size_t>(y) * static_cast<size_t>(Rw), Rw, plane, sc.runsQ.row(y),
+      pool1Row(sc.s1.data() + static_cast<size_t>(y) * static_cast<size_t>(Rw), Rw, M1, plane, sc.runsQ.row(y),
                sc.p1.data() + static_cast<size_t>(y) * static_cast<size_t>(Rw));
   }, stripes);
   cv::parallel_for_(cv::Range(0, Ch), [&](const cv::Range& r) {
@@ -451,18 +472,18 @@ CnnClassification classifyPoints(const CnnWeights& w, const cv::Mat& gray, std::
     acc.resize(static_cast<size_t>(Rw));
     for (int y = r.start; y < r.end; ++y)
       if (avx)
-        conv2RowAvx(sc.p1.data() + static_cast<size_t>(y) * static_cast<size_t>(Rw), Rw, plane, w.w2(), w.b2(),
+        conv2RowAvx(sc.p1.data() + static_cast<size_t>(y) * static_cast<size_t>(Rw), Rw, M1, M2, plane, w.w2(), w.b2(),
                     sc.runsT.row(y), sc.t2.data() + static_cast<size_t>(y) * static_cast<size_t>(Rw));
       else
-        conv2Row(sc.p1.data() + static_cast<size_t>(y) * static_cast<size_t>(Rw), Rw, plane, w.w2(), w.b2(),
+        conv2Row(sc.p1.data() + static_cast<size_t>(y) * static_cast<size_t>(Rw), Rw, M1, M2, plane, w.w2(), w.b2(),
                sc.runsT.row(y), acc.data(), sc.t2.data() + static_cast<size_t>(y) * static_cast<size_t>(Rw));
   }, stripes);
   // Per sample: pool2 at stride 4 (taps 2 apart) into the features, then the FC layer.
   cv::parallel_for_(cv::Range(0, static_cast<int>(N)), [&](const cv::Range& range) {
     for (size_t i = static_cast<size_t>(range.start); i < static_cast<size_t>(range.end); ++i) {
       const int ox = px[i] - x0, oy = py[i] - y0;
-      float fv[kCnnFeatures];
-      for (int n = 0; n < kCnnMaps2; ++n) {
+      float fv[kCnnMaxMaps * kCnnPool2 * kCnnPool2];
+      for (int n = 0; n < M2; ++n) {
         const float* tn = sc.t2.data() + plane * static_cast<size_t>(n);
         for (int r = 0; r < kCnnPool2; ++r)
           for (int c = 0; c < kCnnPool2; ++c) {
@@ -473,7 +494,7 @@ CnnClassification classifyPoints(const CnnWeights& w, const cv::Mat& gray, std::
       float* o = out.scores.data() + i * kCnnClasses;
       for (int j = 0; j < kCnnClasses; ++j) {
         float z = 0.0f;
-        for (int f = 0; f < kCnnFeatures; ++f) z += w.wf()[j * kCnnFeatures + f] * fv[f];
+        for (int f = 0; f < NF; ++f) z += w.wf()[j * NF + f] * fv[f];
         o[j] = sigm(z + w.bf()[j]);
       }
       out.classes[i] = argmaxClass(o);
