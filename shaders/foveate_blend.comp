@@ -3,8 +3,9 @@
 // bilinearly at the pixel's position (level l is W>>l x H>>l, at least 1); gray = 0.299 R + 0.587 G
 // + 0.114 B of the result (cv::COLOR_RGBA2GRAY, the Sobel stage's input).
 // Bindings: 0 pyramid vec4[] (levels back to back from offset 0), 1 dst vec4[] (W*H),
-//           2 gray float[] (W*H; BLOCK4 stores it as vec4s).
-// Push: W, H, levels, gazeX, gazeY (working-image px), invRadius (1/px).
+//           2 gray float[] (W*H; BLOCK4 stores it as vec4s), 3 planes float[] (PLANES: AIM's
+//           input, 3 planes R, G, B of planePitch * H/4 floats; otherwise unused).
+// Push: W, H, levels, gazeX, gazeY (working-image px), invRadius (1/px), planePitch (floats).
 // Specialization: 0 BLOCK4 (W a multiple of 4 and r >= 6 px; the host picks this pipeline per
 // frame): each invocation computes a 4x4 block. Its pixels lie within 4.25 px of each other, so with
 // r > 4.25 their lower levels are L or L+1 (L the block's lowest): the block reads a 4x4 window of
@@ -12,6 +13,10 @@
 // level 0 or 1, 3 of level 2 and up; level 0's fifth is a zero-weight tap), 41 loads for 16 pixels
 // instead of 128 (on lavapipe every buffer access is a loop over the lanes), and interpolates each
 // pixel from the windows with the same weights and in the same order as the per-pixel path.
+// 1 PLANES (with BLOCK4, when the AIM image is W/4 x H/4: the host decides): each block also writes
+// its RGB area mean, the AIM image pixel (bx/4, by/4), summed in aim_downscale.comp's order with its
+// weight (1/4 * 1/4, exact), so the planes are those aim_downscale makes from dst: one dispatch
+// and W*H vec4 loads less per frame.
 // Dispatch: ceil(W/16) x ceil(H/16), or ceil(W/64) x ceil(H/64) with BLOCK4.
 #version 450
 #extension GL_EXT_control_flow_attributes : require
@@ -19,11 +24,13 @@
 
 layout(local_size_x = 16, local_size_y = 16) in;
 layout(constant_id = 0) const bool BLOCK4 = false;
+layout(constant_id = 1) const bool PLANES = false;
 layout(std430, binding = 0) readonly buffer Pyramid { vec4 pyr[]; };
 layout(std430, binding = 1) writeonly buffer Dst { vec4 dst[]; };
 layout(std430, binding = 2) writeonly buffer Gray { float gray[]; };
 layout(std430, binding = 2) writeonly buffer Gray4 { vec4 gray4[]; };  // the same buffer, 4 pixels per element
-layout(push_constant) uniform Push { uint W, H, levels; float gazeX, gazeY, invRadius; } pc;
+layout(std430, binding = 3) writeonly buffer Planes { float planes[]; };
+layout(push_constant) uniform Push { uint W, H, levels; float gazeX, gazeY, invRadius; uint planePitch; } pc;
 
 uint levelOffset(uint level) {
   uint offset = 0u;
@@ -117,6 +124,14 @@ void main() {
         g[i] = grayOf(out_[k]);
       }
       gray4[((by + j) * pc.W + bx) / 4u] = g;
+    }
+    if (PLANES) {
+      vec3 acc = vec3(0.0);
+      [[unroll]] for (uint k = 0u; k < 16u; ++k) acc += (0.25 * 0.25) * out_[k].rgb;
+      uint plane = pc.planePitch * (pc.H / 4u), i = (by / 4u) * pc.planePitch + bx / 4u;
+      planes[i] = acc.r;
+      planes[plane + i] = acc.g;
+      planes[2u * plane + i] = acc.b;
     }
     return;
   }

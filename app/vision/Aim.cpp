@@ -16,7 +16,7 @@ constexpr uint32_t kUnrolledBasisFloats = 16384;
 constexpr uint32_t kUnrolledFeatures = 4, kUnrolledRows = 4, kUnrolledMaxPatch = 11;
 // Planes rows are padded to a multiple of 4 floats (vec4 loads); the slack after the last plane
 // covers the vec4s that out-of-range invocations of aim_project_unrolled read past the last row.
-uint32_t planePitch(int w) { return (static_cast<uint32_t>(w) + 3u) & ~3u; }
+uint32_t pitchFor(int w) { return (static_cast<uint32_t>(w) + 3u) & ~3u; }
 constexpr uint32_t kPlaneSlackFloats = 64;
 // aim_histogram and aim_normalize read the min/max keys (bindings 1, 2) as uniform buffers, the
 // per-feature ones as uvec4[16] (common/aim.glsl kAimMaxKeyVecs): room for kAimMaxFeatures keys.
@@ -92,7 +92,7 @@ core::Result<AimStage> AimStage::create(const gpu::GpuContext& ctx, const AimBas
     SACCADE_TRY(alloc(st.m_basisT, kUnrolledBasisFloats * 4, VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT));
   else
     SACCADE_TRY(alloc(st.m_basisT, dims * KPAD * 4));
-  SACCADE_TRY(alloc(st.m_planes, (3u * planePitch(g.w) * static_cast<size_t>(g.h) + kPlaneSlackFloats) * 4));
+  SACCADE_TRY(alloc(st.m_planes, (3u * pitchFor(g.w) * static_cast<size_t>(g.h) + kPlaneSlackFloats) * 4));
   SACCADE_TRY(alloc(st.m_featuresBuf, static_cast<size_t>(K) * N * 4));
   SACCADE_TRY(alloc(st.m_featMin, kKeyBufferBytes, VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT));
   SACCADE_TRY(alloc(st.m_featMax, kKeyBufferBytes, VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT));
@@ -125,12 +125,22 @@ core::Result<AimStage> AimStage::create(const gpu::GpuContext& ctx, const AimBas
   return st;
 }
 
-core::Status AimStage::record(gpu::ComputeBatch& batch, const gpu::Buffer& fovea, const AimSettings& s) {
+const gpu::Buffer* AimStage::quarterPlanes() const {
+  const AimGeometry& g = m_geometry;
+  return g.w * 4 == g.W && g.h * 4 == g.H ? &m_planes : nullptr;
+}
+
+uint32_t AimStage::planePitch() const { return pitchFor(m_geometry.w); }
+
+core::Status AimStage::record(gpu::ComputeBatch& batch, const gpu::Buffer& fovea, const AimSettings& s,
+                              bool planesWritten) {
   const AimGeometry& g = m_geometry;
   if (aimGeometry(g.W, g.H, s.scale, g.p).w != g.w || aimGeometry(g.W, g.H, s.scale, g.p).h != g.h)
     return core::makeError(core::ErrorCode::Runtime, "AIM: aim.scale changed; recreate the stage");
   if (fovea.size() < static_cast<VkDeviceSize>(g.W) * static_cast<VkDeviceSize>(g.H) * 16)
     return core::makeError(core::ErrorCode::Runtime, "AIM: the input buffer is smaller than W x H vec4");
+  if (planesWritten && !quarterPlanes())
+    return core::makeError(core::ErrorCode::Runtime, "AIM: planes written elsewhere need a W/4 x H/4 AIM image");
   const uint32_t W = static_cast<uint32_t>(g.W), H = static_cast<uint32_t>(g.H);
   const uint32_t w = static_cast<uint32_t>(g.w), h = static_cast<uint32_t>(g.h);
   const uint32_t vw = static_cast<uint32_t>(g.vw), vh = static_cast<uint32_t>(g.vh);
@@ -140,10 +150,12 @@ core::Status AimStage::record(gpu::ComputeBatch& batch, const gpu::Buffer& fovea
   batch.fill(m_featMax, 0u);
   batch.fill(m_infoMin, 0xFFFFFFFFu);
   batch.fill(m_infoMax, 0u);
-  const uint32_t pitch = planePitch(g.w);
+  const uint32_t pitch = pitchFor(g.w);
   struct { uint32_t W, H, w, h, pitch; } downPush{W, H, w, h, pitch};
-  batch.dispatch(m_downscale, {fovea, m_planes}, downPush, gpu::groupsFor(w, 16), gpu::groupsFor(h, 16));
-  batch.barrier();
+  if (!planesWritten) {
+    batch.dispatch(m_downscale, {fovea, m_planes}, downPush, gpu::groupsFor(w, 16), gpu::groupsFor(h, 16));
+    batch.barrier();
+  }
   if (m_unrolled) {
     for (uint32_t block = 0; block < m_blocks; ++block) {
       struct { uint32_t pitch, h, vw, vh, block; } projPush{pitch, h, vw, vh, block};
@@ -215,7 +227,7 @@ core::Status AimStage::readMap(std::vector<float>& v) const {
   return readInto(*m_ctx, m_map, v, sz(m_geometry.w) * sz(m_geometry.h));
 }
 core::Status AimStage::readPlanes(std::vector<float>& v) const {
-  const size_t w = sz(m_geometry.w), rows = 3 * sz(m_geometry.h), pitch = planePitch(m_geometry.w);
+  const size_t w = sz(m_geometry.w), rows = 3 * sz(m_geometry.h), pitch = pitchFor(m_geometry.w);
   std::vector<float> padded;
   SACCADE_TRY(readInto(*m_ctx, m_planes, padded, rows * pitch));
   v.resize(rows * w);

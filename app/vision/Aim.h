@@ -30,7 +30,14 @@ class AimStage {
 
   // Records the whole stage reading `fovea` (vec4 W*H) with stage marks "aim_project",
   // "aim_histogram", "aim_info", "aim_output". Live settings: scaling, blur, blurSigmaPx.
-  core::Status record(gpu::ComputeBatch& batch, const gpu::Buffer& fovea, const AimSettings& settings);
+  // `planesWritten`: the batch has already written quarterPlanes() from the fovea (the foveation's
+  // 4x4 blocks, EarlyVision::record), so the area downscale is skipped.
+  core::Status record(gpu::ComputeBatch& batch, const gpu::Buffer& fovea, const AimSettings& settings,
+                      bool planesWritten = false);
+  // The input planes (R, G, B, rows of planePitch() floats) when the AIM image is exactly W/4 x H/4,
+  // for EarlyVision::record to write; else null.
+  const gpu::Buffer* quarterPlanes() const;
+  uint32_t planePitch() const;
 
   const AimGeometry& geometry() const { return m_geometry; }
   int features() const { return m_features; }

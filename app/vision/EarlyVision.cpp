@@ -39,8 +39,12 @@ core::Result<EarlyVision> EarlyVision::create(const gpu::GpuContext& ctx, const 
   SACCADE_TRY(make(ev.m_resizeKernel, "frame_resize", 3, 16));
   if (ev.row4()) SACCADE_TRY(make(ev.m_resizeRow4Kernel, "frame_resize", 3, 16, {gpu::specUint(0, 1u)}));
   SACCADE_TRY(make(ev.m_downsampleKernel, "foveate_downsample", 1, 24));
-  SACCADE_TRY(make(ev.m_blendKernel, "foveate_blend", 3, 24));
-  if (ev.row4()) SACCADE_TRY(make(ev.m_blendBlock4Kernel, "foveate_blend", 3, 24, {gpu::specUint(0, 1u)}));
+  SACCADE_TRY(make(ev.m_blendKernel, "foveate_blend", 4, 28));
+  if (ev.row4()) {
+    SACCADE_TRY(make(ev.m_blendBlock4Kernel, "foveate_blend", 4, 28, {gpu::specUint(0, 1u)}));
+    if (s.height % 4 == 0)
+      SACCADE_TRY(make(ev.m_blendPlanesKernel, "foveate_blend", 4, 28, {gpu::specUint(0, 1u), gpu::specUint(1, 1u)}));
+  }
   SACCADE_TRY(make(ev.m_sobelKernel, "edges_sobel", 4, 12, {gpu::specUint(0, ev.row4() ? 1u : 0u)}));
 
   const VkDeviceSize px = static_cast<VkDeviceSize>(s.width) * static_cast<VkDeviceSize>(s.height);
@@ -60,12 +64,17 @@ core::Result<EarlyVision> EarlyVision::create(const gpu::GpuContext& ctx, const 
   SACCADE_TRY(alloc(ev.m_mask, px4 * 4, MemoryKind::Host));  // read on the host by the Hough segment walk;
                                                               // hough_compact reads it as uvec4s
   SACCADE_TRY(alloc(ev.m_counter, 4, MemoryKind::Host));
+  SACCADE_TRY(alloc(ev.m_noPlanes, 16, MemoryKind::Device));
   return ev;
 }
 
 core::Status EarlyVision::record(gpu::ComputeBatch& batch, const core::Frame& frame, core::Point2f gaze,
-                                 const EarlyVisionSettings& s) {
+                                 const EarlyVisionSettings& s, const gpu::Buffer* aimPlanes, uint32_t planePitch) {
   if (!frame.valid()) return core::makeError(core::ErrorCode::BadInput, "early vision: invalid frame");
+  if (aimPlanes && (!blockBlend(s) || !m_blendPlanesKernel.valid() ||
+                    aimPlanes->size() < VkDeviceSize{3} * planePitch * static_cast<VkDeviceSize>(m_height / 4) * 4 ||
+                    planePitch < static_cast<uint32_t>(m_width / 4)))
+    return core::makeError(core::ErrorCode::Runtime, "early vision: AIM planes need the 4x4 blend and a W/4 x H/4 planes buffer");
   if (s.width != m_width || s.height != m_height || s.levels != m_levels)
     return core::makeError(core::ErrorCode::Runtime, "early vision: shape changed; recreate the stage");
   const VkDeviceSize bytes = frame.rgba.size();
@@ -98,13 +107,15 @@ core::Status EarlyVision::record(gpu::ComputeBatch& batch, const core::Frame& fr
     batch.barrier();
     offset += sw * sh;
   }
-  struct { uint32_t W, H, levels; float gazeX, gazeY, invRadius; } blendPush{
-      W, H, static_cast<uint32_t>(m_levels), gaze.x, gaze.y, 1.0f / std::max(s.radiusPx, 1e-3f)};
+  struct { uint32_t W, H, levels; float gazeX, gazeY, invRadius; uint32_t planePitch; } blendPush{
+      W, H, static_cast<uint32_t>(m_levels), gaze.x, gaze.y, 1.0f / std::max(s.radiusPx, 1e-3f), planePitch};
   // foveate_blend's BLOCK4 pipeline when rows are whole vec4s and the fovea is wide enough that a 4x4
-  // block's pixels span less than one level (r > 4.25 px; 6 leaves a margin for log2's rounding).
-  const bool block4 = row4() && s.radiusPx >= 6.0f;
+  // block's pixels span less than one level (r > 4.25 px; 6 leaves a margin for log2's rounding);
+  // its PLANES variant when it also writes AIM's planes.
+  const bool block4 = blockBlend(s);
   const uint32_t blendLocal = block4 ? 64 : 16;
-  batch.dispatch(block4 ? m_blendBlock4Kernel : m_blendKernel, {m_pyramid, m_fovea, m_gray}, blendPush,
+  const gpu::Kernel& blend = aimPlanes ? m_blendPlanesKernel : block4 ? m_blendBlock4Kernel : m_blendKernel;
+  batch.dispatch(blend, {m_pyramid, m_fovea, m_gray, aimPlanes ? *aimPlanes : m_noPlanes}, blendPush,
                  gpu::groupsFor(W, blendLocal), gpu::groupsFor(H, blendLocal));
   batch.barrier();
   batch.mark("foveate");

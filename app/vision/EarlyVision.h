@@ -26,9 +26,14 @@ class EarlyVision {
   static core::Result<EarlyVision> create(const gpu::GpuContext& ctx, const EarlyVisionSettings& settings);
 
   // Uploads `frame` and records resize -> pyramid -> foveate -> gray -> sobel with a stage mark after
-  // each step. `gaze` is in working-image px. Call before the batch is submitted.
+  // each step. `gaze` is in working-image px. Call before the batch is submitted. With `aimPlanes`
+  // (AimStage::quarterPlanes(), rows of `planePitch` floats; only when blockBlend(settings)) the
+  // blend also writes AIM's W/4 x H/4 input planes.
   core::Status record(gpu::ComputeBatch& batch, const core::Frame& frame, core::Point2f gaze,
-                      const EarlyVisionSettings& settings);
+                      const EarlyVisionSettings& settings, const gpu::Buffer* aimPlanes = nullptr,
+                      uint32_t planePitch = 0);
+  // Whether record() blends 4x4 blocks (foveate_blend's BLOCK4) with these settings.
+  bool blockBlend(const EarlyVisionSettings& settings) const { return row4() && settings.radiusPx >= 6.0f; }
 
   // Valid after the batch has been submitted and waited for.
   uint32_t edgeCount() const;
@@ -58,7 +63,8 @@ class EarlyVision {
   // The 4-pixel paths of edges_sobel and frame_resize (ROW4) and foveate_blend (BLOCK4): rows of a multiple of 4 pixels.
   bool row4() const { return m_width % 4 == 0; }
   int m_width = 0, m_height = 0, m_levels = 0;
-  gpu::Kernel m_resizeKernel, m_resizeRow4Kernel, m_downsampleKernel, m_blendKernel, m_blendBlock4Kernel, m_sobelKernel;
+  gpu::Kernel m_resizeKernel, m_resizeRow4Kernel, m_downsampleKernel, m_blendKernel, m_blendBlock4Kernel,
+      m_blendPlanesKernel, m_sobelKernel;
   gpu::Buffer m_input;    // Host: the frame's RGBA8 pixels, grown as needed
   gpu::Buffer m_pyramid;  // all levels, vec4 per pixel; level 0 is the resized frame
   gpu::Buffer m_fovea;    // foveated image, vec4
@@ -67,6 +73,7 @@ class EarlyVision {
   gpu::Buffer m_magnitude;
   gpu::Buffer m_mask;
   gpu::Buffer m_counter;  // Host: uint edge count
+  gpu::Buffer m_noPlanes;  // bound as foveate_blend's planes when it does not write them
 };
 
 }  // namespace saccade::vision

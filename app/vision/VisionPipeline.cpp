@@ -159,9 +159,11 @@ class GpuPipeline final : public VisionPipeline {
     startBlackboard(bb, frame, gaze, W, H);
 
     SACCADE_TRY(m_batch->begin());
-    SACCADE_TRY(m_earlyStage->record(*m_batch, frame, gaze, m_early));
+    // The foveation's 4x4 blocks write AIM's input planes when AIM runs at a quarter of the size.
+    const gpu::Buffer* aimPlanes = m_earlyStage->blockBlend(m_early) ? m_aimStage->quarterPlanes() : nullptr;
+    SACCADE_TRY(m_earlyStage->record(*m_batch, frame, gaze, m_early, aimPlanes, m_aimStage->planePitch()));
     m_houghStage->record(*m_batch, m_earlyStage->maskBuffer());
-    SACCADE_TRY(m_aimStage->record(*m_batch, m_earlyStage->foveaBuffer(), m_aim));
+    SACCADE_TRY(m_aimStage->record(*m_batch, m_earlyStage->foveaBuffer(), m_aim, aimPlanes != nullptr));
     m_salientStage->record(*m_batch, m_aimStage->saliencyBuffer(), m_salient);
     SACCADE_TRY(m_batch->submitAndWait());
     for (const auto& s : m_batch->stageTimes()) bb.stages.push_back({s.name, s.ms, 0.0});

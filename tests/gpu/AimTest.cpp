@@ -11,6 +11,7 @@
 
 #include "gpu/ComputeBatch.h"
 #include "vision/Aim.h"
+#include "vision/EarlyVision.h"
 #include "vision/ref/AimRef.h"
 #include "GpuTestContext.h"
 
@@ -224,6 +225,58 @@ TEST_CASE("AIM: kernels match the reference on random images of several sizes an
     CHECK(*std::max_element(g.saliency.begin(), g.saliency.end()) <= 1.0f + 1e-6f);
     CHECK(*std::min_element(g.saliency.begin(), g.saliency.end()) >= 0.0f);
   }
+}
+
+TEST_CASE("AIM: the planes the foveation's 4x4 blocks write are those aim_downscale makes, bit for bit") {
+  ValidationGuard guard;
+  auto& ctx = gpuContext();
+  vision::EarlyVisionSettings ev;
+  ev.width = 512;
+  ev.height = 128;
+  ev.levels = 6;
+  ev.radiusPx = 37.5f;
+  vision::AimSettings s;  // scale 0.25: a 128 x 32 AIM image
+  const auto basis = vision::randomAimBasis(6, 9, 3);
+  const auto frame = test::randomFrame(480, 160, 11);
+  // The same frame twice: AIM's own downscale of the fovea, then the planes from the blend.
+  std::vector<float> planes[2], saliency[2];
+  for (int fused = 0; fused < 2; ++fused) {
+    auto early = vision::EarlyVision::create(ctx, ev);
+    REQUIRE(early.ok());
+    auto aim = vision::AimStage::create(ctx, basis, ev.width, ev.height, s);
+    REQUIRE(aim.ok());
+    REQUIRE(aim->quarterPlanes() != nullptr);
+    REQUIRE(early->blockBlend(ev));
+    auto batch = gpu::ComputeBatch::create(ctx);
+    REQUIRE(batch.ok());
+    REQUIRE(batch->begin().ok());
+    REQUIRE(early->record(*batch, frame, {170, 60}, ev, fused ? aim->quarterPlanes() : nullptr, aim->planePitch()).ok());
+    REQUIRE(aim->record(*batch, early->foveaBuffer(), s, fused == 1).ok());
+    REQUIRE(batch->submitAndWait().ok());
+    REQUIRE(aim->readPlanes(planes[fused]).ok());
+    REQUIRE(aim->readSaliency(saliency[fused]).ok());
+  }
+  CHECK(planes[0].size() == 3u * 128u * 32u);
+  CHECK(planes[1] == planes[0]);
+  CHECK(saliency[1] == saliency[0]);
+  // Another AIM scale has no quarter planes; the blend refuses planes it cannot write.
+  vision::AimSettings half;
+  half.scale = 0.5f;
+  auto aimHalf = vision::AimStage::create(ctx, basis, ev.width, ev.height, half);
+  REQUIRE(aimHalf.ok());
+  CHECK(aimHalf->quarterPlanes() == nullptr);
+  auto early = vision::EarlyVision::create(ctx, ev);
+  REQUIRE(early.ok());
+  auto aim = vision::AimStage::create(ctx, basis, ev.width, ev.height, s);
+  REQUIRE(aim.ok());
+  auto batch = gpu::ComputeBatch::create(ctx);
+  REQUIRE(batch.ok());
+  REQUIRE(batch->begin().ok());
+  auto small = ev;
+  small.radiusPx = 3.0f;  // per-pixel blend: no 4x4 blocks
+  CHECK_FALSE(early->record(*batch, frame, {170, 60}, small, aim->quarterPlanes(), aim->planePitch()).ok());
+  CHECK_FALSE(aimHalf->record(*batch, early->foveaBuffer(), half, true).ok());
+  REQUIRE(batch->submitAndWait().ok());
 }
 
 TEST_CASE("AIM: a patch larger than the AIM image is a clear error") {
