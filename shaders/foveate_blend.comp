@@ -16,7 +16,8 @@
 // 1 PLANES (with BLOCK4, when the AIM image is W/4 x H/4: the host decides): each block also writes
 // its RGB area mean, the AIM image pixel (bx/4, by/4), summed in aim_downscale.comp's order with its
 // weight (1/4 * 1/4, exact), so the planes are those aim_downscale makes from dst: one dispatch
-// and W*H vec4 loads less per frame.
+// and W*H vec4 loads less per frame. 2 FOVEA (false only with PLANES): dst is not written (nothing
+// reads it then but the debug taps; on lavapipe each store is a loop over the lanes).
 // Dispatch: ceil(W/16) x ceil(H/16), or ceil(W/64) x ceil(H/64) with BLOCK4.
 #version 450
 #extension GL_EXT_control_flow_attributes : require
@@ -25,6 +26,7 @@
 layout(local_size_x = 16, local_size_y = 16) in;
 layout(constant_id = 0) const bool BLOCK4 = false;
 layout(constant_id = 1) const bool PLANES = false;
+layout(constant_id = 2) const bool FOVEA = true;
 layout(std430, binding = 0) readonly buffer Pyramid { vec4 pyr[]; };
 layout(std430, binding = 1) writeonly buffer Dst { vec4 dst[]; };
 layout(std430, binding = 2) writeonly buffer Gray { float gray[]; };
@@ -120,7 +122,7 @@ void main() {
         uint k = j * 4u + i;
         float m = lod[k] - floor(lod[k]);
         if (uint(floor(lod[k])) != low && m > 0.0) out_[k] = out_[k] * (1.0 - m) + s[k] * m;
-        dst[(by + j) * pc.W + bx + i] = out_[k];
+        if (FOVEA) dst[(by + j) * pc.W + bx + i] = out_[k];
         g[i] = grayOf(out_[k]);
       }
       gray4[((by + j) * pc.W + bx) / 4u] = g;

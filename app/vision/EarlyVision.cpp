@@ -42,8 +42,11 @@ core::Result<EarlyVision> EarlyVision::create(const gpu::GpuContext& ctx, const 
   SACCADE_TRY(make(ev.m_blendKernel, "foveate_blend", 4, 28));
   if (ev.row4()) {
     SACCADE_TRY(make(ev.m_blendBlock4Kernel, "foveate_blend", 4, 28, {gpu::specUint(0, 1u)}));
-    if (s.height % 4 == 0)
+    if (s.height % 4 == 0) {
       SACCADE_TRY(make(ev.m_blendPlanesKernel, "foveate_blend", 4, 28, {gpu::specUint(0, 1u), gpu::specUint(1, 1u)}));
+      SACCADE_TRY(make(ev.m_blendPlanesOnlyKernel, "foveate_blend", 4, 28,
+                       {gpu::specUint(0, 1u), gpu::specUint(1, 1u), gpu::specUint(2, 0u)}));
+    }
   }
   SACCADE_TRY(make(ev.m_sobelKernel, "edges_sobel", 4, 12, {gpu::specUint(0, ev.row4() ? 1u : 0u)}));
 
@@ -69,7 +72,8 @@ core::Result<EarlyVision> EarlyVision::create(const gpu::GpuContext& ctx, const 
 }
 
 core::Status EarlyVision::record(gpu::ComputeBatch& batch, const core::Frame& frame, core::Point2f gaze,
-                                 const EarlyVisionSettings& s, const gpu::Buffer* aimPlanes, uint32_t planePitch) {
+                                 const EarlyVisionSettings& s, const gpu::Buffer* aimPlanes, uint32_t planePitch,
+                                 bool keepFovea) {
   if (!frame.valid()) return core::makeError(core::ErrorCode::BadInput, "early vision: invalid frame");
   if (aimPlanes && (!blockBlend(s) || !m_blendPlanesKernel.valid() ||
                     aimPlanes->size() < VkDeviceSize{3} * planePitch * static_cast<VkDeviceSize>(m_height / 4) * 4 ||
@@ -111,10 +115,12 @@ core::Status EarlyVision::record(gpu::ComputeBatch& batch, const core::Frame& fr
       W, H, static_cast<uint32_t>(m_levels), gaze.x, gaze.y, 1.0f / std::max(s.radiusPx, 1e-3f), planePitch};
   // foveate_blend's BLOCK4 pipeline when rows are whole vec4s and the fovea is wide enough that a 4x4
   // block's pixels span less than one level (r > 4.25 px; 6 leaves a margin for log2's rounding);
-  // its PLANES variant when it also writes AIM's planes.
+  // its PLANES variants when it also writes AIM's planes (with or without the fovea).
   const bool block4 = blockBlend(s);
   const uint32_t blendLocal = block4 ? 64 : 16;
-  const gpu::Kernel& blend = aimPlanes ? m_blendPlanesKernel : block4 ? m_blendBlock4Kernel : m_blendKernel;
+  const gpu::Kernel& blend = aimPlanes ? (keepFovea ? m_blendPlanesKernel : m_blendPlanesOnlyKernel)
+                             : block4  ? m_blendBlock4Kernel
+                                       : m_blendKernel;
   batch.dispatch(blend, {m_pyramid, m_fovea, m_gray, aimPlanes ? *aimPlanes : m_noPlanes}, blendPush,
                  gpu::groupsFor(W, blendLocal), gpu::groupsFor(H, blendLocal));
   batch.barrier();

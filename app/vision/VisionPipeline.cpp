@@ -159,9 +159,10 @@ class GpuPipeline final : public VisionPipeline {
     startBlackboard(bb, frame, gaze, W, H);
 
     SACCADE_TRY(m_batch->begin());
-    // The foveation's 4x4 blocks write AIM's input planes when AIM runs at a quarter of the size.
+    // The foveation's 4x4 blocks write AIM's input planes when AIM runs at a quarter of the size;
+    // then only the debug taps read the foveated image.
     const gpu::Buffer* aimPlanes = m_earlyStage->blockBlend(m_early) ? m_aimStage->quarterPlanes() : nullptr;
-    SACCADE_TRY(m_earlyStage->record(*m_batch, frame, gaze, m_early, aimPlanes, m_aimStage->planePitch()));
+    SACCADE_TRY(m_earlyStage->record(*m_batch, frame, gaze, m_early, aimPlanes, m_aimStage->planePitch(), taps != nullptr));
     m_houghStage->record(*m_batch, m_earlyStage->maskBuffer());
     SACCADE_TRY(m_aimStage->record(*m_batch, m_earlyStage->foveaBuffer(), m_aim, aimPlanes != nullptr));
     m_salientStage->record(*m_batch, m_aimStage->saliencyBuffer(), m_salient);

@@ -238,9 +238,11 @@ TEST_CASE("AIM: the planes the foveation's 4x4 blocks write are those aim_downsc
   vision::AimSettings s;  // scale 0.25: a 128 x 32 AIM image
   const auto basis = vision::randomAimBasis(6, 9, 3);
   const auto frame = test::randomFrame(480, 160, 11);
-  // The same frame twice: AIM's own downscale of the fovea, then the planes from the blend.
-  std::vector<float> planes[2], saliency[2];
-  for (int fused = 0; fused < 2; ++fused) {
+  // The same frame three times: AIM's own downscale of the fovea, then the planes from the blend,
+  // with and without the foveated image written.
+  std::vector<float> planes[3], saliency[3];
+  for (int mode = 0; mode < 3; ++mode) {
+    const bool fused = mode > 0;
     auto early = vision::EarlyVision::create(ctx, ev);
     REQUIRE(early.ok());
     auto aim = vision::AimStage::create(ctx, basis, ev.width, ev.height, s);
@@ -250,15 +252,18 @@ TEST_CASE("AIM: the planes the foveation's 4x4 blocks write are those aim_downsc
     auto batch = gpu::ComputeBatch::create(ctx);
     REQUIRE(batch.ok());
     REQUIRE(batch->begin().ok());
-    REQUIRE(early->record(*batch, frame, {170, 60}, ev, fused ? aim->quarterPlanes() : nullptr, aim->planePitch()).ok());
-    REQUIRE(aim->record(*batch, early->foveaBuffer(), s, fused == 1).ok());
+    REQUIRE(early->record(*batch, frame, {170, 60}, ev, fused ? aim->quarterPlanes() : nullptr, aim->planePitch(), mode != 2).ok());
+    REQUIRE(aim->record(*batch, early->foveaBuffer(), s, fused).ok());
     REQUIRE(batch->submitAndWait().ok());
-    REQUIRE(aim->readPlanes(planes[fused]).ok());
-    REQUIRE(aim->readSaliency(saliency[fused]).ok());
+    REQUIRE(aim->readPlanes(planes[mode]).ok());
+    REQUIRE(aim->readSaliency(saliency[mode]).ok());
   }
   CHECK(planes[0].size() == 3u * 128u * 32u);
-  CHECK(planes[1] == planes[0]);
-  CHECK(saliency[1] == saliency[0]);
+  for (int mode = 1; mode < 3; ++mode) {
+    CAPTURE(mode);
+    CHECK(planes[mode] == planes[0]);
+    CHECK(saliency[mode] == saliency[0]);
+  }
   // Another AIM scale has no quarter planes; the blend refuses planes it cannot write.
   vision::AimSettings half;
   half.scale = 0.5f;
