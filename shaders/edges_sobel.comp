@@ -6,6 +6,8 @@
 // Specialization: 0 ROW4 (W is a multiple of 4: each invocation computes 4 adjacent pixels of a row
 // from one vec4 and two scalar loads per image row and stores one vec4 of each output, 11 buffer
 // accesses instead of 40 for 4 pixels: on lavapipe each one is a loop over the lanes).
+// 1 MAGNITUDE (false: the magnitude is not stored; only tests read it, and on lavapipe each store is
+// a loop over the lanes).
 // Dispatch: ceil(W/16) x ceil(H/16), or ceil(W/64) x ceil(H/16) with ROW4.
 #version 450
 #extension GL_KHR_shader_subgroup_arithmetic : require
@@ -13,6 +15,7 @@
 
 layout(local_size_x = 16, local_size_y = 16) in;
 layout(constant_id = 0) const bool ROW4 = false;
+layout(constant_id = 1) const bool MAGNITUDE = true;
 layout(std430, binding = 0) readonly buffer Gray { float gray[]; };
 layout(std430, binding = 0) readonly buffer Gray4 { vec4 gray4[]; };  // the same buffer, 4 pixels per element
 layout(std430, binding = 1) writeonly buffer Mag { float mag[]; };
@@ -55,7 +58,7 @@ void main() {
         m[i] = sqrt(gx * gx + gy * gy);
       }
       uint i4 = (uint(y) * pc.W + uint(x0)) / 4u;
-      mag4[i4] = m;
+      if (MAGNITUDE) mag4[i4] = m;
       uvec4 e = uvec4(greaterThan(m, vec4(pc.threshold)));
       mask4[i4] = e;
       edges = e.x + e.y + e.z + e.w;
@@ -66,7 +69,7 @@ void main() {
     float gy = (g(x - 1, y + 1) - g(x - 1, y - 1)) + 2.0 * (g(x, y + 1) - g(x, y - 1)) + (g(x + 1, y + 1) - g(x + 1, y - 1));
     float m = sqrt(gx * gx + gy * gy);
     uint i = p.y * pc.W + p.x;
-    mag[i] = m;
+    if (MAGNITUDE) mag[i] = m;
     uint e = m > pc.threshold ? 1u : 0u;
     mask[i] = e;
     edges = e;

@@ -49,6 +49,7 @@ core::Result<EarlyVision> EarlyVision::create(const gpu::GpuContext& ctx, const 
     }
   }
   SACCADE_TRY(make(ev.m_sobelKernel, "edges_sobel", 4, 12, {gpu::specUint(0, ev.row4() ? 1u : 0u)}));
+  SACCADE_TRY(make(ev.m_sobelMaskKernel, "edges_sobel", 4, 12, {gpu::specUint(0, ev.row4() ? 1u : 0u), gpu::specUint(1, 0u)}));
 
   const VkDeviceSize px = static_cast<VkDeviceSize>(s.width) * static_cast<VkDeviceSize>(s.height);
   auto alloc = [&](Buffer& b, VkDeviceSize bytes, MemoryKind kind) -> core::Status {
@@ -73,7 +74,7 @@ core::Result<EarlyVision> EarlyVision::create(const gpu::GpuContext& ctx, const 
 
 core::Status EarlyVision::record(gpu::ComputeBatch& batch, const core::Frame& frame, core::Point2f gaze,
                                  const EarlyVisionSettings& s, const gpu::Buffer* aimPlanes, uint32_t planePitch,
-                                 bool keepFovea) {
+                                 bool debugOutputs) {
   if (!frame.valid()) return core::makeError(core::ErrorCode::BadInput, "early vision: invalid frame");
   if (aimPlanes && (!blockBlend(s) || !m_blendPlanesKernel.valid() ||
                     aimPlanes->size() < VkDeviceSize{3} * planePitch * static_cast<VkDeviceSize>(m_height / 4) * 4 ||
@@ -118,7 +119,7 @@ core::Status EarlyVision::record(gpu::ComputeBatch& batch, const core::Frame& fr
   // its PLANES variants when it also writes AIM's planes (with or without the fovea).
   const bool block4 = blockBlend(s);
   const uint32_t blendLocal = block4 ? 64 : 16;
-  const gpu::Kernel& blend = aimPlanes ? (keepFovea ? m_blendPlanesKernel : m_blendPlanesOnlyKernel)
+  const gpu::Kernel& blend = aimPlanes ? (debugOutputs ? m_blendPlanesKernel : m_blendPlanesOnlyKernel)
                              : block4  ? m_blendBlock4Kernel
                                        : m_blendKernel;
   batch.dispatch(blend, {m_pyramid, m_fovea, m_gray, aimPlanes ? *aimPlanes : m_noPlanes}, blendPush,
@@ -127,7 +128,7 @@ core::Status EarlyVision::record(gpu::ComputeBatch& batch, const core::Frame& fr
   batch.mark("foveate");
 
   struct { uint32_t W, H; float threshold; } sobelPush{W, H, s.sobelThreshold};
-  batch.dispatch(m_sobelKernel, {m_gray, m_magnitude, m_mask, m_counter}, sobelPush,
+  batch.dispatch(debugOutputs ? m_sobelKernel : m_sobelMaskKernel, {m_gray, m_magnitude, m_mask, m_counter}, sobelPush,
                  gpu::groupsFor(W, row4() ? 64 : 16), gpu::groupsFor(H, 16));
   batch.barrier();
   batch.mark("edges");

@@ -28,11 +28,12 @@ class EarlyVision {
   // Uploads `frame` and records resize -> pyramid -> foveate -> gray -> sobel with a stage mark after
   // each step. `gaze` is in working-image px. Call before the batch is submitted. With `aimPlanes`
   // (AimStage::quarterPlanes(), rows of `planePitch` floats; only when blockBlend(settings)) the
-  // blend also writes AIM's W/4 x H/4 input planes, and the foveated image only if `keepFovea`
-  // (then nothing else reads it: the debug taps).
+  // blend also writes AIM's W/4 x H/4 input planes. Without `debugOutputs` the outputs that only
+  // the debug taps and tests read are not stored: the Sobel magnitude (readMagnitude), and the
+  // foveated image when AIM's planes are written (readFovea, foveaBuffer).
   core::Status record(gpu::ComputeBatch& batch, const core::Frame& frame, core::Point2f gaze,
                       const EarlyVisionSettings& settings, const gpu::Buffer* aimPlanes = nullptr,
-                      uint32_t planePitch = 0, bool keepFovea = true);
+                      uint32_t planePitch = 0, bool debugOutputs = true);
   // Whether record() blends 4x4 blocks (foveate_blend's BLOCK4) with these settings.
   bool blockBlend(const EarlyVisionSettings& settings) const { return row4() && settings.radiusPx >= 6.0f; }
 
@@ -65,7 +66,8 @@ class EarlyVision {
   bool row4() const { return m_width % 4 == 0; }
   int m_width = 0, m_height = 0, m_levels = 0;
   gpu::Kernel m_resizeKernel, m_resizeRow4Kernel, m_downsampleKernel, m_blendKernel, m_blendBlock4Kernel,
-      m_blendPlanesKernel, m_blendPlanesOnlyKernel, m_sobelKernel;
+      m_blendPlanesKernel, m_blendPlanesOnlyKernel, m_sobelKernel,
+      m_sobelMaskKernel;
   gpu::Buffer m_input;    // Host: the frame's RGBA8 pixels, grown as needed
   gpu::Buffer m_pyramid;  // all levels, vec4 per pixel; level 0 is the resized frame
   gpu::Buffer m_fovea;    // foveated image, vec4
