@@ -3,16 +3,16 @@
 // reads its conv2 output (a, b) at T(cy+2a, cx+2b).
 // Bindings: 0 Q vec4[] (M1 planes of SH rows of QP floats), 1 weights: uniform buffer
 //           (common/cnn.glsl), 2 T vec4[] (M2 planes, same strides; valid (SW-1-2(K2-1)) x
-//           (SH-1-2(K2-1))), 3 blocks uint[] (bx | by << 16: the 8x4 blocks of T some sample
-//           reads, from blockBase).
+//           (SH-1-2(K2-1))), 3 blocks uint[] (bx | (2 by + j) << 16: rows 4 by + j and 4 by + j + 2
+//           of the 8x4 blocks of T some sample reads, from blockBase).
 // Push: SW, SH (dense map extents), QP4 = QP/4 (row stride in vec4), blockBase, count (listed blocks).
 // Specialization: 0 local size (32), 2 M1 (5), 3 K1 (5), 4 M2 (4), 5 K2 (4), 7 weight vec4s
 // (common/cnn.glsl).
-// Two invocations per listed 8x4 block (x0 = 8 bx; y = 4 by + i % 2 for invocation i): each
+// One invocation per listed entry (x0 = 8 bx; y = 4 by + j): it
 // computes R = 8 adjacent outputs of every map in rows y and y+2, which share K2-1 of their K2 Q
 // rows (the dilation): per Q row it loads the R + 2(K2-1) values as aligned vec4s (reads past a
 // row's end only feed outputs that are not valid) and stores two vec4s per map and row.
-// Dispatch: ceil(2 * count / local size) workgroups.
+// Dispatch: ceil(count / local size) workgroups.
 #version 450
 #extension GL_EXT_control_flow_attributes : require
 #define CNN_WEIGHTS_BINDING 1
@@ -38,10 +38,10 @@ const uint NV = (R + 2u * (K2 - 1u) + 3u) / 4u;  // vec4s per Q row
 
 void main() {
   uint i = gl_GlobalInvocationID.x;
-  if (i / 2u >= pc.count) return;
-  uint block = blocks[pc.blockBase + i / 2u];
+  if (i >= pc.count) return;
+  uint block = blocks[pc.blockBase + i];
   uint reach = 1u + 2u * (K2 - 1u);
-  uint x0 = (block & 0xffffu) * R, y = (block >> 16) * 4u + i % 2u;
+  uint x0 = (block & 0xffffu) * R, y = (block >> 17) * 4u + (block >> 16) % 2u;
   if (x0 + reach >= pc.SW || y + reach >= pc.SH) return;
   bool second = y + 2u + reach < pc.SH;  // row y + 2 valid (else its loads stay in row y's range)
   uint plane4 = pc.QP4 * pc.SH;

@@ -41,9 +41,12 @@ uint32_t padRows(uint32_t H) { return denseH(H) + kCnnK1 - 1u; }
 // beyond the valid width (not stored).
 constexpr uint32_t kMapSlackFloats = 16;
 // Dense blocks, the unit the host lists and one invocation computes: 4 x 4 positions of Q
-// (cnn_conv1), 8 x 4 of T (cnn_conv2, two invocations of 8 outputs x 2 rows) and one vec4 x 4 rows
+// (cnn_conv1), 8 x 2 of T (cnn_conv2: 8 outputs in rows 4 by + j and 4 by + j + 2 of the 8 x 4
+// block, j the row parity: the T grid has two rows per block row, 2 by + j) and one vec4 x 4 rows
 // of G (cnn_pad). Listing blocks instead of 32 x 8 tiles computes ~1.2x the map area the samples
-// read instead of ~1.9x (a simulation of the eval preset's 30 x 20 samples, sigma 6 px).
+// read instead of ~1.9x (a simulation of the eval preset's 30 x 20 samples, sigma 6 px); a sample
+// at centre row cy reads T only in rows of cy's parity, so T is listed per parity: ~15% fewer
+// cnn_conv2 invocations in the same simulation.
 constexpr uint32_t kQBlockW = 4, kTBlockW = 8, kBlockH = 4;
 constexpr uint32_t kConvLocal = 32;  // invocations per cnn_conv1 / cnn_conv2 workgroup
 constexpr uint32_t kPadLocal = 64;   // cnn_pad.comp's local size
@@ -61,7 +64,7 @@ struct BlockGrid {
 };
 BlockGrid blockGrid(uint32_t SW, uint32_t SH, uint32_t GP, uint32_t GH) {
   return {{GP / 4, (SW + kQBlockW - 1) / kQBlockW, (SW + kTBlockW - 1) / kTBlockW},
-          {(GH + kBlockH - 1) / kBlockH, (SH + kBlockH - 1) / kBlockH, (SH + kBlockH - 1) / kBlockH}};
+          {(GH + kBlockH - 1) / kBlockH, (SH + kBlockH - 1) / kBlockH, 2 * ((SH + kBlockH - 1) / kBlockH)}};
 }
 
 // The G, Q and T block lists (x | y << 16, row-major) written at their grid bases into `out`;
@@ -74,10 +77,13 @@ void buildBlockLists(const CnnSample* samples, uint32_t n, uint32_t W, uint32_t 
     for (uint32_t i = 0; i < n; ++i) {
       const uint32_t cx = std::min(samples[i].x, W - 1), cy = std::min(samples[i].y, H - 1);
       for (int level = kQ; level <= kT; ++level) {
+        // T rows: 2 per block row, the block row's rows of cy's parity (the only ones cy reads).
+        const uint32_t rowsPerBlock = level == kT ? 2 : 1, parity = level == kT ? cy % 2 : 0;
         const uint32_t x1 = std::min((cx + spans[level] - 1) / widths[level], grid.w[level] - 1);
-        const uint32_t y1 = std::min((cy + spans[level] - 1) / kBlockH, grid.h[level] - 1);
+        const uint32_t y1 = std::min((cy + spans[level] - 1) / kBlockH, grid.h[level] / rowsPerBlock - 1);
         for (uint32_t y = cy / kBlockH; y <= y1; ++y)
-          std::fill_n(marks[level].begin() + y * grid.w[level] + cx / widths[level], x1 - cx / widths[level] + 1, uint8_t{1});
+          std::fill_n(marks[level].begin() + (y * rowsPerBlock + parity) * grid.w[level] + cx / widths[level],
+                      x1 - cx / widths[level] + 1, uint8_t{1});
       }
     }
   }
@@ -233,7 +239,7 @@ core::Status CnnStage::recordImpl(gpu::ComputeBatch& batch, const Buffer& gray, 
   if (m_detailedMarks) batch.mark("cnn.conv1");
   struct { uint32_t SW, SH, QP4, blockBase, count; } conv2Push{SW, SH, QP / 4, grid.base(kT), counts[kT]};
   if (counts[kT] > 0)
-    batch.dispatch(m_conv2Kernel, {m_q, m_weights, m_t, m_blocks}, conv2Push, gpu::groupsFor(2 * counts[kT], kConvLocal));
+    batch.dispatch(m_conv2Kernel, {m_q, m_weights, m_t, m_blocks}, conv2Push, gpu::groupsFor(counts[kT], kConvLocal));
   batch.barrier();
   // cnn_classify reads T with row stride "SW" and planes of SW*SH: the padded stride QP.
   struct { uint32_t W, H, SW, SH, N; } classifyPush{W, H, QP, SH, count};
