@@ -19,8 +19,8 @@ namespace saccade::vision {
 
 // How the stage computes the network (cnn.mode):
 // - Dense: the padded gray image (cnn_pad), then conv1 + pool1 (stride 1, one kernel: cnn_conv1)
-//   and conv2 (dilated 2: cnn_conv2) once over it, only on the 4x4 (Q) and 8x4 (T) blocks some
-//   sample's patch reads (block lists built on the host from the samples; every block when the
+//   and conv2 (dilated 2: cnn_conv2) once over it, only on the 4x4 (Q) and 8x4 (T; per row
+//   parity) blocks some sample's patch reads (block lists built on the host from the samples; every block when the
 //   samples come in a caller's buffer), then pool2 + FC per sample (cnn_classify). At most ~0.13 G MAC at 1024x256;
 //   the fast path on lavapipe.
 // - PerPatch: cut each patch (cnn_patches), then the whole network per patch, one workgroup each
