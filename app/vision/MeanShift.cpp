@@ -19,19 +19,18 @@ core::Status declareMeanShiftParams(core::ParamRegistry& r) {
   SACCADE_TRY(r.declareFloat("meanshift.runner_window_px", 32.0, 4.0, 128.0, "px", "Half-side of the window around a runner centroid searched for its silhouette."));
   SACCADE_TRY(r.declareInt("meanshift.runner_link_px", 4, 1, 16, "px", "Dark pixels this close (Chebyshev, working px) belong to one silhouette (joins the head across the neck)."));
   SACCADE_TRY(r.declareInt("meanshift.runner_head_px", 6, 1, 64, "px", "Rows at the top of the silhouette that make up the head anchor."));
-  SACCADE_TRY(r.declareFloat("meanshift.runner_head_dx_px", -5.3, -64.0, 64.0, "px", "Runner middle minus head centre, x (working px; the rooftop sprite: 2.5 logical px = 5.3 working px)."));
+  SACCADE_TRY(r.declareFloat("meanshift.runner_head_dx_px", -6.0, -64.0, 64.0, "px", "Runner middle minus head centre, x (working px): fitted to the rooftop poses on seed 1 (the sprites: running 2.5 logical px = 5.3 working px, the jump and fall poses more; medians over 5,000 frames: running -3.8, jumping -6.8, falling -4.8; app/vision/CNN.md)."));
   SACCADE_TRY(r.declareFloat("meanshift.runner_feet_dy_px", 16.8, -64.0, 64.0, "px", "Silhouette bottom minus runner middle, for a silhouette cut by the image's top edge (working px; the rooftop poses' feet 9-12 logical px below the sprite middle, mean 10.5 = 16.8 working px)."));
   SACCADE_TRY(r.declareFloat("meanshift.runner_head_half_width_px", 4.8, 0.0, 64.0, "px", "Head centre minus its left edge pixel (working px; the rooftop head is 5 logical px = 10.7 working px wide): used from the visible edge when an occluder darker than the runner hides the head's other side."));
-  SACCADE_TRY(r.declareFloat("meanshift.runner_head_dy_px", 17.6, -64.0, 64.0, "px", "Runner middle minus silhouette top, y (working px; the rooftop sprite: 11 logical px = 17.6 working px)."));
+  SACCADE_TRY(r.declareFloat("meanshift.runner_head_dy_px", 18.8, -64.0, 64.0, "px", "Runner middle minus silhouette top, y (working px): fitted like runner_head_dx_px (medians: running 17.3, jumping 19.5, falling 19.3)."));
   SACCADE_TRY(r.declareFloat("meanshift.runner_dark_min", 0.13, 0.0, 1.0, "", "Gray (sharp image, [0,1]) at or above which a pixel can belong to a silhouette (the rooftop runner is 0.145; the darker girders, 0.116, are not it and would merge with it)."));
   SACCADE_TRY(r.declareFloat("meanshift.runner_dark_max", 0.16, 0.0, 1.0, "", "Gray (sharp image, [0,1]) at or below which a pixel belongs to a silhouette."));
   SACCADE_TRY(r.declareInt("meanshift.runner_min_pixels", 40, 1, 100000, "px", "Dark components with fewer pixels are not a silhouette."));
   SACCADE_TRY(r.declareFloat("meanshift.runner_max_width_px", 50.0, 1.0, 1024.0, "px", "Dark components wider than this are background, not the runner."));
   SACCADE_TRY(r.declareFloat("meanshift.runner_max_height_px", 44.0, 1.0, 1024.0, "px", "Dark components taller than this are background, not the runner."));
-  SACCADE_TRY(r.declareFloat("meanshift.runner_wide_ratio", 1.3, 0.1, 10.0, "", "A silhouette wider than this times its height (the rooftop runner stumbling: 47 x 30 working px; running at most 38 x 34) has no head on top: its middle is the box centre plus runner_wide_dx/dy_px."));
-  SACCADE_TRY(r.declareFloat("meanshift.runner_wide_min_height_px", 24.0, 1.0, 1024.0, "px", "A wide silhouette lower than this is a fragment (the runner cut by an occluder or by glass shards), not the stumble pose: it keeps the head anchor (the stumble sprite is 30 working px tall)."));
-  SACCADE_TRY(r.declareFloat("meanshift.runner_wide_dx_px", -2.1, -64.0, 64.0, "px", "Runner middle minus silhouette box centre of a wide silhouette, x (working px; the rooftop stumble sprite: -1 logical px = -2.1 working px)."));
-  SACCADE_TRY(r.declareFloat("meanshift.runner_wide_dy_px", -4.0, -64.0, 64.0, "px", "The same, y (the stumble sprite: -2.5 logical px = -4.0 working px)."));
+  SACCADE_TRY(r.declareFloat("meanshift.runner_stumble_trail_px", 28.0, 0.0, 1024.0, "px", "A silhouette reaching at least this far left of its head centre is the stumble pose (bent forward, the head at the front: 35 working px on the rooftop runner, the other poses 9-26), placed by runner_stumble_dx/dy_px from its head (0: never)."));
+  SACCADE_TRY(r.declareFloat("meanshift.runner_stumble_dx_px", -13.1, -64.0, 64.0, "px", "Runner middle minus head centre of the stumble pose, x (working px; median over the stumble frames of 5,000 of seed 1; the sprite: -6.6 logical px = -14 working px)."));
+  SACCADE_TRY(r.declareFloat("meanshift.runner_stumble_dy_px", 11.4, -64.0, 64.0, "px", "Runner middle minus silhouette top of the stumble pose, y (working px; the sprite: 6.5 logical px = 10.4 working px)."));
   SACCADE_TRY(r.declareFloat("meanshift.runner_prime_x_px", 256.0, 0.0, 8192.0, "px", "The runner prime: runner objects lie left of this x (working px; 0 = anywhere). Runner clusters beyond it are dropped; with no runner left of it, the silhouette is searched around the salient points there (needs runner_localize = silhouette)."));
   SACCADE_TRY(r.declareInt("meanshift.runner_prime_whole_px", 150, 1, 100000, "px", "The prime's search ends at the first silhouette with at least this many pixels (the whole rooftop runner: 240-330 working px); with none that large, the largest found is the runner."));
   SACCADE_TRY(r.declareInt("meanshift.crate_recheck_samples", 100, 0, 400, "", "The crate recheck: a non-lethal cluster that the other-fraction rule drops gets this many more samples drawn around its centroid (salient.sample_sigma_px), classified by a second CNN pass; then every class is clustered again (0 = off)."));
@@ -60,10 +59,9 @@ MeanShiftSettings MeanShiftSettings::from(const core::ParamRegistry& r) {
   s.runnerMinPixels = r.integer32("meanshift.runner_min_pixels");
   s.runnerMaxWidthPx = r.real("meanshift.runner_max_width_px");
   s.runnerMaxHeightPx = r.real("meanshift.runner_max_height_px");
-  s.runnerWideRatio = r.real("meanshift.runner_wide_ratio");
-  s.runnerWideMinHeightPx = r.real("meanshift.runner_wide_min_height_px");
-  s.runnerWideDxPx = r.real("meanshift.runner_wide_dx_px");
-  s.runnerWideDyPx = r.real("meanshift.runner_wide_dy_px");
+  s.runnerStumbleTrailPx = r.real("meanshift.runner_stumble_trail_px");
+  s.runnerStumbleDxPx = r.real("meanshift.runner_stumble_dx_px");
+  s.runnerStumbleDyPx = r.real("meanshift.runner_stumble_dy_px");
   s.runnerPrimeXPx = r.real("meanshift.runner_prime_x_px");
   s.runnerPrimeWholePixels = r.integer32("meanshift.runner_prime_whole_px");
   s.crateRecheckSamples = r.integer32("meanshift.crate_recheck_samples");
@@ -215,18 +213,16 @@ std::optional<Silhouette> findSilhouette(const GrayView& g, core::Point2f c, con
 }
 
 core::Point2f middleOf(const Silhouette& sil, const MeanShiftSettings& s) {
-  // A wide silhouette (the runner stumbling, bent forward) has no head on top: its box centre, at
-  // the pose's fixed offset from the middle, is the better estimate there. A wide but low one is
-  // a fragment (the rest hidden by an occluder) and keeps the head anchor.
-  const float boxW = static_cast<float>(sil.x1 - sil.x0 + 1), boxH = static_cast<float>(sil.y1 - sil.y0 + 1);
-  if (boxW > s.runnerWideRatio * boxH && boxH >= s.runnerWideMinHeightPx)
-    return {0.5f * static_cast<float>(sil.x0 + sil.x1) + s.runnerWideDxPx, 0.5f * static_cast<float>(sil.y0 + sil.y1) + s.runnerWideDyPx};
-  // Otherwise anchor on the head: the top `runnerHeadPx` rows of the silhouette (arms and legs
-  // swing, the head does not); the runner's middle lies at a fixed offset from it. A silhouette
-  // that starts at the image's top row has its head (partly) off screen: its bottom, the feet, at
-  // the poses' mean offset, is the better estimate of the height there.
-  const float y = sil.y0 == 0 ? static_cast<float>(sil.y1 + 1) - s.runnerFeetDyPx : static_cast<float>(sil.y0) + s.runnerHeadDyPx;
-  return {static_cast<float>(sil.headX) + s.runnerHeadDxPx, y};
+  // Anchor on the head: the top `runnerHeadPx` rows of the silhouette (arms and legs swing, the
+  // head does not); the runner's middle lies at a fixed offset from it. A silhouette that starts
+  // at the image's top row has its head (partly) off screen: its bottom, the feet, at the poses'
+  // mean offset, is the better estimate of the height there. The stumble pose (bent forward, the
+  // body trailing far behind the head, which lies lower and further forward in the sprite) has
+  // offsets of its own.
+  if (sil.y0 == 0) return {static_cast<float>(sil.headX) + s.runnerHeadDxPx, static_cast<float>(sil.y1 + 1) - s.runnerFeetDyPx};
+  const bool stumble = s.runnerStumbleTrailPx > 0 && sil.headX - static_cast<double>(sil.x0) >= static_cast<double>(s.runnerStumbleTrailPx);
+  return {static_cast<float>(sil.headX) + (stumble ? s.runnerStumbleDxPx : s.runnerHeadDxPx),
+          static_cast<float>(sil.y0) + (stumble ? s.runnerStumbleDyPx : s.runnerHeadDyPx)};
 }
 }  // namespace
 

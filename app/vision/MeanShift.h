@@ -37,17 +37,16 @@ struct MeanShiftSettings {
   float runnerDarkMax = 0.16f;     // ... and at or below which a pixel belongs to a silhouette
   int runnerLinkPx = 4;            // dark pixels this close are one component
   int runnerHeadPx = 6;            // top rows of the silhouette = the head
-  float runnerHeadDxPx = -5.3f;    // runner middle - head centre, working px
-  float runnerHeadDyPx = 17.6f;    // runner middle - silhouette top, working px
+  float runnerHeadDxPx = -6.0f;    // runner middle - head centre, working px
+  float runnerHeadDyPx = 18.8f;    // runner middle - silhouette top, working px
   float runnerHeadHalfWidthPx = 4.8f;  // head centre - its edge pixel, working px (one side occluded)
   float runnerFeetDyPx = 16.8f;    // silhouette bottom - runner middle, working px (head off the top edge)
   int runnerMinPixels = 40;        // smaller dark components are noise
   float runnerMaxWidthPx = 50.0f;  // larger components are background (girders, interiors), working px
   float runnerMaxHeightPx = 44.0f;
-  float runnerWideRatio = 1.3f;    // a silhouette wider than this x its height, and at least
-  float runnerWideMinHeightPx = 24.0f;  // this tall (not a fragment cut by an occluder), is the stumble pose
-  float runnerWideDxPx = -2.1f;    // runner middle - silhouette box centre of that pose, working px
-  float runnerWideDyPx = -4.0f;
+  float runnerStumbleTrailPx = 28.0f;  // a silhouette reaching this far left of its head centre is the stumble pose
+  float runnerStumbleDxPx = -13.1f;    // runner middle - head centre of that pose, working px
+  float runnerStumbleDyPx = 11.4f;     // runner middle - silhouette top of that pose, working px
   // The runner prime (thesis 3.3.3: the hierarchy is primed to look for the character on the left):
   // runner objects lie at x < runnerPrimeXPx (working px; 0 = anywhere). Runner clusters beyond it
   // are dropped; when the CNN leaves no runner there, the silhouette is searched around the
@@ -102,8 +101,8 @@ std::vector<core::DetectedObject> localizeObjects(const std::vector<core::Sample
 // The runner's middle from the largest dark component (runnerDarkMin <= gray <= runnerDarkMax;
 // pixels within runnerLinkPx of each other are one component) inside the window around `around`
 // whose box fits the size limits: head centre x + runnerHeadDxPx, silhouette top + runnerHeadDyPx,
-// or for a component wider than runnerWideRatio x its height and at least runnerWideMinHeightPx
-// tall the box centre + runnerWideDx/DyPx.
+// or for a component reaching at least runnerStumbleTrailPx left of its head centre (the stumble
+// pose, bent forward) head centre x + runnerStumbleDxPx, silhouette top + runnerStumbleDyPx.
 // Nothing if no component qualifies. Working px.
 std::optional<core::Point2f> silhouetteMiddle(const GrayView& gray, core::Point2f around, const MeanShiftSettings& s);
 

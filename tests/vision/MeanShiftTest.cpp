@@ -140,7 +140,7 @@ TEST_CASE("the runner's localize step moves the centroid onto the silhouette's h
   CHECK(std::abs(vision::localizeObjects(samples, s, gray)[0].x - plain[0].x) < 1e-4f);
 }
 
-TEST_CASE("the localize step keeps the centroid when the dark region is background or girder-dark, and uses the box when lying") {
+TEST_CASE("the localize step keeps the centroid when the dark region is background or girder-dark, and knows the stumble pose") {
   const int W = 200, H = 100;
   vision::MeanShiftSettings s;
   core::Rng rng(6);
@@ -166,15 +166,20 @@ TEST_CASE("the localize step keeps the centroid when the dark region is backgrou
   const auto girder = localized(blobImage(90, 35, 109, 70, 0.11f));
   CHECK(girder.x == doctest::Approx(centroid.x));
   CHECK(girder.y == doctest::Approx(centroid.y));
-  // A blob 48 x 30 at x 76..123, y 36..65 (wider than runnerWideRatio x its height, the stumble
-  // pose): its box centre plus the pose's offset.
-  const auto lying = localized(blobImage(76, 36, 123, 65, 0.14f));
-  CHECK(lying.x == doctest::Approx(99.5f + s.runnerWideDxPx));
-  CHECK(lying.y == doctest::Approx(50.5f + s.runnerWideDyPx));
-  // Wide but lower than runnerWideMinHeightPx (20 x 12 at x 90..109, y 45..56: a fragment): the head anchor.
-  const auto fragment = localized(blobImage(90, 45, 109, 56, 0.14f));
-  CHECK(fragment.x == doctest::Approx(99.5f + s.runnerHeadDxPx));
-  CHECK(fragment.y == doctest::Approx(45.0f + s.runnerHeadDyPx));
+  // The stumble pose: a body bar 40 x 10 (x 76..115, y 48..57) trailing left of a head block
+  // 9 x 8 (x 110..118, y 40..47): the head centre (114) lies 38 px right of the silhouette's left
+  // edge, more than runnerStumbleTrailPx: the head plus the stumble pose's offsets.
+  auto stumbling = blobImage(76, 48, 115, 57, 0.14f);
+  for (int y = 40; y <= 47; ++y)
+    for (int x = 110; x <= 118; ++x) stumbling[static_cast<size_t>(y * W + x)] = 0.14f;
+  const auto lying = localized(stumbling);
+  CHECK(lying.x == doctest::Approx(114.0f + s.runnerStumbleDxPx));
+  CHECK(lying.y == doctest::Approx(40.0f + s.runnerStumbleDyPx));
+  // A blob as wide (48 x 30 at x 76..123, y 36..65) whose top is centred on it (head centre 99.5,
+  // 23.5 px from its left edge): not the stumble pose, the head anchor.
+  const auto upright = localized(blobImage(76, 36, 123, 65, 0.14f));
+  CHECK(upright.x == doctest::Approx(99.5f + s.runnerHeadDxPx));
+  CHECK(upright.y == doctest::Approx(36.0f + s.runnerHeadDyPx));
 }
 
 TEST_CASE("per-class bandwidths: a crate cluster beside clutter splits only with the smaller crate bandwidth") {
