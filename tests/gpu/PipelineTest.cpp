@@ -71,8 +71,8 @@ template <class Keep, class Use> void forOracleFrames(int firstTick, int lastTic
   }
 }
 
-// The vision parameters with the eval preset's sampling (30 points x 20 samples): fast on lavapipe.
-core::ParamRegistry evalSamplingParams() {
+// The vision parameters with a thin sampling (30 points x 20 samples, the eval preset's until 2026-12-22): fast on lavapipe.
+core::ParamRegistry thinSamplingParams() {
   core::ParamRegistry params;
   REQUIRE(vision::declareVisionParams(params).ok());
   REQUIRE(params.applyOverride("salient.max_points=30").ok());
@@ -159,7 +159,7 @@ TEST_CASE("a shape parameter change rebuilds the stages on the next frame") {
 
 TEST_CASE("with the shipped models both backends localize the same runner on its silhouette") {
   ValidationGuard guard;
-  core::ParamRegistry params = evalSamplingParams();
+  core::ParamRegistry params = thinSamplingParams();
   const ShippedBackends p = shippedBackends(params, 4);
   int compared = 0;
   forOracleFrames(1, 900, [](int tick) { return tick % 150 == 0; }, [&](const core::Frame& f) {
@@ -218,7 +218,7 @@ TEST_CASE("with the shipped models the crate recheck runs on both backends and g
 
 TEST_CASE("with the shipped models both backends keep the same runner track, predicted through a frame without the runner") {
   ValidationGuard guard;
-  core::ParamRegistry params = evalSamplingParams();
+  core::ParamRegistry params = thinSamplingParams();
   const ShippedBackends p = shippedBackends(params, 4);
   // Every 7th tick of oracle play on the roofs; the 4th frame is replaced by a flat sky-gray
   // frame (no runner object on either backend: the track is predicted there).

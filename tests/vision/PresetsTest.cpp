@@ -36,7 +36,7 @@ TEST_CASE("the default preset is exactly the registry's defaults") {
   CHECK(loaded.toToml() == declared.toToml());
 }
 
-TEST_CASE("the eval preset loads, thins the CNN sampling, keeps the wider saliency blur and the bombs' lower support") {
+TEST_CASE("the eval preset loads, thins the CNN sampling and keeps the bombs' lower support") {
   core::ParamRegistry declared, loaded;
   REQUIRE(vision::declareVisionParams(declared).ok());
   REQUIRE(vision::declareVisionParams(loaded).ok());
@@ -44,12 +44,9 @@ TEST_CASE("the eval preset loads, thins the CNN sampling, keeps the wider salien
   REQUIRE_MESSAGE(st.ok(), st.error().message);
   const auto d = vision::SalientSettings::from(declared), e = vision::SalientSettings::from(loaded);
   CHECK(e.maxPoints * e.samplesPerPoint < d.maxPoints * d.samplesPerPoint);
-  CHECK(loaded.real("aim.blur_sigma") > declared.real("aim.blur_sigma"));
   CHECK(loaded.integer("meanshift.bomb_min_support") < declared.integer("meanshift.bomb_min_support"));
   // Everything else stays at its default.
-  REQUIRE(loaded.applyOverride("salient.max_points=" + std::to_string(d.maxPoints)).ok());
   REQUIRE(loaded.applyOverride("salient.samples_per_point=" + std::to_string(d.samplesPerPoint)).ok());
-  REQUIRE(loaded.applyOverride("aim.blur_sigma=" + std::to_string(declared.real("aim.blur_sigma"))).ok());
   REQUIRE(loaded.applyOverride("meanshift.bomb_min_support=" + std::to_string(declared.integer("meanshift.bomb_min_support"))).ok());
   CHECK(loaded.toToml() == declared.toToml());
 }
