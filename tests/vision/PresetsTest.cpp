@@ -36,7 +36,7 @@ TEST_CASE("the default preset is exactly the registry's defaults") {
   CHECK(loaded.toToml() == declared.toToml());
 }
 
-TEST_CASE("the eval preset loads, thins the CNN sampling and keeps the bombs' lower support") {
+TEST_CASE("the eval preset loads, thins the CNN sampling and lowers the clusters' support with it") {
   core::ParamRegistry declared, loaded;
   REQUIRE(vision::declareVisionParams(declared).ok());
   REQUIRE(vision::declareVisionParams(loaded).ok());
@@ -45,8 +45,10 @@ TEST_CASE("the eval preset loads, thins the CNN sampling and keeps the bombs' lo
   const auto d = vision::SalientSettings::from(declared), e = vision::SalientSettings::from(loaded);
   CHECK(e.maxPoints * e.samplesPerPoint < d.maxPoints * d.samplesPerPoint);
   CHECK(loaded.integer("meanshift.bomb_min_support") < declared.integer("meanshift.bomb_min_support"));
+  CHECK(loaded.integer("meanshift.min_support") < declared.integer("meanshift.min_support"));
   // Everything else stays at its default.
   REQUIRE(loaded.applyOverride("salient.samples_per_point=" + std::to_string(d.samplesPerPoint)).ok());
   REQUIRE(loaded.applyOverride("meanshift.bomb_min_support=" + std::to_string(declared.integer("meanshift.bomb_min_support"))).ok());
+  REQUIRE(loaded.applyOverride("meanshift.min_support=" + std::to_string(declared.integer("meanshift.min_support"))).ok());
   CHECK(loaded.toToml() == declared.toToml());
 }
