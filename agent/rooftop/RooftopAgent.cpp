@@ -148,7 +148,8 @@ class RooftopAgent final : public Agent {
     h.declareBool("ceiling_check", true, "Look for sky above the runner; without it (a hallway) jump a gap only at the last moment, and no crates.");
     h.declareInt("sky_colour", 0xb0b0bf, 0, 0xffffff, "rgb", "The sky's colour (0xRRGGBB).");
     h.declareInt("sky_colour_tolerance", 6, 0, 64, "", "Per-channel tolerance of the sky colour.");
-    h.declareFloat("ledge_px", 20, 0, 100, "px", "A roof's last take-off point is this far past its visible end: the solid goes on past the art (rooftop: the 2 px shaded side and the 8 px ledge, 21 working px), and the runner stays on it until its back leaves it. At most ~20: the roof under the runner is seen while its end is within 8 screen px behind the runner's middle (35 lost the take-off: falls). Seeds 1-20 at cap 5000: 0 -> 20 px 4005.8 -> 4145.2 m, held out 101-140 3652.9 -> 3812.8 m.");
+    h.declareFloat("ledge_px", 40, 0, 100, "px", "A roof's last take-off point is this far past its visible end: the solid goes on past the art (rooftop: the 2 px shaded side and the 8 px ledge, 21 working px), and the runner stays on it until its back leaves it (~25 px more). At most what roof_back_px lets the roof scan see. Seeds 1-20 at cap 5000: 0 -> 20 px 4005.8 -> 4145.2 m, held out 101-140 3652.9 -> 3812.8 m; 20 -> 40 (roof_back_px 8 -> 28) 4327.6 -> 4369.6 m, 3919.2 -> 3935.5 m.");
+    h.declareInt("roof_back_px", 28, 8, 64, "screen px", "The roof under the runner is searched back to this far behind the runner's middle (its hitbox's back edge is 12 behind; the art's end is up to 28 behind while the back is on the invisible ledge); 8: only under the runner's middle and front (ledge_px then reaches ~20).");
     h.declareFloat("ceiling_lead_s", 0.03, 0.0, 0.5, "s", "Under a ceiling: take off at most this long before the roof's end.");
     h.declareBool("sink_detect", true, "A collapsing roof: the next roof rising against the one under the runner (both screen y; shake and the camera move both) by sink_min_px_s for sink_window_s. On it, waiting only makes the gap higher: jump as soon as a jump with the sink_* margins reaches the next roof.");
     h.declareFloat("sink_min_px_s", 40, 1, 1000, "px/s", "The least rate of the next roof rising against the current one that is a collapse (it sinks at 96 px/s and more).");
@@ -643,7 +644,8 @@ class RooftopAgent final : public Agent {
     m_skyColour = static_cast<uint32_t>(h.integer("sky_colour", 0xb0b0bf));
     m_skyTolerance = static_cast<int>(h.integer("sky_colour_tolerance", 6));
     m_ceilingLeadS = h.number("ceiling_lead_s", 0.03);
-    m_ledgePx = static_cast<float>(h.number("ledge_px", 20));
+    m_ledgePx = static_cast<float>(h.number("ledge_px", 40));
+    m_roofBackPx = static_cast<int>(h.integer("roof_back_px", 28));
     m_roofOcclusionPx = static_cast<int>(h.integer("roof_occlusion_px", 200));
     m_facadeProbePx = static_cast<int>(h.integer("facade_probe_px", 6));
     m_roofEndJumpPx = static_cast<float>(h.number("roof_end_jump_px", 24));
@@ -877,24 +879,29 @@ class RooftopAgent final : public Agent {
     const int below = static_cast<int>(m_roofBelowMax / sy), above = static_cast<int>(m_roofAboveFoot / sy);
     std::optional<int> roofY;
     const ColourSet* roofSet = nullptr;
+    // The middle of the runner, its back and front, then on back to roof_back_px behind the middle:
+    // the runner stays on a roof until its back leaves the solid, past the art's end by the ledge.
+    int cols[8] = {0, -8, 8}, nCols = 3;
+    for (int dx = -16; dx > -m_roofBackPx - 8 && nCols < 8; dx -= 8) cols[nCols++] = std::max(dx, -m_roofBackPx);
+    int start = cx - 8;  // where the scan along the line starts
     for (const ColourSet& set : sets) {
-      for (int dx : {0, -8, 8}) {  // the middle of the runner, then its back and front
-        roofY = scanDown(f, fw, fh, cx + dx, foot - above, foot + below, set);
-        if (roofY) break;
+      for (int k = 0; k < nCols && !roofY; ++k) {
+        roofY = scanDown(f, fw, fh, cx + cols[k], foot - above, foot + below, set);
+        if (roofY) start = std::min(cx - 8, cx + cols[k]);
       }
       if (roofY) { roofSet = &set; break; }
     }
     if (roofY) {
-      int end = scanRight(f, fw, fh, cx - 8, *roofY, *roofSet, m_roofScanGap, &occluders);
+      int end = scanRight(f, fw, fh, start, *roofY, *roofSet, m_roofScanGap, &occluders);
       // Clutter standing on the edge (a hut, an AC unit) hides the line for a while: the roof goes
       // on if its line reappears on the same row within roof_occlusion_px.
       // A real gap shows the background under the roof line; under clutter the facade goes on.
-      for (int k = 0; k < 4 && end >= cx - 8 && end + 1 < fw; ++k) {
+      for (int k = 0; k < 4 && end >= start && end + 1 < fw; ++k) {
         const auto more = findRunRight(f, fw, fh, end + 1, *roofY - 1, *roofY + 2, *roofSet, m_nextRoofMinRun, 1);
         if (!more || more->x - end > m_roofOcclusionPx || !facadeContinues(f, fw, fh, end, more->x, *roofY + m_facadeProbePx)) break;
         end = scanRight(f, fw, fh, more->x, more->y, *roofSet, m_roofScanGap, &occluders);
       }
-      if (end >= cx - 8) {
+      if (end >= start) {
         float x1 = static_cast<float>(end + 1) * sx;
         // The end of the roof under the runner scrolls left at the speed; one that jumps far left of
         // where it was predicted (something drawn over the line for a frame) is held for a few frames.
@@ -1072,7 +1079,8 @@ class RooftopAgent final : public Agent {
   uint32_t m_skyColour = 0xb0b0bf;
   int m_skyTolerance = 6;
   double m_ceilingLeadS = 0.03;
-  float m_ledgePx = 20;  // ledge_px
+  float m_ledgePx = 40;  // ledge_px
+  int m_roofBackPx = 28;  // roof_back_px
   int m_roofOcclusionPx = 200, m_facadeProbePx = 6, m_facadeTolerance = 12, m_roofEndHoldFrames = 60, m_roofEndHeld = 0;
   float m_roofEndJumpPx = 24, m_sameRoofDyPx = 6, m_nextRoofMinWidthPx = 64;
   int64_t m_roofPrevNs = 0;
