@@ -80,8 +80,6 @@ class RooftopAgent final : public Agent {
     h.declareFloat("crate_jump_after_hit_s", 2, 0, 30, "s", "jump_crates: jump a crate only within this long after a crate hit (a second hit is what leaves the runner too slow for the next gap; a single one costs 30% of the speed and is survivable; 0: every crate). 100 seeds at cap 50000: 2716 m (no crate jumps) -> 3419 m (3 s); 3 -> 2 s: 6211.0 -> 6699.3 m.");
     h.declareFloat("crate_min_lead_s", 0.05, 0, 1, "s", "jump_crates: no jump at a crate whose front is less than this ahead (at the plan speed) of where a press takes effect: the rise cannot clear it, the hit comes anyway and the runner flies off at a speed 30% below the plan (0: off).");
     h.declareFloat("crate_runup_s", 0.25, 0.0, 2.0, "s", "Landing-aware crate jumps (jump_crates): the planned jump must land this long (at the speed) before the roof's end, else one jump over crate and gap if it reaches, else none (0: the crate_gap_margin_px rule).");
-    h.declareBool("landing_clear", false, "A gap jump whose landing comes down within landing_react_s (at the speed) before a crate seen on the next roof, or onto it, lands past that crate instead if a press reaches (JumpPlanner::planLandingClear): a crate hit right after a landing at speed, with the next gaps sized for that speed, starts most fatal sequences.");
-    h.declareFloat("landing_react_s", 0.3, 0, 2, "s", "landing_clear: a landing at least this long before a crate's front leaves time to jump it.");
     h.declareFloat("clearance_px", 16, 0, 60, "px", "Extra height over the next roof's edge.");
     h.declareFloat("landing_margin_px", 40, 0, 200, "px", "Aim this far past the start of the next roof.");
     h.declareFloat("latency_s", 0.0, 0, 0.2, "s", "Extra time from capture to the press taking effect (the frame's own processing time, now - capture, is always added).");
@@ -441,10 +439,7 @@ class RooftopAgent final : public Agent {
                      : box ? (m_roof->y - obstacle->top) + m_crateClearance
                            : 2.0 * (m_roof->y - obstacle->y) + m_crateClearance;
       }
-      JumpPlan plan = m_landingClear && obstacle->kind == Obstacle::Gap && m_nextRoof && !std::isfinite(t.ceilingPx)
-                          ? m_planner.planLandingClear(vPlan, t, boxesOnNextRoof(p, sx, sy),
-                                                       LandingClearParams{vPlan * m_landingReactS, 2 * m_runnerHalfW, m_crateClearance})
-                          : m_planner.plan(vPlan, t);
+      JumpPlan plan = m_planner.plan(vPlan, t);
       if (crateAhead && plan.decision != JumpDecision::NotYet && m_roof->x1 < W - 4) {
         // Landing-aware crate jump: the jump must come down on this roof with crate_runup_s of roof
         // left for the gap's take-off; else one jump over the crate and the gap from before the crate
@@ -460,9 +455,10 @@ class RooftopAgent final : public Agent {
           else t = g;
         }
       }
-      if (obstacle->kind == Obstacle::Crate && t.takeoffEndX == (obstacle->x1 > obstacle->x0 ? obstacle->x0 : obstacle->x - m_crateHalfW) &&
-          (t.takeoffEndX - t.runnerFrontX) / vPlan - m_planner.params().latencyS < m_crateMinLeadS)
-        plan = JumpPlan{};  // too close to clear: run into it
+      // A crate too close to rise over (mostly the one being hit: its hit arms the crate jumps): run
+      // into it; a press would fly off at 0.7x the plan speed and leave the runner airborne.
+      if (obstacle->kind == Obstacle::Crate && (t.takeoffEndX - t.runnerFrontX) / vPlan - m_planner.params().latencyS < m_crateMinLeadS)
+        plan = JumpPlan{};
       if (m_sinking && obstacle->kind == Obstacle::Gap && m_nextRoof && plan.decision == JumpDecision::NotYet) {
         // A collapsing roof: the gap only grows higher, so the first jump that reaches is the best.
         JumpPlannerParams sp = m_planner.params();
@@ -642,8 +638,6 @@ class RooftopAgent final : public Agent {
     m_crateGapMarginPx = h.number("crate_gap_margin_px", 40);
     m_crateRunupS = h.number("crate_runup_s", 0.25);
     m_crateJumpAfterHitS = h.number("crate_jump_after_hit_s", 2);
-    m_landingClear = h.flag("landing_clear", false);
-    m_landingReactS = h.number("landing_react_s", 0.3);
     m_crateMinLeadS = h.number("crate_min_lead_s", 0.05);
     m_scanStep = static_cast<float>(h.number("scan_step_px", 60));
     m_airborneTimeout = h.number("airborne_timeout_s", 1.6);
@@ -743,22 +737,6 @@ class RooftopAgent final : public Agent {
     o.x = 0.5f * (o.x0 + o.x1);
     o.y = 0.5f * (o.top + static_cast<float>(b->y1) * sy);
     return o;
-  }
-
-  // The crates standing on the next roof (its top above that roof), left to right, up to three.
-  std::vector<RoofBox> boxesOnNextRoof(const Percept& p, float sx, float sy) const {
-    std::vector<RoofBox> boxes;
-    if (!p.frameRgba()) return boxes;
-    const int roofRow = static_cast<int>(m_nextRoof->y / sy), y0 = roofRow - static_cast<int>(m_objectOnRoof / sy);
-    const int x1 = std::min(static_cast<int>(m_nextRoof->x1 / sx) + 2, p.frameWidth() - 1);
-    const ColourSet set{std::span<const uint32_t>(m_crateColours, 2), m_objectTolerance};
-    for (int x0 = static_cast<int>(m_nextRoof->x0 / sx); boxes.size() < 3 && x0 < x1;) {
-      const auto b = findBlobRight(p.frameRgba(), p.frameWidth(), p.frameHeight(), x0, x1, y0, roofRow, set, m_objectMinPixels, 6);
-      if (!b) break;
-      boxes.push_back({static_cast<double>(b->x0) * sx, static_cast<double>(b->x1 + 1) * sx, m_nextRoof->y - static_cast<double>(b->y0) * sy});
-      x0 = b->x1 + 1;
-    }
-    return boxes;
   }
 
   // A crate hit: the crate ahead was closing in at about the speed (not a crate flying off with the
@@ -1113,8 +1091,6 @@ class RooftopAgent final : public Agent {
   double m_crateAheadPx = -1, m_crateTrackPx = -1;  // the crate ahead: distance from the front now and when first seen
   int64_t m_crateSeenNs = 0, m_crateTrackNs = 0;
   double m_hitUntilS = -1, m_hitSpeed = 0, m_lastHitS = -1, m_crateJumpAfterHitS = 2, m_crateMinLeadS = 0.05;
-  bool m_landingClear = false;  // landing_clear
-  double m_landingReactS = 0.3;
   bool m_crateJumpArmed = true;  // crate jumps allowed this frame (crate_jump_after_hit_s)
   int m_crateHits = 0;  // this game's (notepad)
   bool m_landingHitDetect = true;

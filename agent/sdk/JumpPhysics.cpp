@@ -35,14 +35,6 @@ double JumpPhysics::heightAt(double a, double b, double t) const {
   return a * tCap * tCap + b * tCap - maxFallPxPerS * (t - tCap);
 }
 
-double JumpPhysics::timeDownTo(double a, double b, double heightPx) const {
-  const double apexT = -b / (2.0 * a), apexY = a * apexT * apexT + b * apexT;
-  const double t = apexT + std::sqrt(std::max(0.0, (heightPx - apexY) / a));  // on the parabola
-  const double tCap = maxFallPxPerS > 0 ? (b + maxFallPxPerS) / (-2.0 * a) : t;
-  if (t <= tCap) return t;
-  return tCap + (a * tCap * tCap + b * tCap - heightPx) / maxFallPxPerS;  // on the capped line
-}
-
 JumpPhysics defaultRooftopPhysics() {
   // Spec, logical px: a press rises at 0.65*300 px/s for 0.08 s, then at 300 px/s, then decelerates
   // from 300 px/s at 1200 px/s^2 (+37.5 px): h = 300 p + 29.1 logical = 480 p + 46.6 working (x1.6).

@@ -40,8 +40,6 @@ struct JumpPhysics {
   double pressForHeight(double heightPx) const;                 // s (unclamped inverse)
   // Height at t s after take-off of the path y = a t^2 + b t with its descent capped at maxFallPxPerS.
   double heightAt(double a, double b, double t) const;
-  // The time after the apex at which that path is back down at heightPx (at most the apex height).
-  double timeDownTo(double a, double b, double heightPx) const;
 };
 
 // The rooftop defaults, derived from shared/spec/rooftop.md (gravity 1200 logical px/s^2, rise

@@ -104,32 +104,6 @@ JumpPlan JumpPlanner::plan(double v, const JumpTarget& tg) const {
   return maxJump();
 }
 
-double JumpPlanner::landingFrontX(const JumpPlan& plan, const JumpTarget& tg) const {
-  const double v = plan.speedPxPerS, h = apexOf(plan.pressS, v), a = plan.a;
-  if (plan.decision == JumpDecision::NotYet || !(v > 1.0) || !(a < 0) || h < tg.heightPx) return std::numeric_limits<double>::quiet_NaN();
-  const double b = std::sqrt(-4.0 * a * h);
-  return tg.runnerFrontX + v * (m_params.latencyS + m_physics.timeDownTo(a, b, tg.heightPx));
-}
-
-JumpPlan JumpPlanner::planLandingClear(double v, const JumpTarget& tg, const std::vector<RoofBox>& boxes,
-                                       const LandingClearParams& lp) const {
-  JumpPlan p = plan(v, tg);
-  if (p.decision != JumpDecision::Press) return p;
-  for (const RoofBox& box : boxes) {
-    const double land = landingFrontX(p, tg);
-    if (!(land == land) || land >= box.x1 + lp.runnerWidthPx) continue;  // past this box (or short of the roof)
-    if (land < box.x0 - lp.reactPx) return p;                            // room to jump it after landing
-    // Land past the box: plan()'s aim point (landingX + its margin) at the box's far side, high over its top.
-    JumpTarget over = tg;
-    over.landingX = box.x1 + lp.runnerWidthPx - m_params.landingMarginPx;
-    over.heightPx = tg.heightPx + box.heightPx + lp.boxClearancePx - m_params.clearancePx;
-    const JumpPlan q = plan(v, over);
-    if (q.decision != JumpDecision::Press) return p;
-    p = q;
-  }
-  return p;
-}
-
 std::vector<Point2> JumpPlanner::trajectory(const JumpPlan& plan, double x0, double y0, double dropPx, int n) const {
   std::vector<Point2> out;
   if (plan.decision == JumpDecision::NotYet || n < 2 || plan.a >= 0) return out;

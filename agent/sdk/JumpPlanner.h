@@ -44,19 +44,6 @@ struct JumpPlannerParams {
   double tapHeightPx = 0.0;  // the least apex of a tapPressS press (working px)
 };
 
-// A box (crate) standing on the next roof: working px, its top above that roof (up positive).
-struct RoofBox {
-  double x0 = 0, x1 = 0;
-  double heightPx = 0;
-};
-
-// planLandingClear: where a gap jump's landing may not come down.
-struct LandingClearParams {
-  double reactPx = 300;       // a landing this close before a box's front leaves no time to jump it
-  double runnerWidthPx = 26;  // the runner's back is this far behind its front
-  double boxClearancePx = 10; // a jump over a box clears its top by this at its far side
-};
-
 enum class JumpDecision {
   NotYet,   // too early: wait (thesis: the function returns 0)
   Press,    // press now for pressS
@@ -90,15 +77,6 @@ class JumpPlanner {
   // off either way) and stays under the ceiling after it, at the decision where it passes nearest;
   // not yet while none does and the edge is more than a decision away, then the plan without it.
   JumpPlan plan(double speedPxPerS, const JumpTarget& target) const;
-  // A gap jump with boxes on the next roof (left to right): plan()'s press, unless it comes down
-  // (the front back at the next roof's height, descent capped) within reactPx before a box's front
-  // or onto the box; then the press landing past that box (the runner's back over its far side,
-  // boxClearancePx above its top), if plan() says press for it now (else plan()'s: it lands short).
-  JumpPlan planLandingClear(double speedPxPerS, const JumpTarget& target, const std::vector<RoofBox>& boxes,
-                            const LandingClearParams& lp) const;
-  // Where the front comes down on the target roof after a press plan (working px): NaN if it never
-  // rises to the target's height.
-  double landingFrontX(const JumpPlan& plan, const JumpTarget& target) const;
   // The hold of the biggest jump at this speed estimate (MaxJump's pressS).
   double maxJumpPressS(double speedPxPerS) const { return m_physics.maxPress(speedPxPerS) + m_params.maxJumpExtraS; }
   // The apex of a press (working px): a tap's tapHeightPx, else the press-height line.

@@ -160,37 +160,3 @@ TEST_CASE("a hallway's window: the press passes the wall inside it, where the pl
   CHECK(std::string(toString(r.decision)) != toString(JumpDecision::NotYet));
   CHECK(tr <= (740.0 - 600.0) / v + 0.03);
 }
-
-TEST_CASE("a gap jump landing in front of a crate on the next roof lands past it instead, where a press reaches") {
-  const JumpPlanner planner;
-  const JumpPhysics& ph = planner.physics();
-  const double v = 1100;                   // working px/s
-  const JumpTarget tg{450, 600, 700, -60};  // a lower roof 100 px past the edge; 0.14 s before the edge
-  const LandingClearParams lp{0.3 * v, 26, 10};
-  const JumpPlan plain = planner.plan(v, tg);
-  REQUIRE(std::string(toString(plain.decision)) == toString(JumpDecision::Press));
-  const double land = planner.landingFrontX(plain, tg);
-  REQUIRE(land > tg.landingX);
-  // The descent: timeDownTo is the inverse of heightAt past the apex (capped part included).
-  const double b = std::sqrt(-4.0 * plain.a * ph.heightForPress(plain.pressS, v));
-  CHECK(ph.heightAt(plain.a, b, ph.timeDownTo(plain.a, b, tg.heightPx)) == doctest::Approx(tg.heightPx));
-  // No crate, or one farther than the reaction distance: plan()'s press.
-  CHECK(planner.planLandingClear(v, tg, {}, lp).pressS == doctest::Approx(plain.pressS));
-  CHECK(planner.planLandingClear(v, tg, {{land + lp.reactPx + 10, land + lp.reactPx + 50, 30}}, lp).pressS ==
-        doctest::Approx(plain.pressS));
-  // A crate 60 px past plan()'s landing: a longer press whose back comes down past the crate's far side.
-  const RoofBox crate{land + 60, land + 100, 30};
-  const JumpPlan over = planner.planLandingClear(v, tg, {crate}, lp);
-  REQUIRE(std::string(toString(over.decision)) == toString(JumpDecision::Press));
-  CHECK(over.pressS > plain.pressS);
-  CHECK(planner.landingFrontX(over, tg) - lp.runnerWidthPx >= crate.x1);
-  // ... over the crate's top with the clearance while its back passes the far side.
-  const double bo = std::sqrt(-4.0 * over.a * ph.heightForPress(over.pressS, v));
-  CHECK(ph.heightAt(over.a, bo, (crate.x1 + lp.runnerWidthPx - tg.runnerFrontX) / v) >= tg.heightPx + crate.heightPx);
-  // Out of reach (a crate far out on a higher roof): plan()'s press, landing short.
-  const JumpTarget high{450, 600, 720, 120};
-  const JumpPlan plainHigh = planner.plan(v, high);
-  REQUIRE(std::string(toString(plainHigh.decision)) == toString(JumpDecision::Press));
-  const double landHigh = planner.landingFrontX(plainHigh, high);
-  CHECK(planner.planLandingClear(v, high, {{landHigh + 20, landHigh + 400, 60}}, lp).pressS == doctest::Approx(plainHigh.pressS));
-}
