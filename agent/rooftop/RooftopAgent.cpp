@@ -78,6 +78,8 @@ class RooftopAgent final : public Agent {
     h.declareBool("jump_crates", true, "Jump over crates, never under a ceiling (a hit costs 30% of the speed and the next gap was sized for the old speed); see crate_jump_after_hit_s: jumping every crate lost (seeds 1-20 at cap 5000: 2667 -> 2004 m mean).");
     h.declareFloat("crate_gap_margin_px", 40, 0, 400, "px", "With crate_runup_s 0: a crate whose smallest jump would land within this of the roof's end (or past it) is jumped together with the gap.");
     h.declareFloat("crate_jump_after_hit_s", 2, 0, 30, "s", "jump_crates: jump a crate only within this long after a crate hit (a second hit is what leaves the runner too slow for the next gap; a single one costs 30% of the speed and is survivable; 0: every crate). 100 seeds at cap 50000: 2716 m (no crate jumps) -> 3419 m (3 s); 3 -> 2 s: 6211.0 -> 6699.3 m.");
+    h.declareFloat("crate_min_lead_s", 0.05, 0, 1, "s", "jump_crates: a crate less than this ahead (at the plan speed) of where a press takes effect is the one being hit (its hit arms the crate jumps); it is pressed at only with another crate within crate_cluster_s behind it (the hit does not stop the rise: the press jumps the rest of the cluster), else run into (a lone press there flies off at 0.7x the plan speed). 0: always pressed.");
+    h.declareFloat("crate_cluster_s", 0.4, 0, 2, "s", "crate_min_lead_s: the next crate within this (at the plan speed) past the far side of the one being hit makes a cluster.");
     h.declareFloat("crate_runup_s", 0.25, 0.0, 2.0, "s", "Landing-aware crate jumps (jump_crates): the planned jump must land this long (at the speed) before the roof's end, else one jump over crate and gap if it reaches, else none (0: the crate_gap_margin_px rule).");
     h.declareFloat("clearance_px", 16, 0, 60, "px", "Extra height over the next roof's edge.");
     h.declareFloat("landing_margin_px", 40, 0, 200, "px", "Aim this far past the start of the next roof.");
@@ -454,6 +456,11 @@ class RooftopAgent final : public Agent {
           else t = g;
         }
       }
+      // The crate being hit (too close to rise over): the press only jumps a crate right behind it.
+      if (obstacle->kind == Obstacle::Crate && (t.takeoffEndX - t.runnerFrontX) / vPlan - m_planner.params().latencyS < m_crateMinLeadS) {
+        const auto behind = findObjectFromPixels(p, sx, sy, Obstacle::Crate, obstacle->x1 + 1);
+        if (!behind || behind->x0 - obstacle->x1 > vPlan * m_crateClusterS) plan = JumpPlan{};
+      }
       if (m_sinking && obstacle->kind == Obstacle::Gap && m_nextRoof && plan.decision == JumpDecision::NotYet) {
         // A collapsing roof: the gap only grows higher, so the first jump that reaches is the best.
         JumpPlannerParams sp = m_planner.params();
@@ -633,6 +640,8 @@ class RooftopAgent final : public Agent {
     m_crateGapMarginPx = h.number("crate_gap_margin_px", 40);
     m_crateRunupS = h.number("crate_runup_s", 0.25);
     m_crateJumpAfterHitS = h.number("crate_jump_after_hit_s", 2);
+    m_crateMinLeadS = h.number("crate_min_lead_s", 0.05);
+    m_crateClusterS = h.number("crate_cluster_s", 0.4);
     m_scanStep = static_cast<float>(h.number("scan_step_px", 60));
     m_airborneTimeout = h.number("airborne_timeout_s", 1.6);
     m_groundTolPx = static_cast<float>(h.number("ground_tolerance_px", 3));
@@ -1084,7 +1093,7 @@ class RooftopAgent final : public Agent {
   double m_hitSpeedFactor = 0.7, m_hitHoldS = 0.4, m_speedStaleS = 0.25, m_hitReachPx = 16;
   double m_crateAheadPx = -1, m_crateTrackPx = -1;  // the crate ahead: distance from the front now and when first seen
   int64_t m_crateSeenNs = 0, m_crateTrackNs = 0;
-  double m_hitUntilS = -1, m_hitSpeed = 0, m_lastHitS = -1, m_crateJumpAfterHitS = 2;
+  double m_hitUntilS = -1, m_hitSpeed = 0, m_lastHitS = -1, m_crateJumpAfterHitS = 2, m_crateMinLeadS = 0.05, m_crateClusterS = 0.4;
   bool m_crateJumpArmed = true;  // crate jumps allowed this frame (crate_jump_after_hit_s)
   int m_crateHits = 0;  // this game's (notepad)
   bool m_landingHitDetect = true;
