@@ -97,13 +97,15 @@ void addCnnBenchCommand(CLI::App& root, CommandList& out) {
       auto batch = gpu::ComputeBatch::create(*ctx.value());
       if (!batch) return reportError(batch.error());
       stage->setDetailedMarks(true);
-      std::vector<double> gpuMs, wallMs;
+      std::vector<double> gpuMs, wallMs, procMs;
       for (int r = 0; r < o->reps; ++r) {
         const auto t0 = std::chrono::steady_clock::now();
+        const double c0 = core::processCpuMs();
         if (auto st = batch->begin(); !st) return reportError(st.error());
         if (auto st = stage->record(*batch, *grayBuf, W, H, samples); !st) return reportError(st.error());
         if (auto st = batch->submitAndWait(); !st) return reportError(st.error());
         wallMs.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+        procMs.push_back(core::processCpuMs() - c0);
         gpuMs.push_back(batch->totalMs());
       }
       for (const auto& t : batch->stageTimes()) std::printf("  %-12s %8.2f ms (last run)\n", t.name.c_str(), t.ms);
@@ -111,9 +113,11 @@ void addCnnBenchCommand(CLI::App& root, CommandList& out) {
       const auto res = vision::ref::classifyPoints(weights, gray, samples);
       float maxErr = 0;
       for (size_t i = 0; i < res.scores.size(); ++i) maxErr = std::max(maxErr, std::abs(res.scores[i] - stage->scores()[i]));
-      std::printf("vulkan %s (%s, workgroup %u): GPU %.2f ms, submit-to-result %.2f ms, max |gpu - cpu| %.2g\n",
+      // Process CPU time counts lavapipe's worker threads: on a machine without a GPU it is the
+      // steadier figure under load (GPU and wall times include waiting for the cores).
+      std::printf("vulkan %s (%s, workgroup %u): GPU %.2f ms, submit-to-result %.2f ms, %.2f ms process CPU time, max |gpu - cpu| %.2g\n",
                   ctx.value()->info().name.c_str(), cs.mode ? "per_patch" : "dense", cs.workgroupSize, median(gpuMs), median(wallMs),
-                  static_cast<double>(maxErr));
+                  median(procMs), static_cast<double>(maxErr));
     }
     return 0;
   }});
