@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "rooftop/RooftopBaselines.h"
 #include "rooftop/RooftopGame.h"
@@ -39,6 +40,14 @@ core::Frame gameFrame(int steps) {
 // The vulkan and cpu pipelines with the shipped models (each its own copy), `params` as given.
 struct ShippedBackends {
   std::unique_ptr<vision::VisionPipeline> gpu, cpu;
+  // One frame through both backends (each must succeed): their Blackboards, gpu first.
+  std::pair<core::Blackboard, core::Blackboard> run(const core::Frame& f, core::Point2f gaze, const core::ParamRegistry& params) const {
+    auto g = gpu->run(f, gaze, params);
+    auto c = cpu->run(f, gaze, params);
+    REQUIRE(g.ok());
+    REQUIRE(c.ok());
+    return {std::move(g.value()), std::move(c.value())};
+  }
 };
 ShippedBackends shippedBackends(const core::ParamRegistry& params, uint64_t seed) {
   auto gm = vision::loadPipelineModels(), cm = vision::loadPipelineModels();
@@ -164,17 +173,14 @@ TEST_CASE("with the shipped models both backends localize the same runner on its
   int compared = 0;
   forOracleFrames(1, 900, [](int tick) { return tick % 150 == 0; }, [&](const core::Frame& f) {
     const core::Point2f gaze{300, 128};
-    auto g = p.gpu->run(f, gaze, params);
-    auto c = p.cpu->run(f, gaze, params);
-    REQUIRE(g.ok());
-    REQUIRE(c.ok());
-    for (const auto& co : c->objects) {
+    const auto [g, c] = p.run(f, gaze, params);
+    for (const auto& co : c.objects) {
       if (co.cls != core::ObjectClass::Runner) continue;
       CAPTURE(f.index);
       CAPTURE(co.x);
       CAPTURE(co.y);
       // The silhouette anchor is a pixel position: both land on the same one.
-      CHECK(nearestOfClass(*g, core::ObjectClass::Runner, co.x, co.y) <= 1.0f);
+      CHECK(nearestOfClass(g, core::ObjectClass::Runner, co.x, co.y) <= 1.0f);
       ++compared;
     }
   });
@@ -192,22 +198,19 @@ TEST_CASE("with the shipped models the crate recheck runs on both backends and g
   int rechecked = 0, crates = 0;
   forOracleFrames(0, 532, [](int tick) { return tick >= 483 && (tick - 483) % 7 == 0; }, [&](const core::Frame& f) {
     const core::Point2f gaze{500, 128};
-    auto g = p.gpu->run(f, gaze, params);
-    auto c = p.cpu->run(f, gaze, params);
-    REQUIRE(g.ok());
-    REQUIRE(c.ok());
+    const auto [g, c] = p.run(f, gaze, params);
     CAPTURE(f.index);
     const auto hasRecheck = [](const core::Blackboard& bb) {
       return std::any_of(bb.stages.begin(), bb.stages.end(), [](const auto& st) { return st.name == "crate_recheck"; });
     };
-    CHECK(hasRecheck(*g) == hasRecheck(*c));
-    rechecked += hasRecheck(*c);
-    CHECK(g->samples.size() == c->samples.size());  // the same targets, the same confirmed rechecks
-    for (const auto& co : c->objects) {
+    CHECK(hasRecheck(g) == hasRecheck(c));
+    rechecked += hasRecheck(c);
+    CHECK(g.samples.size() == c.samples.size());  // the same targets, the same confirmed rechecks
+    for (const auto& co : c.objects) {
       if (co.cls != core::ObjectClass::NonLethal) continue;
       CAPTURE(co.x);
       CAPTURE(co.y);
-      CHECK(nearestOfClass(*g, core::ObjectClass::NonLethal, co.x, co.y) <= 1.0f);
+      CHECK(nearestOfClass(g, core::ObjectClass::NonLethal, co.x, co.y) <= 1.0f);
       ++crates;
     }
   });
@@ -229,12 +232,9 @@ TEST_CASE("with the shipped models both backends keep the same runner track, pre
       for (size_t i = 0; i < f.rgba.size(); i += 4) f.rgba[i] = 0xb0, f.rgba[i + 1] = 0xb0, f.rgba[i + 2] = 0xbf, f.rgba[i + 3] = 0xff;
     ++frames;
     const core::Point2f gaze{300, 128};
-    auto g = p.gpu->run(f, gaze, params);
-    auto c = p.cpu->run(f, gaze, params);
-    REQUIRE(g.ok());
-    REQUIRE(c.ok());
+    const auto [g, c] = p.run(f, gaze, params);
     CAPTURE(f.index);
-    const core::RunnerTrack &tg = g->runnerTrack, &tc = c->runnerTrack;
+    const core::RunnerTrack &tg = g.runnerTrack, &tc = c.runnerTrack;
     CHECK(tg.valid == tc.valid);
     CHECK(tg.predicted == tc.predicted);
     CHECK(tg.lastSeenFrame == tc.lastSeenFrame);
