@@ -27,7 +27,7 @@ layout(constant_id = 5) const uint K2 = 4;
 const uint OW2 = M1 * K1 * K1 + M1;
 const uint OB2 = OW2 + M2 * M1 * K2 * K2;
 
-layout(std430, binding = 0) readonly buffer Q { vec4 q[]; };
+layout(binding = 0) uniform samplerBuffer Q;  // a uniform texel buffer (RGBA32F): on lavapipe a gather, not a loop over the lanes
 layout(std430, binding = 2) writeonly buffer T { vec4 t[]; };
 layout(std430, binding = 3) readonly buffer Blocks { uint blocks[]; };
 layout(push_constant) uniform Push { uint SW, SH, QP4, blockBase, count; } pc;
@@ -52,7 +52,7 @@ void main() {
       float a[4u * NV];
       uint row = m * plane4 + min(y + 2u * u, pc.SH - 1u) * pc.QP4 + x0 / 4u;
       [[unroll]] for (uint k = 0u; k < NV; ++k) {
-        vec4 v4 = q[row + k];
+        vec4 v4 = texelFetch(Q, int(row + k));
         [[unroll]] for (uint c = 0u; c < 4u; ++c) a[4u * k + c] = v4[c];
       }
       [[unroll]] for (uint j = 0u; j < ROWS; ++j) {

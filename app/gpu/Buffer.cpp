@@ -11,10 +11,11 @@ core::Result<Buffer> Buffer::create(const GpuContext& ctx, VkDeviceSize bytes, M
   Buffer b;
   b.m_device = ctx.device();
   b.m_size = bytes == 0 ? 4 : bytes;  // zero-sized buffers are invalid; keep a word
+  b.m_maxTexels = ctx.info().limits.maxTexelBufferElements;
   VkBufferCreateInfo bi{VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO};
   bi.size = b.m_size;
-  bi.usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT |
-             VK_BUFFER_USAGE_TRANSFER_DST_BIT | extraUsage;
+  bi.usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT |
+             VK_BUFFER_USAGE_TRANSFER_SRC_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT | extraUsage;
   bi.sharingMode = VK_SHARING_MODE_EXCLUSIVE;
   SACCADE_VK_TRY(vkCreateBuffer(b.m_device, &bi, nullptr, &b.m_buffer));
   VkMemoryRequirements req;
@@ -40,6 +41,25 @@ core::Result<Buffer> Buffer::create(const GpuContext& ctx, VkDeviceSize bytes, M
   return b;
 }
 
+core::Result<VkBufferView> Buffer::texelView(VkFormat format) const {
+  for (const auto& [f, view] : m_views)
+    if (f == format) return view;
+  const VkDeviceSize texel = format == VK_FORMAT_R32G32B32A32_SFLOAT || format == VK_FORMAT_R32G32B32A32_UINT ? 16 : 4;
+  if (m_size / texel > m_maxTexels)
+    return core::makeError(core::ErrorCode::Runtime, "a buffer of " + std::to_string(m_size / texel) +
+                                                         " texels exceeds the device's texel-buffer limit of " +
+                                                         std::to_string(m_maxTexels));
+  VkBufferViewCreateInfo vi{VK_STRUCTURE_TYPE_BUFFER_VIEW_CREATE_INFO};
+  vi.buffer = m_buffer;
+  vi.format = format;
+  vi.offset = 0;
+  vi.range = m_size / texel * texel;
+  VkBufferView view = VK_NULL_HANDLE;
+  SACCADE_VK_TRY(vkCreateBufferView(m_device, &vi, nullptr, &view));
+  m_views.emplace_back(format, view);
+  return view;
+}
+
 Buffer& Buffer::operator=(Buffer&& o) noexcept {
   if (this != &o) {
     destroy();
@@ -48,6 +68,9 @@ Buffer& Buffer::operator=(Buffer&& o) noexcept {
     m_memory = o.m_memory;
     m_size = o.m_size;
     m_mapped = o.m_mapped;
+    m_maxTexels = o.m_maxTexels;
+    m_views = std::move(o.m_views);
+    o.m_views.clear();
     o.m_buffer = VK_NULL_HANDLE;
     o.m_memory = VK_NULL_HANDLE;
     o.m_mapped = nullptr;
@@ -58,6 +81,8 @@ Buffer& Buffer::operator=(Buffer&& o) noexcept {
 
 void Buffer::destroy() {
   if (!m_device) return;
+  for (const auto& v : m_views) vkDestroyBufferView(m_device, v.second, nullptr);
+  m_views.clear();
   if (m_mapped) vkUnmapMemory(m_device, m_memory);
   if (m_buffer) vkDestroyBuffer(m_device, m_buffer, nullptr);
   if (m_memory) vkFreeMemory(m_device, m_memory, nullptr);

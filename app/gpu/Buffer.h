@@ -6,6 +6,8 @@
 #include <cstdint>
 #include <cstring>
 #include <span>
+#include <utility>
+#include <vector>
 
 #include <vulkan/vulkan.h>
 
@@ -36,6 +38,9 @@ class Buffer {
   template <class T> std::span<T> as() const {
     return {static_cast<T*>(m_mapped), m_mapped ? static_cast<size_t>(m_size / sizeof(T)) : 0};
   }
+  // A view of the whole buffer as texels of `format` (a 4- or 16-byte format), for kernels that
+  // read it as a uniform texel buffer (KernelDesc::texels): made on first use, kept with the buffer.
+  core::Result<VkBufferView> texelView(VkFormat format) const;
 
  private:
   void destroy();
@@ -44,6 +49,8 @@ class Buffer {
   VkDeviceMemory m_memory = VK_NULL_HANDLE;
   VkDeviceSize m_size = 0;
   void* m_mapped = nullptr;
+  uint32_t m_maxTexels = 0;  // the device's maxTexelBufferElements
+  mutable std::vector<std::pair<VkFormat, VkBufferView>> m_views;
 };
 
 }  // namespace saccade::gpu

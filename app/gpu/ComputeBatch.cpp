@@ -3,6 +3,7 @@
 
 #include <cassert>
 #include <cstring>
+#include <utility>
 
 #include "gpu/Context.h"
 #include "gpu/VkCheck.h"
@@ -38,6 +39,7 @@ ComputeBatch& ComputeBatch::operator=(ComputeBatch&& o) noexcept {
     m_markNames = std::move(o.m_markNames);
     m_times = std::move(o.m_times);
     m_recording = o.m_recording;
+    m_error = std::move(o.m_error);
     o.m_ctx = nullptr;
     o.m_cmd = VK_NULL_HANDLE;
     o.m_fence = VK_NULL_HANDLE;
@@ -62,6 +64,7 @@ core::Status ComputeBatch::begin() {
   bi.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
   SACCADE_VK_TRY(vkBeginCommandBuffer(m_cmd, &bi));
   m_recording = true;
+  m_error = {};
   m_markNames.clear();
   if (m_queries) {
     vkCmdResetQueryPool(m_cmd, m_queries, 0, kMaxMarks + 1);
@@ -77,6 +80,7 @@ void ComputeBatch::dispatch(const Kernel& kernel, std::initializer_list<Binding>
   assert(pushBytes == kernel.desc().pushBytes && "push-constant size does not match the kernel");
   std::vector<VkDescriptorBufferInfo> bufferInfos(bindings.size());
   std::vector<VkDescriptorImageInfo> imageInfos(bindings.size());
+  std::vector<VkBufferView> texelViews(bindings.size());
   std::vector<VkWriteDescriptorSet> writes;
   uint32_t i = 0;
   for (const Binding& b : bindings) {
@@ -84,10 +88,19 @@ void ComputeBatch::dispatch(const Kernel& kernel, std::initializer_list<Binding>
     w.dstBinding = i;
     w.descriptorCount = 1;
     if (b.buffer) {
-      bufferInfos[i] = {b.buffer->handle(), 0, VK_WHOLE_SIZE};
-      w.descriptorType = (kernel.desc().uniformMask >> i) & 1u ? VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER
-                                                               : VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
-      w.pBufferInfo = &bufferInfos[i];
+      w.descriptorType = bufferDescriptorType(kernel.desc(), i);
+      if (w.descriptorType == VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER) {
+        auto view = b.buffer->texelView(kernel.desc().texelFormat(i));
+        if (!view) {
+          if (m_error.ok()) m_error = view.error();
+          return;  // submitAndWait reports it
+        }
+        texelViews[i] = *view;
+        w.pTexelBufferView = &texelViews[i];
+      } else {
+        bufferInfos[i] = {b.buffer->handle(), 0, VK_WHOLE_SIZE};
+        w.pBufferInfo = &bufferInfos[i];
+      }
     } else {
       imageInfos[i] = {VK_NULL_HANDLE, b.image->view(), VK_IMAGE_LAYOUT_GENERAL};
       w.descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_IMAGE;
@@ -182,6 +195,7 @@ core::Status ComputeBatch::submitAndWait() {
   assert(m_recording && "submitAndWait without begin()");
   m_recording = false;
   SACCADE_VK_TRY(vkEndCommandBuffer(m_cmd));
+  if (!m_error.ok()) return std::exchange(m_error, core::Status{});
   VkSubmitInfo si{VK_STRUCTURE_TYPE_SUBMIT_INFO};
   si.commandBufferCount = 1;
   si.pCommandBuffers = &m_cmd;

@@ -22,8 +22,8 @@ namespace saccade::gpu {
 
 class GpuContext;
 
-// One descriptor for a dispatch: a storage (or, per KernelDesc::uniformMask, uniform) buffer or a
-// storage image (in GENERAL layout).
+// One descriptor for a dispatch: a storage (or, per KernelDesc::uniformMask / texels, uniform or
+// uniform texel) buffer or a storage image (in GENERAL layout).
 struct Binding {
   Binding(const Buffer& b) : buffer(&b) {}  // NOLINT: implicit for brace lists
   Binding(const Image& i) : image(&i) {}    // NOLINT
@@ -80,6 +80,7 @@ class ComputeBatch {
   std::vector<std::string> m_markNames;
   std::vector<StageTime> m_times;
   bool m_recording = false;
+  core::Status m_error;  // the first error of a dispatch (a texel view not made), for submitAndWait
 };
 
 // Records `record` into a fresh batch, submits it and waits.

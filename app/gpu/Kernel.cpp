@@ -15,6 +15,12 @@ SpecConstant specFloat(uint32_t id, float v) {
   return {id, bits};
 }
 
+VkDescriptorType bufferDescriptorType(const KernelDesc& desc, uint32_t binding) {
+  if ((desc.uniformMask >> binding) & 1u) return VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER;
+  if (desc.texelFormat(binding) != VK_FORMAT_UNDEFINED) return VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER;
+  return VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+}
+
 core::Result<Kernel> Kernel::create(const GpuContext& ctx, const KernelDesc& desc) {
   const auto words = shaders::spirv(desc.name);
   if (words.empty()) return core::makeError(core::ErrorCode::Runtime, "no embedded kernel named '" + desc.name + "'");
@@ -22,6 +28,9 @@ core::Result<Kernel> Kernel::create(const GpuContext& ctx, const KernelDesc& des
     return core::makeError(core::ErrorCode::Runtime, "kernel '" + desc.name + "': bad push-constant size");
   if (desc.uniformMask >> desc.buffers != 0)
     return core::makeError(core::ErrorCode::Runtime, "kernel '" + desc.name + "': uniform mask names a non-buffer binding");
+  for (const KernelDesc::TexelBinding& t : desc.texels)
+    if (t.binding >= desc.buffers || (desc.uniformMask >> t.binding) & 1u)
+      return core::makeError(core::ErrorCode::Runtime, "kernel '" + desc.name + "': bad texel-buffer binding");
   Kernel k;
   k.m_device = ctx.device();
   k.m_desc = desc;
@@ -35,9 +44,7 @@ core::Result<Kernel> Kernel::create(const GpuContext& ctx, const KernelDesc& des
   for (uint32_t i = 0; i < desc.buffers + desc.images; ++i) {
     VkDescriptorSetLayoutBinding b{};
     b.binding = i;
-    b.descriptorType = i >= desc.buffers             ? VK_DESCRIPTOR_TYPE_STORAGE_IMAGE
-                       : (desc.uniformMask >> i) & 1u ? VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER
-                                                      : VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+    b.descriptorType = i >= desc.buffers ? VK_DESCRIPTOR_TYPE_STORAGE_IMAGE : bufferDescriptorType(desc, i);
     b.descriptorCount = 1;
     b.stageFlags = VK_SHADER_STAGE_COMPUTE_BIT;
     bindings.push_back(b);

@@ -32,7 +32,23 @@ struct KernelDesc {
   uint32_t uniformMask = 0;        // bit i: buffer binding i is a uniform buffer (small read-only data:
                                    // weights; on lavapipe a load at a constant offset is one scalar load
                                    // and a broadcast, a storage-buffer load a loop over the lanes)
+  // Buffer bindings read as uniform texel buffers (`samplerBuffer` / `usamplerBuffer` + texelFetch)
+  // through a view of this format: on lavapipe a texel fetch is a vector gather for all lanes at
+  // once, where a storage-buffer load is a loop over the lanes with a branch per lane and component.
+  struct TexelBinding {
+    uint32_t binding;
+    VkFormat format;
+  };
+  std::vector<TexelBinding> texels;
+  VkFormat texelFormat(uint32_t binding) const {  // VK_FORMAT_UNDEFINED: not a texel binding
+    for (const TexelBinding& t : texels)
+      if (t.binding == binding) return t.format;
+    return VK_FORMAT_UNDEFINED;
+  }
 };
+
+// The descriptor type of buffer binding `binding` of a kernel (storage, uniform or uniform texel).
+VkDescriptorType bufferDescriptorType(const KernelDesc& desc, uint32_t binding);
 
 class Kernel {
  public:

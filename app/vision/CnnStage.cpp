@@ -146,12 +146,14 @@ core::Result<CnnStage> CnnStage::create(const gpu::GpuContext& ctx, const CnnWei
                            {"cnn_conv2", 4, 0, 20,
                             {specUint(0, kConvLocal), specUint(2, M1), specUint(3, kCnnK1), specUint(4, M2),
                              specUint(5, kCnnK2), specUint(7, weightVec4s)},
-                            kWeightsUniform}));
+                            kWeightsUniform,
+                            {{0, VK_FORMAT_R32G32B32A32_SFLOAT}}}));
     SACCADE_TRY(makeKernel(ctx, st.m_classifyKernel,
                            {"cnn_classify", 5, 0, 20,
                             {specUint(0, kClassifyLocal), specUint(1, M1), specUint(2, kCnnK1), specUint(3, M2),
                              specUint(4, kCnnK2), specUint(5, kCnnClasses), specUint(6, kCnnPool2), specUint(7, weightVec4s)},
-                            1u << 2}));  // weights at binding 2: a uniform buffer
+                            1u << 2,  // weights at binding 2: a uniform buffer
+                            {{0, VK_FORMAT_R32_SFLOAT}}}));
   }
   const VkDeviceSize n = maxSamples;
   SACCADE_TRY(alloc(ctx, st.m_samples, n * sizeof(CnnSample), MemoryKind::Host));
