@@ -12,12 +12,12 @@
 #version 450
 #extension GL_EXT_control_flow_attributes : require
 #include "aim.glsl"
+#include "texel.glsl"
 
 layout(local_size_x = 16, local_size_y = 16) in;
 layout(constant_id = 0) const bool HORIZONTAL = true;
 layout(constant_id = 1) const bool ROW4 = false;
-layout(std430, binding = 0) readonly buffer Src { float src[]; };
-layout(std430, binding = 0) readonly buffer Src4 { vec4 src4[]; };  // the same buffer
+layout(binding = 0) uniform samplerBuffer Src;  // texel buffer (R32F)
 layout(std430, binding = 1) writeonly buffer Dst { float dst[]; };
 layout(std430, binding = 1) writeonly buffer Dst4 { vec4 dst4[]; };  // the same buffer
 layout(push_constant) uniform Push { uint vw, vh; int radius; float sigma; } pc;
@@ -34,7 +34,7 @@ void main() {
     if (HORIZONTAL) {
       // Source column x0 + j feeds output k with tap j - k.
       for (int j = -pc.radius; j <= pc.radius + 3; ++j) {
-        float v = src[p.y * pc.vw + uint(reflect101Any(int(x0) + j, int(pc.vw)))];
+        float v = texel1(Src, p.y * pc.vw + uint(reflect101Any(int(x0) + j, int(pc.vw))));
         [[unroll]] for (int k = 0; k < 4; ++k) {
           int t = j - k;
           if (t >= -pc.radius && t <= pc.radius) acc[k] += exp(-float(t * t) * inv2s2) / sum * v;
@@ -43,7 +43,7 @@ void main() {
     } else {
       for (int i = -pc.radius; i <= pc.radius; ++i) {
         float wgt = exp(-float(i * i) * inv2s2) / sum;
-        acc += wgt * src4[(uint(reflect101Any(int(p.y) + i, int(pc.vh))) * pc.vw + x0) / 4u];
+        acc += wgt * texel4(Src, (uint(reflect101Any(int(p.y) + i, int(pc.vh))) * pc.vw + x0) / 4u);
       }
     }
     dst4[(p.y * pc.vw + x0) / 4u] = acc;
@@ -57,7 +57,7 @@ void main() {
     float wgt = exp(-float(i * i) * inv2s2) / sum;
     uint idx = HORIZONTAL ? p.y * pc.vw + uint(reflect101Any(int(p.x) + i, int(pc.vw)))
                           : uint(reflect101Any(int(p.y) + i, int(pc.vh))) * pc.vw + p.x;
-    acc += wgt * src[idx];
+    acc += wgt * texel1(Src, idx);
   }
   dst[p.y * pc.vw + p.x] = acc;
 }

@@ -12,12 +12,12 @@
 #version 450
 #extension GL_EXT_control_flow_attributes : require
 #include "aim.glsl"
+#include "texel.glsl"
 
 layout(local_size_x = 256) in;
 layout(constant_id = 0) const uint K = 8u;
 layout(constant_id = 1) const bool VEC4 = false;
-layout(std430, binding = 0) readonly buffer Features { float features[]; };
-layout(std430, binding = 0) readonly buffer Features4 { vec4 features4[]; };  // the same buffer
+layout(binding = 0) uniform samplerBuffer Features;  // texel buffer (R32F)
 layout(std140, binding = 1) uniform MinKeys { uvec4 minKeys[kAimMaxKeyVecs]; };
 layout(std140, binding = 2) uniform MaxKeys { uvec4 maxKeys[kAimMaxKeyVecs]; };
 layout(std430, binding = 3) writeonly buffer Bins { uint bins[]; };
@@ -43,7 +43,7 @@ void main() {
   uint base = n * pc.count;
   if (VEC4) {
     for (uint q = g * 256u + t; q < pc.count / 4u; q += pc.G * 256u) {
-      vec4 f = features4[base / 4u + q];
+      vec4 f = texel4(Features, base / 4u + q);
       uvec4 b;
       for (uint c = 0u; c < 4u; ++c) {
         b[c] = aimBin(range > 0.0 ? (f[c] - lo) / range : 0.0);
@@ -53,7 +53,7 @@ void main() {
     }
   } else {
     for (uint i = g * 256u + t; i < pc.count; i += pc.G * 256u) {
-      float v = range > 0.0 ? (features[base + i] - lo) / range : 0.0;
+      float v = range > 0.0 ? (texel1(Features, base + i) - lo) / range : 0.0;
       uint bin = aimBin(v);
       bins[base + i] = bin;
       atomicAdd(sHist[bin], 1u);

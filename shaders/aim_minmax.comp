@@ -8,9 +8,10 @@
 #version 450
 #extension GL_KHR_shader_subgroup_arithmetic : require
 #include "aim.glsl"
+#include "texel.glsl"
 
 layout(local_size_x = 256) in;
-layout(std430, binding = 0) readonly buffer Data { float data[]; };
+layout(binding = 0) uniform samplerBuffer Data;  // texel buffer (R32F)
 layout(std430, binding = 1) buffer MinKeys { uint minKeys[]; };
 layout(std430, binding = 2) buffer MaxKeys { uint maxKeys[]; };
 layout(push_constant) uniform Push { uint count; } pc;
@@ -20,7 +21,7 @@ void main() {
   uint lo = 0xFFFFFFFFu, hi = 0u;
   uint base = map * pc.count;
   for (uint i = gl_WorkGroupID.x * 256u + t; i < pc.count; i += gl_NumWorkGroups.x * 256u) {
-    uint k = floatKey(data[base + i]);
+    uint k = floatKey(texel1(Data, base + i));
     lo = min(lo, k);
     hi = max(hi, k);
   }

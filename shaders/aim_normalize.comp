@@ -6,9 +6,10 @@
 // Push: w, h, vw, vh, border (= p/2). Dispatch: ceil(w/16) x ceil(h/16).
 #version 450
 #include "aim.glsl"
+#include "texel.glsl"
 
 layout(local_size_x = 16, local_size_y = 16) in;
-layout(std430, binding = 0) readonly buffer Src { float src[]; };
+layout(binding = 0) uniform samplerBuffer Src;  // texel buffer (R32F)
 layout(std140, binding = 1) uniform MinKey { uint minKey; };
 layout(std140, binding = 2) uniform MaxKey { uint maxKey; };
 layout(std430, binding = 3) writeonly buffer Map { float map[]; };
@@ -20,7 +21,7 @@ void main() {
   float v = 0.0;
   if (p.x >= pc.border && p.y >= pc.border && p.x - pc.border < pc.vw && p.y - pc.border < pc.vh) {
     float lo = keyFloat(minKey), hi = keyFloat(maxKey);
-    float s = src[(p.y - pc.border) * pc.vw + (p.x - pc.border)];
+    float s = texel1(Src, (p.y - pc.border) * pc.vw + (p.x - pc.border));
     v = hi > lo ? (s - lo) / (hi - lo) : 0.0;
   }
   map[p.y * pc.w + p.x] = v;

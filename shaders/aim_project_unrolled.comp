@@ -25,7 +25,7 @@ const uint R = 4u;                          // pixels per invocation along x (on
 const uint NV = (R + P - 1u + 3u) / 4u;     // vec4s per loaded plane row
 const uint TAPS = 3u * P * P;
 
-layout(std430, binding = 0) readonly buffer Planes { vec4 planes[]; };
+layout(binding = 0) uniform samplerBuffer Planes;  // texel buffer (RGBA32F; common/texel.glsl)
 layout(std140, binding = 1) uniform Basis { vec4 basisVecs[4096]; };
 layout(std430, binding = 2) writeonly buffer Features { float features[]; };
 layout(push_constant) uniform Push { uint pitch, h, vw, vh, block; } pc;
@@ -45,7 +45,7 @@ void main() {
       uint base = c * plane4 + min(y0 + yy, pc.h - 1u) * pitch4 + x0 / 4u;
       float v[4u * NV];
       [[unroll]] for (uint q = 0u; q < NV; ++q) {
-        vec4 t = planes[base + q];
+        vec4 t = texelFetch(Planes, int(base + q));
         v[4u * q] = t.x;
         v[4u * q + 1u] = t.y;
         v[4u * q + 2u] = t.z;

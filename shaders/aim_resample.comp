@@ -10,10 +10,11 @@
 #version 450
 #extension GL_EXT_control_flow_attributes : require
 #include "image.glsl"
+#include "texel.glsl"
 
 layout(local_size_x = 16, local_size_y = 16) in;
 layout(constant_id = 0) const bool ROW4 = false;
-layout(std430, binding = 0) readonly buffer Map { float map[]; };
+layout(binding = 0) uniform samplerBuffer Map;  // texel buffer (R32F)
 layout(std430, binding = 1) writeonly buffer Out { float outMap[]; };
 layout(std430, binding = 1) writeonly buffer Out4 { vec4 outMap4[]; };  // the same buffer
 layout(push_constant) uniform Push { uint w, h, W, H; } pc;
@@ -37,8 +38,8 @@ void main() {
     float top[5], bot[5];
     [[unroll]] for (uint k = 0u; k < 5u; ++k) {
       uint c = min(a[0] + k, pc.w - 1u);
-      top[k] = map[y0 * pc.w + c];
-      bot[k] = map[y1 * pc.w + c];
+      top[k] = texel1(Map, y0 * pc.w + c);
+      bot[k] = texel1(Map, y1 * pc.w + c);
     }
     vec4 o;
     [[unroll]] for (uint i = 0u; i < 4u; ++i) {
@@ -54,7 +55,7 @@ void main() {
   float wx, wy;
   linearTaps(srcCoord(p.x, pc.w, pc.W), pc.w, x0, x1, wx);
   linearTaps(srcCoord(p.y, pc.h, pc.H), pc.h, y0, y1, wy);
-  float top = map[y0 * pc.w + x0] * (1.0 - wx) + map[y0 * pc.w + x1] * wx;
-  float bottom = map[y1 * pc.w + x0] * (1.0 - wx) + map[y1 * pc.w + x1] * wx;
+  float top = texel1(Map, y0 * pc.w + x0) * (1.0 - wx) + texel1(Map, y0 * pc.w + x1) * wx;
+  float bottom = texel1(Map, y1 * pc.w + x0) * (1.0 - wx) + texel1(Map, y1 * pc.w + x1) * wx;
   outMap[p.y * pc.W + p.x] = top * (1.0 - wy) + bottom * wy;
 }

@@ -11,6 +11,7 @@
 #extension GL_EXT_control_flow_attributes : require
 #define CNN_WEIGHTS_BINDING 2
 #include "cnn.glsl"
+#include "texel.glsl"
 
 layout(local_size_x_id = 0) in;
 layout(constant_id = 1) const uint M1 = 5;
@@ -24,7 +25,7 @@ const uint NF = M2 * P2 * P2;
 const uint OWF = M1 * K1 * K1 + M1 + M2 * M1 * K2 * K2 + M2;
 const uint OBF = OWF + CLS * NF;
 
-layout(binding = 0) uniform samplerBuffer T;  // a uniform texel buffer (R32F): on lavapipe a gather, not a loop over the lanes
+layout(binding = 0) uniform samplerBuffer T;  // texel buffer (R32F; common/texel.glsl)
 layout(std430, binding = 1) readonly buffer Samples { uvec2 samples[]; };
 layout(std430, binding = 3) writeonly buffer Scores { float scores[]; };
 layout(std430, binding = 4) writeonly buffer Classes { uint classes[]; };
@@ -42,8 +43,7 @@ void main() {
     [[unroll]] for (uint col = 0u; col < P2; ++col)
       [[unroll]] for (uint row = 0u; row < P2; ++row) {
         uint i = n * plane + (c.y + 4u * row) * pc.SW + c.x + 4u * col;
-        float f = 0.25 * (texelFetch(T, int(i)).x + texelFetch(T, int(i + 2u)).x + texelFetch(T, int(i + 2u * pc.SW)).x +
-                           texelFetch(T, int(i + 2u * pc.SW + 2u)).x);
+        float f = 0.25 * (texel1(T, i) + texel1(T, i + 2u) + texel1(T, i + 2u * pc.SW) + texel1(T, i + 2u * pc.SW + 2u));
         uint fi = (n * P2 + col) * P2 + row;
         [[unroll]] for (uint j = 0u; j < CLS; ++j) z[j] += cnnWeight(OWF + j * NF + fi) * f;
       }

@@ -22,7 +22,7 @@ layout(local_size_x_id = 0) in;
 layout(constant_id = 2) const uint M1 = 5;
 layout(constant_id = 3) const uint K1 = 5;
 
-layout(std430, binding = 0) readonly buffer G { vec4 g[]; };
+layout(binding = 0) uniform samplerBuffer G;  // texel buffer (RGBA32F; common/texel.glsl)
 layout(std430, binding = 2) writeonly buffer Q { vec4 q[]; };
 layout(std430, binding = 3) readonly buffer Blocks { uint blocks[]; };
 layout(push_constant) uniform Push { uint SW, SH, GP4, QP4, blockBase, count; } pc;
@@ -42,7 +42,7 @@ void main() {
   float win[(K1 + SR - 1u) * 4u * NV];
   [[unroll]] for (uint u = 0u; u < K1 + SR - 1u; ++u)
     [[unroll]] for (uint k = 0u; k < NV; ++k) {
-      vec4 t = g[min(y + u, lastRow) * pc.GP4 + x0 / 4u + k];
+      vec4 t = texelFetch(G, int(min(y + u, lastRow) * pc.GP4 + x0 / 4u + k));
       [[unroll]] for (uint c = 0u; c < 4u; ++c) win[u * 4u * NV + 4u * k + c] = t[c];
     }
   uint plane4 = pc.QP4 * pc.SH;

@@ -27,7 +27,7 @@ layout(constant_id = 5) const uint K2 = 4;
 const uint OW2 = M1 * K1 * K1 + M1;
 const uint OB2 = OW2 + M2 * M1 * K2 * K2;
 
-layout(binding = 0) uniform samplerBuffer Q;  // a uniform texel buffer (RGBA32F): on lavapipe a gather, not a loop over the lanes
+layout(binding = 0) uniform samplerBuffer Q;  // texel buffer (RGBA32F; common/texel.glsl)
 layout(std430, binding = 2) writeonly buffer T { vec4 t[]; };
 layout(std430, binding = 3) readonly buffer Blocks { uint blocks[]; };
 layout(push_constant) uniform Push { uint SW, SH, QP4, blockBase, count; } pc;

@@ -9,11 +9,12 @@
 // Push: W, H, GP4 = GP/4, GH, blockBase, count (listed blocks). Specialization: 0 P (30).
 // Dispatch: ceil(4 * count / 64) workgroups of 64; invocation i writes row i % 4 of block i / 4.
 #version 450
+#include "texel.glsl"
 
 layout(local_size_x = 64) in;
 layout(constant_id = 0) const uint P = 30;
 
-layout(std430, binding = 0) readonly buffer Gray { float gray[]; };
+layout(binding = 0) uniform samplerBuffer Gray;  // texel buffer (R32F; common/texel.glsl)
 layout(std430, binding = 1) writeonly buffer G { vec4 g[]; };
 layout(std430, binding = 2) readonly buffer Blocks { uint blocks[]; };
 layout(push_constant) uniform Push { uint W, H, GP4, GH, blockBase, count; } pc;
@@ -26,6 +27,6 @@ void main() {
   if (q >= pc.GP4 || y >= pc.GH) return;
   uint row = uint(clamp(int(y) - int(P / 2u), 0, int(pc.H) - 1)) * pc.W;
   vec4 v;
-  for (uint i = 0u; i < 4u; ++i) v[i] = gray[row + uint(clamp(int(4u * q + i) - int(P / 2u), 0, int(pc.W) - 1))];
+  for (uint i = 0u; i < 4u; ++i) v[i] = texel1(Gray, row + uint(clamp(int(4u * q + i) - int(P / 2u), 0, int(pc.W) - 1)));
   g[y * pc.GP4 + q] = v;
 }

@@ -12,12 +12,12 @@
 #version 450
 #extension GL_KHR_shader_subgroup_arithmetic : require
 #include "image.glsl"
+#include "texel.glsl"
 
 layout(local_size_x = 16, local_size_y = 16) in;
 layout(constant_id = 0) const bool ROW4 = false;
 layout(constant_id = 1) const bool MAGNITUDE = true;
-layout(std430, binding = 0) readonly buffer Gray { float gray[]; };
-layout(std430, binding = 0) readonly buffer Gray4 { vec4 gray4[]; };  // the same buffer, 4 pixels per element
+layout(binding = 0) uniform samplerBuffer Gray;  // texel buffer (R32F)
 layout(std430, binding = 1) writeonly buffer Mag { float mag[]; };
 layout(std430, binding = 1) writeonly buffer Mag4 { vec4 mag4[]; };
 layout(std430, binding = 2) writeonly buffer Mask { uint mask[]; };
@@ -26,19 +26,19 @@ layout(std430, binding = 3) buffer Counter { uint edgeCount; };
 layout(push_constant) uniform Push { uint W, H; float threshold; } pc;
 
 float g(int x, int y) {
-  return gray[uint(reflect101(y, int(pc.H))) * pc.W + uint(reflect101(x, int(pc.W)))];
+  return texel1(Gray, uint(reflect101(y, int(pc.H))) * pc.W + uint(reflect101(x, int(pc.W))));
 }
 
 // Columns x0-1 .. x0+4 of row y (reflected), x0 a multiple of 4 (ROW4).
 void row6(int x0, int y, out float v[6]) {
   uint base = uint(reflect101(y, int(pc.H))) * pc.W;
-  vec4 c = gray4[(base + uint(x0)) / 4u];
-  v[0] = gray[base + uint(reflect101(x0 - 1, int(pc.W)))];
+  vec4 c = texel4(Gray, (base + uint(x0)) / 4u);
+  v[0] = texel1(Gray, base + uint(reflect101(x0 - 1, int(pc.W))));
   v[1] = c.x;
   v[2] = c.y;
   v[3] = c.z;
   v[4] = c.w;
-  v[5] = gray[base + uint(reflect101(x0 + 4, int(pc.W)))];
+  v[5] = texel1(Gray, base + uint(reflect101(x0 + 4, int(pc.W))));
 }
 
 void main() {

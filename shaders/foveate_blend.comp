@@ -27,7 +27,8 @@ layout(local_size_x = 16, local_size_y = 16) in;
 layout(constant_id = 0) const bool BLOCK4 = false;
 layout(constant_id = 1) const bool PLANES = false;
 layout(constant_id = 2) const bool FOVEA = true;
-layout(std430, binding = 0) readonly buffer Pyramid { vec4 pyr[]; };
+layout(binding = 0) uniform samplerBuffer Pyramid;  // texel buffer (RGBA32F; common/texel.glsl)
+vec4 pyr(uint i) { return texelFetch(Pyramid, int(i)); }
 layout(std430, binding = 1) writeonly buffer Dst { vec4 dst[]; };
 layout(std430, binding = 2) writeonly buffer Gray { float gray[]; };
 layout(std430, binding = 2) writeonly buffer Gray4 { vec4 gray4[]; };  // the same buffer, 4 pixels per element
@@ -52,8 +53,8 @@ vec4 sampleLevel(uint level, uvec2 p) {
   float wx, wy;
   linearTaps(srcCoord(p.x, w, pc.W), w, x0, x1, wx);
   linearTaps(srcCoord(p.y, h, pc.H), h, y0, y1, wy);
-  vec4 top = pyr[offset + y0 * w + x0] * (1.0 - wx) + pyr[offset + y0 * w + x1] * wx;
-  vec4 bottom = pyr[offset + y1 * w + x0] * (1.0 - wx) + pyr[offset + y1 * w + x1] * wx;
+  vec4 top = pyr(offset + y0 * w + x0) * (1.0 - wx) + pyr(offset + y0 * w + x1) * wx;
+  vec4 bottom = pyr(offset + y1 * w + x0) * (1.0 - wx) + pyr(offset + y1 * w + x1) * wx;
   return top * (1.0 - wy) + bottom * wy;
 }
 
@@ -80,7 +81,7 @@ void sampleBlock(uint level, uint bx, uint by, uint n, out vec4 s[16]) {
     if (r < n) {
       uint row = offset + min(ay[0] + r, h - 1u) * w;
       vec4 win[4];
-      [[unroll]] for (uint c = 0u; c < 4u; ++c) win[c] = c < n ? pyr[row + min(ax[0] + c, w - 1u)] : vec4(0.0);
+      [[unroll]] for (uint c = 0u; c < 4u; ++c) win[c] = c < n ? pyr(row + min(ax[0] + c, w - 1u)) : vec4(0.0);
       [[unroll]] for (uint i = 0u; i < 4u; ++i)
         rows[r][i] = pick(win, ax[i] - ax[0], n) * (1.0 - wx[i]) + pick(win, bxs[i] - ax[0], n) * wx[i];
     } else {

@@ -15,7 +15,7 @@
 
 layout(local_size_x = 16, local_size_y = 16) in;
 layout(constant_id = 0) const bool ROW4 = false;
-layout(std430, binding = 0) readonly buffer Src { uint src[]; };
+layout(binding = 0) uniform usamplerBuffer Src;  // texel buffer (R32UI; common/texel.glsl)
 layout(std430, binding = 1) writeonly buffer Dst { vec4 dst[]; };
 layout(std430, binding = 2) writeonly buffer Gray { float gray[]; };
 layout(std430, binding = 2) writeonly buffer Gray4 { vec4 gray4[]; };  // the same buffer, 4 pixels per element
@@ -40,8 +40,8 @@ void main() {
     vec4 top[5], bot[5];
     [[unroll]] for (uint k = 0u; k < 5u; ++k) {
       uint c = min(a[0] + k, pc.srcW - 1u);
-      top[k] = unpackRgba8(src[y0 * pc.srcW + c]);
-      bot[k] = unpackRgba8(src[y1 * pc.srcW + c]);
+      top[k] = unpackRgba8(texelFetch(Src, int(y0 * pc.srcW + c)).x);
+      bot[k] = unpackRgba8(texelFetch(Src, int(y1 * pc.srcW + c)).x);
     }
     vec4 g;
     [[unroll]] for (uint i = 0u; i < 4u; ++i) {
@@ -59,8 +59,8 @@ void main() {
   float wx, wy;
   linearTaps(srcCoord(p.x, pc.srcW, pc.dstW), pc.srcW, x0, x1, wx);
   linearTaps(srcCoord(p.y, pc.srcH, pc.dstH), pc.srcH, y0, y1, wy);
-  vec4 a = unpackRgba8(src[y0 * pc.srcW + x0]), b = unpackRgba8(src[y0 * pc.srcW + x1]);
-  vec4 c = unpackRgba8(src[y1 * pc.srcW + x0]), d = unpackRgba8(src[y1 * pc.srcW + x1]);
+  vec4 a = unpackRgba8(texelFetch(Src, int(y0 * pc.srcW + x0)).x), b = unpackRgba8(texelFetch(Src, int(y0 * pc.srcW + x1)).x);
+  vec4 c = unpackRgba8(texelFetch(Src, int(y1 * pc.srcW + x0)).x), d = unpackRgba8(texelFetch(Src, int(y1 * pc.srcW + x1)).x);
   vec4 top = a * (1.0 - wx) + b * wx;
   vec4 bottom = c * (1.0 - wx) + d * wx;
   vec4 pix = top * (1.0 - wy) + bottom * wy;

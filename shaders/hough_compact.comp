@@ -14,14 +14,14 @@
 #extension GL_KHR_shader_subgroup_ballot : require
 
 layout(local_size_x = 256) in;
-layout(std430, binding = 0) readonly buffer Mask { uvec4 mask4[]; };
+layout(binding = 0) uniform usamplerBuffer Mask4;  // texel buffer (RGBA32UI; common/texel.glsl)
 layout(std430, binding = 1) writeonly buffer Points { uint points[]; };
 layout(std430, binding = 2) buffer Counter { uint total; };
 layout(push_constant) uniform Push { uint W, H, maxPoints; } pc;
 
 void main() {
   uint q = gl_GlobalInvocationID.x, n = pc.W * pc.H;
-  uvec4 m = q * 4u < n ? mask4[q] : uvec4(0u);
+  uvec4 m = q * 4u < n ? texelFetch(Mask4, int(q)) : uvec4(0u);
   bvec4 edge;
   uint count = 0u;
   for (uint k = 0u; k < 4u; ++k) {

@@ -6,7 +6,8 @@
 #version 450
 
 layout(local_size_x = 256) in;
-layout(std430, binding = 0) readonly buffer Accumulator { uint acc[]; };
+layout(binding = 0) uniform usamplerBuffer Accumulator;  // texel buffer (R32UI; common/texel.glsl)
+uint acc(uint i) { return texelFetch(Accumulator, int(i)).x; }
 layout(std430, binding = 1) writeonly buffer Candidates { uvec2 candidates[]; };
 layout(std430, binding = 2) buffer Counter { uint found; };
 layout(push_constant) uniform Push { uint nAngles, nRho, anglesPerWindow, minVotes, maxCandidates; } pc;
@@ -15,7 +16,7 @@ void main() {
   uint i = gl_GlobalInvocationID.x;
   if (i >= pc.nAngles * pc.nRho) return;
   uint a = i / pc.nRho, r = i % pc.nRho;
-  uint v = acc[i];
+  uint v = acc(i);
   if (v < pc.minVotes) return;
   uint window = a / pc.anglesPerWindow;
   for (int da = -1; da <= 1; ++da) {
@@ -24,7 +25,7 @@ void main() {
     for (int dr = -1; dr <= 1; ++dr) {
       int nr = int(r) + dr;
       if (nr < 0 || nr >= int(pc.nRho) || (da == 0 && dr == 0)) continue;
-      uint u = acc[uint(na) * pc.nRho + uint(nr)];
+      uint u = acc(uint(na) * pc.nRho + uint(nr));
       // Ties: the earlier cell (smaller index) wins, so a plateau yields one peak.
       if (u > v || (u == v && (uint(na) * pc.nRho + uint(nr)) < i)) return;
     }

@@ -10,7 +10,7 @@
 #version 450
 
 layout(local_size_x = 256) in;
-layout(std430, binding = 0) readonly buffer Points { uint points[]; };
+layout(binding = 0) uniform usamplerBuffer Points;  // texel buffer (R32UI; common/texel.glsl)
 layout(std140, binding = 1) uniform Counter { uint total; };
 layout(std140, binding = 2) uniform Angles { vec4 angles[127]; };
 layout(std430, binding = 3) buffer Accumulator { uint acc[]; };
@@ -20,7 +20,7 @@ void main() {
   uint n = min(total, pc.maxPoints);
   uint stride = gl_NumWorkGroups.x * gl_WorkGroupSize.x;
   for (uint k = gl_GlobalInvocationID.x; k < n; k += stride) {
-    uint p = points[k];
+    uint p = texelFetch(Points, int(k)).x;
     float x = float(p & 0xffffu), y = float(p >> 16);
     for (uint a = 0u; a < pc.nAngles; ++a) {
       vec4 pair = angles[a >> 1u];

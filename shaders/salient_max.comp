@@ -8,7 +8,7 @@
 #extension GL_KHR_shader_subgroup_arithmetic : require
 
 layout(local_size_x = 256) in;
-layout(std430, binding = 0) readonly buffer Saliency { vec4 saliency4[]; };
+layout(binding = 0) uniform samplerBuffer Saliency4;  // texel buffer (RGBA32F; common/texel.glsl)
 layout(std430, binding = 1) buffer Result { uint maxBits; };
 layout(push_constant) uniform Push { uint n; } pc;
 
@@ -17,7 +17,7 @@ void main() {
   float m = 0.0;
   for (uint k = 0u; k < 4u; ++k) {
     uint q = base + k * 256u;
-    vec4 v = q * 4u < pc.n ? saliency4[q] : vec4(0.0);
+    vec4 v = q * 4u < pc.n ? texelFetch(Saliency4, int(q)) : vec4(0.0);
     for (uint c = 0u; c < 4u; ++c)
       if (q * 4u + c < pc.n) m = max(m, v[c]);
   }

@@ -10,11 +10,11 @@
 // Dispatch: ceil(W/16) x ceil(H/16), or ceil(W/64) x ceil(H/16) with ROW4.
 #version 450
 #extension GL_EXT_control_flow_attributes : require
+#include "texel.glsl"
 
 layout(local_size_x = 16, local_size_y = 16) in;
 layout(constant_id = 0) const bool ROW4 = false;
-layout(std430, binding = 0) readonly buffer Saliency { float saliency[]; };
-layout(std430, binding = 0) readonly buffer Saliency4 { vec4 saliency4[]; };  // the same buffer
+layout(binding = 0) uniform samplerBuffer Saliency;  // texel buffer (R32F)
 layout(std140, binding = 1) uniform Max { uint maxBits; };
 layout(std430, binding = 2) writeonly buffer Candidates { uvec2 candidates[]; };
 layout(std430, binding = 3) buffer Counter { uint found; };
@@ -23,13 +23,13 @@ layout(push_constant) uniform Push { uint W, H; float fraction; uint maxCandidat
 // Columns x0-1 .. x0+4 of row y (clamped into the image; the caller ignores outside neighbours).
 void row6(int x0, int y, out float v[6]) {
   uint base = uint(clamp(y, 0, int(pc.H) - 1)) * pc.W;
-  vec4 c = saliency4[(base + uint(x0)) / 4u];
-  v[0] = saliency[base + uint(max(x0 - 1, 0))];
+  vec4 c = texel4(Saliency, (base + uint(x0)) / 4u);
+  v[0] = texel1(Saliency, base + uint(max(x0 - 1, 0)));
   v[1] = c.x;
   v[2] = c.y;
   v[3] = c.z;
   v[4] = c.w;
-  v[5] = saliency[base + uint(min(x0 + 4, int(pc.W) - 1))];
+  v[5] = texel1(Saliency, base + uint(min(x0 + 4, int(pc.W) - 1)));
 }
 
 void emit(uvec2 p, float v) {
@@ -64,14 +64,14 @@ void main() {
   }
   if (p.x >= pc.W || p.y >= pc.H) return;
   uint i = p.y * pc.W + p.x;
-  float v = saliency[i];
+  float v = texel1(Saliency, i);
   if (v <= 0.0 || v < pc.fraction * maxV) return;
   for (int dy = -1; dy <= 1; ++dy) {
     for (int dx = -1; dx <= 1; ++dx) {
       int x = int(p.x) + dx, y = int(p.y) + dy;
       if ((dx == 0 && dy == 0) || x < 0 || y < 0 || x >= int(pc.W) || y >= int(pc.H)) continue;
       uint j = uint(y) * pc.W + uint(x);
-      float u = saliency[j];
+      float u = texel1(Saliency, j);
       if (u > v || (u == v && j < i)) return;
     }
   }

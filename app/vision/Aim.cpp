@@ -53,9 +53,13 @@ core::Result<AimStage> AimStage::create(const gpu::GpuContext& ctx, const AimBas
   st.m_histGroups = std::clamp<uint32_t>(gpu::groupsFor(N, 256 * 8), 1, 32);
   st.m_minmaxGroups = std::clamp<uint32_t>(gpu::groupsFor(N, 256 * 8), 1, 32);
 
+  // input: binding 0 read as a texel buffer of this format (VK_FORMAT_UNDEFINED: a storage buffer).
   auto make = [&](gpu::Kernel& k, const char* name, uint32_t buffers, uint32_t pushBytes,
-                  std::vector<gpu::SpecConstant> spec, uint32_t uniformMask = 0) -> core::Status {
-    auto r = gpu::Kernel::create(ctx, {name, buffers, 0, pushBytes, std::move(spec), uniformMask});
+                  std::vector<gpu::SpecConstant> spec, uint32_t uniformMask = 0,
+                  VkFormat input = VK_FORMAT_UNDEFINED) -> core::Status {
+    gpu::KernelDesc desc{name, buffers, 0, pushBytes, std::move(spec), uniformMask};
+    if (input != VK_FORMAT_UNDEFINED) desc.texels = {{0, input}};
+    auto r = gpu::Kernel::create(ctx, desc);
     if (!r) return r.error();
     k = std::move(r.value());
     return {};
@@ -65,21 +69,22 @@ core::Result<AimStage> AimStage::create(const gpu::GpuContext& ctx, const AimBas
     SACCADE_TRY(make(st.m_project, "aim_project_unrolled", 3, 20,
                      {gpu::specUint(0, K), gpu::specUint(1, P), gpu::specUint(2, kUnrolledFeatures),
                       gpu::specUint(3, kUnrolledRows)},
-                     1u << 1));
+                     1u << 1, VK_FORMAT_R32G32B32A32_SFLOAT));
   else
     SACCADE_TRY(make(st.m_project, "aim_project", 3, 16,
                      {gpu::specUint(0, K), gpu::specUint(1, P), gpu::specUint(2, KPAD)}));
-  SACCADE_TRY(make(st.m_minmax, "aim_minmax", 3, 4, {}));
+  constexpr VkFormat kFloats = VK_FORMAT_R32_SFLOAT;
+  SACCADE_TRY(make(st.m_minmax, "aim_minmax", 3, 4, {}, 0, kFloats));
   SACCADE_TRY(make(st.m_histogram, "aim_histogram", 5, 12, {gpu::specUint(0, K), gpu::specUint(1, N % 4 == 0 ? 1u : 0u)},
-                   kKeysUniform));
+                   kKeysUniform, kFloats));
   SACCADE_TRY(make(st.m_histSum, "aim_hist_sum", 3, 8, {}));
   SACCADE_TRY(make(st.m_info, "aim_info", 3, 4, {gpu::specUint(0, K)}));
   const uint32_t blurRow4 = g.vw % 4 == 0 ? 1u : 0u;  // aim_blur's 4-output path
-  SACCADE_TRY(make(st.m_blurX, "aim_blur", 2, 16, {gpu::specUint(0, 1u), gpu::specUint(1, blurRow4)}));
-  SACCADE_TRY(make(st.m_blurY, "aim_blur", 2, 16, {gpu::specUint(0, 0u), gpu::specUint(1, blurRow4)}));
-  SACCADE_TRY(make(st.m_normalize, "aim_normalize", 4, 20, {}, kKeysUniform));
+  SACCADE_TRY(make(st.m_blurX, "aim_blur", 2, 16, {gpu::specUint(0, 1u), gpu::specUint(1, blurRow4)}, 0, kFloats));
+  SACCADE_TRY(make(st.m_blurY, "aim_blur", 2, 16, {gpu::specUint(0, 0u), gpu::specUint(1, blurRow4)}, 0, kFloats));
+  SACCADE_TRY(make(st.m_normalize, "aim_normalize", 4, 20, {}, kKeysUniform, kFloats));
   st.m_resampleRow4 = g.W % 4 == 0 && g.w <= g.W;  // aim_resample's 4-output path
-  SACCADE_TRY(make(st.m_resample, "aim_resample", 2, 16, {gpu::specUint(0, st.m_resampleRow4 ? 1u : 0u)}));
+  SACCADE_TRY(make(st.m_resample, "aim_resample", 2, 16, {gpu::specUint(0, st.m_resampleRow4 ? 1u : 0u)}, 0, kFloats));
 
   auto alloc = [&](Buffer& b, size_t bytes, VkBufferUsageFlags extraUsage = 0) -> core::Status {
     auto r = Buffer::create(ctx, std::max<size_t>(bytes, 4), MemoryKind::Device, extraUsage);

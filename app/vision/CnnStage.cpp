@@ -137,11 +137,12 @@ core::Result<CnnStage> CnnStage::create(const gpu::GpuContext& ctx, const CnnWei
                             {specUint(0, workgroupSize), specUint(1, kCnnPatch), specUint(2, M1), specUint(3, kCnnK1),
                              specUint(4, M2), specUint(5, kCnnK2), specUint(6, kCnnClasses)}}));
   } else {
-    SACCADE_TRY(makeKernel(ctx, st.m_padKernel, {"cnn_pad", 3, 0, 24, {specUint(0, kCnnPatch)}}));
+    SACCADE_TRY(makeKernel(ctx, st.m_padKernel, {"cnn_pad", 3, 0, 24, {specUint(0, kCnnPatch)}, 0, {{0, VK_FORMAT_R32_SFLOAT}}}));
     SACCADE_TRY(makeKernel(ctx, st.m_conv1Kernel,
                            {"cnn_conv1", 4, 0, 24,
                             {specUint(0, kConvLocal), specUint(2, M1), specUint(3, kCnnK1), specUint(7, weightVec4s)},
-                            kWeightsUniform}));
+                            kWeightsUniform,
+                            {{0, VK_FORMAT_R32G32B32A32_SFLOAT}}}));
     SACCADE_TRY(makeKernel(ctx, st.m_conv2Kernel,
                            {"cnn_conv2", 4, 0, 20,
                             {specUint(0, kConvLocal), specUint(2, M1), specUint(3, kCnnK1), specUint(4, M2),

@@ -29,27 +29,32 @@ core::Result<EarlyVision> EarlyVision::create(const gpu::GpuContext& ctx, const 
   ev.m_width = s.width;
   ev.m_height = s.height;
   ev.m_levels = s.levels;
+  // Binding 0 of every early-vision kernel but the pyramid's downsample is read as a texel buffer.
   auto make = [&](gpu::Kernel& k, const char* name, uint32_t buffers, uint32_t pushBytes,
-                  std::vector<gpu::SpecConstant> spec = {}) -> core::Status {
-    auto r = gpu::Kernel::create(ctx, {name, buffers, 0, pushBytes, std::move(spec)});
+                  std::vector<gpu::SpecConstant> spec = {}, VkFormat input = VK_FORMAT_UNDEFINED) -> core::Status {
+    gpu::KernelDesc desc{name, buffers, 0, pushBytes, std::move(spec)};
+    if (input != VK_FORMAT_UNDEFINED) desc.texels = {{0, input}};
+    auto r = gpu::Kernel::create(ctx, desc);
     if (!r) return r.error();
     k = std::move(r.value());
     return {};
   };
-  SACCADE_TRY(make(ev.m_resizeKernel, "frame_resize", 3, 16));
-  if (ev.row4()) SACCADE_TRY(make(ev.m_resizeRow4Kernel, "frame_resize", 3, 16, {gpu::specUint(0, 1u)}));
+  constexpr VkFormat kRgba8 = VK_FORMAT_R32_UINT, kRgba = VK_FORMAT_R32G32B32A32_SFLOAT, kGray = VK_FORMAT_R32_SFLOAT;
+  SACCADE_TRY(make(ev.m_resizeKernel, "frame_resize", 3, 16, {}, kRgba8));
+  if (ev.row4()) SACCADE_TRY(make(ev.m_resizeRow4Kernel, "frame_resize", 3, 16, {gpu::specUint(0, 1u)}, kRgba8));
   SACCADE_TRY(make(ev.m_downsampleKernel, "foveate_downsample", 1, 24));
-  SACCADE_TRY(make(ev.m_blendKernel, "foveate_blend", 4, 28));
+  SACCADE_TRY(make(ev.m_blendKernel, "foveate_blend", 4, 28, {}, kRgba));
   if (ev.row4()) {
-    SACCADE_TRY(make(ev.m_blendBlock4Kernel, "foveate_blend", 4, 28, {gpu::specUint(0, 1u)}));
+    SACCADE_TRY(make(ev.m_blendBlock4Kernel, "foveate_blend", 4, 28, {gpu::specUint(0, 1u)}, kRgba));
     if (s.height % 4 == 0) {
-      SACCADE_TRY(make(ev.m_blendPlanesKernel, "foveate_blend", 4, 28, {gpu::specUint(0, 1u), gpu::specUint(1, 1u)}));
+      SACCADE_TRY(make(ev.m_blendPlanesKernel, "foveate_blend", 4, 28, {gpu::specUint(0, 1u), gpu::specUint(1, 1u)}, kRgba));
       SACCADE_TRY(make(ev.m_blendPlanesOnlyKernel, "foveate_blend", 4, 28,
-                       {gpu::specUint(0, 1u), gpu::specUint(1, 1u), gpu::specUint(2, 0u)}));
+                       {gpu::specUint(0, 1u), gpu::specUint(1, 1u), gpu::specUint(2, 0u)}, kRgba));
     }
   }
-  SACCADE_TRY(make(ev.m_sobelKernel, "edges_sobel", 4, 12, {gpu::specUint(0, ev.row4() ? 1u : 0u)}));
-  SACCADE_TRY(make(ev.m_sobelMaskKernel, "edges_sobel", 4, 12, {gpu::specUint(0, ev.row4() ? 1u : 0u), gpu::specUint(1, 0u)}));
+  SACCADE_TRY(make(ev.m_sobelKernel, "edges_sobel", 4, 12, {gpu::specUint(0, ev.row4() ? 1u : 0u)}, kGray));
+  SACCADE_TRY(make(ev.m_sobelMaskKernel, "edges_sobel", 4, 12, {gpu::specUint(0, ev.row4() ? 1u : 0u), gpu::specUint(1, 0u)},
+                   kGray));
 
   const VkDeviceSize px = static_cast<VkDeviceSize>(s.width) * static_cast<VkDeviceSize>(s.height);
   auto alloc = [&](Buffer& b, VkDeviceSize bytes, MemoryKind kind) -> core::Status {

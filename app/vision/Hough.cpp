@@ -16,16 +16,18 @@ core::Result<Hough> Hough::create(const gpu::GpuContext& ctx, int width, int hei
   h.m_height = height;
   h.m_shape = s;
   h.m_geometry = HoughGeometry::make(width, height, s);
-  auto make = [&](gpu::Kernel& k, const char* name, uint32_t buffers, uint32_t pushBytes,
-                  uint32_t uniformMask = 0) -> core::Status {
-    auto r = gpu::Kernel::create(ctx, {name, buffers, 0, pushBytes, {}, uniformMask});
+  // input: binding 0 read as a texel buffer of this format.
+  auto make = [&](gpu::Kernel& k, const char* name, uint32_t buffers, uint32_t pushBytes, uint32_t uniformMask,
+                  VkFormat input) -> core::Status {
+    auto r = gpu::Kernel::create(ctx, {name, buffers, 0, pushBytes, {}, uniformMask, {{0, input}}});
     if (!r) return r.error();
     k = std::move(r.value());
     return {};
   };
-  SACCADE_TRY(make(h.m_compactKernel, "hough_compact", 3, 12));
-  SACCADE_TRY(make(h.m_voteKernel, "hough_vote", 4, 16, (1u << 1) | (1u << 2)));  // count and angles: uniform buffers
-  SACCADE_TRY(make(h.m_peaksKernel, "hough_peaks", 3, 20));
+  SACCADE_TRY(make(h.m_compactKernel, "hough_compact", 3, 12, 0, VK_FORMAT_R32G32B32A32_UINT));
+  SACCADE_TRY(make(h.m_voteKernel, "hough_vote", 4, 16, (1u << 1) | (1u << 2),  // count and angles: uniform buffers
+                   VK_FORMAT_R32_UINT));
+  SACCADE_TRY(make(h.m_peaksKernel, "hough_peaks", 3, 20, 0, VK_FORMAT_R32_UINT));
   auto alloc = [&](Buffer& b, VkDeviceSize bytes, MemoryKind kind, VkBufferUsageFlags extraUsage = 0) -> core::Status {
     auto r = Buffer::create(ctx, bytes, kind, extraUsage);
     if (!r) return r.error();

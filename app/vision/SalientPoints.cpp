@@ -131,11 +131,13 @@ core::Result<SalientPeaks> SalientPeaks::create(const gpu::GpuContext& ctx, int 
   p.m_width = width;
   p.m_height = height;
   p.m_capacity = s.maxCandidates;
-  auto mk = gpu::Kernel::create(ctx, {"salient_max", 2, 0, 4, {}});
+  auto mk = gpu::Kernel::create(ctx, {"salient_max", 2, 0, 4, {}, 0, {{0, VK_FORMAT_R32G32B32A32_SFLOAT}}});
   if (!mk) return mk.error();
   p.m_maxKernel = std::move(mk.value());
-  // The max as a uniform buffer; ROW4 (4 pixels per invocation) when rows are a multiple of 4 pixels.
-  auto pk = gpu::Kernel::create(ctx, {"salient_peaks", 4, 0, 16, {gpu::specUint(0, width % 4 == 0 ? 1u : 0u)}, 1u << 1});
+  // The saliency as a texel buffer, the max as a uniform buffer; ROW4 (4 pixels per invocation) when
+  // rows are a multiple of 4 pixels.
+  auto pk = gpu::Kernel::create(ctx, {"salient_peaks", 4, 0, 16, {gpu::specUint(0, width % 4 == 0 ? 1u : 0u)}, 1u << 1,
+                                      {{0, VK_FORMAT_R32_SFLOAT}}});
   if (!pk) return pk.error();
   p.m_peaksKernel = std::move(pk.value());
   for (auto [buf, bytes] : {std::pair{&p.m_max, VkDeviceSize{4}},
