@@ -34,7 +34,7 @@ layout(push_constant) uniform Push { uint SW, SH, QP4, blockBase, count; } pc;
 
 const uint R = 8u;
 const uint ROWS = 2u;                            // output rows y and y + 2
-const uint NV = (R + 2u * (K2 - 1u) + 3u) / 4u;  // vec4s per Q row
+const uint NV4 = (4u + 2u * (K2 - 1u) + 3u) / 4u;  // vec4s per Q row for 4 outputs
 
 void main() {
   uint i = gl_GlobalInvocationID.x;
@@ -43,35 +43,37 @@ void main() {
   uint reach = 1u + 2u * (K2 - 1u);
   uint x0 = (block & 0xffffu) * R, y = (block >> 17) * 4u + (block >> 16) % 2u;
   if (x0 + reach >= pc.SW || y + reach >= pc.SH) return;
-  bool second = y + 2u + reach < pc.SH;  // row y + 2 valid (else its loads stay in row y's range)
+  bool second = y + 2u + reach < pc.SH;  // row y + 2 valid
   uint plane4 = pc.QP4 * pc.SH;
-  float z[ROWS * M2 * R];
-  [[unroll]] for (uint i = 0u; i < ROWS * M2 * R; ++i) z[i] = 0.0;
-  [[unroll]] for (uint m = 0u; m < M1; ++m)
-    [[unroll]] for (uint u = 0u; u < K2 + ROWS - 1u; ++u) {  // Q row y + 2u: tap u of row y, u-1 of row y+2
-      float a[4u * NV];
-      uint row = m * plane4 + min(y + 2u * u, pc.SH - 1u) * pc.QP4 + x0 / 4u;
-      [[unroll]] for (uint k = 0u; k < NV; ++k) {
-        vec4 v4 = texelFetch(Q, int(row + k));
-        [[unroll]] for (uint c = 0u; c < 4u; ++c) a[4u * k + c] = v4[c];
-      }
-      [[unroll]] for (uint j = 0u; j < ROWS; ++j) {
-        if (u < j || u - j >= K2) continue;  // tap row u - j of output row y + 2j
-        [[unroll]] for (uint v = 0u; v < K2; ++v)
-          [[unroll]] for (uint n = 0u; n < M2; ++n) {
-            float w = cnnWeight(OW2 + ((n * M1 + m) * K2 + (u - j)) * K2 + v);
-            [[unroll]] for (uint r = 0u; r < R; ++r) z[(j * M2 + n) * R + r] += a[2u * v + r] * w;
-          }
-      }
-    }
+  // One output row and 4 columns at a time: M2 x 4 accumulators stay in registers (llvmpipe keeps
+  // every lane's value of a local in a vector register: 128 of them would spill), the Q rows are
+  // fetched again for each (texel fetches are cheap there). Per output the sums run over m, the tap
+  // row and the tap column in that order.
   [[unroll]] for (uint j = 0u; j < ROWS; ++j) {
     if (j > 0u && !second) break;
-    [[unroll]] for (uint n = 0u; n < M2; ++n) {
-      float b = cnnWeight(OB2 + n);
-      [[unroll]] for (uint k = 0u; k < R / 4u; ++k) {
+    uint yj = y + 2u * j;
+    [[unroll]] for (uint h = 0u; h < R / 4u; ++h) {
+      float z[M2 * 4u];
+      [[unroll]] for (uint i = 0u; i < M2 * 4u; ++i) z[i] = 0.0;
+      [[unroll]] for (uint m = 0u; m < M1; ++m)
+        [[unroll]] for (uint u = 0u; u < K2; ++u) {
+          uint row = m * plane4 + (yj + 2u * u) * pc.QP4 + x0 / 4u + h;
+          float a[4u * NV4];
+          [[unroll]] for (uint k = 0u; k < NV4; ++k) {
+            vec4 v4 = texelFetch(Q, int(row + k));
+            [[unroll]] for (uint c = 0u; c < 4u; ++c) a[4u * k + c] = v4[c];
+          }
+          [[unroll]] for (uint v = 0u; v < K2; ++v)
+            [[unroll]] for (uint n = 0u; n < M2; ++n) {
+              float w = cnnWeight(OW2 + ((n * M1 + m) * K2 + u) * K2 + v);
+              [[unroll]] for (uint r = 0u; r < 4u; ++r) z[n * 4u + r] += a[2u * v + r] * w;
+            }
+        }
+      [[unroll]] for (uint n = 0u; n < M2; ++n) {
+        float b = cnnWeight(OB2 + n);
         vec4 o;
-        [[unroll]] for (uint c = 0u; c < 4u; ++c) o[c] = 1.0 / (1.0 + exp(-(z[(j * M2 + n) * R + 4u * k + c] + b)));
-        t[n * plane4 + (y + 2u * j) * pc.QP4 + x0 / 4u + k] = o;
+        [[unroll]] for (uint c = 0u; c < 4u; ++c) o[c] = 1.0 / (1.0 + exp(-(z[n * 4u + c] + b)));
+        t[n * plane4 + yj * pc.QP4 + x0 / 4u + h] = o;
       }
     }
   }
