@@ -38,36 +38,36 @@ float weight(uint tap, uint f) {
 void main() {
   uint x0 = gl_GlobalInvocationID.x * R, y0 = gl_GlobalInvocationID.y * ROWS;
   uint pitch4 = pc.pitch / 4u, plane4 = pitch4 * pc.h;
-  float a[ROWS * FB * R];
-  [[unroll]] for (uint k = 0u; k < ROWS * FB * R; ++k) a[k] = 0.0;
-  [[unroll]] for (uint c = 0u; c < 3u; ++c)
-    [[unroll]] for (uint yy = 0u; yy < P + ROWS - 1u; ++yy) {
-      uint base = c * plane4 + min(y0 + yy, pc.h - 1u) * pitch4 + x0 / 4u;
-      float v[4u * NV];
-      [[unroll]] for (uint q = 0u; q < NV; ++q) {
-        vec4 t = texelFetch(Planes, int(base + q));
-        v[4u * q] = t.x;
-        v[4u * q + 1u] = t.y;
-        v[4u * q + 2u] = t.z;
-        v[4u * q + 3u] = t.w;
-      }
-      [[unroll]] for (uint r = 0u; r < ROWS; ++r) {
-        if (yy < r || yy - r >= P) continue;  // plane row yy is tap row dy = yy - r of output row r
+  uint count = pc.vw * pc.vh;
+  // One output row at a time: FB x R accumulators stay in registers (llvmpipe keeps every lane's
+  // value of a local in a vector register; ROWS x FB x R of them would spill), the plane rows are
+  // fetched again for each (texel fetches are cheap there). Per output the sums run over c, dy, dx.
+  [[unroll]] for (uint r = 0u; r < ROWS; ++r) {
+    float a[FB * R];
+    [[unroll]] for (uint k = 0u; k < FB * R; ++k) a[k] = 0.0;
+    [[unroll]] for (uint c = 0u; c < 3u; ++c)
+      [[unroll]] for (uint dy = 0u; dy < P; ++dy) {
+        uint base = c * plane4 + min(y0 + r + dy, pc.h - 1u) * pitch4 + x0 / 4u;
+        float v[4u * NV];
+        [[unroll]] for (uint q = 0u; q < NV; ++q) {
+          vec4 t = texelFetch(Planes, int(base + q));
+          v[4u * q] = t.x;
+          v[4u * q + 1u] = t.y;
+          v[4u * q + 2u] = t.z;
+          v[4u * q + 3u] = t.w;
+        }
         [[unroll]] for (uint dx = 0u; dx < P; ++dx)
           [[unroll]] for (uint f = 0u; f < FB; ++f) {
-            float wt = weight((yy - r) + P * dx + P * P * c, f);
-            [[unroll]] for (uint i = 0u; i < R; ++i) a[(r * FB + f) * R + i] += wt * v[dx + i];
+            float wt = weight(dy + P * dx + P * P * c, f);
+            [[unroll]] for (uint i = 0u; i < R; ++i) a[f * R + i] += wt * v[dx + i];
           }
       }
-    }
-  uint count = pc.vw * pc.vh;
-  [[unroll]] for (uint r = 0u; r < ROWS; ++r) {
     if (y0 + r >= pc.vh) break;
     [[unroll]] for (uint f = 0u; f < FB; ++f) {
       uint n = pc.block * FB + f;
       if (n >= K) break;
       [[unroll]] for (uint i = 0u; i < R; ++i)
-        if (x0 + i < pc.vw) features[n * count + (y0 + r) * pc.vw + x0 + i] = a[(r * FB + f) * R + i];
+        if (x0 + i < pc.vw) features[n * count + (y0 + r) * pc.vw + x0 + i] = a[f * R + i];
     }
   }
 }
