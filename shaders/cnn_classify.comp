@@ -2,9 +2,10 @@
 // in the dense maps) and runs the fully connected sigmoid layer: scores and argmax class.
 // Border rule: the centre is clamped into the image; the patch's top-left in the padded maps is then
 // the centre itself (see cnn_conv1).
-// Bindings: 0 T float[M2][SH][SW], 1 samples uvec2[N], 2 weights: uniform buffer (common/cnn.glsl), 3 scores float[N*CLS],
+// Bindings: 0 T (texel buffer, R32F: M2 planes of SH rows of TP floats, each row split by column
+//           parity into halves of TP/2, cnn_conv2.comp), 1 samples uvec2[N], 2 weights: uniform buffer (common/cnn.glsl), 3 scores float[N*CLS],
 //           4 classes uint[N] (first maximum wins).
-// Push: W, H, SW, SH, N. Specialization: 0 local X (64), 1 M1 (5), 2 K1 (5), 3 M2 (4), 4 K2 (4),
+// Push: W, H, TP, SH, N. Specialization: 0 local X (64), 1 M1 (5), 2 K1 (5), 3 M2 (4), 4 K2 (4),
 //       5 CLS (4), 6 P2 final map side (5), 7 weight vec4s (common/cnn.glsl).
 // Dispatch: ceil(N/64).
 #version 450
@@ -29,21 +30,22 @@ layout(binding = 0) uniform samplerBuffer T;  // texel buffer (R32F; common/texe
 layout(std430, binding = 1) readonly buffer Samples { uvec2 samples[]; };
 layout(std430, binding = 3) writeonly buffer Scores { float scores[]; };
 layout(std430, binding = 4) writeonly buffer Classes { uint classes[]; };
-layout(push_constant) uniform Push { uint W, H, SW, SH, N; } pc;
+layout(push_constant) uniform Push { uint W, H, TP, SH, N; } pc;
 
 void main() {
   uint s = gl_GlobalInvocationID.x;
   if (s >= pc.N) return;
   uvec2 c = min(samples[s], uvec2(pc.W - 1u, pc.H - 1u));
-  uint plane = pc.SW * pc.SH;
+  uint plane = pc.TP * pc.SH;
+  uint half0 = (c.x % 2u) * (pc.TP / 2u) + c.x / 2u;  // T(y, c.x + 2 k) at y * TP + half0 + k
   float z[CLS];
   [[unroll]] for (uint j = 0u; j < CLS; ++j) z[j] = 0.0;
   // Feature order f = n*25 + col*5 + row (DeepLearnToolbox), accumulated in that order.
   [[unroll]] for (uint n = 0u; n < M2; ++n)
     [[unroll]] for (uint col = 0u; col < P2; ++col)
       [[unroll]] for (uint row = 0u; row < P2; ++row) {
-        uint i = n * plane + (c.y + 4u * row) * pc.SW + c.x + 4u * col;
-        float f = 0.25 * (texel1(T, i) + texel1(T, i + 2u) + texel1(T, i + 2u * pc.SW) + texel1(T, i + 2u * pc.SW + 2u));
+        uint i = n * plane + (c.y + 4u * row) * pc.TP + half0 + 2u * col;
+        float f = 0.25 * (texel1(T, i) + texel1(T, i + 1u) + texel1(T, i + 2u * pc.TP) + texel1(T, i + 2u * pc.TP + 1u));
         uint fi = (n * P2 + col) * P2 + row;
         [[unroll]] for (uint j = 0u; j < CLS; ++j) z[j] += cnnWeight(OWF + j * NF + fi) * f;
       }

@@ -37,17 +37,20 @@ uint32_t denseH(uint32_t H) { return H + kCnnPatch - kCnnK1; }
 uint32_t denseStride(uint32_t W) { return (denseW(W) + 3u) & ~3u; }
 uint32_t padStride(uint32_t W) { return denseStride(W) + 16u; }
 uint32_t padRows(uint32_t H) { return denseH(H) + kCnnK1 - 1u; }
+// The conv2 maps' row stride: each row split by column parity into halves of a multiple of 4 floats
+// (cnn_conv2.comp), one vec4 per listed run of 4 outputs.
+uint32_t conv2Half(uint32_t W) { return ((denseW(W) + 1u) / 2u + 3u) & ~3u; }
+uint32_t conv2Stride(uint32_t W) { return 2u * conv2Half(W); }
 // Floats after the last map plane: cnn_conv2 reads up to 8 floats past a row's end for outputs
 // beyond the valid width (not stored).
 constexpr uint32_t kMapSlackFloats = 16;
 // Dense blocks, the unit the host lists and one invocation computes: 4 x 4 positions of Q
-// (cnn_conv1), 8 x 2 of T (cnn_conv2: 8 outputs in rows 4 by + j and 4 by + j + 2 of the 8 x 4
-// block, j the row parity: the T grid has two rows per block row, 2 by + j) and one vec4 x 4 rows
-// of G (cnn_pad). Listing blocks instead of 32 x 8 tiles computes ~1.2x the map area the samples
-// read instead of ~1.9x (a simulation of the eval preset's 30 x 20 samples, sigma 6 px); a sample
-// at centre row cy reads T only in rows of cy's parity, so T is listed per parity: ~15% fewer
-// cnn_conv2 invocations in the same simulation.
-constexpr uint32_t kQBlockW = 4, kTBlockW = 8, kBlockH = 4;
+// (cnn_conv1), 4 outputs of one column parity in one row of T (cnn_conv2: x = 2 (4 bx + i) + p; the
+// T grid has two rows per map row, 2 y + p) and one vec4 x 4 rows of G (cnn_pad). A sample at
+// centre (cx, cy) reads T only at cx's column parity in rows of cy's parity, so listing T that way
+// computes each needed output about once instead of ~2.5x (8 x 4 blocks of both column parities,
+// with the rows per parity).
+constexpr uint32_t kQBlockW = 4, kTRun = 4, kBlockH = 4;
 constexpr uint32_t kConvLocal = 32;  // invocations per cnn_conv1 / cnn_conv2 workgroup
 constexpr uint32_t kPadLocal = 64;   // cnn_pad.comp's local size
 // A sample at clamped centre (cx, cy) reads conv2 outputs T in [c, c+19) and pooled maps Q in
@@ -63,8 +66,8 @@ struct BlockGrid {
   uint32_t base(int level) const { return level == 0 ? 0 : base(level - 1) + size(level - 1); }
 };
 BlockGrid blockGrid(uint32_t SW, uint32_t SH, uint32_t GP, uint32_t GH) {
-  return {{GP / 4, (SW + kQBlockW - 1) / kQBlockW, (SW + kTBlockW - 1) / kTBlockW},
-          {(GH + kBlockH - 1) / kBlockH, (SH + kBlockH - 1) / kBlockH, 2 * ((SH + kBlockH - 1) / kBlockH)}};
+  return {{GP / 4, (SW + kQBlockW - 1) / kQBlockW, ((SW + 1) / 2 + kTRun - 1) / kTRun},
+          {(GH + kBlockH - 1) / kBlockH, (SH + kBlockH - 1) / kBlockH, 2 * SH}};
 }
 
 // The G, Q and T block lists (x | y << 16, row-major) written at their grid bases into `out`;
@@ -73,17 +76,17 @@ void buildBlockLists(const CnnSample* samples, uint32_t n, uint32_t W, uint32_t 
                      std::vector<uint8_t> marks[kLevels], uint32_t* out, uint32_t counts[kLevels]) {
   for (int level = 0; level < kLevels; ++level) marks[level].assign(grid.size(level), static_cast<uint8_t>(samples ? 0 : 1));
   if (samples) {
-    const uint32_t spans[kLevels] = {0, kSpanQ, kSpanT}, widths[kLevels] = {0, kQBlockW, kTBlockW};
     for (uint32_t i = 0; i < n; ++i) {
       const uint32_t cx = std::min(samples[i].x, W - 1), cy = std::min(samples[i].y, H - 1);
-      for (int level = kQ; level <= kT; ++level) {
-        // T rows: 2 per block row, the block row's rows of cy's parity (the only ones cy reads).
-        const uint32_t rowsPerBlock = level == kT ? 2 : 1, parity = level == kT ? cy % 2 : 0;
-        const uint32_t x1 = std::min((cx + spans[level] - 1) / widths[level], grid.w[level] - 1);
-        const uint32_t y1 = std::min((cy + spans[level] - 1) / kBlockH, grid.h[level] / rowsPerBlock - 1);
-        for (uint32_t y = cy / kBlockH; y <= y1; ++y)
-          std::fill_n(marks[level].begin() + (y * rowsPerBlock + parity) * grid.w[level] + cx / widths[level],
-                      x1 - cx / widths[level] + 1, uint8_t{1});
+      const uint32_t qx1 = std::min((cx + kSpanQ - 1) / kQBlockW, grid.w[kQ] - 1);
+      const uint32_t qy1 = std::min((cy + kSpanQ - 1) / kBlockH, grid.h[kQ] - 1);
+      for (uint32_t y = cy / kBlockH; y <= qy1; ++y)
+        std::fill_n(marks[kQ].begin() + y * grid.w[kQ] + cx / kQBlockW, qx1 - cx / kQBlockW + 1, uint8_t{1});
+      // T: rows cy + 2 a and columns cx + 2 b (a, b < kCnnConv2), the runs of cx's parity holding them.
+      const uint32_t tx0 = (cx / 2) / kTRun, tx1 = std::min((cx / 2 + kCnnConv2 - 1) / kTRun, grid.w[kT] - 1);
+      for (uint32_t a = 0; a < kCnnConv2; ++a) {
+        const uint32_t row = std::min(cy + 2 * a, grid.h[kT] / 2 - 1) * 2 + cx % 2;
+        std::fill_n(marks[kT].begin() + row * grid.w[kT] + tx0, tx1 - tx0 + 1, uint8_t{1});
       }
     }
   }
@@ -144,7 +147,7 @@ core::Result<CnnStage> CnnStage::create(const gpu::GpuContext& ctx, const CnnWei
                             kWeightsUniform,
                             {{0, VK_FORMAT_R32G32B32A32_SFLOAT}}}));
     SACCADE_TRY(makeKernel(ctx, st.m_conv2Kernel,
-                           {"cnn_conv2", 4, 0, 20,
+                           {"cnn_conv2", 4, 0, 24,
                             {specUint(0, kConvLocal), specUint(2, M1), specUint(3, kCnnK1), specUint(4, M2),
                              specUint(5, kCnnK2), specUint(7, weightVec4s)},
                             kWeightsUniform,
@@ -223,7 +226,8 @@ core::Status CnnStage::recordImpl(gpu::ComputeBatch& batch, const Buffer& gray, 
     const VkDeviceSize plane = static_cast<VkDeviceSize>(QP) * SH;
     SACCADE_TRY(alloc(*m_ctx, m_g, static_cast<VkDeviceSize>(GP) * GH * 4, MemoryKind::Device));
     SACCADE_TRY(alloc(*m_ctx, m_q, (plane * static_cast<VkDeviceSize>(m_layout.maps1) + kMapSlackFloats) * 4, MemoryKind::Device));
-    SACCADE_TRY(alloc(*m_ctx, m_t, (plane * static_cast<VkDeviceSize>(m_layout.maps2) + kMapSlackFloats) * 4, MemoryKind::Device));
+    const VkDeviceSize tPlane = static_cast<VkDeviceSize>(conv2Stride(W)) * SH;
+    SACCADE_TRY(alloc(*m_ctx, m_t, tPlane * static_cast<VkDeviceSize>(m_layout.maps2) * 4, MemoryKind::Device));
     SACCADE_TRY(alloc(*m_ctx, m_blocks, static_cast<VkDeviceSize>(grid.base(kLevels)) * 4, MemoryKind::Host));
     m_denseW = W;
     m_denseH = H;
@@ -240,12 +244,12 @@ core::Status CnnStage::recordImpl(gpu::ComputeBatch& batch, const Buffer& gray, 
     batch.dispatch(m_conv1Kernel, {m_g, m_weights, m_q, m_blocks}, conv1Push, gpu::groupsFor(counts[kQ], kConvLocal));
   batch.barrier();
   if (m_detailedMarks) batch.mark("cnn.conv1");
-  struct { uint32_t SW, SH, QP4, blockBase, count; } conv2Push{SW, SH, QP / 4, grid.base(kT), counts[kT]};
+  const uint32_t TP = conv2Stride(W);
+  struct { uint32_t SW, SH, QP4, TP4, blockBase, count; } conv2Push{SW, SH, QP / 4, TP / 4, grid.base(kT), counts[kT]};
   if (counts[kT] > 0)
     batch.dispatch(m_conv2Kernel, {m_q, m_weights, m_t, m_blocks}, conv2Push, gpu::groupsFor(counts[kT], kConvLocal));
   batch.barrier();
-  // cnn_classify reads T with row stride "SW" and planes of SW*SH: the padded stride QP.
-  struct { uint32_t W, H, SW, SH, N; } classifyPush{W, H, QP, SH, count};
+  struct { uint32_t W, H, TP, SH, N; } classifyPush{W, H, TP, SH, count};
   if (m_detailedMarks) batch.mark("cnn.conv2");
   batch.dispatch(m_classifyKernel, {m_t, samples, m_weights, m_scores, m_classes}, classifyPush,
                  gpu::groupsFor(count, kClassifyLocal));
