@@ -1,12 +1,12 @@
 // aim_blur: one pass (horizontal or vertical) of the separable Gaussian blur of the information
 // map on the valid region, taps exp(-i^2/(2 sigma^2)) for i = -radius..radius normalized to sum 1,
 // border BORDER_REFLECT_101 (as cv::sepFilter2D in the reference). Run twice: x then y.
-// Bindings: 0 src float[] (vw*vh), 1 dst float[] (vw*vh).
+// Bindings: 0 src (texel buffer, R32F: vw*vh), 1 dst float[] (vw*vh).
 // Push: vw, vh, radius, sigma (AIM px).
 // Specialization: 0 HORIZONTAL (along x, else along y), 1 ROW4 (vw a multiple of 4: each
 // invocation computes 4 adjacent outputs of a row, loading each source value once for all 4
 // (horizontal: 2*radius + 4 loads instead of 4*(2*radius + 1); vertical: one vec4 per tap) and
-// storing one vec4; on lavapipe every buffer access is a loop over the lanes). Each output sums its
+// storing one vec4; on lavapipe each store is a loop over the lanes, each fetch a gather). Each output sums its
 // taps in the same order either way.
 // Dispatch: ceil(vw/16) x ceil(vh/16), or ceil(vw/64) x ceil(vh/16) with ROW4.
 #version 450

@@ -2,7 +2,7 @@
 // feature n, or over all features when `global` is set; v = 0 if hi == lo), bins it with
 // bin = round(v*255), stores the bin for the lookup (aim_info) and counts it in a per-workgroup
 // 256-bin histogram in shared memory (integer atomics), written out as one partial histogram.
-// Bindings: 0 features float[] (K*count), 1 minKeys, 2 maxKeys: uniform buffers of uvec4[kAimMaxKeyVecs]
+// Bindings: 0 features (texel buffer, R32F: K*count), 1 minKeys, 2 maxKeys: uniform buffers of uvec4[kAimMaxKeyVecs]
 // (key n at [n/4][n%4]; the global range's loop is unrolled: constant-offset loads), 3 bins uint[]
 // (K*count), 4 partial uint[] (K*G*256: partial[(n*G + g)*256 + bin]).
 // Push: count, G (= groups in x), global (0 per feature, 1 global). Spec: 0 K, 1 VEC4 (count a

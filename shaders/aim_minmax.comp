@@ -2,7 +2,7 @@
 // information map) as order-preserving uint keys (aim.glsl), reduced per subgroup and folded with
 // one atomicMin/atomicMax per subgroup (no shared memory or barriers, which lavapipe runs as
 // coroutine switches); deterministic.
-// Bindings: 0 data float[] (maps back to back, `count` each), 1 minKeys uint[maps] (host fills
+// Bindings: 0 data (texel buffer, R32F: maps back to back, `count` each), 1 minKeys uint[maps] (host fills
 // 0xFFFFFFFF), 2 maxKeys uint[maps] (host fills 0). Push: count.
 // Dispatch: G x maps, any G >= 1 (grid-stride loop over the map).
 #version 450

@@ -1,7 +1,7 @@
 // aim_normalize: the saliency map at the AIM resolution: the (smoothed) information map scaled to
 // [0,1] by its min/max and placed at offset (p/2, p/2), the border padded with the minimum (0),
 // as AIM.m pads the valid region back to the image size.
-// Bindings: 0 src float[] (vw*vh), 1 minKey, 2 maxKey: uniform buffers of one uint key
+// Bindings: 0 src (texel buffer, R32F: vw*vh), 1 minKey, 2 maxKey: uniform buffers of one uint key
 // each, 3 map float[] (w*h).
 // Push: w, h, vw, vh, border (= p/2). Dispatch: ceil(w/16) x ceil(h/16).
 #version 450

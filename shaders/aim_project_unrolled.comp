@@ -6,7 +6,7 @@
 // storage-buffer load there is a loop over the 8 lanes), on GPUs constant memory. One invocation
 // computes FB features of R = 4 horizontally adjacent pixels in each of ROWS rows; each plane row
 // is read as vec4s (rows padded to a multiple of 4 floats) and serves every output row it touches.
-// Bindings: 0 planes vec4[] (3 planes of pitch x h floats, plane c at c*pitch*h, then slack),
+// Bindings: 0 planes (texel buffer, RGBA32F: 3 planes of pitch x h floats, plane c at c*pitch*h, then slack),
 //           1 basis: uniform vec4[4096] (basis[(block*3p^2 + i)*FB + f] = B[block*FB + f, i],
 //           zero for features >= K), 2 features float[] (K maps of vw*vh, row-major).
 // Push: pitch (w rounded up to 4), h, vw, vh, block (this dispatch's block of FB features).

@@ -1,7 +1,7 @@
 // aim_resample: the saliency map (w x h) resampled to the working image (W x H) for the
 // salient-point stage: bilinear with cv::resize's pixel-centre mapping and clamp-to-edge
 // (image.glsl). Last AIM step.
-// Bindings: 0 map float[] (w*h), 1 out float[] (W*H). Push: w, h, W, H.
+// Bindings: 0 map (texel buffer, R32F: w*h), 1 out float[] (W*H). Push: w, h, W, H.
 // Specialization: 0 ROW4 (W a multiple of 4 and w <= W): each invocation computes 4 adjacent
 // outputs of a row, whose taps lie in 5 source columns (the map is not wider than the output):
 // 10 loads and one vec4 store instead of 16 loads and 4 stores (on lavapipe every buffer access

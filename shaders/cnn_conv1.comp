@@ -6,7 +6,7 @@
 // (r, c) at Q(cy+2r, cx+2c). S is never stored: each invocation computes 4 adjacent outputs in
 // rows y .. y+3 of one listed 4x4 block (x0 = 4 bx, y = 4 by) from the 5 x 5 S values they pool,
 // reading 9 rows of G as 3 aligned vec4s each, and stores one vec4 per map and row.
-// Bindings: 0 G vec4[] (rows of GP floats), 1 weights: uniform buffer (common/cnn.glsl),
+// Bindings: 0 G (texel buffer, RGBA32F: rows of GP floats), 1 weights: uniform buffer (common/cnn.glsl),
 //           2 Q vec4[] (M1 planes of SH rows of QP floats; valid (SW-1) x (SH-1)),
 //           3 blocks uint[] (bx | by << 16: the 4x4 blocks of Q some sample reads, from blockBase).
 // Push: SW = W+P-K1, SH = H+P-K1 (the dense map extents), GP4 = GP/4, QP4 = QP/4 (row strides in

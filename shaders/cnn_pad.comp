@@ -4,7 +4,7 @@
 // reads aligned vec4s with no clamping; columns and rows past the pad repeat the edge.
 // Only the part of G that cnn_conv1 reads for its listed blocks is written: the listed G blocks of
 // one vec4 by 4 rows (the host lists every G block some listed conv1 block reads).
-// Bindings: 0 gray float[W*H], 1 G vec4[GH * GP/4], 2 blocks uint[] (x | y << 16: G blocks, vec4
+// Bindings: 0 gray (texel buffer, R32F: W*H), 1 G vec4[GH * GP/4], 2 blocks uint[] (x | y << 16: G blocks, vec4
 //           column x, rows 4y..4y+3, from blockBase).
 // Push: W, H, GP4 = GP/4, GH, blockBase, count (listed blocks). Specialization: 0 P (30).
 // Dispatch: ceil(4 * count / 64) workgroups of 64; invocation i writes row i % 4 of block i / 4.

@@ -1,11 +1,11 @@
 // edges_sobel: 3x3 Sobel gradient magnitude sqrt(gx^2 + gy^2) of the gray image (BORDER_REFLECT_101,
 // as cv::Sobel), the edge mask magnitude > threshold, and the edge count (a subgroup sum, one atomic
 // per subgroup: no shared memory or barrier, which lavapipe runs as coroutine switches).
-// Bindings: 0 gray float[] (W*H), 1 magnitude float[] (W*H), 2 mask uint[] (W*H, 0 or 1),
+// Bindings: 0 gray (texel buffer, R32F: W*H), 1 magnitude float[] (W*H), 2 mask uint[] (W*H, 0 or 1),
 // 3 counter uint[1] (zeroed by the host). Push: W, H, threshold.
 // Specialization: 0 ROW4 (W is a multiple of 4: each invocation computes 4 adjacent pixels of a row
 // from one vec4 and two scalar loads per image row and stores one vec4 of each output, 11 buffer
-// accesses instead of 40 for 4 pixels: on lavapipe each one is a loop over the lanes).
+// accesses instead of 40 for 4 pixels: on lavapipe a store is a loop over the lanes, a fetch a gather).
 // 1 MAGNITUDE (false: the magnitude is not stored; only tests read it, and on lavapipe each store is
 // a loop over the lanes).
 // Dispatch: ceil(W/16) x ceil(H/16), or ceil(W/64) x ceil(H/16) with ROW4.

@@ -2,7 +2,7 @@
 // (thesis Listing 2), clamped to the last level; blends the two nearest pyramid levels, each sampled
 // bilinearly at the pixel's position (level l is W>>l x H>>l, at least 1); gray = 0.299 R + 0.587 G
 // + 0.114 B of the result (cv::COLOR_RGBA2GRAY, the Sobel stage's input).
-// Bindings: 0 pyramid vec4[] (levels back to back from offset 0), 1 dst vec4[] (W*H),
+// Bindings: 0 pyramid (texel buffer, RGBA32F: levels back to back from offset 0), 1 dst vec4[] (W*H),
 //           2 gray float[] (W*H; BLOCK4 stores it as vec4s), 3 planes float[] (PLANES: AIM's
 //           input, 3 planes R, G, B of planePitch * H/4 floats; otherwise unused).
 // Push: W, H, levels, gazeX, gazeY (working-image px), invRadius (1/px), planePitch (floats).
@@ -11,7 +11,7 @@
 // r > 4.25 their lower levels are L or L+1 (L the block's lowest): the block reads a 4x4 window of
 // level L, 4x4 of level L+1 and 3x3 of level L+2 (the taps of 4 columns span at most 4 columns of
 // level 0 or 1, 3 of level 2 and up; level 0's fifth is a zero-weight tap), 41 loads for 16 pixels
-// instead of 128 (on lavapipe every buffer access is a loop over the lanes), and interpolates each
+// instead of 128 (texel fetches: on lavapipe each a gather over the lanes), and interpolates each
 // pixel from the windows with the same weights and in the same order as the per-pixel path.
 // 1 PLANES (with BLOCK4, when the AIM image is W/4 x H/4: the host decides): each block also writes
 // its RGB area mean, the AIM image pixel (bx/4, by/4), summed in aim_downscale.comp's order with its

@@ -1,13 +1,13 @@
 // frame_resize: an RGBA8 frame of any size -> the working image (RGBA float in [0,1]) by bilinear
 // resampling with cv::resize's pixel-centre mapping, and its gray 0.299 R + 0.587 G + 0.114 B
 // (cv::COLOR_RGBA2GRAY: the CNN's sharp input). First stage of the vision pipeline.
-// Bindings: 0 src uint[] (packed RGBA8, R in the low byte, srcW*srcH), 1 dst vec4[] (dstW*dstH),
+// Bindings: 0 src (texel buffer, R32UI: packed RGBA8, R in the low byte, srcW*srcH), 1 dst vec4[] (dstW*dstH),
 //           2 gray float[] (dstW*dstH; ROW4 stores it as vec4s).
 // Push: srcW, srcH, dstW, dstH.
 // Specialization: 0 ROW4 (dstW a multiple of 4 and srcW <= dstW; the host picks this pipeline per
 // frame): each invocation computes 4 adjacent pixels of a row, whose taps lie in 5 source columns:
-// 10 loads instead of 16, one gray store instead of 4 (on lavapipe every buffer access is a loop
-// over the lanes).
+// 10 fetches instead of 16, one gray store instead of 4 (on lavapipe a store is a loop over the
+// lanes, a texel fetch a gather).
 // Dispatch: ceil(dstW/16) x ceil(dstH/16), or ceil(dstW/64) x ceil(dstH/16) with ROW4.
 #version 450
 #extension GL_EXT_control_flow_attributes : require

@@ -5,7 +5,7 @@
 // memory or barrier (lavapipe runs barriers as coroutine switches).
 // Each invocation reads 4 consecutive mask pixels with one uvec4 load (on lavapipe every buffer
 // access is a loop over the lanes).
-// Bindings: 0 mask uint[] (W*H, 0/1; read as uvec4[ceil(W*H/4)], pixels past W*H ignored),
+// Bindings: 0 mask (texel buffer, RGBA32UI: W*H uints 0/1 read as ceil(W*H/4) texels, pixels past W*H ignored),
 // 1 points uint[] (x | y << 16, capacity maxPoints), 2 counter uint[1] (total edges found, may
 // exceed maxPoints; zeroed by the host).
 // Push: W, H, maxPoints. Dispatch: ceil(W*H / 1024).

@@ -1,6 +1,6 @@
 // hough_peaks: local maxima of the accumulator (>= every neighbour in a 3x3 angle x rho window,
 // angles of the same window only) with at least minVotes, appended to a candidate list.
-// Bindings: 0 accumulator uint[nAngles * nRho], 1 candidates uvec2[] (angle | rho << 8, votes;
+// Bindings: 0 accumulator (texel buffer, R32UI: nAngles * nRho), 1 candidates uvec2[] (angle | rho << 8, votes;
 // capacity maxCandidates), 2 counter uint[1] (candidates found; zeroed by the host).
 // Push: nAngles, nRho, anglesPerWindow, minVotes, maxCandidates. Dispatch: ceil(nAngles*nRho / 256).
 #version 450

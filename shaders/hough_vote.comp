@@ -1,7 +1,7 @@
 // hough_vote: every (edge point, angle) pair votes once in the accumulator, for angles only in
 // windows around 0 deg (vertical lines) and 90 deg (horizontal lines). rho = round(x cos t + y sin t)
 // shifted by rhoOffset; the products are `precise` so every device rounds as the CPU reference does.
-// Bindings: 0 points uint[] (x | y << 16), 1 counter: uniform buffer, uint (edges found), 2 angles:
+// Bindings: 0 points (texel buffer, R32UI: x | y << 16), 1 counter: uniform buffer, uint (edges found), 2 angles:
 // uniform buffer of vec4[127] (cos, sin of angle a at [a/2].xy or .zw; nAngles <= 254), 3 accumulator
 // uint[nAngles * nRho] (zeroed by the host). Uniform buffers: on lavapipe a storage-buffer load is a
 // loop over the lanes, a uniform-buffer load a scalar load (constant offset) or a plain gather.

@@ -1,8 +1,8 @@
 // salient_max: the global maximum of the saliency map (values >= 0, so their float bits order as
 // uints). A subgroup reduction, then one atomicMax per subgroup (no shared memory or barriers, which
 // lavapipe runs as coroutine switches).
-// Each thread reads 16 values as 4 vec4s (on lavapipe every buffer access is a loop over the lanes).
-// Bindings: 0 saliency float[] (n; read as vec4[ceil(n/4)], values past n ignored), 1 result uint[1]
+// Each thread reads 16 values as 4 texels of 4 (on lavapipe each fetch is a gather over the lanes).
+// Bindings: 0 saliency (texel buffer, RGBA32F: n floats read as ceil(n/4) texels, values past n ignored), 1 result uint[1]
 // (float bits; zeroed by the host). Push: n. Dispatch: ceil(n / 4096).
 #version 450
 #extension GL_KHR_shader_subgroup_arithmetic : require

@@ -1,12 +1,12 @@
 // salient_peaks: candidate salient points — 3x3 local maxima of the saliency map (ties: the
 // earlier pixel wins) with value >= fraction * max — appended to a list the host sorts and thins.
-// Bindings: 0 saliency float[] (W*H), 1 max: uniform buffer, uint (float bits, from salient_max; a
+// Bindings: 0 saliency (texel buffer, R32F: W*H), 1 max: uniform buffer, uint (float bits, from salient_max; a
 // uniform-buffer load at a constant offset is one scalar load on lavapipe, not a loop over the lanes),
 // 2 candidates uvec2[] (x | y << 16, value bits; capacity maxCandidates), 3 counter uint[1] (zeroed).
 // Push: W, H, fraction, maxCandidates.
 // Specialization: 0 ROW4 (W a multiple of 4: each invocation tests 4 adjacent pixels of a row,
 // reading the 3 x 6 neighbourhood as one vec4 and two scalars per row: 9 buffer accesses instead
-// of up to 36; on lavapipe each one is a loop over the lanes).
+// of up to 36 (texel fetches; on lavapipe each a gather over the lanes).
 // Dispatch: ceil(W/16) x ceil(H/16), or ceil(W/64) x ceil(H/16) with ROW4.
 #version 450
 #extension GL_EXT_control_flow_attributes : require
