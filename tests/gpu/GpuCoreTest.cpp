@@ -102,4 +102,24 @@ TEST_CASE("kernels are built from embedded SPIR-V, unknown names and bad push si
   CHECK_FALSE(badPush.ok());
 }
 
+TEST_CASE("texel views are made once per format; a texel binding must be a storage-buffer binding") {
+  ValidationGuard guard;
+  auto buffer = gpu::Buffer::create(gpuContext(), 64, gpu::MemoryKind::Host);
+  REQUIRE(buffer.ok());
+  auto floats = buffer->texelView(VK_FORMAT_R32_SFLOAT);
+  auto again = buffer->texelView(VK_FORMAT_R32_SFLOAT);
+  auto vec4s = buffer->texelView(VK_FORMAT_R32G32B32A32_SFLOAT);
+  REQUIRE((floats.ok() && again.ok() && vec4s.ok()));
+  CHECK(*floats == *again);
+  CHECK(*floats != *vec4s);
+  gpu::KernelDesc desc{"foveate_downsample", 1, 0, 24, {}};
+  desc.texels = {{1, VK_FORMAT_R32_SFLOAT}};  // past the buffer bindings
+  auto beyond = gpu::Kernel::create(gpuContext(), desc);
+  REQUIRE_FALSE(beyond.ok());
+  CHECK(beyond.error().message == "kernel 'foveate_downsample': bad texel-buffer binding");
+  desc.texels = {{0, VK_FORMAT_R32_SFLOAT}};
+  desc.uniformMask = 1;  // also a uniform buffer
+  CHECK_FALSE(gpu::Kernel::create(gpuContext(), desc).ok());
+}
+
 }  // TEST_SUITE
