@@ -35,6 +35,8 @@ core::Status declareMeanShiftParams(core::ParamRegistry& r) {
   SACCADE_TRY(r.declareInt("meanshift.runner_prime_whole_px", 150, 1, 100000, "px", "The prime's search ends at the first silhouette with at least this many pixels (the whole rooftop runner: 240-330 working px); with none that large, the largest found is the runner."));
   SACCADE_TRY(r.declareInt("meanshift.crate_recheck_samples", 100, 0, 400, "", "The crate recheck: a non-lethal cluster that the other-fraction rule drops gets this many more samples drawn around its centroid (salient.sample_sigma_px), classified by a second CNN pass; then every class is clustered again (0 = off)."));
   SACCADE_TRY(r.declareFloat("meanshift.crate_recheck_min_fraction", 0.5, 0.0, 1.0, "", "A rechecked cluster's new samples join the clustering only if at least this share of them is classified non-lethal (the second look confirms the crate); otherwise they are discarded and the cluster stays dropped."));
+  SACCADE_TRY(r.declareInt("meanshift.crate_localize_radius_px", 16, 0, 64, "px", "The crate localize step: a crate object moves to the mean of the points of a square grid of this half-side around it that one more CNN pass calls non-lethal (0 = off)."));
+  SACCADE_TRY(r.declareInt("meanshift.crate_localize_step_px", 4, 1, 32, "px", "Spacing of the crate localize step's grid, working px."));
   return {};
 }
 
@@ -66,6 +68,8 @@ MeanShiftSettings MeanShiftSettings::from(const core::ParamRegistry& r) {
   s.runnerPrimeWholePixels = r.integer32("meanshift.runner_prime_whole_px");
   s.crateRecheckSamples = r.integer32("meanshift.crate_recheck_samples");
   s.crateRecheckMinFraction = r.real("meanshift.crate_recheck_min_fraction");
+  s.crateLocalizeRadiusPx = r.integer32("meanshift.crate_localize_radius_px");
+  s.crateLocalizeStepPx = r.integer32("meanshift.crate_localize_step_px");
   return s;
 }
 
@@ -325,6 +329,48 @@ void keepConfirmedRechecks(std::vector<core::SamplePoint>& samples, size_t first
     for (size_t i = t; i < end; ++i) samples[out++] = samples[i];
   }
   samples.resize(out);
+}
+
+int crateLocalizeGridSize(const MeanShiftSettings& s) {
+  if (s.crateLocalizeRadiusPx <= 0) return 0;
+  const int side = 2 * (s.crateLocalizeRadiusPx / s.crateLocalizeStepPx) + 1;
+  return side * side;
+}
+
+std::vector<core::SamplePoint> crateLocalizeSamples(const std::vector<core::DetectedObject>& objects, int W, int H,
+                                                    const MeanShiftSettings& s) {
+  std::vector<core::SamplePoint> out;
+  if (crateLocalizeGridSize(s) == 0) return out;
+  const int n = s.crateLocalizeRadiusPx / s.crateLocalizeStepPx, step = s.crateLocalizeStepPx;
+  for (const auto& o : objects) {
+    if (o.cls != core::ObjectClass::NonLethal) continue;
+    const float cx = std::round(o.x), cy = std::round(o.y);
+    for (int j = -n; j <= n; ++j)
+      for (int i = -n; i <= n; ++i) {
+        core::SamplePoint p;
+        p.x = std::clamp(cx + static_cast<float>(i * step), 0.0f, static_cast<float>(W - 1));
+        p.y = std::clamp(cy + static_cast<float>(j * step), 0.0f, static_cast<float>(H - 1));
+        out.push_back(p);
+      }
+  }
+  return out;
+}
+
+void applyCrateLocalize(std::vector<core::DetectedObject>& objects, const std::vector<core::SamplePoint>& grid,
+                        const MeanShiftSettings& s) {
+  const auto per = static_cast<size_t>(crateLocalizeGridSize(s));
+  if (per == 0) return;
+  size_t t = 0;
+  for (auto& o : objects) {
+    if (o.cls != core::ObjectClass::NonLethal) continue;
+    if (t + per > grid.size()) break;  // the CNN's capacity cut the grid
+    double sx = 0, sy = 0;
+    int n = 0;
+    for (size_t i = t; i < t + per; ++i)
+      if (grid[i].cls == core::ObjectClass::NonLethal) sx += grid[i].x, sy += grid[i].y, ++n;
+    if (n >= s.minSupport) o.x = static_cast<float>(sx / n), o.y = static_cast<float>(sy / n);
+    t += per;
+  }
 }
 
 std::vector<core::DetectedObject> localizeObjects(const std::vector<core::SamplePoint>& samples,

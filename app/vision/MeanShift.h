@@ -61,6 +61,14 @@ struct MeanShiftSettings {
   // the final clustering. 0 = off. Run by the pipeline (both backends), not by localizeObjects.
   int crateRecheckSamples = 100;
   float crateRecheckMinFraction = 0.5f;  // a recheck counts only if this share of its samples is non-lethal
+  // The crate localize step: the cluster mean follows the samples, which follow the salient
+  // points on one side of a crate and the patches beside it that hold part of it, so it can lie
+  // past the crate's edge. A square grid (half-side crateLocalizeRadiusPx, spacing
+  // crateLocalizeStepPx) around each crate object is classified by one more CNN pass, and the
+  // object moves to the mean of the grid points called non-lethal (at least minSupport of them;
+  // else it stays). 0 = off. Run by the pipeline (both backends).
+  int crateLocalizeRadiusPx = 16;
+  int crateLocalizeStepPx = 4;
   float bandwidthFor(core::ObjectClass c) const {
     return c == core::ObjectClass::NonLethal ? crateBandwidthPx : c == core::ObjectClass::Lethal ? bombBandwidthPx : bandwidthPx;
   }
@@ -91,6 +99,15 @@ std::vector<core::Point2f> crateRecheckTargets(const std::vector<core::SamplePoi
 // least crateRecheckMinFraction of them are non-lethal (the second look confirms a crate), and
 // removes the others.
 void keepConfirmedRechecks(std::vector<core::SamplePoint>& samples, size_t firstRecheck, int perTarget, const MeanShiftSettings& settings);
+
+// The crate localize step's grid points around every non-lethal object (none when
+// crateLocalizeRadiusPx is 0), clamped to the W x H image; crateLocalizeGridSize() per object.
+int crateLocalizeGridSize(const MeanShiftSettings& settings);
+std::vector<core::SamplePoint> crateLocalizeSamples(const std::vector<core::DetectedObject>& objects, int width, int height,
+                                                    const MeanShiftSettings& settings);
+// Moves each non-lethal object to the mean of its classified grid points called non-lethal.
+void applyCrateLocalize(std::vector<core::DetectedObject>& objects, const std::vector<core::SamplePoint>& grid,
+                        const MeanShiftSettings& settings);
 
 // `gray` is needed only for the runner's silhouette step (ignored when invalid), `salient` (most
 // salient first, as selectSalientPoints orders them) only for the runner prime's search.

@@ -213,6 +213,18 @@ class GpuPipeline final : public VisionPipeline {
     bb.objects = localizeObjects(bb.samples, meanShift, sharp, bb.salient);
     m_host.track(bb, p);
     bb.stages.push_back({"meanshift", 0.0, msSince(th)});
+    if (auto grid = crateLocalizeSamples(bb.objects, W, H, meanShift); !grid.empty()) {
+      th = core::monotonicNs();
+      SACCADE_TRY(m_batch->begin());
+      SACCADE_TRY(m_cnnStage->record(*m_batch, m_cnn.sharpInput ? m_earlyStage->sharpGrayBuffer() : m_earlyStage->grayBuffer(),
+                                     W, H, HostSteps::cnnSamples(grid, m_cnnStage->maxSamples())));
+      SACCADE_TRY(m_batch->submitAndWait());
+      double gpuMs = 0;
+      for (const auto& s : m_batch->stageTimes()) gpuMs += s.ms;
+      HostSteps::classify(grid, m_cnnStage->scores(), m_cnnStage->classes());
+      applyCrateLocalize(bb.objects, grid, meanShift);
+      bb.stages.push_back({"crate_localize", gpuMs, msSince(th)});
+    }
 
     if (taps) SACCADE_TRY(fillTaps(*taps));
     for (const auto& s : bb.stages) bb.totalGpuMs += s.gpuMs;
@@ -345,6 +357,13 @@ class CpuPipeline final : public VisionPipeline {
     bb.objects = localizeObjects(bb.samples, meanShift, {ev.sharpGray.ptr<float>(), W, H}, bb.salient);
     m_host.track(bb, p);
     bb.stages.push_back({"meanshift", 0.0, msSince(ts)});
+    if (auto grid = crateLocalizeSamples(bb.objects, W, H, meanShift); !grid.empty()) {
+      ts = core::monotonicNs();
+      const auto gridCls = ref::classifyPoints(m_models.cnn, cnnInput, HostSteps::cnnSamples(grid, cnn.maxSamples));
+      HostSteps::classify(grid, gridCls.scores, gridCls.classes);
+      applyCrateLocalize(bb.objects, grid, meanShift);
+      bb.stages.push_back({"crate_localize", 0.0, msSince(ts)});
+    }
 
     if (taps) {
       taps->width = W;
