@@ -79,7 +79,7 @@ void addAccuracyCommand(CLI::App& root, CommandList& out) {
   cmd->add_option("--aim-basis", o->aimBasis, "AIM basis file (default: shipped)");
   cmd->add_option("--cnn-weights", o->cnnWeights, "CNN weights file (default: shipped)");
   cmd->add_option("--json", o->json, "Write the rates as JSON to FILE");
-  cmd->add_option("--misses", o->misses, "Write one JSON line per missed runner frame and per missed crate to FILE. Runner (kind runner): seed, tick, runner middle, state (0 running, 1 jumping, 2 falling, 3 stumbling), samples on the sprite and of them classified runner, runner centroids (a predicted runner track's position included), salient points within 60 px (frame px), the share of the sprite box the foreground girders cover, the runner track (position, predicted, frames unseen; null when none). Crate (kind crate): seed, tick, look, box, samples inside the box and within 20 px of it by CNN class (runner, non-lethal, lethal, other), objects within 60 px (class, x, y, support, cluster size), salient points within 12 px of the box, and whether mean-shift without its drop rules puts a crate centroid inside");
+  cmd->add_option("--misses", o->misses, "Write one JSON line per missed runner frame and per missed crate to FILE. Runner (kind runner): seed, tick, runner middle, state (0 running, 1 jumping, 2 falling, 3 stumbling), samples on the sprite and of them classified runner, runner centroids (a predicted runner track's position included), salient points within 60 px (frame px), the share of the sprite box the foreground girders cover, the runner track (position, predicted, frames unseen; null when none). Crate (kind crate): seed, tick, look, box, samples inside the box and within 20 px of it by CNN class (runner, non-lethal, lethal, other), objects within 60 px (class, x, y, support, cluster size), salient points within 12 px of the box, whether mean-shift without its drop rules puts a crate centroid inside, and those rule-free crate clusters within 60 px (loose: x, y, support, cluster size; before the crate localize step)");
   o->params.addTo(*cmd);
   out.push_back({cmd, [o]() -> int {
     core::ParamRegistry params;
@@ -253,7 +253,11 @@ void addAccuracyCommand(CLI::App& root, CommandList& out) {
           const bool undropped = std::any_of(all.begin(), all.end(), [&](const core::DetectedObject& obj) {
             return obj.cls == core::ObjectClass::NonLethal && inside(bb->toFrame({obj.x, obj.y}), ob.box, 0);
           });
-          const nlohmann::json line{{"kind", "crate"}, {"seed", seed}, {"tick", tick}, {"look", ob.look},
+          nlohmann::json looseC = nlohmann::json::array();  // the crate clusters before the drop rules and the localize step
+          for (const auto& obj : all)
+            if (const auto p = bb->toFrame({obj.x, obj.y}); obj.cls == core::ObjectClass::NonLethal && std::hypot(p.x - bx, p.y - by) <= 60.0f)
+              looseC.push_back({std::lround(p.x), std::lround(p.y), obj.support, obj.clusterSize});
+          const nlohmann::json line{{"kind", "crate"}, {"seed", seed}, {"tick", tick}, {"look", ob.look}, {"loose", looseC},
                                     {"box", {ob.box.x * 2, ob.box.y * 2, (ob.box.x + ob.box.w) * 2, (ob.box.y + ob.box.h) * 2}},
                                     {"in_box", inBox}, {"near_box", nearBox}, {"centroids_within_60", centroids},
                                     {"salient_near", salient}, {"inside_without_drop_rules", undropped}};

@@ -35,8 +35,8 @@ core::Status declareMeanShiftParams(core::ParamRegistry& r) {
   SACCADE_TRY(r.declareInt("meanshift.runner_prime_whole_px", 150, 1, 100000, "px", "The prime's search ends at the first silhouette with at least this many pixels (the whole rooftop runner: 240-330 working px); with none that large, the largest found is the runner."));
   SACCADE_TRY(r.declareInt("meanshift.crate_recheck_samples", 100, 0, 400, "", "The crate recheck: a non-lethal cluster that the other-fraction rule drops gets this many more samples drawn around its centroid (salient.sample_sigma_px), classified by a second CNN pass; then every class is clustered again (0 = off)."));
   SACCADE_TRY(r.declareFloat("meanshift.crate_recheck_min_fraction", 0.5, 0.0, 1.0, "", "A rechecked cluster's new samples join the clustering only if at least this share of them is classified non-lethal (the second look confirms the crate); otherwise they are discarded and the cluster stays dropped."));
-  SACCADE_TRY(r.declareInt("meanshift.crate_localize_radius_px", 16, 0, 64, "px", "The crate localize step: a crate object moves to the mean of the points of a square grid of this half-side around it that one more CNN pass calls non-lethal (0 = off)."));
-  SACCADE_TRY(r.declareInt("meanshift.crate_localize_step_px", 4, 1, 32, "px", "Spacing of the crate localize step's grid, working px."));
+  SACCADE_TRY(r.declareInt("meanshift.crate_localize_radius_px", 20, 0, 64, "px", "The crate localize step: a crate object moves to the mean of the points of a square grid of this half-side around it that one more CNN pass calls non-lethal (0 = off)."));
+  SACCADE_TRY(r.declareInt("meanshift.crate_localize_step_px", 5, 1, 32, "px", "Spacing of the crate localize step's grid, working px."));
   return {};
 }
 

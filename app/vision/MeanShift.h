@@ -67,8 +67,8 @@ struct MeanShiftSettings {
   // crateLocalizeStepPx) around each crate object is classified by one more CNN pass, and the
   // object moves to the mean of the grid points called non-lethal (at least minSupport of them;
   // else it stays). 0 = off. Run by the pipeline (both backends).
-  int crateLocalizeRadiusPx = 16;
-  int crateLocalizeStepPx = 4;
+  int crateLocalizeRadiusPx = 20;
+  int crateLocalizeStepPx = 5;
   float bandwidthFor(core::ObjectClass c) const {
     return c == core::ObjectClass::NonLethal ? crateBandwidthPx : c == core::ObjectClass::Lethal ? bombBandwidthPx : bandwidthPx;
   }

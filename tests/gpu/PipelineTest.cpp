@@ -188,14 +188,14 @@ TEST_CASE("with the shipped models both backends localize the same runner on its
   CHECK(compared >= 3);
 }
 
-TEST_CASE("with the shipped models the crate recheck runs on both backends and gives the same crates") {
+TEST_CASE("with the shipped models the crate recheck and the crate localize step run on both backends and give the same crates") {
   ValidationGuard guard;
   core::ParamRegistry params;
   REQUIRE(vision::declareVisionParams(params).ok());
   const ShippedBackends p = shippedBackends(params, 1);
   // Past the launch crates: ticks 483-532 hold crates whose first-pass clusters the other-fraction
   // rule drops.
-  int rechecked = 0, crates = 0;
+  int rechecked = 0, localized = 0, crates = 0;
   forOracleFrames(0, 532, [](int tick) { return tick >= 483 && (tick - 483) % 7 == 0; }, [&](const core::Frame& f) {
     const core::Point2f gaze{500, 128};
     const auto [g, c] = p.run(f, gaze, params);
@@ -203,8 +203,13 @@ TEST_CASE("with the shipped models the crate recheck runs on both backends and g
     const auto hasRecheck = [](const core::Blackboard& bb) {
       return std::any_of(bb.stages.begin(), bb.stages.end(), [](const auto& st) { return st.name == "crate_recheck"; });
     };
+    const auto hasLocalize = [](const core::Blackboard& bb) {
+      return std::any_of(bb.stages.begin(), bb.stages.end(), [](const auto& st) { return st.name == "crate_localize"; });
+    };
     CHECK(hasRecheck(g) == hasRecheck(c));
+    CHECK(hasLocalize(g) == hasLocalize(c));
     rechecked += hasRecheck(c);
+    localized += hasLocalize(c);
     CHECK(g.samples.size() == c.samples.size());  // the same targets, the same confirmed rechecks
     for (const auto& co : c.objects) {
       if (co.cls != core::ObjectClass::NonLethal) continue;
@@ -214,8 +219,9 @@ TEST_CASE("with the shipped models the crate recheck runs on both backends and g
       ++crates;
     }
   });
-  MESSAGE("frames with a crate recheck: " << rechecked << ", crate objects compared: " << crates);
+  MESSAGE("frames with a crate recheck: " << rechecked << ", with the crate localize step: " << localized << ", crate objects compared: " << crates);
   CHECK(rechecked >= 3);
+  CHECK(localized >= 3);
   CHECK(crates >= 3);
 }
 

@@ -287,3 +287,41 @@ TEST_CASE("the crate recheck: a dropped crate cluster is a target, a confirming 
   ms.crateRecheckSamples = 0;
   CHECK(vision::crateRecheckTargets(s, ms).empty());
 }
+
+TEST_CASE("the crate localize step: a grid around each crate object, which moves to the mean of the grid points called non-lethal") {
+  vision::MeanShiftSettings ms;  // radius 20, step 5: a 9 x 9 grid
+  REQUIRE(vision::crateLocalizeGridSize(ms) == 81);
+  std::vector<core::DetectedObject> objs(4);
+  objs[0] = {ObjectClass::NonLethal, 300, 110, 40, 90};  // its cluster mean lies left of and above the crate below
+  objs[1] = {ObjectClass::Runner, 100, 100, 50, 60};     // not a crate: no grid
+  objs[2] = {ObjectClass::NonLethal, 600, 120, 20, 40};  // clutter: two grid points called non-lethal
+  objs[3] = {ObjectClass::NonLethal, 3, 250, 10, 20};    // at the image corner: its grid is clamped
+  const int W = 1024, H = 256;
+  auto grid = vision::crateLocalizeSamples(objs, W, H, ms);
+  REQUIRE(grid.size() == 3 * 81);
+  CHECK(grid[0].x == 280.0f);  // row-major from the top-left corner
+  CHECK(grid[0].y == 90.0f);
+  CHECK(grid[80].x == 320.0f);
+  CHECK(grid[80].y == 130.0f);
+  CHECK(std::all_of(grid.begin() + 162, grid.end(), [&](const auto& p) { return p.x >= 0 && p.x <= W - 1 && p.y >= 0 && p.y <= H - 1; }));
+  // The second look: the crate occupies x 305..330, y 105..125 (the grid reaches x 320).
+  for (size_t i = 0; i < 81; ++i)
+    if (grid[i].x >= 305 && grid[i].x <= 330 && grid[i].y >= 105 && grid[i].y <= 125) grid[i].cls = ObjectClass::NonLethal;
+  grid[81].cls = grid[82].cls = ObjectClass::NonLethal;  // fewer than min_support (3)
+  for (size_t i = 162; i < grid.size(); ++i) grid[i].cls = ObjectClass::Lethal;
+  auto moved = objs;
+  vision::applyCrateLocalize(moved, grid, ms);
+  CHECK(moved[0].x == doctest::Approx(312.5f));  // the mean of the grid points inside it: x 305..320, y 105..125
+  CHECK(moved[0].y == doctest::Approx(115.0f));
+  CHECK(moved[1].x == 100.0f);  // the runner and the clutter stay
+  CHECK(moved[2].x == 600.0f);
+  CHECK(moved[2].y == 120.0f);
+  CHECK(moved[3].x == 3.0f);  // no grid point called non-lethal
+  CHECK(moved[0].support == 40);
+  // Off: no grid, nothing moves.
+  ms.crateLocalizeRadiusPx = 0;
+  CHECK(vision::crateLocalizeSamples(objs, W, H, ms).empty());
+  auto same = objs;
+  vision::applyCrateLocalize(same, grid, ms);
+  CHECK(same[0].x == 300.0f);
+}
