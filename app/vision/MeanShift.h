@@ -6,6 +6,8 @@
 // objects in the left part of the image, searching the silhouette there when the CNN found none.
 // The crate recheck: dropped non-lethal clusters are the targets of a second CNN pass that the
 // pipeline runs (crateRecheckTargets, keepConfirmedRechecks) before the final clustering.
+// The crate localize step: after it, a grid around each crate object, classified by one more CNN
+// pass, moves the object onto the crate (crateLocalizeSamples, applyCrateLocalize).
 // CPU only (the thesis did it on the CPU too); shared by both backends, which both hand it the
 // sharp gray and the salient points.
 #pragma once
