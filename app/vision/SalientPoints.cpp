@@ -15,6 +15,8 @@ core::Status declareSalientParams(core::ParamRegistry& r) {
   SACCADE_TRY(r.declareInt("salient.max_points", 100, 1, 100, "", "Most salient points per frame."));
   SACCADE_TRY(r.declareInt("salient.samples_per_point", 50, 1, 50, "", "CNN sample points drawn around each salient point."));
   SACCADE_TRY(r.declareFloat("salient.sample_sigma_px", 6.0, 0.5, 64.0, "px", "Standard deviation of the sample points around a salient point."));
+  SACCADE_TRY(r.declareFloat("salient.roof_step_px", 10.0, 0.0, 256.0, "px", "Roof samples: one CNN sample every this many px along each horizontal Hough segment, roof_dy_px above it, where crates stand (0 = none)."));
+  SACCADE_TRY(r.declareFloat("salient.roof_dy_px", 12.0, 0.0, 128.0, "px", "How far above a horizontal Hough segment the roof samples lie, working px (the rooftop crates are 16-29 px tall)."));
   return {};
 }
 
@@ -25,6 +27,8 @@ SalientSettings SalientSettings::from(const core::ParamRegistry& r) {
   s.maxPoints = r.integer32("salient.max_points");
   s.samplesPerPoint = r.integer32("salient.samples_per_point");
   s.sampleSigmaPx = r.real("salient.sample_sigma_px");
+  s.roofStepPx = r.real("salient.roof_step_px");
+  s.roofDyPx = r.real("salient.roof_dy_px");
   return s;
 }
 
@@ -61,6 +65,24 @@ std::vector<core::SamplePoint> drawSamples(const std::vector<core::SalientPoint>
       sp.y = std::clamp(std::round(static_cast<float>(y)), 0.0f, static_cast<float>(H - 1));
       out.push_back(sp);
     }
+  return out;
+}
+
+std::vector<core::SamplePoint> roofSamples(const std::vector<core::LineSegment>& lines, int W, int H, const SalientSettings& s) {
+  std::vector<core::SamplePoint> out;
+  if (s.roofStepPx <= 0) return out;
+  for (const auto& l : lines) {
+    if (!l.horizontal) continue;
+    for (float x = l.x0; x <= l.x1; x += s.roofStepPx) {
+      const float t = l.x1 > l.x0 ? (x - l.x0) / (l.x1 - l.x0) : 0.0f;
+      const float y = std::round(l.y0 + t * (l.y1 - l.y0) - s.roofDyPx);
+      if (y < 0 || y > static_cast<float>(H - 1)) continue;
+      core::SamplePoint p;
+      p.x = std::clamp(std::round(x), 0.0f, static_cast<float>(W - 1));
+      p.y = y;
+      out.push_back(p);
+    }
+  }
   return out;
 }
 

@@ -26,6 +26,8 @@ struct SalientSettings {
   int maxPoints = 100;        // salient points kept
   int samplesPerPoint = 50;   // CNN samples drawn around each
   float sampleSigmaPx = 6.0f; // standard deviation of the samples, working px
+  float roofStepPx = 10.0f;   // roof samples: one every this many px along each horizontal Hough segment (0 = none)
+  float roofDyPx = 12.0f;     // ... this far above the segment, working px (where a crate's middle stands)
   int maxCandidates = 8192;   // candidate list capacity (rebuild)
   static SalientSettings from(const core::ParamRegistry& registry);
 };
@@ -41,6 +43,13 @@ std::vector<core::SalientPoint> selectSalientPoints(std::vector<SalientCandidate
 // samplesPerPoint points from N(point, sigma^2) per salient point, clamped to the image.
 std::vector<core::SamplePoint> drawSamples(const std::vector<core::SalientPoint>& points, int width, int height,
                                            const SalientSettings& settings, core::Rng& rng);
+
+// The roof samples: crates stand on the building tops that the horizontal Hough segments find, and
+// a low-contrast crate (a filing cabinet in front of a hut) may hold no salient point. A point every
+// roofStepPx along each horizontal segment, roofDyPx above it (rows above the image skipped).
+// Deterministic; the pipeline appends them to the salient points' samples (both backends).
+std::vector<core::SamplePoint> roofSamples(const std::vector<core::LineSegment>& lines, int width, int height,
+                                           const SalientSettings& settings);
 
 // CPU reference of the candidate search (same rule as salient_peaks.comp).
 namespace ref {

@@ -68,7 +68,10 @@ struct HostSteps {
                                         int W, int H, const SalientSettings& s, core::Blackboard& bb) const {
     bb.salient = selectSalientPoints(std::move(candidates), maxValue, s);
     core::Rng rng = core::Rng(seed).fork(static_cast<uint64_t>(frameIndex));
-    return drawSamples(bb.salient, W, H, s, rng);
+    auto out = drawSamples(bb.salient, W, H, s, rng);
+    const auto roof = roofSamples(bb.lines, W, H, s);  // bb.lines: this frame's Hough segments
+    out.insert(out.end(), roof.begin(), roof.end());
+    return out;
   }
   // The crate recheck's samples (MeanShift.h): crateRecheckSamples around each target, from a
   // stream of their own so the first pass's samples do not change.

@@ -44,3 +44,25 @@ TEST_CASE("samples are normal around each point, clamped, and the same for the s
   CHECK(std::abs(my - 128) < 3.0);
   CHECK(std::sqrt(vx) == doctest::Approx(6.0).epsilon(0.4));
 }
+
+TEST_CASE("roof samples: one every roof_step_px along each horizontal segment, roof_dy_px above it") {
+  vision::SalientSettings s;  // step 10, 12 px above
+  std::vector<core::LineSegment> lines(4);
+  lines[0] = {100, 200, 130, 200, true};  // a building top: x 100, 110, 120, 130 at y 188
+  lines[1] = {0, 100, 20, 110, true};     // sloped: y follows the segment
+  lines[2] = {500, 100, 500, 250, false};  // a wall: none
+  lines[3] = {300, 5, 320, 5, true};      // 12 px above it is off the image: none
+  const auto r = vision::roofSamples(lines, 1024, 256, s);
+  REQUIRE(r.size() == 7);
+  for (int i = 0; i < 4; ++i) {
+    CHECK(r[static_cast<size_t>(i)].x == 100.0f + 10.0f * static_cast<float>(i));
+    CHECK(r[static_cast<size_t>(i)].y == 188.0f);
+  }
+  CHECK(r[4].x == 0.0f);
+  CHECK(r[4].y == 88.0f);
+  CHECK(r[5].y == 93.0f);
+  CHECK(r[6].x == 20.0f);
+  CHECK(r[6].y == 98.0f);
+  s.roofStepPx = 0;  // off
+  CHECK(vision::roofSamples(lines, 1024, 256, s).empty());
+}
