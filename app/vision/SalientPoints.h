@@ -1,7 +1,8 @@
 // Salient points (thesis 3.3.3): local maxima of the AIM saliency map above a fraction of its
 // maximum, thinned by greedy 20x20 inhibition to at most 100, and 50 normally distributed sample
 // points around each — the centres of the 30x30 patches the CNN classifies. Candidates come from
-// the GPU (SalientPeaks) or the CPU reference; selection and sampling are shared host code.
+// the GPU (SalientPeaks) or the CPU reference; selection and sampling are shared host code, and so
+// are the roof samples along the horizontal Hough segments (where crates stand).
 #pragma once
 
 #include <cstdint>
