@@ -18,6 +18,7 @@ core::Status declareMeanShiftParams(core::ParamRegistry& r) {
   SACCADE_TRY(r.declareChoice("meanshift.runner_localize", {"centroid", "silhouette"}, "silhouette", "Runner position: the cluster centroid, or (the localize step) a fixed offset from the head of the dark silhouette found around it on the sharp gray image."));
   SACCADE_TRY(r.declareFloat("meanshift.runner_window_px", 32.0, 4.0, 128.0, "px", "Half-side of the window around a runner centroid searched for its silhouette."));
   SACCADE_TRY(r.declareInt("meanshift.runner_link_px", 4, 1, 16, "px", "Dark pixels this close (Chebyshev, working px) belong to one silhouette (joins the head across the neck)."));
+  SACCADE_TRY(r.declareBool("meanshift.runner_drop_fringe", true, "A dark-band pixel between a pixel darker than the band (a foreground girder) and one lighter than it, in its row or column, is the girder's resampled edge, not the runner: left out of the silhouettes (the edge's one-pixel line otherwise joins a runner touching the girder into a component too tall for a silhouette)."));
   SACCADE_TRY(r.declareInt("meanshift.runner_head_px", 6, 1, 64, "px", "Rows at the top of the silhouette that make up the head anchor."));
   SACCADE_TRY(r.declareFloat("meanshift.runner_head_dx_px", -6.0, -64.0, 64.0, "px", "Runner middle minus head centre, x (working px): fitted to the rooftop poses on seed 1 (the sprites: running 2.5 logical px = 5.3 working px, the jump and fall poses more; medians over 5,000 frames: running -3.8, jumping -6.8, falling -4.8; app/vision/CNN.md)."));
   SACCADE_TRY(r.declareFloat("meanshift.runner_feet_dy_px", 16.8, -64.0, 64.0, "px", "Silhouette bottom minus runner middle, for a silhouette cut by the image's top edge (working px; the rooftop poses' feet 9-12 logical px below the sprite middle, mean 10.5 = 16.8 working px)."));
@@ -51,6 +52,7 @@ MeanShiftSettings MeanShiftSettings::from(const core::ParamRegistry& r) {
   s.runnerDarkMin = r.real("meanshift.runner_dark_min");
   s.runnerDarkMax = r.real("meanshift.runner_dark_max");
   s.runnerLinkPx = r.integer32("meanshift.runner_link_px");
+  s.runnerDropFringe = r.flag("meanshift.runner_drop_fringe");
   s.runnerHeadPx = r.integer32("meanshift.runner_head_px");
   s.runnerHeadDxPx = r.real("meanshift.runner_head_dx_px");
   s.runnerHeadDyPx = r.real("meanshift.runner_head_dy_px");
@@ -162,6 +164,20 @@ std::optional<Silhouette> findSilhouette(const GrayView& g, core::Point2f c, con
       const float v = g.at(x0 + x, y0 + y);
       m[static_cast<size_t>(y * ww + x)] = v >= s.runnerDarkMin && v <= s.runnerDarkMax ? 1 : 0;
     }
+  // A girder's edge, resampled from the frame to working px, blends the girder with what lies
+  // beside it into a one-pixel line that can fall in the dark band: such a pixel has the girder
+  // (darker than the band) on one side and something lighter than the band on the other.
+  if (s.runnerDropFringe) {
+    const auto fringe = [&](int x, int y, int dx, int dy) {
+      const int ax = x - dx, ay = y - dy, bx = x + dx, by = y + dy;
+      if (ax < 0 || ay < 0 || bx >= g.width || by >= g.height) return false;
+      const float a = g.at(ax, ay), b = g.at(bx, by);
+      return (a < s.runnerDarkMin && b > s.runnerDarkMax) || (b < s.runnerDarkMin && a > s.runnerDarkMax);
+    };
+    for (int y = 0; y < wh; ++y)
+      for (int x = 0; x < ww; ++x)
+        if (auto& v = m[static_cast<size_t>(y * ww + x)]; v && (fringe(x0 + x, y0 + y, 1, 0) || fringe(x0 + x, y0 + y, 0, 1))) v = 0;
+  }
   std::vector<int> stack, comp, best;
   for (int start = 0; start < ww * wh; ++start) {
     if (m[static_cast<size_t>(start)] != 1) continue;

@@ -116,15 +116,36 @@ TEST_CASE("the runner's localize step moves the centroid onto the silhouette's h
 
   // A girder (darker than the runner) in front of the head's right side: the head centre is its
   // visible left edge + the half width (the test head is 7 px wide), not the visible part's mean.
+  // (From x 102 on: a one-pixel sliver of the figure between the girder and the sky, here the
+  // head's top pixel at x 100, would be taken for the girder's edge by the fringe rule below.)
   auto hidden = img;
   for (int y = 20; y < 80; ++y)
-    for (int x = 101; x < 112; ++x) hidden[static_cast<size_t>(y * W + x)] = 0.11f;
+    for (int x = 102; x < 112; ++x) hidden[static_cast<size_t>(y * W + x)] = 0.11f;
   vision::MeanShiftSettings headHalf3 = s;
   headHalf3.runnerHeadHalfWidthPx = 3.0f;
   const auto behind = vision::localizeObjects(samples, headHalf3, {hidden.data(), W, H});
   REQUIRE(behind.size() == 1);
   CHECK(std::abs(behind[0].x - (100.0f + s.runnerHeadDxPx)) < 0.01f);
   CHECK(std::abs(behind[0].y - (30.0f + s.runnerHeadDyPx)) < 0.01f);
+
+  // A girder column left of the figure (x 78..84) whose resampled edge is a one-pixel line in the
+  // dark band (x 85, between the girder and the light sky) that the figure's left leg touches:
+  // without the fringe rule the line joins the figure into a component as tall as the image (no
+  // silhouette, the centroid stays); with it, the figure's head anchor.
+  auto besideGirder = img;
+  for (int y = 0; y < H; ++y) {
+    for (int x = 78; x <= 84; ++x) besideGirder[static_cast<size_t>(y * W + x)] = 0.11f;
+    besideGirder[static_cast<size_t>(y * W + 85)] = 0.14f;
+  }
+  const auto fringed = vision::localizeObjects(samples, s, {besideGirder.data(), W, H});
+  REQUIRE(fringed.size() == 1);
+  CHECK(std::abs(fringed[0].x - (100.0f + s.runnerHeadDxPx)) < 0.01f);
+  CHECK(std::abs(fringed[0].y - (30.0f + s.runnerHeadDyPx)) < 0.01f);
+  vision::MeanShiftSettings keepFringe = s;
+  keepFringe.runnerDropFringe = false;
+  const auto joined = vision::localizeObjects(samples, keepFringe, {besideGirder.data(), W, H});
+  REQUIRE(joined.size() == 1);
+  CHECK(std::abs(joined[0].x - plain[0].x) < 1e-4f);
 
   // The figure 5 px above the image's top edge (its head cut off): the middle's height comes from
   // the feet (the bottom row, 31) instead of the visible top.
