@@ -19,6 +19,7 @@ core::Status declareMeanShiftParams(core::ParamRegistry& r) {
   SACCADE_TRY(r.declareFloat("meanshift.runner_window_px", 32.0, 4.0, 128.0, "px", "Half-side of the window around a runner centroid searched for its silhouette."));
   SACCADE_TRY(r.declareInt("meanshift.runner_link_px", 4, 1, 16, "px", "Dark pixels this close (Chebyshev, working px) belong to one silhouette (joins the head across the neck)."));
   SACCADE_TRY(r.declareBool("meanshift.runner_drop_fringe", true, "A dark-band pixel between a pixel darker than the band (a foreground girder) and one lighter than it, in its row or column, is the girder's resampled edge, not the runner: left out of the silhouettes (the edge's one-pixel line otherwise joins a runner touching the girder into a component too tall for a silhouette)."));
+  SACCADE_TRY(r.declareInt("meanshift.runner_bridge_px", 8, 0, 64, "px", "Dark pixels on the two sides of at most this many occluder pixels in a row or a column (darker than runner_dark_min: a foreground girder, or its resampled edge) belong to one silhouette too: joins the runner's parts across the girders' diagonals and crossbar, 3-7 working px (0 = off)."));
   SACCADE_TRY(r.declareInt("meanshift.runner_head_px", 6, 1, 64, "px", "Rows at the top of the silhouette that make up the head anchor."));
   SACCADE_TRY(r.declareFloat("meanshift.runner_head_dx_px", -6.0, -64.0, 64.0, "px", "Runner middle minus head centre, x (working px): fitted to the rooftop poses on seed 1 (the sprites: running 2.5 logical px = 5.3 working px, the jump and fall poses more; medians over 5,000 frames: running -3.8, jumping -6.8, falling -4.8; app/vision/CNN.md)."));
   SACCADE_TRY(r.declareFloat("meanshift.runner_feet_dy_px", 16.8, -64.0, 64.0, "px", "Silhouette bottom minus runner middle, for a silhouette cut by the image's top edge (working px; the rooftop poses' feet 9-12 logical px below the sprite middle, mean 10.5 = 16.8 working px)."));
@@ -54,6 +55,7 @@ MeanShiftSettings MeanShiftSettings::from(const core::ParamRegistry& r) {
   s.runnerLinkPx = r.integer32("meanshift.runner_link_px");
   s.runnerDropFringe = r.flag("meanshift.runner_drop_fringe");
   s.runnerHeadPx = r.integer32("meanshift.runner_head_px");
+  s.runnerBridgePx = r.integer32("meanshift.runner_bridge_px");
   s.runnerHeadDxPx = r.real("meanshift.runner_head_dx_px");
   s.runnerHeadDyPx = r.real("meanshift.runner_head_dy_px");
   s.runnerHeadHalfWidthPx = r.real("meanshift.runner_head_half_width_px");
@@ -157,16 +159,17 @@ std::optional<Silhouette> findSilhouette(const GrayView& g, core::Point2f c, con
   const int y0 = std::max(0, cy - r), y1 = std::min(g.height - 1, cy + r);
   if (x0 > x1 || y0 > y1) return std::nullopt;
   const int ww = x1 - x0 + 1, wh = y1 - y0 + 1, link = s.runnerLinkPx;
-  // 0 = not dark, 1 = dark and not yet reached, 2 = reached.
+  // 0 = not dark, 1 = dark and not yet reached, 2 = reached, 3 = occluder (darker than the band).
   std::vector<uint8_t> m(static_cast<size_t>(ww) * static_cast<size_t>(wh));
   for (int y = 0; y < wh; ++y)
     for (int x = 0; x < ww; ++x) {
       const float v = g.at(x0 + x, y0 + y);
-      m[static_cast<size_t>(y * ww + x)] = v >= s.runnerDarkMin && v <= s.runnerDarkMax ? 1 : 0;
+      m[static_cast<size_t>(y * ww + x)] = v < s.runnerDarkMin ? 3 : v <= s.runnerDarkMax ? 1 : 0;
     }
   // A girder's edge, resampled from the frame to working px, blends the girder with what lies
   // beside it into a one-pixel line that can fall in the dark band: such a pixel has the girder
-  // (darker than the band) on one side and something lighter than the band on the other.
+  // (darker than the band) on one side and something lighter than the band on the other: it
+  // counts as part of the occluder.
   if (s.runnerDropFringe) {
     const auto fringe = [&](int x, int y, int dx, int dy) {
       const int ax = x - dx, ay = y - dy, bx = x + dx, by = y + dy;
@@ -176,7 +179,7 @@ std::optional<Silhouette> findSilhouette(const GrayView& g, core::Point2f c, con
     };
     for (int y = 0; y < wh; ++y)
       for (int x = 0; x < ww; ++x)
-        if (auto& v = m[static_cast<size_t>(y * ww + x)]; v && (fringe(x0 + x, y0 + y, 1, 0) || fringe(x0 + x, y0 + y, 0, 1))) v = 0;
+        if (auto& v = m[static_cast<size_t>(y * ww + x)]; v == 1 && (fringe(x0 + x, y0 + y, 1, 0) || fringe(x0 + x, y0 + y, 0, 1))) v = 3;
   }
   std::vector<int> stack, comp, best;
   for (int start = 0; start < ww * wh; ++start) {
@@ -196,6 +199,15 @@ std::optional<Silhouette> findSilhouette(const GrayView& g, core::Point2f c, con
           auto& v = m[static_cast<size_t>(ny * ww + nx)];
           if (v == 1) v = 2, stack.push_back(ny * ww + nx);
         }
+      // Across an occluder: the first dark pixel beyond at most runnerBridgePx occluder pixels
+      // straight right, left, down or up.
+      for (const auto [dx, dy] : {std::pair{1, 0}, std::pair{-1, 0}, std::pair{0, 1}, std::pair{0, -1}}) {
+        int nx = x + dx, ny = y + dy, run = 0;
+        while (run <= s.runnerBridgePx && nx >= 0 && ny >= 0 && nx < ww && ny < wh && m[static_cast<size_t>(ny * ww + nx)] == 3) nx += dx, ny += dy, ++run;
+        if (run == 0 || run > s.runnerBridgePx || nx < 0 || ny < 0 || nx >= ww || ny >= wh) continue;
+        auto& v = m[static_cast<size_t>(ny * ww + nx)];
+        if (v == 1) v = 2, stack.push_back(ny * ww + nx);
+      }
     }
     const bool fits = static_cast<float>(bx1 - bx0 + 1) <= s.runnerMaxWidthPx && static_cast<float>(by1 - by0 + 1) <= s.runnerMaxHeightPx;
     if (fits && static_cast<int>(comp.size()) >= s.runnerMinPixels && comp.size() > best.size()) best = comp;

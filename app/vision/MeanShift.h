@@ -36,7 +36,8 @@ struct MeanShiftSettings {
   float runnerDarkMin = 0.13f;     // gray at or above which (darker: the girders, 0.116; the runner 0.145) ...
   float runnerDarkMax = 0.16f;     // ... and at or below which a pixel belongs to a silhouette
   int runnerLinkPx = 4;            // dark pixels this close are one component
-  bool runnerDropFringe = true;    // band pixels between an occluder and a lighter pixel (a girder's resampled edge) are no silhouette
+  int runnerBridgePx = 8;          // dark pixels on the two sides of at most this many occluder pixels in a row or column are one component too
+  bool runnerDropFringe = true;    // band pixels between an occluder and a lighter pixel (a girder's resampled edge) count as the occluder
   int runnerHeadPx = 6;            // top rows of the silhouette = the head
   float runnerHeadDxPx = -6.0f;    // runner middle - head centre, working px
   float runnerHeadDyPx = 18.8f;    // runner middle - silhouette top, working px

@@ -147,6 +147,22 @@ TEST_CASE("the runner's localize step moves the centroid onto the silhouette's h
   REQUIRE(joined.size() == 1);
   CHECK(std::abs(joined[0].x - plain[0].x) < 1e-4f);
 
+  // A girder's crossbar over the lower head and the neck (rows 35..39): the head's visible part
+  // (rows 30..34, fewer than runnerMinPixels) is joined to the body across the 5 occluder rows,
+  // so the silhouette's top is still the head's; without the bridge it would be the torso's.
+  auto crossbar = img;
+  for (int y = 35; y <= 39; ++y)
+    for (int x = 0; x < W; ++x) crossbar[static_cast<size_t>(y * W + x)] = 0.11f;
+  const auto bridged = vision::localizeObjects(samples, s, {crossbar.data(), W, H});
+  REQUIRE(bridged.size() == 1);
+  CHECK(std::abs(bridged[0].x - (100.0f + s.runnerHeadDxPx)) < 0.01f);
+  CHECK(std::abs(bridged[0].y - (30.0f + s.runnerHeadDyPx)) < 0.01f);
+  vision::MeanShiftSettings noBridge = s;
+  noBridge.runnerBridgePx = 4;
+  const auto split = vision::localizeObjects(samples, noBridge, {crossbar.data(), W, H});
+  REQUIRE(split.size() == 1);
+  CHECK(split[0].y > 30.0f + s.runnerHeadDyPx + 5.0f);
+
   // The figure 5 px above the image's top edge (its head cut off): the middle's height comes from
   // the feet (the bottom row, 31) instead of the visible top.
   const auto atTop = figureImage(W, H, 100.0f, -5, 8);
