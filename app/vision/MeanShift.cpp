@@ -30,6 +30,9 @@ core::Status declareMeanShiftParams(core::ParamRegistry& r) {
   SACCADE_TRY(r.declareInt("meanshift.runner_min_pixels", 40, 1, 100000, "px", "Dark components with fewer pixels are not a silhouette."));
   SACCADE_TRY(r.declareFloat("meanshift.runner_max_width_px", 50.0, 1.0, 1024.0, "px", "Dark components wider than this are background, not the runner."));
   SACCADE_TRY(r.declareFloat("meanshift.runner_max_height_px", 44.0, 1.0, 1024.0, "px", "Dark components taller than this are background, not the runner."));
+  SACCADE_TRY(r.declareFloat("meanshift.runner_fragment_min_height_px", 17.0, 0.0, 1024.0, "px", "A silhouette at least this tall and at most runner_fragment_max_height_px (shorter than a whole figure, 28-39 working px on the rooftop runner) with a pixel darker than the band within 2 px (a foreground girder) is a part of the runner whose head the girder hides (mostly the fall pose's trailing leg beside a girder bar): placed from its bottom (runner_feet_dy_px) and its top rows' centre + runner_fragment_dx_px (0 = never)."));
+  SACCADE_TRY(r.declareFloat("meanshift.runner_fragment_max_height_px", 25.0, 0.0, 1024.0, "px", "See runner_fragment_min_height_px (working px)."));
+  SACCADE_TRY(r.declareFloat("meanshift.runner_fragment_dx_px", 1.0, -64.0, 64.0, "px", "Runner middle minus the top rows' centre of a part whose head a girder hides, x (working px; fitted on the fall-pose parts of 5,000 frames of seed 1: median +1.0)."));
   SACCADE_TRY(r.declareFloat("meanshift.runner_stumble_trail_px", 28.0, 0.0, 1024.0, "px", "A silhouette reaching at least this far left of its head centre is the stumble pose (bent forward, the head at the front: 35 working px on the rooftop runner, the other poses 9-26), placed by runner_stumble_dx/dy_px from its head (0: never)."));
   SACCADE_TRY(r.declareFloat("meanshift.runner_stumble_dx_px", -13.1, -64.0, 64.0, "px", "Runner middle minus head centre of the stumble pose, x (working px; median over the stumble frames of 5,000 of seed 1; the sprite: -6.6 logical px = -14 working px)."));
   SACCADE_TRY(r.declareFloat("meanshift.runner_stumble_dy_px", 11.4, -64.0, 64.0, "px", "Runner middle minus silhouette top of the stumble pose, y (working px; the sprite: 6.5 logical px = 10.4 working px)."));
@@ -63,6 +66,9 @@ MeanShiftSettings MeanShiftSettings::from(const core::ParamRegistry& r) {
   s.runnerMinPixels = r.integer32("meanshift.runner_min_pixels");
   s.runnerMaxWidthPx = r.real("meanshift.runner_max_width_px");
   s.runnerMaxHeightPx = r.real("meanshift.runner_max_height_px");
+  s.runnerFragmentMinHeightPx = r.real("meanshift.runner_fragment_min_height_px");
+  s.runnerFragmentMaxHeightPx = r.real("meanshift.runner_fragment_max_height_px");
+  s.runnerFragmentDxPx = r.real("meanshift.runner_fragment_dx_px");
   s.runnerStumbleTrailPx = r.real("meanshift.runner_stumble_trail_px");
   s.runnerStumbleDxPx = r.real("meanshift.runner_stumble_dx_px");
   s.runnerStumbleDyPx = r.real("meanshift.runner_stumble_dy_px");
@@ -149,6 +155,7 @@ struct Silhouette {
   double headX;
   bool cut;
   int pixels;
+  bool fragment;  // a part whose head an occluder hides (MeanShiftSettings::runnerFragment*)
 };
 
 std::optional<Silhouette> findSilhouette(const GrayView& g, core::Point2f c, const MeanShiftSettings& s) {
@@ -237,7 +244,18 @@ std::optional<Silhouette> findSilhouette(const GrayView& g, core::Point2f c, con
   if (occludedRight && !occludedLeft) headX = static_cast<double>(hx0) + static_cast<double>(s.runnerHeadHalfWidthPx);
   if (occludedLeft && !occludedRight) headX = static_cast<double>(hx1) - static_cast<double>(s.runnerHeadHalfWidthPx);
   const bool cut = (bx0 == 0 && x0 > 0) || (by0 == 0 && y0 > 0) || (bx1 == ww - 1 && x1 < g.width - 1) || (by1 == wh - 1 && y1 < g.height - 1);
-  return Silhouette{x0 + bx0, y0 + by0, x0 + bx1, y0 + by1, x0 + headX, cut, static_cast<int>(best.size())};
+  const float height = static_cast<float>(by1 - by0 + 1);
+  bool fragment = false;
+  if (s.runnerFragmentMinHeightPx > 0 && height >= s.runnerFragmentMinHeightPx && height <= s.runnerFragmentMaxHeightPx)
+    for (size_t k = 0; k < best.size() && !fragment; ++k) {
+      const int x = x0 + best[k] % ww, y = y0 + best[k] / ww;
+      for (int d = 1; d <= 2 && !fragment; ++d)
+        for (const auto [dx, dy] : {std::pair{d, 0}, std::pair{-d, 0}, std::pair{0, d}, std::pair{0, -d}}) {
+          const int nx = x + dx, ny = y + dy;
+          if (nx >= 0 && ny >= 0 && nx < g.width && ny < g.height && g.at(nx, ny) < s.runnerDarkMin) fragment = true;
+        }
+    }
+  return Silhouette{x0 + bx0, y0 + by0, x0 + bx1, y0 + by1, x0 + headX, cut, static_cast<int>(best.size()), fragment};
 }
 
 core::Point2f middleOf(const Silhouette& sil, const MeanShiftSettings& s) {
@@ -246,7 +264,9 @@ core::Point2f middleOf(const Silhouette& sil, const MeanShiftSettings& s) {
   // at the image's top row has its head (partly) off screen: its bottom, the feet, at the poses'
   // mean offset, is the better estimate of the height there. The stumble pose (bent forward, the
   // body trailing far behind the head, which lies lower and further forward in the sprite) has
-  // offsets of its own.
+  // offsets of its own. A part of the figure shorter than a whole one beside an occluder (its
+  // head hidden behind it) is placed from its bottom too.
+  if (sil.fragment) return {static_cast<float>(sil.headX) + s.runnerFragmentDxPx, static_cast<float>(sil.y1 + 1) - s.runnerFeetDyPx};
   if (sil.y0 == 0) return {static_cast<float>(sil.headX) + s.runnerHeadDxPx, static_cast<float>(sil.y1 + 1) - s.runnerFeetDyPx};
   const bool stumble = s.runnerStumbleTrailPx > 0 && sil.headX - static_cast<double>(sil.x0) >= static_cast<double>(s.runnerStumbleTrailPx);
   return {static_cast<float>(sil.headX) + (stumble ? s.runnerStumbleDxPx : s.runnerHeadDxPx),

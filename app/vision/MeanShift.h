@@ -46,6 +46,12 @@ struct MeanShiftSettings {
   int runnerMinPixels = 40;        // smaller dark components are noise
   float runnerMaxWidthPx = 50.0f;  // larger components are background (girders, interiors), working px
   float runnerMaxHeightPx = 44.0f;
+  // A part of the runner beside a girder whose head the girder hides (the fall pose's trailing leg
+  // left of a girder bar): a silhouette in this height range (a whole figure is 28-39 px tall)
+  // with an occluder within 2 px is placed from its bottom, head centre x + runnerFragmentDxPx.
+  float runnerFragmentMinHeightPx = 17.0f;  // working px (0 = never)
+  float runnerFragmentMaxHeightPx = 25.0f;
+  float runnerFragmentDxPx = 1.0f;          // runner middle - head centre of such a part, working px
   float runnerStumbleTrailPx = 28.0f;  // a silhouette reaching this far left of its head centre is the stumble pose
   float runnerStumbleDxPx = -13.1f;    // runner middle - head centre of that pose, working px
   float runnerStumbleDyPx = 11.4f;     // runner middle - silhouette top of that pose, working px

@@ -203,6 +203,21 @@ TEST_CASE("the localize step keeps the centroid when the dark region is backgrou
   const auto girder = localized(blobImage(90, 35, 109, 70, 0.11f));
   CHECK(girder.x == doctest::Approx(centroid.x));
   CHECK(girder.y == doctest::Approx(centroid.y));
+  // A part shorter than a whole figure beside a girder: an 8 x 18 blob (x 90..97, y 50..67) whose
+  // right side touches a girder column (x 98..110, darker than the band) is placed from its bottom
+  // (68 - feet offset) and its top rows' centre (the visible left edge 90 + the head half width,
+  // as the girder borders it on the right) + runnerFragmentDxPx.
+  auto part = blobImage(90, 50, 97, 67, 0.14f);
+  for (int y = 0; y < H; ++y)
+    for (int x = 98; x <= 110; ++x) part[static_cast<size_t>(y * W + x)] = 0.11f;
+  const auto legs = localized(part);
+  CHECK(legs.x == doctest::Approx(90.0f + s.runnerHeadHalfWidthPx + s.runnerFragmentDxPx));
+  CHECK(legs.y == doctest::Approx(68.0f - s.runnerFeetDyPx));
+  s.runnerFragmentMinHeightPx = 0;  // off: the head anchor on the part's top
+  const auto asHead = localized(part);
+  CHECK(asHead.x == doctest::Approx(90.0f + s.runnerHeadHalfWidthPx + s.runnerHeadDxPx));
+  CHECK(asHead.y == doctest::Approx(50.0f + s.runnerHeadDyPx));
+  s.runnerFragmentMinHeightPx = 17;
   // The stumble pose: a body bar 40 x 10 (x 76..115, y 48..57) trailing left of a head block
   // 9 x 8 (x 110..118, y 40..47): the head centre (114) lies 38 px right of the silhouette's left
   // edge, more than runnerStumbleTrailPx: the head plus the stumble pose's offsets.
