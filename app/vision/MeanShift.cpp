@@ -18,6 +18,8 @@ core::Status declareMeanShiftParams(core::ParamRegistry& r) {
   SACCADE_TRY(r.declareChoice("meanshift.runner_localize", {"centroid", "silhouette"}, "silhouette", "Runner position: the cluster centroid, or (the localize step) a fixed offset from the head of the dark silhouette found around it on the sharp gray image."));
   SACCADE_TRY(r.declareFloat("meanshift.runner_window_px", 32.0, 4.0, 128.0, "px", "Half-side of the window around a runner centroid searched for its silhouette."));
   SACCADE_TRY(r.declareInt("meanshift.runner_link_px", 4, 1, 16, "px", "Dark pixels this close (Chebyshev, working px) belong to one silhouette (joins the head across the neck)."));
+  SACCADE_TRY(r.declareBool("meanshift.runner_drop_fringe", true, "A dark-band pixel between a pixel darker than the band (a foreground girder) and one lighter than it, in its row or column, is the girder's resampled edge, not the runner: left out of the silhouettes (the edge's one-pixel line otherwise joins a runner touching the girder into a component too tall for a silhouette)."));
+  SACCADE_TRY(r.declareInt("meanshift.runner_bridge_px", 8, 0, 64, "px", "Dark pixels on the two sides of at most this many occluder pixels in a row or a column (darker than runner_dark_min: a foreground girder, or its resampled edge) belong to one silhouette too: joins the runner's parts across the girders' diagonals and crossbar, 3-7 working px (0 = off)."));
   SACCADE_TRY(r.declareInt("meanshift.runner_head_px", 6, 1, 64, "px", "Rows at the top of the silhouette that make up the head anchor."));
   SACCADE_TRY(r.declareFloat("meanshift.runner_head_dx_px", -6.0, -64.0, 64.0, "px", "Runner middle minus head centre, x (working px): fitted to the rooftop poses on seed 1 (the sprites: running 2.5 logical px = 5.3 working px, the jump and fall poses more; medians over 5,000 frames: running -3.8, jumping -6.8, falling -4.8; app/vision/CNN.md)."));
   SACCADE_TRY(r.declareFloat("meanshift.runner_feet_dy_px", 16.8, -64.0, 64.0, "px", "Silhouette bottom minus runner middle, for a silhouette cut by the image's top edge (working px; the rooftop poses' feet 9-12 logical px below the sprite middle, mean 10.5 = 16.8 working px)."));
@@ -28,6 +30,9 @@ core::Status declareMeanShiftParams(core::ParamRegistry& r) {
   SACCADE_TRY(r.declareInt("meanshift.runner_min_pixels", 40, 1, 100000, "px", "Dark components with fewer pixels are not a silhouette."));
   SACCADE_TRY(r.declareFloat("meanshift.runner_max_width_px", 50.0, 1.0, 1024.0, "px", "Dark components wider than this are background, not the runner."));
   SACCADE_TRY(r.declareFloat("meanshift.runner_max_height_px", 44.0, 1.0, 1024.0, "px", "Dark components taller than this are background, not the runner."));
+  SACCADE_TRY(r.declareFloat("meanshift.runner_fragment_min_height_px", 17.0, 0.0, 1024.0, "px", "A silhouette at least this tall and at most runner_fragment_max_height_px (shorter than a whole figure, 28-39 working px on the rooftop runner) with a pixel darker than the band within 2 px (a foreground girder) is a part of the runner whose head the girder hides (mostly the fall pose's trailing leg beside a girder bar): placed from its bottom (runner_feet_dy_px) and its top rows' centre + runner_fragment_dx_px (0 = never)."));
+  SACCADE_TRY(r.declareFloat("meanshift.runner_fragment_max_height_px", 25.0, 0.0, 1024.0, "px", "See runner_fragment_min_height_px (working px)."));
+  SACCADE_TRY(r.declareFloat("meanshift.runner_fragment_dx_px", 1.0, -64.0, 64.0, "px", "Runner middle minus the top rows' centre of a part whose head a girder hides, x (working px; fitted on the fall-pose parts of 5,000 frames of seed 1: median +1.0)."));
   SACCADE_TRY(r.declareFloat("meanshift.runner_stumble_trail_px", 28.0, 0.0, 1024.0, "px", "A silhouette reaching at least this far left of its head centre is the stumble pose (bent forward, the head at the front: 35 working px on the rooftop runner, the other poses 9-26), placed by runner_stumble_dx/dy_px from its head (0: never)."));
   SACCADE_TRY(r.declareFloat("meanshift.runner_stumble_dx_px", -13.1, -64.0, 64.0, "px", "Runner middle minus head centre of the stumble pose, x (working px; median over the stumble frames of 5,000 of seed 1; the sprite: -6.6 logical px = -14 working px)."));
   SACCADE_TRY(r.declareFloat("meanshift.runner_stumble_dy_px", 11.4, -64.0, 64.0, "px", "Runner middle minus silhouette top of the stumble pose, y (working px; the sprite: 6.5 logical px = 10.4 working px)."));
@@ -53,7 +58,9 @@ MeanShiftSettings MeanShiftSettings::from(const core::ParamRegistry& r) {
   s.runnerDarkMin = r.real("meanshift.runner_dark_min");
   s.runnerDarkMax = r.real("meanshift.runner_dark_max");
   s.runnerLinkPx = r.integer32("meanshift.runner_link_px");
+  s.runnerDropFringe = r.flag("meanshift.runner_drop_fringe");
   s.runnerHeadPx = r.integer32("meanshift.runner_head_px");
+  s.runnerBridgePx = r.integer32("meanshift.runner_bridge_px");
   s.runnerHeadDxPx = r.real("meanshift.runner_head_dx_px");
   s.runnerHeadDyPx = r.real("meanshift.runner_head_dy_px");
   s.runnerHeadHalfWidthPx = r.real("meanshift.runner_head_half_width_px");
@@ -61,6 +68,9 @@ MeanShiftSettings MeanShiftSettings::from(const core::ParamRegistry& r) {
   s.runnerMinPixels = r.integer32("meanshift.runner_min_pixels");
   s.runnerMaxWidthPx = r.real("meanshift.runner_max_width_px");
   s.runnerMaxHeightPx = r.real("meanshift.runner_max_height_px");
+  s.runnerFragmentMinHeightPx = r.real("meanshift.runner_fragment_min_height_px");
+  s.runnerFragmentMaxHeightPx = r.real("meanshift.runner_fragment_max_height_px");
+  s.runnerFragmentDxPx = r.real("meanshift.runner_fragment_dx_px");
   s.runnerStumbleTrailPx = r.real("meanshift.runner_stumble_trail_px");
   s.runnerStumbleDxPx = r.real("meanshift.runner_stumble_dx_px");
   s.runnerStumbleDyPx = r.real("meanshift.runner_stumble_dy_px");
@@ -149,6 +159,7 @@ struct Silhouette {
   double headX;
   bool cut;
   int pixels;
+  bool fragment;  // a part whose head an occluder hides (MeanShiftSettings::runnerFragment*)
 };
 
 std::optional<Silhouette> findSilhouette(const GrayView& g, core::Point2f c, const MeanShiftSettings& s) {
@@ -159,13 +170,28 @@ std::optional<Silhouette> findSilhouette(const GrayView& g, core::Point2f c, con
   const int y0 = std::max(0, cy - r), y1 = std::min(g.height - 1, cy + r);
   if (x0 > x1 || y0 > y1) return std::nullopt;
   const int ww = x1 - x0 + 1, wh = y1 - y0 + 1, link = s.runnerLinkPx;
-  // 0 = not dark, 1 = dark and not yet reached, 2 = reached.
+  // 0 = not dark, 1 = dark and not yet reached, 2 = reached, 3 = occluder (darker than the band).
   std::vector<uint8_t> m(static_cast<size_t>(ww) * static_cast<size_t>(wh));
   for (int y = 0; y < wh; ++y)
     for (int x = 0; x < ww; ++x) {
       const float v = g.at(x0 + x, y0 + y);
-      m[static_cast<size_t>(y * ww + x)] = v >= s.runnerDarkMin && v <= s.runnerDarkMax ? 1 : 0;
+      m[static_cast<size_t>(y * ww + x)] = v < s.runnerDarkMin ? 3 : v <= s.runnerDarkMax ? 1 : 0;
     }
+  // A girder's edge, resampled from the frame to working px, blends the girder with what lies
+  // beside it into a one-pixel line that can fall in the dark band: such a pixel has the girder
+  // (darker than the band) on one side and something lighter than the band on the other: it
+  // counts as part of the occluder.
+  if (s.runnerDropFringe) {
+    const auto fringe = [&](int x, int y, int dx, int dy) {
+      const int ax = x - dx, ay = y - dy, bx = x + dx, by = y + dy;
+      if (ax < 0 || ay < 0 || bx >= g.width || by >= g.height) return false;
+      const float a = g.at(ax, ay), b = g.at(bx, by);
+      return (a < s.runnerDarkMin && b > s.runnerDarkMax) || (b < s.runnerDarkMin && a > s.runnerDarkMax);
+    };
+    for (int y = 0; y < wh; ++y)
+      for (int x = 0; x < ww; ++x)
+        if (auto& v = m[static_cast<size_t>(y * ww + x)]; v == 1 && (fringe(x0 + x, y0 + y, 1, 0) || fringe(x0 + x, y0 + y, 0, 1))) v = 3;
+  }
   std::vector<int> stack, comp, best;
   for (int start = 0; start < ww * wh; ++start) {
     if (m[static_cast<size_t>(start)] != 1) continue;
@@ -184,6 +210,15 @@ std::optional<Silhouette> findSilhouette(const GrayView& g, core::Point2f c, con
           auto& v = m[static_cast<size_t>(ny * ww + nx)];
           if (v == 1) v = 2, stack.push_back(ny * ww + nx);
         }
+      // Across an occluder: the first dark pixel beyond at most runnerBridgePx occluder pixels
+      // straight right, left, down or up.
+      for (const auto [dx, dy] : {std::pair{1, 0}, std::pair{-1, 0}, std::pair{0, 1}, std::pair{0, -1}}) {
+        int nx = x + dx, ny = y + dy, run = 0;
+        while (run <= s.runnerBridgePx && nx >= 0 && ny >= 0 && nx < ww && ny < wh && m[static_cast<size_t>(ny * ww + nx)] == 3) nx += dx, ny += dy, ++run;
+        if (run == 0 || run > s.runnerBridgePx || nx < 0 || ny < 0 || nx >= ww || ny >= wh) continue;
+        auto& v = m[static_cast<size_t>(ny * ww + nx)];
+        if (v == 1) v = 2, stack.push_back(ny * ww + nx);
+      }
     }
     const bool fits = static_cast<float>(bx1 - bx0 + 1) <= s.runnerMaxWidthPx && static_cast<float>(by1 - by0 + 1) <= s.runnerMaxHeightPx;
     if (fits && static_cast<int>(comp.size()) >= s.runnerMinPixels && comp.size() > best.size()) best = comp;
@@ -213,7 +248,18 @@ std::optional<Silhouette> findSilhouette(const GrayView& g, core::Point2f c, con
   if (occludedRight && !occludedLeft) headX = static_cast<double>(hx0) + static_cast<double>(s.runnerHeadHalfWidthPx);
   if (occludedLeft && !occludedRight) headX = static_cast<double>(hx1) - static_cast<double>(s.runnerHeadHalfWidthPx);
   const bool cut = (bx0 == 0 && x0 > 0) || (by0 == 0 && y0 > 0) || (bx1 == ww - 1 && x1 < g.width - 1) || (by1 == wh - 1 && y1 < g.height - 1);
-  return Silhouette{x0 + bx0, y0 + by0, x0 + bx1, y0 + by1, x0 + headX, cut, static_cast<int>(best.size())};
+  const float height = static_cast<float>(by1 - by0 + 1);
+  bool fragment = false;
+  if (s.runnerFragmentMinHeightPx > 0 && height >= s.runnerFragmentMinHeightPx && height <= s.runnerFragmentMaxHeightPx)
+    for (size_t k = 0; k < best.size() && !fragment; ++k) {
+      const int x = x0 + best[k] % ww, y = y0 + best[k] / ww;
+      for (int d = 1; d <= 2 && !fragment; ++d)
+        for (const auto [dx, dy] : {std::pair{d, 0}, std::pair{-d, 0}, std::pair{0, d}, std::pair{0, -d}}) {
+          const int nx = x + dx, ny = y + dy;
+          if (nx >= 0 && ny >= 0 && nx < g.width && ny < g.height && g.at(nx, ny) < s.runnerDarkMin) fragment = true;
+        }
+    }
+  return Silhouette{x0 + bx0, y0 + by0, x0 + bx1, y0 + by1, x0 + headX, cut, static_cast<int>(best.size()), fragment};
 }
 
 core::Point2f middleOf(const Silhouette& sil, const MeanShiftSettings& s) {
@@ -222,7 +268,9 @@ core::Point2f middleOf(const Silhouette& sil, const MeanShiftSettings& s) {
   // at the image's top row has its head (partly) off screen: its bottom, the feet, at the poses'
   // mean offset, is the better estimate of the height there. The stumble pose (bent forward, the
   // body trailing far behind the head, which lies lower and further forward in the sprite) has
-  // offsets of its own.
+  // offsets of its own. A part of the figure shorter than a whole one beside an occluder (its
+  // head hidden behind it) is placed from its bottom too.
+  if (sil.fragment) return {static_cast<float>(sil.headX) + s.runnerFragmentDxPx, static_cast<float>(sil.y1 + 1) - s.runnerFeetDyPx};
   if (sil.y0 == 0) return {static_cast<float>(sil.headX) + s.runnerHeadDxPx, static_cast<float>(sil.y1 + 1) - s.runnerFeetDyPx};
   const bool stumble = s.runnerStumbleTrailPx > 0 && sil.headX - static_cast<double>(sil.x0) >= static_cast<double>(s.runnerStumbleTrailPx);
   return {static_cast<float>(sil.headX) + (stumble ? s.runnerStumbleDxPx : s.runnerHeadDxPx),

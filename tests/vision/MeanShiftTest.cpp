@@ -116,15 +116,52 @@ TEST_CASE("the runner's localize step moves the centroid onto the silhouette's h
 
   // A girder (darker than the runner) in front of the head's right side: the head centre is its
   // visible left edge + the half width (the test head is 7 px wide), not the visible part's mean.
+  // (From x 102 on: a one-pixel sliver of the figure between the girder and the sky, here the
+  // head's top pixel at x 100, would be taken for the girder's edge by the fringe rule below.)
   auto hidden = img;
   for (int y = 20; y < 80; ++y)
-    for (int x = 101; x < 112; ++x) hidden[static_cast<size_t>(y * W + x)] = 0.11f;
+    for (int x = 102; x < 112; ++x) hidden[static_cast<size_t>(y * W + x)] = 0.11f;
   vision::MeanShiftSettings headHalf3 = s;
   headHalf3.runnerHeadHalfWidthPx = 3.0f;
   const auto behind = vision::localizeObjects(samples, headHalf3, {hidden.data(), W, H});
   REQUIRE(behind.size() == 1);
   CHECK(std::abs(behind[0].x - (100.0f + s.runnerHeadDxPx)) < 0.01f);
   CHECK(std::abs(behind[0].y - (30.0f + s.runnerHeadDyPx)) < 0.01f);
+
+  // A girder column left of the figure (x 78..84) whose resampled edge is a one-pixel line in the
+  // dark band (x 85, between the girder and the light sky) that the figure's left leg touches:
+  // without the fringe rule the line joins the figure into a component as tall as the image (no
+  // silhouette, the centroid stays); with it, the figure's head anchor.
+  auto besideGirder = img;
+  for (int y = 0; y < H; ++y) {
+    for (int x = 78; x <= 84; ++x) besideGirder[static_cast<size_t>(y * W + x)] = 0.11f;
+    besideGirder[static_cast<size_t>(y * W + 85)] = 0.14f;
+  }
+  const auto fringed = vision::localizeObjects(samples, s, {besideGirder.data(), W, H});
+  REQUIRE(fringed.size() == 1);
+  CHECK(std::abs(fringed[0].x - (100.0f + s.runnerHeadDxPx)) < 0.01f);
+  CHECK(std::abs(fringed[0].y - (30.0f + s.runnerHeadDyPx)) < 0.01f);
+  vision::MeanShiftSettings keepFringe = s;
+  keepFringe.runnerDropFringe = false;
+  const auto joined = vision::localizeObjects(samples, keepFringe, {besideGirder.data(), W, H});
+  REQUIRE(joined.size() == 1);
+  CHECK(std::abs(joined[0].x - plain[0].x) < 1e-4f);
+
+  // A girder's crossbar over the lower head and the neck (rows 35..39): the head's visible part
+  // (rows 30..34, fewer than runnerMinPixels) is joined to the body across the 5 occluder rows,
+  // so the silhouette's top is still the head's; without the bridge it would be the torso's.
+  auto crossbar = img;
+  for (int y = 35; y <= 39; ++y)
+    for (int x = 0; x < W; ++x) crossbar[static_cast<size_t>(y * W + x)] = 0.11f;
+  const auto bridged = vision::localizeObjects(samples, s, {crossbar.data(), W, H});
+  REQUIRE(bridged.size() == 1);
+  CHECK(std::abs(bridged[0].x - (100.0f + s.runnerHeadDxPx)) < 0.01f);
+  CHECK(std::abs(bridged[0].y - (30.0f + s.runnerHeadDyPx)) < 0.01f);
+  vision::MeanShiftSettings noBridge = s;
+  noBridge.runnerBridgePx = 4;
+  const auto split = vision::localizeObjects(samples, noBridge, {crossbar.data(), W, H});
+  REQUIRE(split.size() == 1);
+  CHECK(split[0].y > 30.0f + s.runnerHeadDyPx + 5.0f);
 
   // The figure 5 px above the image's top edge (its head cut off): the middle's height comes from
   // the feet (the bottom row, 31) instead of the visible top.
@@ -166,6 +203,21 @@ TEST_CASE("the localize step keeps the centroid when the dark region is backgrou
   const auto girder = localized(blobImage(90, 35, 109, 70, 0.11f));
   CHECK(girder.x == doctest::Approx(centroid.x));
   CHECK(girder.y == doctest::Approx(centroid.y));
+  // A part shorter than a whole figure beside a girder: an 8 x 18 blob (x 90..97, y 50..67) whose
+  // right side touches a girder column (x 98..110, darker than the band) is placed from its bottom
+  // (68 - feet offset) and its top rows' centre (the visible left edge 90 + the head half width,
+  // as the girder borders it on the right) + runnerFragmentDxPx.
+  auto part = blobImage(90, 50, 97, 67, 0.14f);
+  for (int y = 0; y < H; ++y)
+    for (int x = 98; x <= 110; ++x) part[static_cast<size_t>(y * W + x)] = 0.11f;
+  const auto legs = localized(part);
+  CHECK(legs.x == doctest::Approx(90.0f + s.runnerHeadHalfWidthPx + s.runnerFragmentDxPx));
+  CHECK(legs.y == doctest::Approx(68.0f - s.runnerFeetDyPx));
+  s.runnerFragmentMinHeightPx = 0;  // off: the head anchor on the part's top
+  const auto asHead = localized(part);
+  CHECK(asHead.x == doctest::Approx(90.0f + s.runnerHeadHalfWidthPx + s.runnerHeadDxPx));
+  CHECK(asHead.y == doctest::Approx(50.0f + s.runnerHeadDyPx));
+  s.runnerFragmentMinHeightPx = 17;
   // The stumble pose: a body bar 40 x 10 (x 76..115, y 48..57) trailing left of a head block
   // 9 x 8 (x 110..118, y 40..47): the head centre (114) lies 38 px right of the silhouette's left
   // edge, more than runnerStumbleTrailPx: the head plus the stumble pose's offsets.
