@@ -212,7 +212,7 @@ std::optional<Silhouette> findSilhouette(const GrayView& g, core::Point2f c, con
         }
       // Across an occluder: the first dark pixel beyond at most runnerBridgePx occluder pixels
       // straight right, left, down or up.
-      for (const auto [dx, dy] : {std::pair{1, 0}, std::pair{-1, 0}, std::pair{0, 1}, std::pair{0, -1}}) {
+      for (const auto& [dx, dy] : {std::pair{1, 0}, std::pair{-1, 0}, std::pair{0, 1}, std::pair{0, -1}}) {
         int nx = x + dx, ny = y + dy, run = 0;
         while (run <= s.runnerBridgePx && nx >= 0 && ny >= 0 && nx < ww && ny < wh && m[static_cast<size_t>(ny * ww + nx)] == 3) nx += dx, ny += dy, ++run;
         if (run == 0 || run > s.runnerBridgePx || nx < 0 || ny < 0 || nx >= ww || ny >= wh) continue;
@@ -254,7 +254,7 @@ std::optional<Silhouette> findSilhouette(const GrayView& g, core::Point2f c, con
     for (size_t k = 0; k < best.size() && !fragment; ++k) {
       const int x = x0 + best[k] % ww, y = y0 + best[k] / ww;
       for (int d = 1; d <= 2 && !fragment; ++d)
-        for (const auto [dx, dy] : {std::pair{d, 0}, std::pair{-d, 0}, std::pair{0, d}, std::pair{0, -d}}) {
+        for (const auto& [dx, dy] : {std::pair{d, 0}, std::pair{-d, 0}, std::pair{0, d}, std::pair{0, -d}}) {
           const int nx = x + dx, ny = y + dy;
           if (nx >= 0 && ny >= 0 && nx < g.width && ny < g.height && g.at(nx, ny) < s.runnerDarkMin) fragment = true;
         }
