@@ -198,10 +198,6 @@ core::Status CnnStage::recordImpl(gpu::ComputeBatch& batch, const Buffer& gray, 
   if (count > m_maxSamples || samples.size() < static_cast<VkDeviceSize>(count) * sizeof(CnnSample))
     return core::makeError(core::ErrorCode::BadInput, "cnn: too many samples for the stage or the sample buffer");
   m_count = count;
-  m_lastGray = &gray;
-  m_lastSamples = &samples;
-  m_lastW = width;
-  m_lastH = height;
   if (count == 0) {
     batch.mark("cnn");
     return {};
@@ -266,19 +262,21 @@ std::span<const uint32_t> CnnStage::classes() const {
   return {static_cast<const uint32_t*>(m_classes.mapped()), m_count};
 }
 
-core::Status CnnStage::readPatches(std::vector<float>& patches) {
-  patches.resize(static_cast<size_t>(m_count) * kCnnPatchPixels);
-  if (m_count == 0) return {};
-  if (m_mode == CnnMode::Dense) {
-    if (!m_patches.valid())
-      SACCADE_TRY(alloc(*m_ctx, m_patches, static_cast<VkDeviceSize>(m_maxSamples) * kCnnPatchPixels * 4, MemoryKind::Device));
-    struct { uint32_t W, H, N; } push{static_cast<uint32_t>(m_lastW), static_cast<uint32_t>(m_lastH), m_count};
-    SACCADE_TRY(gpu::submitOnce(*m_ctx, [&](gpu::ComputeBatch& b) {
-      b.dispatch(m_patchKernel, {*m_lastGray, *m_lastSamples, m_patches}, push,
-                 gpu::groupsFor(m_count * static_cast<uint32_t>(kCnnPatchPixels), kPatchLocal));
-      b.barrier();
-    }));
-  }
+core::Status CnnStage::readPatches(const Buffer& gray, int width, int height, std::span<const CnnSample> samples,
+                                   std::vector<float>& patches) {
+  if (width < 1 || height < 1 || gray.size() < static_cast<VkDeviceSize>(width) * static_cast<VkDeviceSize>(height) * 4)
+    return core::makeError(core::ErrorCode::BadInput, "cnn: gray buffer smaller than the image size");
+  const uint32_t n = static_cast<uint32_t>(std::min<size_t>(samples.size(), m_maxSamples));
+  patches.resize(static_cast<size_t>(n) * kCnnPatchPixels);
+  if (n == 0) return {};
+  std::memcpy(m_samples.mapped(), samples.data(), n * sizeof(CnnSample));
+  if (!m_patches.valid())
+    SACCADE_TRY(alloc(*m_ctx, m_patches, static_cast<VkDeviceSize>(m_maxSamples) * kCnnPatchPixels * 4, MemoryKind::Device));
+  struct { uint32_t W, H, N; } push{static_cast<uint32_t>(width), static_cast<uint32_t>(height), n};
+  SACCADE_TRY(gpu::submitOnce(*m_ctx, [&](gpu::ComputeBatch& b) {
+    b.dispatch(m_patchKernel, {gray, m_samples, m_patches}, push, gpu::groupsFor(n * static_cast<uint32_t>(kCnnPatchPixels), kPatchLocal));
+    b.barrier();
+  }));
   return gpu::downloadSpan(*m_ctx, m_patches, std::span<float>(patches));
 }
 

@@ -52,9 +52,11 @@ class CnnStage {
   std::span<const float> scores() const;      // count()*4: runner, non-lethal, lethal, other
   std::span<const uint32_t> classes() const;  // count(): argmax of the scores (CnnClass)
   uint32_t count() const { return m_count; }
-  // Debug tap: count()*900 patch pixels, as cnn_patches cuts them. Runs cnn_patches in its own
-  // submission in Dense mode (which never materialises patches).
-  core::Status readPatches(std::vector<float>& patches);
+  // Debug tap: the 900 patch pixels of each of `samples` (at most maxSamples()) cut from `gray`
+  // (width x height) as cnn_patches cuts them, in a submission of its own, whichever pass ran last
+  // (the pipeline shows its first pass's samples). Overwrites the samples buffer.
+  core::Status readPatches(const gpu::Buffer& gray, int width, int height, std::span<const CnnSample> samples,
+                           std::vector<float>& patches);
   CnnMode mode() const { return m_mode; }
   // Profiling: also mark after each kernel ("cnn.pad", "cnn.conv1", "cnn.conv2"; the last stays
   // "cnn"), so ComputeBatch::stageTimes() splits the stage. Off by default.
@@ -77,9 +79,6 @@ class CnnStage {
   CnnMode m_mode = CnnMode::Dense;
   CnnLayout m_layout;  // map counts the kernels are specialized for
   bool m_detailedMarks = false;
-  const gpu::Buffer* m_lastGray = nullptr;  // for readPatches
-  const gpu::Buffer* m_lastSamples = nullptr;
-  int m_lastW = 0, m_lastH = 0;
   gpu::Kernel m_patchKernel, m_forwardKernel, m_padKernel, m_conv1Kernel, m_conv2Kernel, m_classifyKernel;
   uint32_t m_denseW = 0, m_denseH = 0;  // image size the dense maps are allocated for
   gpu::Buffer m_g, m_q, m_t;  // Device: padded gray, dense pooled-conv1 and conv2 maps (Dense)

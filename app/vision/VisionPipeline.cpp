@@ -229,7 +229,7 @@ class GpuPipeline final : public VisionPipeline {
       bb.stages.push_back({"crate_localize", gpuMs, msSince(th)});
     }
 
-    if (taps) SACCADE_TRY(fillTaps(*taps));
+    if (taps) SACCADE_TRY(fillTaps(*taps, cnnSamples));
     for (const auto& s : bb.stages) bb.totalGpuMs += s.gpuMs;
     bb.totalWallMs = msSince(t0);
     return bb;
@@ -240,7 +240,8 @@ class GpuPipeline final : public VisionPipeline {
   std::string deviceName() const override { return m_ctx.info().name; }
 
  private:
-  core::Status fillTaps(DebugTaps& t) {
+  // firstPass: the first CNN pass's samples, whose patches the tap shows (as the cpu backend's).
+  core::Status fillTaps(DebugTaps& t, std::span<const CnnSample> firstPass) {
     t.width = m_early.width;
     t.height = m_early.height;
     SACCADE_TRY(m_earlyStage->readFovea(t.fovea));
@@ -250,12 +251,9 @@ class GpuPipeline final : public VisionPipeline {
     SACCADE_TRY(m_houghStage->readAccumulator(t.hough));
     t.houghAngles = m_houghStage->geometry().nAngles;
     t.houghRho = m_houghStage->geometry().nRho;
-    if (m_cnnStage->count() > 0) {
-      SACCADE_TRY(m_cnnStage->readPatches(t.patches));
-      t.patches.resize(std::min(t.patches.size(), DebugTaps::kMaxTapPatches * kCnnPatchPixels));
-    } else {
-      t.patches.clear();
-    }
+    SACCADE_TRY(m_cnnStage->readPatches(m_cnn.sharpInput ? m_earlyStage->sharpGrayBuffer() : m_earlyStage->grayBuffer(),
+                                        m_early.width, m_early.height,
+                                        firstPass.first(std::min(firstPass.size(), DebugTaps::kMaxTapPatches)), t.patches));
     return {};
   }
 

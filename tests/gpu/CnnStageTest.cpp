@@ -67,7 +67,7 @@ void checkAgainstReference(const Case& c, uint64_t seed) {
   REQUIRE(stage->count() == samples.size());
 
   std::vector<float> patches;
-  REQUIRE(stage->readPatches(patches).ok());
+  REQUIRE(stage->readPatches(*grayBuf, c.W, c.H, samples, patches).ok());
   float patchErr = 0, scoreErr = 0;
   size_t classMismatch = 0;
   float p[kCnnPatchPixels];

@@ -40,10 +40,13 @@ core::Frame gameFrame(int steps) {
 // The vulkan and cpu pipelines with the shipped models (each its own copy), `params` as given.
 struct ShippedBackends {
   std::unique_ptr<vision::VisionPipeline> gpu, cpu;
-  // One frame through both backends (each must succeed): their Blackboards, gpu first.
-  std::pair<core::Blackboard, core::Blackboard> run(const core::Frame& f, core::Point2f gaze, const core::ParamRegistry& params) const {
-    auto g = gpu->run(f, gaze, params);
-    auto c = cpu->run(f, gaze, params);
+  // One frame through both backends (each must succeed): their Blackboards, gpu first; with taps
+  // when given.
+  std::pair<core::Blackboard, core::Blackboard> run(const core::Frame& f, core::Point2f gaze, const core::ParamRegistry& params,
+                                                    vision::DebugTaps* gpuTaps = nullptr,
+                                                    vision::DebugTaps* cpuTaps = nullptr) const {
+    auto g = gpu->run(f, gaze, params, gpuTaps);
+    auto c = cpu->run(f, gaze, params, cpuTaps);
     REQUIRE(g.ok());
     REQUIRE(c.ok());
     return {std::move(g.value()), std::move(c.value())};
@@ -198,8 +201,14 @@ TEST_CASE("with the shipped models the crate recheck and the crate localize step
   int rechecked = 0, localized = 0, crates = 0;
   forOracleFrames(0, 532, [](int tick) { return tick >= 483 && (tick - 483) % 7 == 0; }, [&](const core::Frame& f) {
     const core::Point2f gaze{500, 128};
-    const auto [g, c] = p.run(f, gaze, params);
+    vision::DebugTaps gt, ct;
+    const auto [g, c] = p.run(f, gaze, params, &gt, &ct);
     CAPTURE(f.index);
+    // The patch tap shows the first pass's samples on both backends, whatever pass ran last.
+    REQUIRE(gt.patches.size() == ct.patches.size());
+    float patchErr = 0;
+    for (size_t i = 0; i < gt.patches.size(); ++i) patchErr = std::max(patchErr, std::abs(gt.patches[i] - ct.patches[i]));
+    CHECK(patchErr < 1e-5f);
     const auto hasRecheck = [](const core::Blackboard& bb) {
       return std::any_of(bb.stages.begin(), bb.stages.end(), [](const auto& st) { return st.name == "crate_recheck"; });
     };
