@@ -178,30 +178,18 @@ class GpuPipeline final : public VisionPipeline {
     bb.stages.push_back({"hough_segments", 0.0, msSince(th)});
     th = core::monotonicNs();
     bb.samples = m_host.sample(m_salientStage->candidates(), m_salientStage->maxValue(), frame.index, W, H, m_salient, bb);
-    const auto cnnSamples = HostSteps::cnnSamples(bb.samples, m_cnnStage->maxSamples());
     bb.stages.push_back({"sampling", 0.0, msSince(th)});
 
-    if (!cnnSamples.empty()) {
-      SACCADE_TRY(m_batch->begin());
-      SACCADE_TRY(m_cnnStage->record(*m_batch, m_cnn.sharpInput ? m_earlyStage->sharpGrayBuffer() : m_earlyStage->grayBuffer(),
-                                     W, H, cnnSamples));
-      SACCADE_TRY(m_batch->submitAndWait());
+    if (!bb.samples.empty()) {
+      SACCADE_TRY(cnnPass(bb.samples, W, H));
       for (const auto& s : m_batch->stageTimes()) bb.stages.push_back({s.name, s.ms, 0.0});
-      HostSteps::classify(bb.samples, m_cnnStage->scores(), m_cnnStage->classes());
-    } else {
-      bb.samples.clear();
     }
+    const size_t firstPass = bb.samples.size();  // the first pass's samples stay first (the tap's)
     if (const auto targets = crateRecheckTargets(bb.samples, meanShift); !targets.empty()) {
       th = core::monotonicNs();
       auto extra = m_host.recheckSamples(targets, frame.index, W, H, m_salient, meanShift.crateRecheckSamples);
-      const auto extraCnn = HostSteps::cnnSamples(extra, m_cnnStage->maxSamples());
-      SACCADE_TRY(m_batch->begin());
-      SACCADE_TRY(m_cnnStage->record(*m_batch, m_cnn.sharpInput ? m_earlyStage->sharpGrayBuffer() : m_earlyStage->grayBuffer(),
-                                     W, H, extraCnn));
-      SACCADE_TRY(m_batch->submitAndWait());
-      double gpuMs = 0;
-      for (const auto& s : m_batch->stageTimes()) gpuMs += s.ms;
-      HostSteps::classify(extra, m_cnnStage->scores(), m_cnnStage->classes());
+      SACCADE_TRY(cnnPass(extra, W, H));
+      const double gpuMs = m_batch->totalMs();
       const size_t first = bb.samples.size();
       bb.samples.insert(bb.samples.end(), extra.begin(), extra.end());
       keepConfirmedRechecks(bb.samples, first, meanShift.crateRecheckSamples, meanShift);
@@ -218,18 +206,13 @@ class GpuPipeline final : public VisionPipeline {
     bb.stages.push_back({"meanshift", 0.0, msSince(th)});
     if (auto grid = crateLocalizeSamples(bb.objects, W, H, meanShift); !grid.empty()) {
       th = core::monotonicNs();
-      SACCADE_TRY(m_batch->begin());
-      SACCADE_TRY(m_cnnStage->record(*m_batch, m_cnn.sharpInput ? m_earlyStage->sharpGrayBuffer() : m_earlyStage->grayBuffer(),
-                                     W, H, HostSteps::cnnSamples(grid, m_cnnStage->maxSamples())));
-      SACCADE_TRY(m_batch->submitAndWait());
-      double gpuMs = 0;
-      for (const auto& s : m_batch->stageTimes()) gpuMs += s.ms;
-      HostSteps::classify(grid, m_cnnStage->scores(), m_cnnStage->classes());
+      SACCADE_TRY(cnnPass(grid, W, H));
       applyCrateLocalize(bb.objects, grid, meanShift);
-      bb.stages.push_back({"crate_localize", gpuMs, msSince(th)});
+      bb.stages.push_back({"crate_localize", m_batch->totalMs(), msSince(th)});
     }
 
-    if (taps) SACCADE_TRY(fillTaps(*taps, cnnSamples));
+    if (taps)
+      SACCADE_TRY(fillTaps(*taps, HostSteps::cnnSamples(bb.samples, static_cast<uint32_t>(std::min(firstPass, DebugTaps::kMaxTapPatches)))));
     for (const auto& s : bb.stages) bb.totalGpuMs += s.gpuMs;
     bb.totalWallMs = msSince(t0);
     return bb;
@@ -240,8 +223,19 @@ class GpuPipeline final : public VisionPipeline {
   std::string deviceName() const override { return m_ctx.info().name; }
 
  private:
-  // firstPass: the first CNN pass's samples, whose patches the tap shows (as the cpu backend's).
-  core::Status fillTaps(DebugTaps& t, std::span<const CnnSample> firstPass) {
+  const gpu::Buffer& cnnInput() const { return m_cnn.sharpInput ? m_earlyStage->sharpGrayBuffer() : m_earlyStage->grayBuffer(); }
+  // One CNN pass over `points` (cut to the stage's capacity, classified in place); its GPU times
+  // are the batch's.
+  core::Status cnnPass(std::vector<core::SamplePoint>& points, int W, int H) {
+    SACCADE_TRY(m_batch->begin());
+    SACCADE_TRY(m_cnnStage->record(*m_batch, cnnInput(), W, H, HostSteps::cnnSamples(points, m_cnnStage->maxSamples())));
+    SACCADE_TRY(m_batch->submitAndWait());
+    HostSteps::classify(points, m_cnnStage->scores(), m_cnnStage->classes());
+    return {};
+  }
+  // patchSamples: the first CNN pass's (first) samples, whose patches the tap shows, as the cpu
+  // backend's.
+  core::Status fillTaps(DebugTaps& t, std::span<const CnnSample> patchSamples) {
     t.width = m_early.width;
     t.height = m_early.height;
     SACCADE_TRY(m_earlyStage->readFovea(t.fovea));
@@ -251,9 +245,7 @@ class GpuPipeline final : public VisionPipeline {
     SACCADE_TRY(m_houghStage->readAccumulator(t.hough));
     t.houghAngles = m_houghStage->geometry().nAngles;
     t.houghRho = m_houghStage->geometry().nRho;
-    SACCADE_TRY(m_cnnStage->readPatches(m_cnn.sharpInput ? m_earlyStage->sharpGrayBuffer() : m_earlyStage->grayBuffer(),
-                                        m_early.width, m_early.height,
-                                        firstPass.first(std::min(firstPass.size(), DebugTaps::kMaxTapPatches)), t.patches));
+    SACCADE_TRY(m_cnnStage->readPatches(cnnInput(), m_early.width, m_early.height, patchSamples, t.patches));
     return {};
   }
 
@@ -336,19 +328,22 @@ class CpuPipeline final : public VisionPipeline {
     const auto& aim = *aimResult;
     const std::span<const float> sal(reinterpret_cast<const float*>(aim.working.data), aim.working.total());
     bb.samples = m_host.sample(std::move(candidates), maxValue, frame.index, W, H, salient, bb);
-    const auto cnnSamples = HostSteps::cnnSamples(bb.samples, cnn.maxSamples);
     salientMs += msSince(ts);
     bb.stages.push_back({"salient", 0.0, salientMs});
     ts = core::monotonicNs();
     const cv::Mat& cnnInput = cnn.sharpInput ? ev.sharpGray : ev.gray;
-    const auto cls = ref::classifyPoints(m_models.cnn, cnnInput, cnnSamples);
-    HostSteps::classify(bb.samples, cls.scores, cls.classes);
+    // One CNN pass over `points` (cut to the capacity, classified in place).
+    const auto cnnPass = [&](std::vector<core::SamplePoint>& points) {
+      const auto cls = ref::classifyPoints(m_models.cnn, cnnInput, HostSteps::cnnSamples(points, cnn.maxSamples));
+      HostSteps::classify(points, cls.scores, cls.classes);
+    };
+    cnnPass(bb.samples);
+    const size_t firstPass = bb.samples.size();  // the first pass's samples stay first (the tap's)
     bb.stages.push_back({"cnn", 0.0, msSince(ts)});
     if (const auto targets = crateRecheckTargets(bb.samples, meanShift); !targets.empty()) {
       ts = core::monotonicNs();
       auto extra = m_host.recheckSamples(targets, frame.index, W, H, salient, meanShift.crateRecheckSamples);
-      const auto extraCls = ref::classifyPoints(m_models.cnn, cnnInput, HostSteps::cnnSamples(extra, cnn.maxSamples));
-      HostSteps::classify(extra, extraCls.scores, extraCls.classes);
+      cnnPass(extra);
       const size_t first = bb.samples.size();
       bb.samples.insert(bb.samples.end(), extra.begin(), extra.end());
       keepConfirmedRechecks(bb.samples, first, meanShift.crateRecheckSamples, meanShift);
@@ -360,8 +355,7 @@ class CpuPipeline final : public VisionPipeline {
     bb.stages.push_back({"meanshift", 0.0, msSince(ts)});
     if (auto grid = crateLocalizeSamples(bb.objects, W, H, meanShift); !grid.empty()) {
       ts = core::monotonicNs();
-      const auto gridCls = ref::classifyPoints(m_models.cnn, cnnInput, HostSteps::cnnSamples(grid, cnn.maxSamples));
-      HostSteps::classify(grid, gridCls.scores, gridCls.classes);
+      cnnPass(grid);
       applyCrateLocalize(bb.objects, grid, meanShift);
       bb.stages.push_back({"crate_localize", 0.0, msSince(ts)});
     }
@@ -377,9 +371,9 @@ class CpuPipeline final : public VisionPipeline {
       taps->houghAngles = g.nAngles;
       taps->houghRho = g.nRho;
       taps->patches.clear();
-      const size_t n = std::min(cnnSamples.size(), DebugTaps::kMaxTapPatches);
-      taps->patches.resize(n * kCnnPatchPixels);
-      for (size_t i = 0; i < n; ++i) ref::extractPatch(cnnInput, cnnSamples[i], taps->patches.data() + i * kCnnPatchPixels);
+      const auto tapSamples = HostSteps::cnnSamples(bb.samples, static_cast<uint32_t>(std::min(firstPass, DebugTaps::kMaxTapPatches)));
+      taps->patches.resize(tapSamples.size() * kCnnPatchPixels);
+      for (size_t i = 0; i < tapSamples.size(); ++i) ref::extractPatch(cnnInput, tapSamples[i], taps->patches.data() + i * kCnnPatchPixels);
     }
     bb.totalWallMs = msSince(t0);
     return bb;
