@@ -16,6 +16,7 @@ core::Status declareSalientParams(core::ParamRegistry& r) {
   SACCADE_TRY(r.declareInt("salient.samples_per_point", 50, 1, 50, "", "CNN sample points drawn around each salient point."));
   SACCADE_TRY(r.declareFloat("salient.sample_sigma_px", 6.0, 0.5, 64.0, "px", "Standard deviation of the sample points around a salient point."));
   SACCADE_TRY(r.declareFloat("salient.roof_step_px", 10.0, 0.0, 256.0, "px", "Roof samples: one CNN sample every this many px along each horizontal Hough segment, roof_dy_px above it, where crates stand (0 = none)."));
+  SACCADE_TRY(r.declareFloat("salient.roof_extend_px", 96.0, 0.0, 1024.0, "px", "The roof samples continue this far past both ends of each horizontal Hough segment, on its line (working px; 0 = the segment only): a building top goes on where the segment walk stopped, often at the crate standing on it (app/vision/CNN.md)."));
   SACCADE_TRY(r.declareFloat("salient.roof_dy_px", 12.0, 0.0, 128.0, "px", "How far above a horizontal Hough segment the roof samples lie, working px (the rooftop crates are 16-29 px tall)."));
   return {};
 }
@@ -29,6 +30,7 @@ SalientSettings SalientSettings::from(const core::ParamRegistry& r) {
   s.sampleSigmaPx = r.real("salient.sample_sigma_px");
   s.roofStepPx = r.real("salient.roof_step_px");
   s.roofDyPx = r.real("salient.roof_dy_px");
+  s.roofExtendPx = r.real("salient.roof_extend_px");
   return s;
 }
 
@@ -73,7 +75,8 @@ std::vector<core::SamplePoint> roofSamples(const std::vector<core::LineSegment>&
   if (s.roofStepPx <= 0) return out;
   for (const auto& l : lines) {
     if (!l.horizontal) continue;
-    for (float x = l.x0; x <= l.x1; x += s.roofStepPx) {
+    for (float x = l.x0 - s.roofExtendPx; x <= l.x1 + s.roofExtendPx; x += s.roofStepPx) {
+      if (x < 0 || x > static_cast<float>(W - 1)) continue;
       const float t = l.x1 > l.x0 ? (x - l.x0) / (l.x1 - l.x0) : 0.0f;
       const float y = std::round(l.y0 + t * (l.y1 - l.y0) - s.roofDyPx);
       if (y < 0 || y > static_cast<float>(H - 1)) continue;

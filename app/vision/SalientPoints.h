@@ -28,6 +28,7 @@ struct SalientSettings {
   int samplesPerPoint = 50;   // CNN samples drawn around each
   float sampleSigmaPx = 6.0f; // standard deviation of the samples, working px
   float roofStepPx = 10.0f;   // roof samples: one every this many px along each horizontal Hough segment (0 = none)
+  float roofExtendPx = 96.0f; // ... and this far past both ends of the segment, on its line, working px (0 = the segment only)
   float roofDyPx = 12.0f;     // ... this far above the segment, working px (where a crate's middle stands)
   int maxCandidates = 8192;   // candidate list capacity (rebuild)
   static SalientSettings from(const core::ParamRegistry& registry);
@@ -47,8 +48,10 @@ std::vector<core::SamplePoint> drawSamples(const std::vector<core::SalientPoint>
 
 // The roof samples: crates stand on the building tops that the horizontal Hough segments find, and
 // a low-contrast crate (a filing cabinet in front of a hut) may hold no salient point. A point every
-// roofStepPx along each horizontal segment, roofDyPx above it (rows above the image skipped).
-// Deterministic; the pipeline appends them to the salient points' samples (both backends).
+// roofStepPx along each horizontal segment and on its line roofExtendPx past both ends (the walk
+// stops where the edge breaks, often at the crate standing on it), roofDyPx above it (points off
+// the image skipped). Deterministic; the pipeline puts them before the salient points' samples
+// (both backends), so cnn.max_samples never cuts them.
 std::vector<core::SamplePoint> roofSamples(const std::vector<core::LineSegment>& lines, int width, int height,
                                            const SalientSettings& settings);
 

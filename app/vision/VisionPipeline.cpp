@@ -68,9 +68,11 @@ struct HostSteps {
                                         int W, int H, const SalientSettings& s, core::Blackboard& bb) const {
     bb.salient = selectSalientPoints(std::move(candidates), maxValue, s);
     core::Rng rng = core::Rng(seed).fork(static_cast<uint64_t>(frameIndex));
-    auto out = drawSamples(bb.salient, W, H, s, rng);
-    const auto roof = roofSamples(bb.lines, W, H, s);  // bb.lines: this frame's Hough segments
-    out.insert(out.end(), roof.begin(), roof.end());
+    // The roof samples first: where the salient points' samples fill cnn.max_samples, the CNN's
+    // capacity cuts the least salient points' samples, not the roof samples.
+    auto out = roofSamples(bb.lines, W, H, s);  // bb.lines: this frame's Hough segments
+    const auto drawn = drawSamples(bb.salient, W, H, s, rng);
+    out.insert(out.end(), drawn.begin(), drawn.end());
     return out;
   }
   // The crate recheck's samples (MeanShift.h): crateRecheckSamples around each target, from a

@@ -47,6 +47,7 @@ TEST_CASE("samples are normal around each point, clamped, and the same for the s
 
 TEST_CASE("roof samples: one every roof_step_px along each horizontal segment, roof_dy_px above it") {
   vision::SalientSettings s;  // step 10, 12 px above
+  s.roofExtendPx = 0;         // the segment only
   std::vector<core::LineSegment> lines(4);
   lines[0] = {100, 200, 130, 200, true};  // a building top: x 100, 110, 120, 130 at y 188
   lines[1] = {0, 100, 20, 110, true};     // sloped: y follows the segment
@@ -65,4 +66,26 @@ TEST_CASE("roof samples: one every roof_step_px along each horizontal segment, r
   CHECK(r[6].y == 98.0f);
   s.roofStepPx = 0;  // off
   CHECK(vision::roofSamples(lines, 1024, 256, s).empty());
+}
+
+TEST_CASE("roof samples continue roof_extend_px past both ends of a horizontal segment, on its line, inside the image") {
+  vision::SalientSettings s;  // step 10, 12 px above
+  s.roofExtendPx = 20;
+  std::vector<core::LineSegment> lines(3);
+  lines[0] = {100, 200, 130, 200, true};    // x 80 .. 150 at y 188
+  lines[1] = {5, 100, 25, 110, true};       // sloped: extended on its line (y -5 px per 10 px left); x < 0 skipped
+  lines[2] = {1000, 50, 1015, 50, true};    // x 980 .. 1020 (1030 is beyond 1023)
+  const auto r = vision::roofSamples(lines, 1024, 256, s);
+  REQUIRE(r.size() == 8 + 5 + 5);
+  for (int i = 0; i < 8; ++i) {
+    CHECK(r[static_cast<size_t>(i)].x == 80.0f + 10.0f * static_cast<float>(i));
+    CHECK(r[static_cast<size_t>(i)].y == 188.0f);
+  }
+  CHECK(r[8].x == 5.0f);  // x -15 and -5 are off the image
+  CHECK(r[8].y == 88.0f);
+  CHECK(r[12].x == 45.0f);
+  CHECK(r[12].y == 108.0f);  // 20 px past the right end: y 100 + 40 / 20 * 10 - 12
+  CHECK(r[13].x == 980.0f);
+  CHECK(r[17].x == 1020.0f);
+  CHECK(r[17].y == 38.0f);
 }
