@@ -33,9 +33,10 @@ layout(std430, binding = 4) writeonly buffer Classes { uint classes[]; };
 layout(push_constant) uniform Push { uint W, H, TP, SH, N; } pc;
 
 void main() {
+  // No early return (uniform loads stay scalar on lavapipe: cnn_conv1.comp); invocations past N
+  // classify the last sample and store nothing.
   uint s = gl_GlobalInvocationID.x;
-  if (s >= pc.N) return;
-  uvec2 c = min(samples[s], uvec2(pc.W - 1u, pc.H - 1u));
+  uvec2 c = min(samples[min(s, pc.N - 1u)], uvec2(pc.W - 1u, pc.H - 1u));
   uint plane = pc.TP * pc.SH;
   uint half0 = (c.x % 2u) * (pc.TP / 2u) + c.x / 2u;  // T(y, c.x + 2 k) at y * TP + half0 + k
   float z[CLS];
@@ -50,11 +51,12 @@ void main() {
         [[unroll]] for (uint j = 0u; j < CLS; ++j) z[j] += cnnWeight(OWF + j * NF + fi) * f;
       }
   uint best = 0u;
-  float bestScore = -1.0;
+  float bestScore = -1.0, o[CLS];
   [[unroll]] for (uint j = 0u; j < CLS; ++j) {
-    float o = 1.0 / (1.0 + exp(-(z[j] + cnnWeight(OBF + j))));
-    scores[s * CLS + j] = o;
-    if (o > bestScore) { bestScore = o; best = j; }
+    o[j] = 1.0 / (1.0 + exp(-(z[j] + cnnWeight(OBF + j))));
+    if (o[j] > bestScore) { bestScore = o[j]; best = j; }
   }
+  if (s >= pc.N) return;
+  [[unroll]] for (uint j = 0u; j < CLS; ++j) scores[s * CLS + j] = o[j];
   classes[s] = best;
 }

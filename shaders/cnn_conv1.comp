@@ -33,10 +33,12 @@ const uint ROWS = 4u;                    // output rows per invocation (neighbou
 const uint SR = ROWS + 1u;               // S rows computed
 
 void main() {
-  if (gl_GlobalInvocationID.x >= pc.count) return;
-  uint block = blocks[pc.blockBase + gl_GlobalInvocationID.x];
+  // No early return: on lavapipe (Mesa 22.3) a load at a uniform offset (the weights, the push
+  // constants) is one scalar load only outside control flow, and a gather of the 8 lanes after a
+  // divergent return. Out-of-range invocations compute on a clamped entry and store nothing.
+  uint block = blocks[pc.blockBase + min(gl_GlobalInvocationID.x, pc.count - 1u)];
   uint x0 = (block & 0xffffu) * R, y = (block >> 16) * ROWS;
-  if (x0 + 1u >= pc.SW || y + 1u >= pc.SH) return;
+  bool valid = gl_GlobalInvocationID.x < pc.count && x0 + 1u < pc.SW && y + 1u < pc.SH;
   // Rows y + r with y + r + 1 >= SH are not valid: their G rows are clamped and they are not stored.
   uint lastRow = pc.SH + K1 - 2u;  // the last row of G (cnn_pad: SH + K1 - 1 rows)
   float win[(K1 + SR - 1u) * 4u * NV];
@@ -59,13 +61,12 @@ void main() {
     float sv[SR * (R + 1u)];
     [[unroll]] for (uint i = 0u; i < SR * (R + 1u); ++i) sv[i] = 1.0 / (1.0 + exp(-(z[i] + b)));
     [[unroll]] for (uint r = 0u; r < ROWS; ++r) {
-      if (y + r + 1u >= pc.SH) break;
       vec4 o;
       [[unroll]] for (uint i = 0u; i < R; ++i) {
         uint a = r * (R + 1u) + i;
         o[i] = 0.25 * (sv[a] + sv[a + 1u] + sv[a + R + 1u] + sv[a + R + 2u]);
       }
-      q[m * plane4 + (y + r) * pc.QP4 + x0 / 4u] = o;
+      if (valid && y + r + 1u < pc.SH) q[m * plane4 + (y + r) * pc.QP4 + x0 / 4u] = o;
     }
   }
 }

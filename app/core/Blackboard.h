@@ -76,6 +76,7 @@ struct Blackboard {
   std::vector<DetectedObject> objects;
   RunnerTrack runnerTrack;
   std::vector<StageTiming> stages;
+  std::vector<StageTiming> kernels;  // GPU time per kernel over the frame (VisionPipeline::setKernelTiming)
   double totalGpuMs = 0, totalWallMs = 0;
 
   // Working px -> source-frame px (pixel-centre mapping, the inverse of the resize).

@@ -36,8 +36,11 @@ ComputeBatch& ComputeBatch::operator=(ComputeBatch&& o) noexcept {
     m_cmd = o.m_cmd;
     m_fence = o.m_fence;
     m_queries = o.m_queries;
-    m_markNames = std::move(o.m_markNames);
+    m_marks = std::move(o.m_marks);
     m_times = std::move(o.m_times);
+    m_kernelTimes = std::move(o.m_kernelTimes);
+    m_kernelMarks = o.m_kernelMarks;
+    m_totalMs = o.m_totalMs;
     m_recording = o.m_recording;
     m_error = std::move(o.m_error);
     o.m_ctx = nullptr;
@@ -65,7 +68,7 @@ core::Status ComputeBatch::begin() {
   SACCADE_VK_TRY(vkBeginCommandBuffer(m_cmd, &bi));
   m_recording = true;
   m_error = {};
-  m_markNames.clear();
+  m_marks.clear();
   if (m_queries) {
     vkCmdResetQueryPool(m_cmd, m_queries, 0, kMaxMarks + 1);
     vkCmdWriteTimestamp(m_cmd, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, m_queries, 0);
@@ -115,6 +118,7 @@ void ComputeBatch::dispatch(const Kernel& kernel, std::initializer_list<Binding>
                                   static_cast<uint32_t>(writes.size()), writes.data());
   if (pushBytes) vkCmdPushConstants(m_cmd, kernel.layout(), VK_SHADER_STAGE_COMPUTE_BIT, 0, pushBytes, push);
   vkCmdDispatch(m_cmd, groupsX, groupsY, groupsZ);
+  if (m_kernelMarks) addMark(kernel.desc().name, true);
 }
 
 void ComputeBatch::barrier() {
@@ -184,11 +188,12 @@ void ComputeBatch::copyFromImage(const Image& src, const Buffer& dst) {
   transition(m_cmd, src, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_IMAGE_LAYOUT_GENERAL);
 }
 
-void ComputeBatch::mark(std::string stageName) {
-  if (!m_queries || m_markNames.size() >= kMaxMarks) return;
-  m_markNames.push_back(std::move(stageName));
-  vkCmdWriteTimestamp(m_cmd, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, m_queries,
-                      static_cast<uint32_t>(m_markNames.size()));
+void ComputeBatch::mark(std::string stageName) { addMark(std::move(stageName), false); }
+
+void ComputeBatch::addMark(std::string name, bool kernel) {
+  if (!m_queries || m_marks.size() >= kMaxMarks) return;
+  m_marks.push_back({std::move(name), kernel});
+  vkCmdWriteTimestamp(m_cmd, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, m_queries, static_cast<uint32_t>(m_marks.size()));
 }
 
 core::Status ComputeBatch::submitAndWait() {
@@ -203,26 +208,30 @@ core::Status ComputeBatch::submitAndWait() {
   SACCADE_VK_TRY(vkQueueSubmit(m_ctx->queue(), 1, &si, m_fence));
   SACCADE_VK_TRY(vkWaitForFences(m_ctx->device(), 1, &m_fence, VK_TRUE, UINT64_MAX));
   m_times.clear();
-  if (m_queries && !m_markNames.empty()) {
-    std::vector<uint64_t> ticks(m_markNames.size() + 1);
+  m_kernelTimes.clear();
+  m_totalMs = 0;
+  if (m_queries && !m_marks.empty()) {
+    std::vector<uint64_t> ticks(m_marks.size() + 1);
     SACCADE_VK_TRY(vkGetQueryPoolResults(m_ctx->device(), m_queries, 0, static_cast<uint32_t>(ticks.size()),
                                          ticks.size() * sizeof(uint64_t), ticks.data(), sizeof(uint64_t),
                                          VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT));
     const uint32_t bits = m_ctx->info().timestampValidBits;
     const uint64_t mask = bits >= 64 ? ~0ull : ((1ull << bits) - 1);
     const double nsPerTick = static_cast<double>(m_ctx->info().limits.timestampPeriod);
-    for (size_t i = 0; i < m_markNames.size(); ++i) {
-      const uint64_t dt = (ticks[i + 1] - ticks[i]) & mask;
-      m_times.push_back({m_markNames[i], static_cast<double>(dt) * nsPerTick * 1e-6});
+    double sinceStage = 0;  // the kernel marks' time since the last stage mark
+    for (size_t i = 0; i < m_marks.size(); ++i) {
+      const double ms = static_cast<double>((ticks[i + 1] - ticks[i]) & mask) * nsPerTick * 1e-6;
+      m_totalMs += ms;
+      if (m_marks[i].kernel) {
+        m_kernelTimes.push_back({m_marks[i].name, ms});
+        sinceStage += ms;
+      } else {
+        m_times.push_back({m_marks[i].name, sinceStage + ms});
+        sinceStage = 0;
+      }
     }
   }
   return {};
-}
-
-double ComputeBatch::totalMs() const {
-  double t = 0;
-  for (const auto& s : m_times) t += s.ms;
-  return t;
 }
 
 core::Status submitOnce(const GpuContext& ctx, const std::function<void(ComputeBatch&)>& record) {

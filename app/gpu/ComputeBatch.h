@@ -38,7 +38,7 @@ struct StageTime {
 
 class ComputeBatch {
  public:
-  static constexpr uint32_t kMaxMarks = 64;
+  static constexpr uint32_t kMaxMarks = 256;  // stage and kernel marks of one batch
   static core::Result<ComputeBatch> create(const GpuContext& ctx);
   ComputeBatch() = default;
   ~ComputeBatch() { destroy(); }
@@ -63,13 +63,19 @@ class ComputeBatch {
   void initImage(const Image& image);
   void copyToImage(const Buffer& src, const Image& dst);
   void copyFromImage(const Image& src, const Buffer& dst);
-  // Marks the end of a stage: its GPU time runs from the previous mark.
+  // Marks the end of a stage: its GPU time runs from the previous stage mark (kernel marks between
+  // them included).
   void mark(std::string stageName);
+  // Profiling: also time every dispatch from then on (a timestamp after each), for kernelTimes().
+  // Stage times keep their meaning. Off by default; stays set across begin().
+  void setKernelMarks(bool on) { m_kernelMarks = on; }
 
   core::Status submitAndWait();
   // Per-stage GPU times of the last submitted batch (empty if timestamps are unsupported).
   const std::vector<StageTime>& stageTimes() const { return m_times; }
-  double totalMs() const;
+  // With setKernelMarks: one entry per dispatch of the last batch, named after its kernel, in order.
+  const std::vector<StageTime>& kernelTimes() const { return m_kernelTimes; }
+  double totalMs() const { return m_totalMs; }  // from begin() to the last mark
 
  private:
   void destroy();
@@ -77,9 +83,15 @@ class ComputeBatch {
   VkCommandBuffer m_cmd = VK_NULL_HANDLE;
   VkFence m_fence = VK_NULL_HANDLE;
   VkQueryPool m_queries = VK_NULL_HANDLE;
-  std::vector<std::string> m_markNames;
-  std::vector<StageTime> m_times;
-  bool m_recording = false;
+  struct Mark {
+    std::string name;
+    bool kernel = false;  // a kernel mark (setKernelMarks), else a stage mark
+  };
+  void addMark(std::string name, bool kernel);
+  std::vector<Mark> m_marks;
+  std::vector<StageTime> m_times, m_kernelTimes;
+  double m_totalMs = 0;
+  bool m_recording = false, m_kernelMarks = false;
   core::Status m_error;  // the first error of a dispatch (a texel view not made), for submitAndWait
 };
 

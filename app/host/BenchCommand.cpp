@@ -1,7 +1,8 @@
 // `saccade bench --game rooftop --frames N --backend vulkan|cpu [--json FILE]`: the whole vision
 // pipeline over N reference-game frames; median and p90 ms per stage (GPU timestamps and host wall
-// time) and in total, the device, the process CPU time per frame and the speed target. A benchmark
-// command, never a test.
+// time) and in total, the device, the process CPU time per frame and the speed target; `--kernels`
+// adds the GPU time of every kernel (a timestamp after each dispatch). A benchmark command, never a
+// test.
 #include <algorithm>
 #include <cstdio>
 #include <map>
@@ -60,7 +61,7 @@ void addBenchCommand(CLI::App& root, CommandList& out) {
     std::string game = "rooftop", backend = "vulkan", json, aimBasis, cnnWeights;
     int frames = 200;
     uint64_t seed = 1;
-    bool syntheticModels = false;
+    bool syntheticModels = false, kernels = false;
     ParamOptions params;
   };
   auto o = std::make_shared<Opts>();
@@ -72,6 +73,8 @@ void addBenchCommand(CLI::App& root, CommandList& out) {
   cmd->add_option("--cnn-weights", o->cnnWeights, "CNN weights file (default: the shipped rooftop weights)");
   cmd->add_flag("--synthetic-models", o->syntheticModels,
                 "Random models of the default shapes instead of the shipped files (timing only)");
+  cmd->add_flag("--kernels", o->kernels,
+                "Also time every dispatch (vulkan): GPU median and p90 per kernel over the frame");
   cmd->add_option("--json", o->json, "Write the results as JSON to FILE");
   o->params.addTo(*cmd);
   out.push_back({cmd, [o]() -> int {
@@ -91,9 +94,10 @@ void addBenchCommand(CLI::App& root, CommandList& out) {
     }
     auto pipeline = vision::VisionPipeline::open(*backend, std::move(models), params, o->seed);
     if (!pipeline) return reportError(pipeline.error());
+    pipeline.value()->setKernelTiming(o->kernels);
     const auto frames = gameFrames(o->frames, o->seed);
-    std::map<std::string, std::vector<double>> gpuMs, wallMs;
-    std::vector<std::string> order;
+    std::map<std::string, std::vector<double>> gpuMs, wallMs, kernelMs;
+    std::vector<std::string> order, kernelOrder;
     std::vector<double> totalGpu, totalWall, totalCpu;
     // One warm-up frame (pipeline caches, first-touch allocations) is not counted.
     if (auto w = pipeline.value()->run(frames[0], {200, 150}, params); !w) return reportError(w.error());
@@ -110,6 +114,10 @@ void addBenchCommand(CLI::App& root, CommandList& out) {
         gpuMs[s.name].push_back(s.gpuMs);
         wallMs[s.name].push_back(s.wallMs);
       }
+      for (const auto& k : bb->kernels) {
+        if (!kernelMs.count(k.name)) kernelOrder.push_back(k.name);
+        kernelMs[k.name].push_back(k.gpuMs);
+      }
       totalGpu.push_back(bb->totalGpuMs);
       totalWall.push_back(bb->totalWallMs);
     }
@@ -124,6 +132,19 @@ void addBenchCommand(CLI::App& root, CommandList& out) {
                   percentile(wallMs[name], 0.9));
       stages[name] = *backend == vision::Backend::Vulkan ? gm : wm;
       stagesWall[name] = wm;
+    }
+    nlohmann::json kernels = nlohmann::json::object();
+    if (!kernelOrder.empty()) {
+      std::printf("%-22s %12s %12s %8s  (GPU time per frame; a frame without the kernel counts 0)\n", "kernel",
+                  "gpu median", "gpu p90", "frames");
+      for (const auto& name : kernelOrder) {
+        auto v = kernelMs[name];
+        const size_t ran = v.size();
+        v.resize(frames.size(), 0.0);
+        const double km = percentile(v, 0.5);
+        std::printf("%-22s %9.3f ms %9.3f ms %8zu\n", name.c_str(), km, percentile(v, 0.9), ran);
+        kernels[name] = km;
+      }
     }
     const double tw = percentile(totalWall, 0.5);
     const double tc = percentile(totalCpu, 0.5);
@@ -152,6 +173,7 @@ void addBenchCommand(CLI::App& root, CommandList& out) {
                        {"frames_per_s", fps},
                        {"stages", stages},
                        {"stages_wall", stagesWall}};
+      if (!kernels.empty()) j["kernels"] = kernels;
       if (auto st = writeJsonFile(o->json, j.dump(2)); !st) return reportError(st.error());
     }
     return 0;

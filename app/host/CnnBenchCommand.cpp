@@ -96,7 +96,7 @@ void addCnnBenchCommand(CLI::App& root, CommandList& out) {
         return reportError(st.error());
       auto batch = gpu::ComputeBatch::create(*ctx.value());
       if (!batch) return reportError(batch.error());
-      stage->setDetailedMarks(true);
+      batch->setKernelMarks(true);
       std::vector<double> gpuMs, wallMs, procMs;
       for (int r = 0; r < o->reps; ++r) {
         const auto t0 = std::chrono::steady_clock::now();
@@ -108,7 +108,7 @@ void addCnnBenchCommand(CLI::App& root, CommandList& out) {
         procMs.push_back(core::processCpuMs() - c0);
         gpuMs.push_back(batch->totalMs());
       }
-      for (const auto& t : batch->stageTimes()) std::printf("  %-12s %8.2f ms (last run)\n", t.name.c_str(), t.ms);
+      for (const auto& t : batch->kernelTimes()) std::printf("  %-14s %8.2f ms (last run)\n", t.name.c_str(), t.ms);
       // Agreement with the CPU classifier on this frame.
       const auto res = vision::ref::classifyPoints(weights, gray, samples);
       float maxErr = 0;

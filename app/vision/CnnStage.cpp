@@ -208,7 +208,6 @@ core::Status CnnStage::recordImpl(gpu::ComputeBatch& batch, const Buffer& gray, 
     batch.dispatch(m_patchKernel, {gray, samples, m_patches}, patchPush,
                    gpu::groupsFor(count * static_cast<uint32_t>(kCnnPatchPixels), kPatchLocal));
     batch.barrier();
-    if (m_detailedMarks) batch.mark("cnn.patches");
     batch.dispatch(m_forwardKernel, {m_patches, m_weights, m_scores, m_classes}, count, count);
     batch.barrier();
     batch.mark("cnn");
@@ -234,19 +233,16 @@ core::Status CnnStage::recordImpl(gpu::ComputeBatch& batch, const Buffer& gray, 
   struct { uint32_t W, H, GP4, GH, blockBase, count; } padPush{W, H, GP / 4, GH, grid.base(kG), counts[kG]};
   if (counts[kG] > 0) batch.dispatch(m_padKernel, {gray, m_g, m_blocks}, padPush, gpu::groupsFor(counts[kG] * kBlockH, kPadLocal));
   batch.barrier();
-  if (m_detailedMarks) batch.mark("cnn.pad");
   struct { uint32_t SW, SH, GP4, QP4, blockBase, count; } conv1Push{SW, SH, GP / 4, QP / 4, grid.base(kQ), counts[kQ]};
   if (counts[kQ] > 0)
     batch.dispatch(m_conv1Kernel, {m_g, m_weights, m_q, m_blocks}, conv1Push, gpu::groupsFor(counts[kQ], kConvLocal));
   batch.barrier();
-  if (m_detailedMarks) batch.mark("cnn.conv1");
   const uint32_t TP = conv2Stride(W);
   struct { uint32_t SW, SH, QP4, TP4, blockBase, count; } conv2Push{SW, SH, QP / 4, TP / 4, grid.base(kT), counts[kT]};
   if (counts[kT] > 0)
     batch.dispatch(m_conv2Kernel, {m_q, m_weights, m_t, m_blocks}, conv2Push, gpu::groupsFor(counts[kT], kConvLocal));
   batch.barrier();
   struct { uint32_t W, H, TP, SH, N; } classifyPush{W, H, TP, SH, count};
-  if (m_detailedMarks) batch.mark("cnn.conv2");
   batch.dispatch(m_classifyKernel, {m_t, samples, m_weights, m_scores, m_classes}, classifyPush,
                  gpu::groupsFor(count, kClassifyLocal));
   batch.barrier();

@@ -58,9 +58,6 @@ class CnnStage {
   core::Status readPatches(const gpu::Buffer& gray, int width, int height, std::span<const CnnSample> samples,
                            std::vector<float>& patches);
   CnnMode mode() const { return m_mode; }
-  // Profiling: also mark after each kernel ("cnn.pad", "cnn.conv1", "cnn.conv2"; the last stays
-  // "cnn"), so ComputeBatch::stageTimes() splits the stage. Off by default.
-  void setDetailedMarks(bool on) { m_detailedMarks = on; }
 
   const gpu::Buffer& samplesBuffer() const { return m_samples; }  // Host, uvec2[maxSamples]
   const gpu::Buffer& patchesBuffer() const { return m_patches; }  // Device, float[maxSamples*900] (PerPatch)
@@ -78,7 +75,6 @@ class CnnStage {
   uint32_t m_count = 0;
   CnnMode m_mode = CnnMode::Dense;
   CnnLayout m_layout;  // map counts the kernels are specialized for
-  bool m_detailedMarks = false;
   gpu::Kernel m_patchKernel, m_forwardKernel, m_padKernel, m_conv1Kernel, m_conv2Kernel, m_classifyKernel;
   uint32_t m_denseW = 0, m_denseH = 0;  // image size the dense maps are allocated for
   gpu::Buffer m_g, m_q, m_t;  // Device: padded gray, dense pooled-conv1 and conv2 maps (Dense)

@@ -143,6 +143,7 @@ class GpuPipeline final : public VisionPipeline {
     m_salientStage = std::make_unique<SalientPeaks>(std::move(salient.value()));
     m_cnnStage = std::make_unique<CnnStage>(std::move(cnn.value()));
     m_batch = std::make_unique<gpu::ComputeBatch>(std::move(batch.value()));
+    m_batch->setKernelMarks(m_kernelTiming);
     m_builtRevision = p.rebuildRevision();
     return {};
   }
@@ -160,6 +161,7 @@ class GpuPipeline final : public VisionPipeline {
     const int W = m_early.width, H = m_early.height;
     core::Blackboard bb;
     startBlackboard(bb, frame, gaze, W, H);
+    m_kernels.clear();
 
     SACCADE_TRY(m_batch->begin());
     // The foveation's 4x4 blocks write AIM's input planes when AIM runs at a quarter of the size;
@@ -169,7 +171,7 @@ class GpuPipeline final : public VisionPipeline {
     m_houghStage->record(*m_batch, m_earlyStage->maskBuffer());
     SACCADE_TRY(m_aimStage->record(*m_batch, m_earlyStage->foveaBuffer(), m_aim, aimPlanes != nullptr));
     m_salientStage->record(*m_batch, m_aimStage->saliencyBuffer(), m_salient);
-    SACCADE_TRY(m_batch->submitAndWait());
+    SACCADE_TRY(submit());
     for (const auto& s : m_batch->stageTimes()) bb.stages.push_back({s.name, s.ms, 0.0});
 
     int64_t th = core::monotonicNs();
@@ -214,12 +216,17 @@ class GpuPipeline final : public VisionPipeline {
     if (taps)
       SACCADE_TRY(fillTaps(*taps, HostSteps::cnnSamples(bb.samples, static_cast<uint32_t>(std::min(firstPass, DebugTaps::kMaxTapPatches)))));
     for (const auto& s : bb.stages) bb.totalGpuMs += s.gpuMs;
+    bb.kernels = std::move(m_kernels);
     bb.totalWallMs = msSince(t0);
     return bb;
   }
 
   Backend backend() const override { return Backend::Vulkan; }
   void reseed(uint64_t seed) override { m_host.restart(seed); }
+  void setKernelTiming(bool on) override {
+    m_kernelTiming = on;
+    if (m_batch) m_batch->setKernelMarks(on);
+  }
   std::string deviceName() const override { return m_ctx.info().name; }
 
  private:
@@ -229,8 +236,18 @@ class GpuPipeline final : public VisionPipeline {
   core::Status cnnPass(std::vector<core::SamplePoint>& points, int W, int H) {
     SACCADE_TRY(m_batch->begin());
     SACCADE_TRY(m_cnnStage->record(*m_batch, cnnInput(), W, H, HostSteps::cnnSamples(points, m_cnnStage->maxSamples())));
-    SACCADE_TRY(m_batch->submitAndWait());
+    SACCADE_TRY(submit());
     HostSteps::classify(points, m_cnnStage->scores(), m_cnnStage->classes());
+    return {};
+  }
+  // Submits the batch and adds its kernel times (setKernelTiming) to the frame's, by kernel name.
+  core::Status submit() {
+    SACCADE_TRY(m_batch->submitAndWait());
+    for (const auto& k : m_batch->kernelTimes()) {
+      auto it = std::find_if(m_kernels.begin(), m_kernels.end(), [&](const core::StageTiming& t) { return t.name == k.name; });
+      if (it == m_kernels.end()) m_kernels.push_back({k.name, k.ms, 0.0});
+      else it->gpuMs += k.ms;
+    }
     return {};
   }
   // patchSamples: the first CNN pass's (first) samples, whose patches the tap shows, as the cpu
@@ -265,6 +282,8 @@ class GpuPipeline final : public VisionPipeline {
   std::unique_ptr<CnnStage> m_cnnStage;
   std::unique_ptr<gpu::ComputeBatch> m_batch;
   std::vector<float> m_sharpGray;  // host copy of the sharp gray, read only for the localize step
+  std::vector<core::StageTiming> m_kernels;  // this frame's kernel times so far (setKernelTiming)
+  bool m_kernelTiming = false;
   uint64_t m_builtRevision = ~0ull;
 };
 

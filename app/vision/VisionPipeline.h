@@ -65,6 +65,9 @@ class VisionPipeline {
   // Restarts the sampling streams from `seed` (a headless game seeds them with its own seed, so its
   // result does not depend on which worker or shard plays it) and drops the runner track (a new game).
   virtual void reseed(uint64_t seed) = 0;
+  // Profiling: the vulkan backend times every dispatch and fills Blackboard::kernels (each kernel's
+  // GPU time summed over the frame's dispatches of it). A timestamp per dispatch; off by default.
+  virtual void setKernelTiming(bool on) { (void)on; }
   virtual Backend backend() const = 0;
   virtual std::string deviceName() const = 0;
   // The working-image size the current parameters give.
