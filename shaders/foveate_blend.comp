@@ -35,9 +35,12 @@ layout(std430, binding = 2) writeonly buffer Gray4 { vec4 gray4[]; };  // the sa
 layout(std430, binding = 3) writeonly buffer Planes { float planes[]; };
 layout(push_constant) uniform Push { uint W, H, levels; float gazeX, gazeY, invRadius; uint planePitch; } pc;
 
+const uint kMaxLevels = 8u;  // fovea.levels' upper bound
+// Offset of a per-lane level: a sum over every level without a loop of per-lane length (on lavapipe
+// a push constant read inside divergent control flow is a gather of the lanes).
 uint levelOffset(uint level) {
   uint offset = 0u;
-  for (uint l = 0u; l < level; ++l) offset += max(1u, pc.W >> l) * max(1u, pc.H >> l);
+  [[unroll]] for (uint l = 0u; l + 1u < kMaxLevels; ++l) offset += l < level ? max(1u, pc.W >> l) * max(1u, pc.H >> l) : 0u;
   return offset;
 }
 
@@ -96,10 +99,13 @@ void sampleBlock(uint level, uint bx, uint by, uint n, out vec4 s[16]) {
 }
 
 void main() {
-  uvec2 p = gl_GlobalInvocationID.xy;
+  // No early return (uniform loads stay scalar on lavapipe: frame_resize.comp): invocations outside
+  // the image compute a clamped pixel or block and store nothing.
+  uvec2 g0 = gl_GlobalInvocationID.xy;
   if (BLOCK4) {
+    bool inside = g0.x * 4u < pc.W && g0.y * 4u < pc.H;
+    uvec2 p = min(g0, uvec2(pc.W / 4u - 1u, (pc.H - 1u) / 4u));
     uint bx = p.x * 4u, by = p.y * 4u;
-    if (bx >= pc.W || by >= pc.H) return;
     float lod[16];
     uint low = pc.levels - 1u;
     [[unroll]] for (uint k = 0u; k < 16u; ++k) {
@@ -116,35 +122,39 @@ void main() {
       out_[k] = lower ? (m > 0.0 ? out_[k] * (1.0 - m) + s[k] * m : out_[k]) : s[k];
     }
     sampleBlock(min(low + 2u, last), bx, by, 3u, s);
+    [[unroll]] for (uint k = 0u; k < 16u; ++k) {
+      float m = lod[k] - floor(lod[k]);
+      out_[k] = uint(floor(lod[k])) != low && m > 0.0 ? out_[k] * (1.0 - m) + s[k] * m : out_[k];
+    }
     [[unroll]] for (uint j = 0u; j < 4u; ++j) {
-      if (by + j >= pc.H) break;
       vec4 g;
       [[unroll]] for (uint i = 0u; i < 4u; ++i) {
-        uint k = j * 4u + i;
-        float m = lod[k] - floor(lod[k]);
-        if (uint(floor(lod[k])) != low && m > 0.0) out_[k] = out_[k] * (1.0 - m) + s[k] * m;
-        if (FOVEA) dst[(by + j) * pc.W + bx + i] = out_[k];
-        g[i] = grayOf(out_[k]);
+        g[i] = grayOf(out_[j * 4u + i]);
+        if (FOVEA && inside && by + j < pc.H) dst[(by + j) * pc.W + bx + i] = out_[j * 4u + i];
       }
-      gray4[((by + j) * pc.W + bx) / 4u] = g;
+      if (inside && by + j < pc.H) gray4[((by + j) * pc.W + bx) / 4u] = g;
     }
     if (PLANES) {
       vec3 acc = vec3(0.0);
       [[unroll]] for (uint k = 0u; k < 16u; ++k) acc += (0.25 * 0.25) * out_[k].rgb;
       uint plane = pc.planePitch * (pc.H / 4u), i = (by / 4u) * pc.planePitch + bx / 4u;
-      planes[i] = acc.r;
-      planes[plane + i] = acc.g;
-      planes[2u * plane + i] = acc.b;
+      if (inside) {
+        planes[i] = acc.r;
+        planes[plane + i] = acc.g;
+        planes[2u * plane + i] = acc.b;
+      }
     }
     return;
   }
-  if (p.x >= pc.W || p.y >= pc.H) return;
+  bool inside = g0.x < pc.W && g0.y < pc.H;
+  uvec2 p = min(g0, uvec2(pc.W - 1u, pc.H - 1u));
   float lod = pixelLod(p);
   uint l1 = uint(floor(lod));
   uint l2 = min(l1 + 1u, pc.levels - 1u);
   float m = lod - float(l1);
   vec4 pix = sampleLevel(l1, p);
   if (m > 0.0) pix = pix * (1.0 - m) + sampleLevel(l2, p) * m;
+  if (!inside) return;
   dst[p.y * pc.W + p.x] = pix;
   gray[p.y * pc.W + p.x] = grayOf(pix);
 }

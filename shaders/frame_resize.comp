@@ -27,10 +27,14 @@ vec4 pick5(vec4 v[5], uint j) {
 }
 
 void main() {
-  uvec2 p = gl_GlobalInvocationID.xy;
+  // No early return: on lavapipe (Mesa 22.3) a load at a uniform offset (a push constant) is one
+  // scalar load only outside control flow, a gather of the lanes after a divergent return. So
+  // invocations outside the image compute a clamped pixel and store nothing.
+  uvec2 g0 = gl_GlobalInvocationID.xy;
   if (ROW4) {
+    bool inside = g0.x * 4u < pc.dstW && g0.y < pc.dstH;
+    uvec2 p = min(g0, uvec2(pc.dstW / 4u - 1u, pc.dstH - 1u));
     uint x0 = p.x * 4u;
-    if (x0 >= pc.dstW || p.y >= pc.dstH) return;
     uint y0, y1;
     float wy;
     linearTaps(srcCoord(p.y, pc.srcH, pc.dstH), pc.srcH, y0, y1, wy);
@@ -48,13 +52,14 @@ void main() {
       vec4 t = pick5(top, a[i] - a[0]) * (1.0 - wx[i]) + pick5(top, b[i] - a[0]) * wx[i];
       vec4 bt = pick5(bot, a[i] - a[0]) * (1.0 - wx[i]) + pick5(bot, b[i] - a[0]) * wx[i];
       vec4 pix = t * (1.0 - wy) + bt * wy;
-      dst[p.y * pc.dstW + x0 + i] = pix;
+      if (inside) dst[p.y * pc.dstW + x0 + i] = pix;
       g[i] = grayOf(pix);
     }
-    gray4[(p.y * pc.dstW + x0) / 4u] = g;
+    if (inside) gray4[(p.y * pc.dstW + x0) / 4u] = g;
     return;
   }
-  if (p.x >= pc.dstW || p.y >= pc.dstH) return;
+  bool inside = g0.x < pc.dstW && g0.y < pc.dstH;
+  uvec2 p = min(g0, uvec2(pc.dstW - 1u, pc.dstH - 1u));
   uint x0, x1, y0, y1;
   float wx, wy;
   linearTaps(srcCoord(p.x, pc.srcW, pc.dstW), pc.srcW, x0, x1, wx);
@@ -64,6 +69,7 @@ void main() {
   vec4 top = a * (1.0 - wx) + b * wx;
   vec4 bottom = c * (1.0 - wx) + d * wx;
   vec4 pix = top * (1.0 - wy) + bottom * wy;
+  if (!inside) return;
   dst[p.y * pc.dstW + p.x] = pix;
   gray[p.y * pc.dstW + p.x] = grayOf(pix);
 }

@@ -29,7 +29,8 @@ core::Result<EarlyVision> EarlyVision::create(const gpu::GpuContext& ctx, const 
   ev.m_width = s.width;
   ev.m_height = s.height;
   ev.m_levels = s.levels;
-  // Binding 0 of every early-vision kernel but the pyramid's downsample is read as a texel buffer.
+  // Binding 0 of every early-vision kernel is read as a texel buffer (the downsample's is the pyramid
+  // it writes through binding 1).
   auto make = [&](gpu::Kernel& k, const char* name, uint32_t buffers, uint32_t pushBytes,
                   std::vector<gpu::SpecConstant> spec = {}, VkFormat input = VK_FORMAT_UNDEFINED) -> core::Status {
     gpu::KernelDesc desc{name, buffers, 0, pushBytes, std::move(spec)};
@@ -42,7 +43,7 @@ core::Result<EarlyVision> EarlyVision::create(const gpu::GpuContext& ctx, const 
   constexpr VkFormat kRgba8 = VK_FORMAT_R32_UINT, kRgba = VK_FORMAT_R32G32B32A32_SFLOAT, kGray = VK_FORMAT_R32_SFLOAT;
   SACCADE_TRY(make(ev.m_resizeKernel, "frame_resize", 3, 16, {}, kRgba8));
   if (ev.row4()) SACCADE_TRY(make(ev.m_resizeRow4Kernel, "frame_resize", 3, 16, {gpu::specUint(0, 1u)}, kRgba8));
-  SACCADE_TRY(make(ev.m_downsampleKernel, "foveate_downsample", 1, 24));
+  SACCADE_TRY(make(ev.m_downsampleKernel, "foveate_downsample", 2, 24, {}, kRgba));
   SACCADE_TRY(make(ev.m_blendKernel, "foveate_blend", 4, 28, {}, kRgba));
   if (ev.row4()) {
     SACCADE_TRY(make(ev.m_blendBlock4Kernel, "foveate_blend", 4, 28, {gpu::specUint(0, 1u)}, kRgba));
@@ -113,7 +114,7 @@ core::Status EarlyVision::record(gpu::ComputeBatch& batch, const core::Frame& fr
     const uint32_t sw = std::max(1u, W >> l), sh = std::max(1u, H >> l);
     const uint32_t dw = std::max(1u, W >> (l + 1)), dh = std::max(1u, H >> (l + 1));
     struct { uint32_t srcOffset, srcW, srcH, dstOffset, dstW, dstH; } push{offset, sw, sh, offset + sw * sh, dw, dh};
-    batch.dispatch(m_downsampleKernel, {m_pyramid}, push, gpu::groupsFor(dw, 16), gpu::groupsFor(dh, 16));
+    batch.dispatch(m_downsampleKernel, {m_pyramid, m_pyramid}, push, gpu::groupsFor(dw, 16), gpu::groupsFor(dh, 16));
     batch.barrier();
     offset += sw * sh;
   }

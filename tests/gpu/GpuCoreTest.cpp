@@ -93,12 +93,15 @@ TEST_CASE("fill, copy and storage images in one batch, with stage timestamps") {
 
 TEST_CASE("kernels are built from embedded SPIR-V, unknown names and bad push sizes are errors") {
   ValidationGuard guard;
-  auto ok = gpu::Kernel::create(gpuContext(), {"foveate_downsample", 1, 0, 24, {}});
+  const gpu::KernelDesc downsample{"foveate_downsample", 2, 0, 24, {}, 0, {{0, VK_FORMAT_R32G32B32A32_SFLOAT}}};
+  auto ok = gpu::Kernel::create(gpuContext(), downsample);
   CHECK(ok.ok());
   auto missing = gpu::Kernel::create(gpuContext(), {"no_such_kernel", 1, 0, 0, {}});
   REQUIRE_FALSE(missing.ok());
   CHECK(missing.error().message == "no embedded kernel named 'no_such_kernel'");
-  auto badPush = gpu::Kernel::create(gpuContext(), {"foveate_downsample", 1, 0, 26, {}});
+  gpu::KernelDesc badPushDesc = downsample;
+  badPushDesc.pushBytes = 26;
+  auto badPush = gpu::Kernel::create(gpuContext(), badPushDesc);
   CHECK_FALSE(badPush.ok());
 }
 
@@ -112,8 +115,8 @@ TEST_CASE("texel views are made once per format; a texel binding must be a stora
   REQUIRE((floats.ok() && again.ok() && vec4s.ok()));
   CHECK(*floats == *again);
   CHECK(*floats != *vec4s);
-  gpu::KernelDesc desc{"foveate_downsample", 1, 0, 24, {}};
-  desc.texels = {{1, VK_FORMAT_R32_SFLOAT}};  // past the buffer bindings
+  gpu::KernelDesc desc{"foveate_downsample", 2, 0, 24, {}};
+  desc.texels = {{2, VK_FORMAT_R32_SFLOAT}};  // past the buffer bindings
   auto beyond = gpu::Kernel::create(gpuContext(), desc);
   REQUIRE_FALSE(beyond.ok());
   CHECK(beyond.error().message == "kernel 'foveate_downsample': bad texel-buffer binding");
