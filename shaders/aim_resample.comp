@@ -25,10 +25,13 @@ float pick5(float v[5], uint j) {
 }
 
 void main() {
-  uvec2 p = gl_GlobalInvocationID.xy;
+  // No early return (on lavapipe a push constant read after a divergent return is a gather of the
+  // lanes; frame_resize.comp): invocations outside the map compute a clamped pixel, store nothing.
+  uvec2 g0 = gl_GlobalInvocationID.xy;
   if (ROW4) {
+    bool inside = g0.x * 4u < pc.W && g0.y < pc.H;
+    uvec2 p = min(g0, uvec2(pc.W / 4u - 1u, pc.H - 1u));
     uint x0 = p.x * 4u;
-    if (x0 >= pc.W || p.y >= pc.H) return;
     uint y0, y1;
     float wy;
     linearTaps(srcCoord(p.y, pc.h, pc.H), pc.h, y0, y1, wy);
@@ -47,15 +50,16 @@ void main() {
       float bt = pick5(bot, a[i] - a[0]) * (1.0 - wx[i]) + pick5(bot, b[i] - a[0]) * wx[i];
       o[i] = t * (1.0 - wy) + bt * wy;
     }
-    outMap4[(p.y * pc.W + x0) / 4u] = o;
+    if (inside) outMap4[(p.y * pc.W + x0) / 4u] = o;
     return;
   }
-  if (p.x >= pc.W || p.y >= pc.H) return;
+  bool inside = g0.x < pc.W && g0.y < pc.H;
+  uvec2 p = min(g0, uvec2(pc.W - 1u, pc.H - 1u));
   uint x0, x1, y0, y1;
   float wx, wy;
   linearTaps(srcCoord(p.x, pc.w, pc.W), pc.w, x0, x1, wx);
   linearTaps(srcCoord(p.y, pc.h, pc.H), pc.h, y0, y1, wy);
   float top = texel1(Map, y0 * pc.w + x0) * (1.0 - wx) + texel1(Map, y0 * pc.w + x1) * wx;
   float bottom = texel1(Map, y1 * pc.w + x0) * (1.0 - wx) + texel1(Map, y1 * pc.w + x1) * wx;
-  outMap[p.y * pc.W + p.x] = top * (1.0 - wy) + bottom * wy;
+  if (inside) outMap[p.y * pc.W + p.x] = top * (1.0 - wy) + bottom * wy;
 }

@@ -11,6 +11,7 @@
 // Dispatch: ceil(W/16) x ceil(H/16), or ceil(W/64) x ceil(H/16) with ROW4.
 #version 450
 #extension GL_KHR_shader_subgroup_arithmetic : require
+#extension GL_EXT_control_flow_attributes : require
 #include "image.glsl"
 #include "texel.glsl"
 
@@ -42,37 +43,46 @@ void row6(int x0, int y, out float v[6]) {
 }
 
 void main() {
+  // No early exit around the work: on lavapipe (Mesa 22.3) a load at a uniform offset (the push
+  // constants) is one scalar load only outside control flow; invocations outside the image compute
+  // a clamped pixel and store nothing.
   uint edges = 0u;
-  uvec2 p = gl_GlobalInvocationID.xy;
+  uvec2 g0 = gl_GlobalInvocationID.xy;
   if (ROW4) {
+    bool inside = g0.x * 4u < pc.W && g0.y < pc.H;
+    uvec2 p = min(g0, uvec2(pc.W / 4u - 1u, pc.H - 1u));
     int x0 = int(p.x) * 4, y = int(p.y);
-    if (x0 < int(pc.W) && p.y < pc.H) {
-      float t[6], c[6], b[6];
-      row6(x0, y - 1, t);
-      row6(x0, y, c);
-      row6(x0, y + 1, b);
-      vec4 m;
-      for (uint i = 0u; i < 4u; ++i) {
-        float gx = (t[i + 2u] - t[i]) + 2.0 * (c[i + 2u] - c[i]) + (b[i + 2u] - b[i]);
-        float gy = (b[i] - t[i]) + 2.0 * (b[i + 1u] - t[i + 1u]) + (b[i + 2u] - t[i + 2u]);
-        m[i] = sqrt(gx * gx + gy * gy);
-      }
-      uint i4 = (uint(y) * pc.W + uint(x0)) / 4u;
+    float t[6], c[6], b[6];
+    row6(x0, y - 1, t);
+    row6(x0, y, c);
+    row6(x0, y + 1, b);
+    vec4 m;
+    [[unroll]] for (uint i = 0u; i < 4u; ++i) {
+      float gx = (t[i + 2u] - t[i]) + 2.0 * (c[i + 2u] - c[i]) + (b[i + 2u] - b[i]);
+      float gy = (b[i] - t[i]) + 2.0 * (b[i + 1u] - t[i + 1u]) + (b[i + 2u] - t[i + 2u]);
+      m[i] = sqrt(gx * gx + gy * gy);
+    }
+    uint i4 = (uint(y) * pc.W + uint(x0)) / 4u;
+    uvec4 e = uvec4(greaterThan(m, vec4(pc.threshold)));
+    if (inside) {
       if (MAGNITUDE) mag4[i4] = m;
-      uvec4 e = uvec4(greaterThan(m, vec4(pc.threshold)));
       mask4[i4] = e;
       edges = e.x + e.y + e.z + e.w;
     }
-  } else if (p.x < pc.W && p.y < pc.H) {
+  } else {
+    bool inside = g0.x < pc.W && g0.y < pc.H;
+    uvec2 p = min(g0, uvec2(pc.W - 1u, pc.H - 1u));
     int x = int(p.x), y = int(p.y);
     float gx = (g(x + 1, y - 1) - g(x - 1, y - 1)) + 2.0 * (g(x + 1, y) - g(x - 1, y)) + (g(x + 1, y + 1) - g(x - 1, y + 1));
     float gy = (g(x - 1, y + 1) - g(x - 1, y - 1)) + 2.0 * (g(x, y + 1) - g(x, y - 1)) + (g(x + 1, y + 1) - g(x + 1, y - 1));
     float m = sqrt(gx * gx + gy * gy);
     uint i = p.y * pc.W + p.x;
-    if (MAGNITUDE) mag[i] = m;
     uint e = m > pc.threshold ? 1u : 0u;
-    mask[i] = e;
-    edges = e;
+    if (inside) {
+      if (MAGNITUDE) mag[i] = m;
+      mask[i] = e;
+      edges = e;
+    }
   }
   uint sum = subgroupAdd(edges);
   if (subgroupElect() && sum != 0u) atomicAdd(edgeCount, sum);

@@ -41,25 +41,32 @@ void main() {
   uvec2 p = gl_GlobalInvocationID.xy;
   float maxV = uintBitsToFloat(maxBits);
   if (ROW4) {
-    int x0 = int(p.x) * 4, y = int(p.y);
-    if (x0 >= int(pc.W) || p.y >= pc.H) return;
+    // No early return before the loads (on lavapipe a push constant read after a divergent return is
+    // a gather of the lanes; frame_resize.comp): invocations outside the image test a clamped pixel
+    // and emit nothing.
+    bool inside = p.x * 4u < pc.W && p.y < pc.H;
+    uvec2 q = min(p, uvec2(pc.W / 4u - 1u, pc.H - 1u));
+    int x0 = int(q.x) * 4, y = int(q.y);
     float r[3][6];
     row6(x0, y - 1, r[0]);
     row6(x0, y, r[1]);
     row6(x0, y + 1, r[2]);
+    bool peak[4];
     [[unroll]] for (int i = 0; i < 4; ++i) {
       float v = r[1][i + 1];
-      bool peak = v > 0.0 && v >= pc.fraction * maxV;
+      peak[i] = inside && v > 0.0 && v >= pc.fraction * maxV;
       [[unroll]] for (int dy = -1; dy <= 1; ++dy)
         [[unroll]] for (int dx = -1; dx <= 1; ++dx) {
+          if (dx == 0 && dy == 0) continue;
           int x = x0 + i + dx, yy = y + dy;
-          if ((dx == 0 && dy == 0) || x < 0 || yy < 0 || x >= int(pc.W) || yy >= int(pc.H)) continue;
+          bool neighbour = x >= 0 && yy >= 0 && x < int(pc.W) && yy < int(pc.H);
           float u = r[dy + 1][i + 1 + dx];
           // Ties: the earlier pixel (row-major index) wins.
-          if (u > v || (u == v && (dy < 0 || (dy == 0 && dx < 0)))) peak = false;
+          peak[i] = peak[i] && !(neighbour && (u > v || (u == v && (dy < 0 || (dy == 0 && dx < 0)))));
         }
-      if (peak) emit(uvec2(uint(x0 + i), p.y), v);
     }
+    [[unroll]] for (int i = 0; i < 4; ++i)
+      if (peak[i]) emit(uvec2(uint(x0 + i), q.y), r[1][i + 1]);
     return;
   }
   if (p.x >= pc.W || p.y >= pc.H) return;
