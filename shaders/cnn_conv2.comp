@@ -15,7 +15,7 @@
 // 4 aligned vec4s that hold the 7 values of the output parity the taps read (reads past a row's end
 // only feed outputs that are not valid) and it stores one vec4 per map. Per output the sums run
 // over m, the tap row and the tap column in that order (the CPU reference's order).
-// Dispatch: ceil(count / local size) workgroups.
+// Dispatch: ceil(count / (E x local size)) workgroups.
 #version 450
 #extension GL_EXT_control_flow_attributes : require
 #define CNN_WEIGHTS_BINDING 1
@@ -37,51 +37,61 @@ layout(push_constant) uniform Push { uint SW, SH, QP4, TP4, blockBase, count; } 
 
 const uint NT = 4u + K2 - 1u;                 // Q values of the output parity per Q row
 const uint NV = (2u * NT + 3u) / 4u;          // aligned vec4s holding them (for either parity)
-const uint NB = 4u;                           // maps per block of accumulators
+const uint E = 2u;                            // listed entries per invocation (they share every weight)
+const uint NB = 2u;                           // maps per block of accumulators
 
 void main() {
   // No early return (uniform loads stay scalar on lavapipe: cnn_conv1.comp).
-  uint i = gl_GlobalInvocationID.x;
-  uint entry = blocks[pc.blockBase + min(i, pc.count - 1u)];
-  uint bx = entry & 0xffffu, y = entry >> 17, p = (entry >> 16) & 1u;
   uint reach = 1u + 2u * (K2 - 1u);
-  uint x0 = 8u * bx + p;  // the first output's column
-  bool valid = i < pc.count && x0 + reach < pc.SW && y + reach < pc.SH;
-  uint qPlane4 = pc.QP4 * pc.SH;
+  uint qPlane4 = pc.QP4 * pc.SH, tPlane4 = pc.TP4 * pc.SH;
+  uint out4[E];   // each entry's vec4 index in map 0 of T
+  bool valid[E];
   // All inputs first, then the arithmetic in blocks of NB maps: on lavapipe a texel fetch is a call
-  // that clobbers the vector registers, and NB x 4 accumulators with a weight fit the registers
-  // (M2 x 4 of them spilled on every multiply-add); the inputs are memory operands.
-  float q[M1 * K2 * NT];
-  [[unroll]] for (uint m = 0u; m < M1; ++m)
-    [[unroll]] for (uint u = 0u; u < K2; ++u) {
-      uint row = m * qPlane4 + (y + 2u * u) * pc.QP4 + 2u * bx;  // Q columns 8 bx .. 8 bx + 4 NV - 1
-      float a[4u * NV];
-      [[unroll]] for (uint k = 0u; k < NV; ++k) {
-        vec4 v4 = texelFetch(Q, int(row + k));
-        [[unroll]] for (uint c = 0u; c < 4u; ++c) a[4u * k + c] = v4[c];
+  // that clobbers the vector registers, and E x NB x 4 accumulators with a weight fit the registers
+  // (more spilled on every multiply-add); the inputs are memory operands, each weight load serves
+  // E x 4 multiply-adds.
+  float q[E * M1 * K2 * NT];
+  [[unroll]] for (uint e = 0u; e < E; ++e) {
+    uint i = gl_GlobalInvocationID.x * E + e;
+    uint entry = blocks[pc.blockBase + min(i, pc.count - 1u)];
+    uint bx = entry & 0xffffu, y = entry >> 17, p = (entry >> 16) & 1u;
+    uint x0 = 8u * bx + p;  // the first output's column
+    valid[e] = i < pc.count && x0 + reach < pc.SW && y + reach < pc.SH;
+    out4[e] = y * pc.TP4 + p * (pc.TP4 / 2u) + bx;
+    [[unroll]] for (uint m = 0u; m < M1; ++m)
+      [[unroll]] for (uint u = 0u; u < K2; ++u) {
+        uint row = m * qPlane4 + (y + 2u * u) * pc.QP4 + 2u * bx;  // Q columns 8 bx .. 8 bx + 4 NV - 1
+        float a[4u * NV];
+        [[unroll]] for (uint k = 0u; k < NV; ++k) {
+          vec4 v4 = texelFetch(Q, int(row + k));
+          [[unroll]] for (uint c = 0u; c < 4u; ++c) a[4u * k + c] = v4[c];
+        }
+        // Output r reads Q column x0 + 2 r + 2 v = 8 bx + p + 2 (r + v): q[r + v].
+        [[unroll]] for (uint j = 0u; j < NT; ++j) q[((e * M1 + m) * K2 + u) * NT + j] = p == 0u ? a[2u * j] : a[2u * j + 1u];
       }
-      // Output r reads Q column x0 + 2 r + 2 v = 8 bx + p + 2 (r + v): q[r + v].
-      [[unroll]] for (uint j = 0u; j < NT; ++j) q[(m * K2 + u) * NT + j] = p == 0u ? a[2u * j] : a[2u * j + 1u];
-    }
-  uint tPlane4 = pc.TP4 * pc.SH;
+  }
   [[unroll]] for (uint n0 = 0u; n0 < M2; n0 += NB) {
-    float z[NB * 4u];
-    [[unroll]] for (uint k = 0u; k < NB * 4u; ++k) z[k] = 0.0;
+    float z[E * NB * 4u];  // z[(e * NB + dn) * 4 + r]
+    [[unroll]] for (uint k = 0u; k < E * NB * 4u; ++k) z[k] = 0.0;
     [[unroll]] for (uint m = 0u; m < M1; ++m)
       [[unroll]] for (uint u = 0u; u < K2; ++u)
         [[unroll]] for (uint v = 0u; v < K2; ++v)
           [[unroll]] for (uint dn = 0u; dn < NB; ++dn) {
             if (n0 + dn >= M2) break;
             float w = cnnWeight(OW2 + (((n0 + dn) * M1 + m) * K2 + u) * K2 + v);
-            [[unroll]] for (uint r = 0u; r < 4u; ++r) z[dn * 4u + r] += q[(m * K2 + u) * NT + r + v] * w;
+            [[unroll]] for (uint e = 0u; e < E; ++e)
+              [[unroll]] for (uint r = 0u; r < 4u; ++r)
+                z[(e * NB + dn) * 4u + r] += q[((e * M1 + m) * K2 + u) * NT + r + v] * w;
           }
     [[unroll]] for (uint dn = 0u; dn < NB; ++dn) {
       uint n = n0 + dn;
       if (n >= M2) break;
       float b = cnnWeight(OB2 + n);
-      vec4 o;
-      [[unroll]] for (uint c = 0u; c < 4u; ++c) o[c] = 1.0 / (1.0 + exp(-(z[dn * 4u + c] + b)));
-      if (valid) t[n * tPlane4 + y * pc.TP4 + p * (pc.TP4 / 2u) + bx] = o;
+      [[unroll]] for (uint e = 0u; e < E; ++e) {
+        vec4 o;
+        [[unroll]] for (uint c = 0u; c < 4u; ++c) o[c] = 1.0 / (1.0 + exp(-(z[(e * NB + dn) * 4u + c] + b)));
+        if (valid[e]) t[n * tPlane4 + out4[e]] = o;
+      }
     }
   }
 }

@@ -52,6 +52,7 @@ constexpr uint32_t kMapSlackFloats = 16;
 // with the rows per parity).
 constexpr uint32_t kQBlockW = 4, kTRun = 4, kBlockH = 4;
 constexpr uint32_t kConvLocal = 32;  // invocations per cnn_conv1 / cnn_conv2 workgroup
+constexpr uint32_t kConv2Entries = 2;  // listed entries per cnn_conv2 invocation (its E)
 constexpr uint32_t kPadLocal = 64;   // cnn_pad.comp's local size
 // A sample at clamped centre (cx, cy) reads conv2 outputs T in [c, c+19) and pooled maps Q in
 // [c, c+25) per axis (see cnn_conv1.comp; ref/CnnRef.cpp); a Q block at (bx, by) reads G vec4
@@ -240,7 +241,8 @@ core::Status CnnStage::recordImpl(gpu::ComputeBatch& batch, const Buffer& gray, 
   const uint32_t TP = conv2Stride(W);
   struct { uint32_t SW, SH, QP4, TP4, blockBase, count; } conv2Push{SW, SH, QP / 4, TP / 4, grid.base(kT), counts[kT]};
   if (counts[kT] > 0)
-    batch.dispatch(m_conv2Kernel, {m_q, m_weights, m_t, m_blocks}, conv2Push, gpu::groupsFor(counts[kT], kConvLocal));
+    batch.dispatch(m_conv2Kernel, {m_q, m_weights, m_t, m_blocks}, conv2Push,
+                   gpu::groupsFor(counts[kT], kConvLocal * kConv2Entries));
   batch.barrier();
   struct { uint32_t W, H, TP, SH, N; } classifyPush{W, H, TP, SH, count};
   batch.dispatch(m_classifyKernel, {m_t, samples, m_weights, m_scores, m_classes}, classifyPush,
