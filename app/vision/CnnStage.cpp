@@ -54,10 +54,9 @@ constexpr uint32_t kQBlockW = 4, kTRun = 4, kBlockH = 4;
 constexpr uint32_t kConvLocal = 32;  // invocations per cnn_conv1 / cnn_conv2 workgroup
 constexpr uint32_t kConv2Entries = 2;  // listed entries per cnn_conv2 invocation (its E)
 constexpr uint32_t kPadLocal = 64;   // cnn_pad.comp's local size
-// A sample at clamped centre (cx, cy) reads conv2 outputs T in [c, c+19) and pooled maps Q in
-// [c, c+25) per axis (see cnn_conv1.comp; ref/CnnRef.cpp); a Q block at (bx, by) reads G vec4
-// columns bx .. bx+2 and rows 4 by .. 4 by + 8 (G blocks by .. by+2).
-constexpr uint32_t kSpanT = 2 * (kCnnConv2 - 1) + 1, kSpanQ = kSpanT + 2 * (kCnnK2 - 1);
+// A sample at clamped centre (cx, cy) reads conv2 outputs T in [c, c+19) per axis (see
+// cnn_conv1.comp; ref/CnnRef.cpp); a T run reads Q as cnn_conv2.comp says; a Q block at (bx, by)
+// reads G vec4 columns bx .. bx+2 and rows 4 by .. 4 by + 8 (G blocks by .. by+2).
 constexpr uint32_t kGReach = 2;
 enum Level { kG = 0, kQ = 1, kT = 2, kLevels = 3 };
 
@@ -71,18 +70,28 @@ BlockGrid blockGrid(uint32_t SW, uint32_t SH, uint32_t GP, uint32_t GH) {
           {(GH + kBlockH - 1) / kBlockH, (SH + kBlockH - 1) / kBlockH, 2 * SH}};
 }
 
+// Clears the marks of blocks already computed (`computed`, when not empty) and adds the rest to it.
+void dropComputed(std::vector<uint8_t>& marks, std::vector<uint8_t>& computed) {
+  if (computed.size() != marks.size()) {
+    computed = marks;
+    return;
+  }
+  for (size_t i = 0; i < marks.size(); ++i) {
+    marks[i] &= static_cast<uint8_t>(!computed[i]);
+    computed[i] |= marks[i];
+  }
+}
+
 // The G, Q and T block lists (x | y << 16, row-major) written at their grid bases into `out`;
-// counts[kLevels]. Without samples (null) every block is listed.
+// counts[kLevels]. Without samples (null) every block is listed. `computed` (per level; emptied
+// for a new image) drops the blocks computed on this image before and takes the listed ones.
 void buildBlockLists(const CnnSample* samples, uint32_t n, uint32_t W, uint32_t H, const BlockGrid& grid,
-                     std::vector<uint8_t> marks[kLevels], uint32_t* out, uint32_t counts[kLevels]) {
+                     std::vector<uint8_t> marks[kLevels], std::vector<uint8_t> computed[kLevels], uint32_t* out,
+                     uint32_t counts[kLevels]) {
   for (int level = 0; level < kLevels; ++level) marks[level].assign(grid.size(level), static_cast<uint8_t>(samples ? 0 : 1));
   if (samples) {
     for (uint32_t i = 0; i < n; ++i) {
       const uint32_t cx = std::min(samples[i].x, W - 1), cy = std::min(samples[i].y, H - 1);
-      const uint32_t qx1 = std::min((cx + kSpanQ - 1) / kQBlockW, grid.w[kQ] - 1);
-      const uint32_t qy1 = std::min((cy + kSpanQ - 1) / kBlockH, grid.h[kQ] - 1);
-      for (uint32_t y = cy / kBlockH; y <= qy1; ++y)
-        std::fill_n(marks[kQ].begin() + y * grid.w[kQ] + cx / kQBlockW, qx1 - cx / kQBlockW + 1, uint8_t{1});
       // T: rows cy + 2 a and columns cx + 2 b (a, b < kCnnConv2), the runs of cx's parity holding them.
       const uint32_t tx0 = (cx / 2) / kTRun, tx1 = std::min((cx / 2 + kCnnConv2 - 1) / kTRun, grid.w[kT] - 1);
       for (uint32_t a = 0; a < kCnnConv2; ++a) {
@@ -91,12 +100,29 @@ void buildBlockLists(const CnnSample* samples, uint32_t n, uint32_t W, uint32_t 
       }
     }
   }
+  dropComputed(marks[kT], computed[kT]);
+  // Q: what the marked T runs read, all 4 outputs of each (so a run computed is whole, for a later
+  // pass over the same image): columns 8 bx + p + 2 (r + v) and rows y + 2 u (r, u, v < 4).
+  if (samples) {
+    constexpr uint32_t kReach = 2 * (kTRun - 1) + 2 * (kCnnK2 - 1);
+    for (uint32_t row = 0; row < grid.h[kT]; ++row)
+      for (uint32_t bx = 0; bx < grid.w[kT]; ++bx) {
+        if (!marks[kT][row * grid.w[kT] + bx]) continue;
+        const uint32_t y = row / 2, x0 = 2 * kTRun * bx + row % 2;
+        const uint32_t qx0 = std::min(x0 / kQBlockW, grid.w[kQ] - 1), qx1 = std::min((x0 + kReach) / kQBlockW, grid.w[kQ] - 1);
+        const uint32_t qy1 = std::min((y + 2 * (kCnnK2 - 1)) / kBlockH, grid.h[kQ] - 1);
+        for (uint32_t qy = std::min(y / kBlockH, grid.h[kQ] - 1); qy <= qy1; ++qy)
+          std::fill_n(marks[kQ].begin() + qy * grid.w[kQ] + qx0, qx1 - qx0 + 1, uint8_t{1});
+      }
+  }
+  dropComputed(marks[kQ], computed[kQ]);
   for (uint32_t y = 0; y < grid.h[kQ]; ++y)  // G: what the marked Q blocks read
     for (uint32_t x = 0; x < grid.w[kQ]; ++x) {
       if (!marks[kQ][y * grid.w[kQ] + x]) continue;
       for (uint32_t gy = y; gy <= std::min(y + kGReach, grid.h[kG] - 1); ++gy)
         std::fill_n(marks[kG].begin() + gy * grid.w[kG] + x, std::min(kGReach + 1, grid.w[kG] - x), uint8_t{1});
     }
+  dropComputed(marks[kG], computed[kG]);
   for (int level = 0; level < kLevels; ++level) {
     uint32_t* dst = out + grid.base(level);
     uint32_t count = 0;
@@ -178,27 +204,30 @@ core::Status CnnStage::setWeights(const CnnWeights& w) {
 }
 
 core::Status CnnStage::record(gpu::ComputeBatch& batch, const Buffer& gray, int width, int height,
-                              std::span<const CnnSample> samples) {
+                              std::span<const CnnSample> samples, CnnImage image) {
   if (samples.size() > m_maxSamples)
     return core::makeError(core::ErrorCode::BadInput, "cnn: " + std::to_string(samples.size()) +
                                                           " samples exceed the maximum of " +
                                                           std::to_string(m_maxSamples));
   if (!samples.empty()) std::memcpy(m_samples.mapped(), samples.data(), samples.size_bytes());
-  return recordImpl(batch, gray, width, height, m_samples, static_cast<uint32_t>(samples.size()), samples.data());
+  return recordImpl(batch, gray, width, height, m_samples, static_cast<uint32_t>(samples.size()), samples.data(), image);
 }
 
 core::Status CnnStage::record(gpu::ComputeBatch& batch, const Buffer& gray, int width, int height,
                               const Buffer& samples, uint32_t count) {
-  return recordImpl(batch, gray, width, height, samples, count, nullptr);
+  return recordImpl(batch, gray, width, height, samples, count, nullptr, CnnImage::New);
 }
 
 core::Status CnnStage::recordImpl(gpu::ComputeBatch& batch, const Buffer& gray, int width, int height,
-                                  const Buffer& samples, uint32_t count, const CnnSample* hostSamples) {
+                                  const Buffer& samples, uint32_t count, const CnnSample* hostSamples,
+                                  CnnImage image) {
   if (width < 1 || height < 1 || gray.size() < static_cast<VkDeviceSize>(width) * static_cast<VkDeviceSize>(height) * 4)
     return core::makeError(core::ErrorCode::BadInput, "cnn: gray buffer smaller than the image size");
   if (count > m_maxSamples || samples.size() < static_cast<VkDeviceSize>(count) * sizeof(CnnSample))
     return core::makeError(core::ErrorCode::BadInput, "cnn: too many samples for the stage or the sample buffer");
   m_count = count;
+  if (image == CnnImage::New)
+    for (auto& c : m_computed) c.clear();
   if (count == 0) {
     batch.mark("cnn");
     return {};
@@ -230,7 +259,8 @@ core::Status CnnStage::recordImpl(gpu::ComputeBatch& batch, const Buffer& gray, 
   }
   // Block lists from the host's copy of the samples (every block without one).
   uint32_t counts[kLevels];
-  buildBlockLists(hostSamples, count, W, H, grid, m_blockMarks, static_cast<uint32_t*>(m_blocks.mapped()), counts);
+  buildBlockLists(hostSamples, count, W, H, grid, m_blockMarks, m_computed, static_cast<uint32_t*>(m_blocks.mapped()),
+                  counts);
   struct { uint32_t W, H, GP4, GH, blockBase, count; } padPush{W, H, GP / 4, GH, grid.base(kG), counts[kG]};
   if (counts[kG] > 0) batch.dispatch(m_padKernel, {gray, m_g, m_blocks}, padPush, gpu::groupsFor(counts[kG] * kBlockH, kPadLocal));
   batch.barrier();

@@ -26,6 +26,9 @@ namespace saccade::vision {
 // - PerPatch: cut each patch (cnn_patches), then the whole network per patch, one workgroup each
 //   with weights in shared memory (cnn_forward). 117 k MAC per sample; better for small N.
 enum class CnnMode : uint32_t { Dense = 0, PerPatch = 1 };
+// Whether a record() classifies on the image of the stage's previous record() (Dense mode: the
+// conv maps its blocks computed are still valid, so only the blocks they lack are computed).
+enum class CnnImage { New, Same };
 
 class CnnStage {
  public:
@@ -41,9 +44,11 @@ class CnnStage {
   // Copies `samples` (working px) into the stage's Host sample buffer and records patch extraction
   // and the forward pass reading `gray` (float W*H). Marks "cnn". Call before the batch is submitted
   // and after the previous batch using this stage completed (the sample buffer is reused). Dense
-  // mode sizes its maps at the first record(); a later different W x H is an error.
+  // mode sizes its maps at the first record(); a later different W x H is an error. With
+  // CnnImage::Same, `gray` must hold the image of the previous record() (a second pass over a
+  // frame: the pipeline's crate recheck and localize grid); its computed map blocks are kept.
   core::Status record(gpu::ComputeBatch& batch, const gpu::Buffer& gray, int width, int height,
-                      std::span<const CnnSample> samples);
+                      std::span<const CnnSample> samples, CnnImage image = CnnImage::New);
   // Same, reading `count` samples from a caller's buffer of uvec2 (e.g. written by a GPU sampler).
   core::Status record(gpu::ComputeBatch& batch, const gpu::Buffer& gray, int width, int height,
                       const gpu::Buffer& samples, uint32_t count);
@@ -68,7 +73,7 @@ class CnnStage {
  private:
   // hostSamples: the same samples on the host (block lists), or null (every block).
   core::Status recordImpl(gpu::ComputeBatch& batch, const gpu::Buffer& gray, int width, int height,
-                          const gpu::Buffer& samples, uint32_t count, const CnnSample* hostSamples);
+                          const gpu::Buffer& samples, uint32_t count, const CnnSample* hostSamples, CnnImage image);
 
   const gpu::GpuContext* m_ctx = nullptr;
   uint32_t m_maxSamples = 0;
@@ -80,6 +85,7 @@ class CnnStage {
   gpu::Buffer m_g, m_q, m_t;  // Device: padded gray, dense pooled-conv1 and conv2 maps (Dense)
   gpu::Buffer m_blocks;       // Host: the G, Q and T block lists back to back, x | y << 16 (Dense)
   std::vector<uint8_t> m_blockMarks[3];  // the G, Q and T block marks the lists are built from
+  std::vector<uint8_t> m_computed[3];    // the blocks computed on the current image
   gpu::Buffer m_samples;  // Host: uvec2 per sample
   gpu::Buffer m_patches;  // Device: 900 floats per sample (PerPatch, or on readPatches)
   gpu::Buffer m_weights;  // Device: the flat parameters (858 floats for the thesis net), vec4-padded

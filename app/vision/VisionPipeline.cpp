@@ -162,6 +162,7 @@ class GpuPipeline final : public VisionPipeline {
     core::Blackboard bb;
     startBlackboard(bb, frame, gaze, W, H);
     m_kernels.clear();
+    m_cnnPasses = 0;
 
     SACCADE_TRY(m_batch->begin());
     // The foveation's 4x4 blocks write AIM's input planes when AIM runs at a quarter of the size;
@@ -235,7 +236,10 @@ class GpuPipeline final : public VisionPipeline {
   // are the batch's.
   core::Status cnnPass(std::vector<core::SamplePoint>& points, int W, int H) {
     SACCADE_TRY(m_batch->begin());
-    SACCADE_TRY(m_cnnStage->record(*m_batch, cnnInput(), W, H, HostSteps::cnnSamples(points, m_cnnStage->maxSamples())));
+    // A frame's later passes reuse the conv map blocks its earlier ones computed.
+    const CnnImage image = m_cnnPasses++ == 0 ? CnnImage::New : CnnImage::Same;
+    SACCADE_TRY(m_cnnStage->record(*m_batch, cnnInput(), W, H, HostSteps::cnnSamples(points, m_cnnStage->maxSamples()),
+                                   image));
     SACCADE_TRY(submit());
     HostSteps::classify(points, m_cnnStage->scores(), m_cnnStage->classes());
     return {};
@@ -283,6 +287,7 @@ class GpuPipeline final : public VisionPipeline {
   std::unique_ptr<gpu::ComputeBatch> m_batch;
   std::vector<float> m_sharpGray;  // host copy of the sharp gray, read only for the localize step
   std::vector<core::StageTiming> m_kernels;  // this frame's kernel times so far (setKernelTiming)
+  int m_cnnPasses = 0;                       // CNN passes over this frame so far
   bool m_kernelTiming = false;
   uint64_t m_builtRevision = ~0ull;
 };

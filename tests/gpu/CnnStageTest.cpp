@@ -119,6 +119,51 @@ TEST_CASE("cnn kernels match the CPU forward pass within 1e-5 (random weights, b
     }
 }
 
+TEST_CASE("cnn stage: a second pass over the same image reuses the computed blocks and gives the same bits") {
+  ValidationGuard guard;
+  const int W = 160, H = 96;
+  const CnnWeights w = randomWeights(11, CnnLayout{10, 8});
+  core::Rng rng(12);
+  auto image = [&] {
+    std::vector<float> g(static_cast<size_t>(W) * H);
+    for (auto& v : g) v = static_cast<float>(rng.uniform());
+    return g;
+  };
+  auto points = [&](size_t n) {
+    std::vector<CnnSample> s;
+    while (s.size() < n) s.push_back({static_cast<uint32_t>(rng.uniformInt(0, W - 1)), static_cast<uint32_t>(rng.uniformInt(0, H - 1))});
+    return s;
+  };
+  const std::vector<float> first = image(), second = image();
+  const std::vector<CnnSample> a = points(40);
+  std::vector<CnnSample> b = points(30);
+  for (size_t i = 0; i < 20; ++i) b.push_back({a[i].x + 3, a[i].y + 1});  // beside the first pass's
+  auto grayBuf = gpu::Buffer::create(gpuContext(), first.size() * 4, gpu::MemoryKind::Device);
+  REQUIRE(grayBuf.ok());
+  auto batch = gpu::ComputeBatch::create(gpuContext());
+  REQUIRE(batch.ok());
+  auto run = [&](CnnStage& stage, const std::vector<CnnSample>& samples, CnnImage im) {
+    REQUIRE(batch->begin().ok());
+    REQUIRE(stage.record(*batch, *grayBuf, W, H, samples, im).ok());
+    REQUIRE(batch->submitAndWait().ok());
+    return std::vector<float>(stage.scores().begin(), stage.scores().end());
+  };
+  auto fresh = [&](const std::vector<CnnSample>& samples) {
+    auto stage = CnnStage::create(gpuContext(), w, 64);
+    REQUIRE(stage.ok());
+    return run(*stage, samples, CnnImage::New);
+  };
+  auto stage = CnnStage::create(gpuContext(), w, 64);
+  REQUIRE(stage.ok());
+  REQUIRE(gpu::uploadSpan(gpuContext(), *grayBuf, std::span<const float>(first)).ok());
+  run(*stage, a, CnnImage::New);
+  CHECK(run(*stage, b, CnnImage::Same) == fresh(b));
+  // A new image recomputes every block its samples read, whatever the earlier passes computed.
+  REQUIRE(gpu::uploadSpan(gpuContext(), *grayBuf, std::span<const float>(second)).ok());
+  CHECK(run(*stage, b, CnnImage::New) == fresh(b));
+  CHECK(run(*stage, a, CnnImage::Same) == fresh(a));
+}
+
 TEST_CASE("cnn stage: zero samples, too many samples, bad arguments") {
   ValidationGuard guard;
   core::Rng rng(5);
