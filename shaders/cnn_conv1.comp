@@ -5,12 +5,15 @@
 // G is the padded gray image (cnn_pad.comp): a patch at top-left (cx, cy) reads its pooled map
 // (r, c) at Q(cy+2r, cx+2c). S is never stored: each invocation computes 4 adjacent outputs in
 // rows y .. y+3 of one listed 4x4 block (x0 = 4 bx, y = 4 by) from the 5 x 5 S values they pool,
-// reading 9 rows of G as 3 aligned vec4s each, and stores one vec4 per map and row.
+// reading 9 rows of G as 3 aligned vec4s each. Q is stored split by column parity as cnn_conv2's
+// T is (each row [parity 0 | parity 1], halves of QP/2 floats, x at half x % 2, index x / 2: a
+// conv2 run reads 7 values of one parity as 2 vec4s), so each map row's 4 outputs are two vec2
+// stores (x0, x0+2 and x0+1, x0+3 at index 2 bx of either half).
 // Bindings: 0 G (texel buffer, RGBA32F: rows of GP floats), 1 weights: uniform buffer (common/cnn.glsl),
-//           2 Q vec4[] (M1 planes of SH rows of QP floats; valid (SW-1) x (SH-1)),
-//           3 blocks uint[] (bx | by << 16: the 4x4 blocks of Q some sample reads, from blockBase).
-// Push: SW = W+P-K1, SH = H+P-K1 (the dense map extents), GP4 = GP/4, QP4 = QP/4 (row strides in
-//       vec4), blockBase, count (listed blocks).
+//           2 Q vec2[] (M1 planes of SH rows of QP floats; valid (SW-1) x (SH-1)),
+//           3 blocks uint[] (bx | by << 16: the 4x4 blocks of Q some T run reads, from blockBase).
+// Push: SW = W+P-K1, SH = H+P-K1 (the dense map extents), GP4 = GP/4 (row stride in vec4), QP2 =
+//       QP/2 (in vec2), blockBase, count (listed blocks).
 // Specialization: 0 local size (32), 2 M1 (5), 3 K1 (5), 7 weight vec4s (common/cnn.glsl).
 // Dispatch: ceil(count / local size) workgroups, one invocation per listed block.
 #version 450
@@ -23,9 +26,9 @@ layout(constant_id = 2) const uint M1 = 5;
 layout(constant_id = 3) const uint K1 = 5;
 
 layout(binding = 0) uniform samplerBuffer G;  // texel buffer (RGBA32F; common/texel.glsl)
-layout(std430, binding = 2) writeonly buffer Q { vec4 q[]; };
+layout(std430, binding = 2) writeonly buffer Q { vec2 q2[]; };
 layout(std430, binding = 3) readonly buffer Blocks { uint blocks[]; };
-layout(push_constant) uniform Push { uint SW, SH, GP4, QP4, blockBase, count; } pc;
+layout(push_constant) uniform Push { uint SW, SH, GP4, QP2, blockBase, count; } pc;
 
 const uint R = 4u;                       // outputs per invocation along x (one vec4)
 const uint NV = (R + K1 + 3u) / 4u;      // vec4s per G row: R + 1 S columns need R + K1 values
@@ -47,7 +50,7 @@ void main() {
       vec4 t = texelFetch(G, int(min(y + u, lastRow) * pc.GP4 + x0 / 4u + k));
       [[unroll]] for (uint c = 0u; c < 4u; ++c) win[u * 4u * NV + 4u * k + c] = t[c];
     }
-  uint plane4 = pc.QP4 * pc.SH;
+  uint plane2 = pc.QP2 * pc.SH;
   [[unroll]] for (uint m = 0u; m < M1; ++m) {
     float z[SR * (R + 1u)];
     [[unroll]] for (uint i = 0u; i < SR * (R + 1u); ++i) z[i] = 0.0;
@@ -66,7 +69,11 @@ void main() {
         uint a = r * (R + 1u) + i;
         o[i] = 0.25 * (sv[a] + sv[a + 1u] + sv[a + R + 1u] + sv[a + R + 2u]);
       }
-      if (valid && y + r + 1u < pc.SH) q[m * plane4 + (y + r) * pc.QP4 + x0 / 4u] = o;
+      uint at = m * plane2 + (y + r) * pc.QP2 + x0 / 4u;  // parity 0 at float x0 / 2 = 2 bx: vec2 bx
+      if (valid && y + r + 1u < pc.SH) {
+        q2[at] = o.xz;
+        q2[at + pc.QP2 / 2u] = o.yw;
+      }
     }
   }
 }

@@ -4,7 +4,8 @@
 // parity. So T is stored split by column parity, each row as [parity 0 | parity 1] halves of HP
 // floats (output x at half x % 2, index x / 2), and the host lists exactly the runs of 4 outputs of
 // one parity (x = 2 (4 bx + i) + p, i < 4) in one row y that some sample reads.
-// Bindings: 0 Q (texel buffer, RGBA32F: M1 planes of SH rows of QP floats), 1 weights: uniform
+// Bindings: 0 Q (texel buffer, RGBA32F: M1 planes of SH rows of QP floats, each row split by column
+//           parity as T's, cnn_conv1.comp), 1 weights: uniform
 //           buffer (common/cnn.glsl), 2 T vec4[] (M2 planes of SH rows of TP = 2 HP floats; valid
 //           (SW-1-2(K2-1)) x (SH-1-2(K2-1))), 3 blocks uint[] (bx | (2 y + p) << 16, from blockBase).
 // Push: SW, SH (dense map extents), QP4 = QP/4, TP4 = TP/4 (row strides in vec4), blockBase, count.
@@ -12,8 +13,8 @@
 // (common/cnn.glsl).
 // One invocation per listed entry: the 4 outputs of every map, M2 x 4 accumulators (llvmpipe keeps
 // every lane's value of a local in a vector register: more would spill); per Q row it fetches the
-// 4 aligned vec4s that hold the 7 values of the output parity the taps read (reads past a row's end
-// only feed outputs that are not valid) and it stores one vec4 per map. Per output the sums run
+// 2 aligned vec4s of the row's parity-p half that hold the 7 values the taps read (reads past a
+// row's end only feed outputs that are not valid) and it stores one vec4 per map. Per output the sums run
 // over m, the tap row and the tap column in that order (the CPU reference's order).
 // Dispatch: ceil(count / (E x local size)) workgroups.
 #version 450
@@ -36,7 +37,7 @@ layout(std430, binding = 3) readonly buffer Blocks { uint blocks[]; };
 layout(push_constant) uniform Push { uint SW, SH, QP4, TP4, blockBase, count; } pc;
 
 const uint NT = 4u + K2 - 1u;                 // Q values of the output parity per Q row
-const uint NV = (2u * NT + 3u) / 4u;          // aligned vec4s holding them (for either parity)
+const uint NV = (NT + 3u) / 4u;               // aligned vec4s holding them in the parity's half
 const uint E = 2u;                            // listed entries per invocation (they share every weight)
 const uint NB = 2u;                           // maps per block of accumulators
 
@@ -60,14 +61,15 @@ void main() {
     out4[e] = y * pc.TP4 + p * (pc.TP4 / 2u) + bx;
     [[unroll]] for (uint m = 0u; m < M1; ++m)
       [[unroll]] for (uint u = 0u; u < K2; ++u) {
-        uint row = m * qPlane4 + (y + 2u * u) * pc.QP4 + 2u * bx;  // Q columns 8 bx .. 8 bx + 4 NV - 1
+        // Q columns 8 bx + p + 2 j (j < 4 NV) of row y + 2 u: half p, index 4 bx + j.
+        uint row = m * qPlane4 + (y + 2u * u) * pc.QP4 + p * (pc.QP4 / 2u) + bx;
         float a[4u * NV];
         [[unroll]] for (uint k = 0u; k < NV; ++k) {
           vec4 v4 = texelFetch(Q, int(row + k));
           [[unroll]] for (uint c = 0u; c < 4u; ++c) a[4u * k + c] = v4[c];
         }
         // Output r reads Q column x0 + 2 r + 2 v = 8 bx + p + 2 (r + v): q[r + v].
-        [[unroll]] for (uint j = 0u; j < NT; ++j) q[((e * M1 + m) * K2 + u) * NT + j] = p == 0u ? a[2u * j] : a[2u * j + 1u];
+        [[unroll]] for (uint j = 0u; j < NT; ++j) q[((e * M1 + m) * K2 + u) * NT + j] = a[j];
       }
   }
   [[unroll]] for (uint n0 = 0u; n0 < M2; n0 += NB) {

@@ -28,8 +28,7 @@ core::Status makeKernel(const gpu::GpuContext& ctx, gpu::Kernel& k, gpu::KernelD
   k = std::move(r.value());
   return {};
 }
-// Dense map geometry for a W x H image: the maps' extents SW x SH (patch positions), the row
-// stride QP of the pooled and conv2 maps (a multiple of 4: vec4 loads and stores), and the padded
+// Dense map geometry for a W x H image: the maps' extents SW x SH (patch positions), and the padded
 // gray image G (cnn_pad.comp): rows of GP floats, GH rows (cnn_conv1 reads G rows y..y+K1 and
 // columns x0..x0+11 for outputs y < SH-1, x0 < SW-1).
 uint32_t denseW(uint32_t W) { return W + kCnnPatch - kCnnK1; }
@@ -37,11 +36,12 @@ uint32_t denseH(uint32_t H) { return H + kCnnPatch - kCnnK1; }
 uint32_t denseStride(uint32_t W) { return (denseW(W) + 3u) & ~3u; }
 uint32_t padStride(uint32_t W) { return denseStride(W) + 16u; }
 uint32_t padRows(uint32_t H) { return denseH(H) + kCnnK1 - 1u; }
-// The conv2 maps' row stride: each row split by column parity into halves of a multiple of 4 floats
-// (cnn_conv2.comp), one vec4 per listed run of 4 outputs.
-uint32_t conv2Half(uint32_t W) { return ((denseW(W) + 1u) / 2u + 3u) & ~3u; }
-uint32_t conv2Stride(uint32_t W) { return 2u * conv2Half(W); }
-// Floats after the last map plane: cnn_conv2 reads up to 8 floats past a row's end for outputs
+// The row stride of the pooled (Q) and conv2 (T) maps: each row split by column parity into halves
+// of a multiple of 4 floats (cnn_conv1.comp, cnn_conv2.comp): a conv2 run reads 2 vec4s of one
+// half per Q row and writes one vec4 of one half per T map.
+uint32_t mapHalf(uint32_t W) { return ((denseW(W) + 1u) / 2u + 3u) & ~3u; }
+uint32_t mapStride(uint32_t W) { return 2u * mapHalf(W); }
+// Floats after the last map plane: cnn_conv2 reads up to 8 floats past a row's half for outputs
 // beyond the valid width (not stored).
 constexpr uint32_t kMapSlackFloats = 16;
 // Dense blocks, the unit the host lists and one invocation computes: 4 x 4 positions of Q
@@ -243,7 +243,7 @@ core::Status CnnStage::recordImpl(gpu::ComputeBatch& batch, const Buffer& gray, 
     batch.mark("cnn");
     return {};
   }
-  const uint32_t SW = denseW(W), SH = denseH(H), QP = denseStride(W), GP = padStride(W), GH = padRows(H);
+  const uint32_t SW = denseW(W), SH = denseH(H), QP = mapStride(W), GP = padStride(W), GH = padRows(H);
   const BlockGrid grid = blockGrid(SW, SH, GP, GH);
   if (m_denseW != 0 && (W != m_denseW || H != m_denseH))
     return core::makeError(core::ErrorCode::Runtime, "cnn: image size changed; recreate the stage");
@@ -251,7 +251,7 @@ core::Status CnnStage::recordImpl(gpu::ComputeBatch& batch, const Buffer& gray, 
     const VkDeviceSize plane = static_cast<VkDeviceSize>(QP) * SH;
     SACCADE_TRY(alloc(*m_ctx, m_g, static_cast<VkDeviceSize>(GP) * GH * 4, MemoryKind::Device));
     SACCADE_TRY(alloc(*m_ctx, m_q, (plane * static_cast<VkDeviceSize>(m_layout.maps1) + kMapSlackFloats) * 4, MemoryKind::Device));
-    const VkDeviceSize tPlane = static_cast<VkDeviceSize>(conv2Stride(W)) * SH;
+    const VkDeviceSize tPlane = static_cast<VkDeviceSize>(mapStride(W)) * SH;
     SACCADE_TRY(alloc(*m_ctx, m_t, tPlane * static_cast<VkDeviceSize>(m_layout.maps2) * 4, MemoryKind::Device));
     SACCADE_TRY(alloc(*m_ctx, m_blocks, static_cast<VkDeviceSize>(grid.base(kLevels)) * 4, MemoryKind::Host));
     m_denseW = W;
@@ -264,11 +264,11 @@ core::Status CnnStage::recordImpl(gpu::ComputeBatch& batch, const Buffer& gray, 
   struct { uint32_t W, H, GP4, GH, blockBase, count; } padPush{W, H, GP / 4, GH, grid.base(kG), counts[kG]};
   if (counts[kG] > 0) batch.dispatch(m_padKernel, {gray, m_g, m_blocks}, padPush, gpu::groupsFor(counts[kG] * kBlockH, kPadLocal));
   batch.barrier();
-  struct { uint32_t SW, SH, GP4, QP4, blockBase, count; } conv1Push{SW, SH, GP / 4, QP / 4, grid.base(kQ), counts[kQ]};
+  struct { uint32_t SW, SH, GP4, QP2, blockBase, count; } conv1Push{SW, SH, GP / 4, QP / 2, grid.base(kQ), counts[kQ]};
   if (counts[kQ] > 0)
     batch.dispatch(m_conv1Kernel, {m_g, m_weights, m_q, m_blocks}, conv1Push, gpu::groupsFor(counts[kQ], kConvLocal));
   batch.barrier();
-  const uint32_t TP = conv2Stride(W);
+  const uint32_t TP = mapStride(W);
   struct { uint32_t SW, SH, QP4, TP4, blockBase, count; } conv2Push{SW, SH, QP / 4, TP / 4, grid.base(kT), counts[kT]};
   if (counts[kT] > 0)
     batch.dispatch(m_conv2Kernel, {m_q, m_weights, m_t, m_blocks}, conv2Push,
