@@ -11,6 +11,7 @@ saccade_add_shader_library(saccade_shaders ${CMAKE_CURRENT_SOURCE_DIR}
   cnn_conv1
   cnn_conv2
   cnn_classify
+  dispatch_args
   hough_compact
   hough_vote
   hough_peaks

@@ -76,8 +76,8 @@ core::Status ComputeBatch::begin() {
   return {};
 }
 
-void ComputeBatch::dispatch(const Kernel& kernel, std::initializer_list<Binding> bindings, const void* push,
-                            uint32_t pushBytes, uint32_t groupsX, uint32_t groupsY, uint32_t groupsZ) {
+bool ComputeBatch::bind(const Kernel& kernel, std::initializer_list<Binding> bindings, const void* push,
+                        uint32_t pushBytes) {
   assert(m_recording && "dispatch outside begin()/submitAndWait()");
   assert(bindings.size() == kernel.desc().buffers + kernel.desc().images && "binding count does not match the kernel");
   assert(pushBytes == kernel.desc().pushBytes && "push-constant size does not match the kernel");
@@ -96,7 +96,7 @@ void ComputeBatch::dispatch(const Kernel& kernel, std::initializer_list<Binding>
         auto view = b.buffer->texelView(kernel.desc().texelFormat(i));
         if (!view) {
           if (m_error.ok()) m_error = view.error();
-          return;  // submitAndWait reports it
+          return false;  // submitAndWait reports it
         }
         texelViews[i] = *view;
         w.pTexelBufferView = &texelViews[i];
@@ -117,7 +117,20 @@ void ComputeBatch::dispatch(const Kernel& kernel, std::initializer_list<Binding>
     m_ctx->cmdPushDescriptorSet()(m_cmd, VK_PIPELINE_BIND_POINT_COMPUTE, kernel.layout(), 0,
                                   static_cast<uint32_t>(writes.size()), writes.data());
   if (pushBytes) vkCmdPushConstants(m_cmd, kernel.layout(), VK_SHADER_STAGE_COMPUTE_BIT, 0, pushBytes, push);
+  return true;
+}
+
+void ComputeBatch::dispatch(const Kernel& kernel, std::initializer_list<Binding> bindings, const void* push,
+                            uint32_t pushBytes, uint32_t groupsX, uint32_t groupsY, uint32_t groupsZ) {
+  if (!bind(kernel, bindings, push, pushBytes)) return;
   vkCmdDispatch(m_cmd, groupsX, groupsY, groupsZ);
+  if (m_kernelMarks) addMark(kernel.desc().name, true);
+}
+
+void ComputeBatch::dispatchIndirect(const Kernel& kernel, std::initializer_list<Binding> bindings, const void* push,
+                                    uint32_t pushBytes, const Buffer& args) {
+  if (!bind(kernel, bindings, push, pushBytes)) return;
+  vkCmdDispatchIndirect(m_cmd, args.handle(), 0);
   if (m_kernelMarks) addMark(kernel.desc().name, true);
 }
 
@@ -125,10 +138,10 @@ void ComputeBatch::barrier() {
   VkMemoryBarrier mb{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
   mb.srcAccessMask = VK_ACCESS_SHADER_WRITE_BIT | VK_ACCESS_TRANSFER_WRITE_BIT;
   mb.dstAccessMask = VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT | VK_ACCESS_TRANSFER_READ_BIT |
-                     VK_ACCESS_TRANSFER_WRITE_BIT | VK_ACCESS_HOST_READ_BIT;
+                     VK_ACCESS_TRANSFER_WRITE_BIT | VK_ACCESS_HOST_READ_BIT | VK_ACCESS_INDIRECT_COMMAND_READ_BIT;
   vkCmdPipelineBarrier(m_cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT,
                        VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT |
-                           VK_PIPELINE_STAGE_HOST_BIT,
+                           VK_PIPELINE_STAGE_HOST_BIT | VK_PIPELINE_STAGE_DRAW_INDIRECT_BIT,
                        0, 1, &mb, 0, nullptr, 0, nullptr);
 }
 

@@ -55,7 +55,17 @@ class ComputeBatch {
                 uint32_t groupsX, uint32_t groupsY = 1, uint32_t groupsZ = 1) {
     dispatch(kernel, bindings, &push, static_cast<uint32_t>(sizeof(Push)), groupsX, groupsY, groupsZ);
   }
-  // Makes all earlier compute/transfer writes visible to later compute/transfer/host access.
+  // A dispatch whose workgroup counts a kernel wrote into `args` (VkDispatchIndirectCommand at
+  // offset 0; the buffer made with VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT), after a barrier().
+  void dispatchIndirect(const Kernel& kernel, std::initializer_list<Binding> bindings, const void* push,
+                        uint32_t pushBytes, const Buffer& args);
+  template <class Push>
+  void dispatchIndirect(const Kernel& kernel, std::initializer_list<Binding> bindings, const Push& push,
+                        const Buffer& args) {
+    dispatchIndirect(kernel, bindings, &push, static_cast<uint32_t>(sizeof(Push)), args);
+  }
+  // Makes all earlier compute/transfer writes visible to later compute/transfer/host access and to
+  // indirect dispatches.
   void barrier();
   void fill(const Buffer& buffer, uint32_t value);
   void copy(const Buffer& src, const Buffer& dst, VkDeviceSize bytes);
@@ -88,6 +98,8 @@ class ComputeBatch {
     bool kernel = false;  // a kernel mark (setKernelMarks), else a stage mark
   };
   void addMark(std::string name, bool kernel);
+  // Writes the descriptors and push constants of a dispatch; false (and m_error set) on failure.
+  bool bind(const Kernel& kernel, std::initializer_list<Binding> bindings, const void* push, uint32_t pushBytes);
   std::vector<Mark> m_marks;
   std::vector<StageTime> m_times, m_kernelTimes;
   double m_totalMs = 0;

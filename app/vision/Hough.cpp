@@ -3,11 +3,16 @@
 
 #include <cassert>
 #include <cstring>
+#include <string>
 
 namespace saccade::vision {
 
 using gpu::Buffer;
 using gpu::MemoryKind;
+
+namespace {
+constexpr uint32_t kVoteLocal = 256;  // hough_vote.comp's local size
+}  // namespace
 
 core::Result<Hough> Hough::create(const gpu::GpuContext& ctx, int width, int height, const HoughSettings& s) {
   Hough h;
@@ -18,15 +23,21 @@ core::Result<Hough> Hough::create(const gpu::GpuContext& ctx, int width, int hei
   h.m_geometry = HoughGeometry::make(width, height, s);
   // input: binding 0 read as a texel buffer of this format.
   auto make = [&](gpu::Kernel& k, const char* name, uint32_t buffers, uint32_t pushBytes, uint32_t uniformMask,
-                  VkFormat input) -> core::Status {
-    auto r = gpu::Kernel::create(ctx, {name, buffers, 0, pushBytes, {}, uniformMask, {{0, input}}});
+                  VkFormat input, std::vector<gpu::SpecConstant> spec = {}) -> core::Status {
+    std::vector<gpu::KernelDesc::TexelBinding> texels;
+    if (input != VK_FORMAT_UNDEFINED) texels.push_back({0, input});
+    auto r = gpu::Kernel::create(ctx, {name, buffers, 0, pushBytes, std::move(spec), uniformMask, std::move(texels)});
     if (!r) return r.error();
     k = std::move(r.value());
     return {};
   };
   SACCADE_TRY(make(h.m_compactKernel, "hough_compact", 3, 12, 0, VK_FORMAT_R32G32B32A32_UINT));
-  SACCADE_TRY(make(h.m_voteKernel, "hough_vote", 4, 16, (1u << 1) | (1u << 2),  // count and angles: uniform buffers
-                   VK_FORMAT_R32_UINT));
+  if (h.m_geometry.nAngles < 1 || h.m_geometry.nAngles > 254)
+    return core::makeError(core::ErrorCode::BadInput, "hough: the angle windows give " + std::to_string(h.m_geometry.nAngles) +
+                                                          " angles (1..254)");
+  SACCADE_TRY(make(h.m_argsKernel, "dispatch_args", 2, 8, 1u << 0, VK_FORMAT_UNDEFINED));  // the count: a uniform buffer
+  SACCADE_TRY(make(h.m_voteKernel, "hough_vote", 4, 12, (1u << 1) | (1u << 2),  // count and angles: uniform buffers
+                   VK_FORMAT_R32_UINT, {gpu::specUint(0, static_cast<uint32_t>(h.m_geometry.nAngles))}));
   SACCADE_TRY(make(h.m_peaksKernel, "hough_peaks", 3, 20, 0, VK_FORMAT_R32_UINT));
   auto alloc = [&](Buffer& b, VkDeviceSize bytes, MemoryKind kind, VkBufferUsageFlags extraUsage = 0) -> core::Status {
     auto r = Buffer::create(ctx, bytes, kind, extraUsage);
@@ -37,9 +48,8 @@ core::Result<Hough> Hough::create(const gpu::GpuContext& ctx, int width, int hei
   const auto& g = h.m_geometry;
   SACCADE_TRY(alloc(h.m_points, static_cast<VkDeviceSize>(s.maxPoints) * 4, MemoryKind::Device));
   SACCADE_TRY(alloc(h.m_pointCount, 4, MemoryKind::Host, VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT));
-  // hough_vote's uniform block: vec4[127], two (cos, sin) pairs each (nAngles <= 254, HoughGeometry).
-  if (g.cosSin.size() > 127 * 4)
-    return core::makeError(core::ErrorCode::BadInput, "hough: more than 254 angles");
+  SACCADE_TRY(alloc(h.m_voteArgs, 12, MemoryKind::Device, VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT));
+  // hough_vote's uniform block: vec4[127], two (cos, sin) pairs each (nAngles <= 254, checked above).
   SACCADE_TRY(alloc(h.m_angles, 127 * 16, MemoryKind::Host, VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT));
   SACCADE_TRY(alloc(h.m_accumulator, static_cast<VkDeviceSize>(g.nAngles) * static_cast<VkDeviceSize>(g.nRho) * 4, MemoryKind::Device));
   SACCADE_TRY(alloc(h.m_candidates, static_cast<VkDeviceSize>(s.maxCandidates) * 8, MemoryKind::Host));
@@ -60,10 +70,12 @@ void Hough::record(gpu::ComputeBatch& batch, const gpu::Buffer& mask) {
   struct { uint32_t W, H, maxPoints; } compactPush{W, H, maxPoints};
   batch.dispatch(m_compactKernel, {mask, m_points, m_pointCount}, compactPush, gpu::groupsFor(W * H, 4 * 256));
   batch.barrier();
-  struct { uint32_t maxPoints, nAngles, nRho; int32_t rhoOffset; } votePush{
-      maxPoints, static_cast<uint32_t>(g.nAngles), static_cast<uint32_t>(g.nRho), g.rhoOffset};
-  // A fixed grid whose threads stride over (point, angle) pairs: the count is only known on the GPU.
-  batch.dispatch(m_voteKernel, {m_points, m_pointCount, m_angles, m_accumulator}, votePush, 256);
+  // One invocation per point: the count is only known on the GPU, so a kernel writes the groups.
+  struct { uint32_t perGroup, maxCount; } argsPush{kVoteLocal, maxPoints};
+  batch.dispatch(m_argsKernel, {m_pointCount, m_voteArgs}, argsPush, 1);
+  batch.barrier();
+  struct { uint32_t maxPoints, nRho; int32_t rhoOffset; } votePush{maxPoints, static_cast<uint32_t>(g.nRho), g.rhoOffset};
+  batch.dispatchIndirect(m_voteKernel, {m_points, m_pointCount, m_angles, m_accumulator}, votePush, m_voteArgs);
   batch.barrier();
   const uint32_t cells = static_cast<uint32_t>(g.nAngles * g.nRho);
   struct { uint32_t nAngles, nRho, anglesPerWindow, minVotes, maxCandidates; } peaksPush{

@@ -35,8 +35,8 @@ class Hough {
   int m_width = 0, m_height = 0;
   HoughSettings m_shape;
   HoughGeometry m_geometry;
-  gpu::Kernel m_compactKernel, m_voteKernel, m_peaksKernel;
-  gpu::Buffer m_points, m_pointCount, m_angles, m_accumulator, m_candidates, m_candidateCount;
+  gpu::Kernel m_compactKernel, m_argsKernel, m_voteKernel, m_peaksKernel;
+  gpu::Buffer m_points, m_pointCount, m_voteArgs, m_angles, m_accumulator, m_candidates, m_candidateCount;
 };
 
 }  // namespace saccade::vision
