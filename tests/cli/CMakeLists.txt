@@ -82,6 +82,9 @@ saccade_cli_test(collect_patches_pipeline_samples 0 "other [0-9]+ \\([1-9][0-9]*
 saccade_cli_test(cnn_bench_garbage_weights 2 "not a usable CNN weights file: bad magic" - ${SACCADE} cnn-bench --weights ${CNN_FX}/garbage.bin)
 saccade_cli_test(cnn_bench_wrong_shape 2 "shape mismatch: file \\(version 1\\) has patch 30, conv1 6x5x5" - ${SACCADE} cnn-bench --weights ${CNN_FX}/wrong_shape.bin)
 saccade_cli_test(cnn_bench_truncated 2 "truncated" - ${SACCADE} cnn-bench --weights ${CNN_FX}/truncated.bin)
+# bench --kernels: every dispatch timed (a timestamp after each; the indirect Hough vote included).
+saccade_cli_test(bench_kernels 0 "hough_vote +[0-9.]+ ms" ${WORK}/bench_kernels.json
+  ${SACCADE} bench --game rooftop --frames 2 --preset eval --kernels --json ${WORK}/bench_kernels.json)
 saccade_cli_test(cnn_bench_missing 2 "cannot open CNN weights file" - ${SACCADE} cnn-bench --weights /nonexistent/cnn.bin)
 saccade_cli_test(cnn_bench 0 "max \\|gpu - cpu\\|" - ${SACCADE} cnn-bench --samples 200 --reps 1 --set vision.width=256 --set vision.height=64)
 set_tests_properties(cli/train_cnn_not_a_patch_file cli/train_cnn_bad_epochs cli/train_cnn_bad_split
