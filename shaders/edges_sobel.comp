@@ -2,6 +2,8 @@
 // as cv::Sobel), the edge mask magnitude > threshold, and the edge count (a subgroup sum, one atomic
 // per subgroup: no shared memory or barrier, which lavapipe runs as coroutine switches).
 // Bindings: 0 gray (texel buffer, R32F: W*H), 1 magnitude float[] (W*H), 2 mask uint[] (W*H, 0 or 1),
+//           4 the same gray as an RGBA32F texel buffer (ROW4's 4 middle pixels of a row: one fetch,
+//           on lavapipe one call instead of 4),
 // 3 counter uint[1] (zeroed by the host). Push: W, H, threshold.
 // Specialization: 0 ROW4 (W is a multiple of 4: each invocation computes 4 adjacent pixels of a row
 // from one vec4 and two scalar loads per image row and stores one vec4 of each output, 11 buffer
@@ -19,6 +21,7 @@ layout(local_size_x = 16, local_size_y = 16) in;
 layout(constant_id = 0) const bool ROW4 = false;
 layout(constant_id = 1) const bool MAGNITUDE = true;
 layout(binding = 0) uniform samplerBuffer Gray;  // texel buffer (R32F)
+layout(binding = 4) uniform samplerBuffer Gray4;  // the same buffer, RGBA32F
 layout(std430, binding = 1) writeonly buffer Mag { float mag[]; };
 layout(std430, binding = 1) writeonly buffer Mag4 { vec4 mag4[]; };
 layout(std430, binding = 2) writeonly buffer Mask { uint mask[]; };
@@ -33,7 +36,7 @@ float g(int x, int y) {
 // Columns x0-1 .. x0+4 of row y (reflected), x0 a multiple of 4 (ROW4).
 void row6(int x0, int y, out float v[6]) {
   uint base = uint(reflect101(y, int(pc.H))) * pc.W;
-  vec4 c = texel4(Gray, (base + uint(x0)) / 4u);
+  vec4 c = texelFetch(Gray4, int((base + uint(x0)) / 4u));
   v[0] = texel1(Gray, base + uint(reflect101(x0 - 1, int(pc.W))));
   v[1] = c.x;
   v[2] = c.y;

@@ -2,7 +2,8 @@
 // earlier pixel wins) with value >= fraction * max — appended to a list the host sorts and thins.
 // Bindings: 0 saliency (texel buffer, R32F: W*H), 1 max: uniform buffer, uint (float bits, from salient_max; a
 // uniform-buffer load at a constant offset is one scalar load on lavapipe, not a loop over the lanes),
-// 2 candidates uvec2[] (x | y << 16, value bits; capacity maxCandidates), 3 counter uint[1] (zeroed).
+// 2 candidates uvec2[] (x | y << 16, value bits; capacity maxCandidates), 3 counter uint[1] (zeroed),
+// 4 the same saliency as an RGBA32F texel buffer (ROW4's 4 middle pixels of a row: one fetch).
 // Push: W, H, fraction, maxCandidates.
 // Specialization: 0 ROW4 (W a multiple of 4: each invocation tests 4 adjacent pixels of a row,
 // reading the 3 x 6 neighbourhood as one vec4 and two scalars per row: 9 buffer accesses instead
@@ -15,6 +16,7 @@
 layout(local_size_x = 16, local_size_y = 16) in;
 layout(constant_id = 0) const bool ROW4 = false;
 layout(binding = 0) uniform samplerBuffer Saliency;  // texel buffer (R32F)
+layout(binding = 4) uniform samplerBuffer Saliency4;  // the same buffer, RGBA32F
 layout(std140, binding = 1) uniform Max { uint maxBits; };
 layout(std430, binding = 2) writeonly buffer Candidates { uvec2 candidates[]; };
 layout(std430, binding = 3) buffer Counter { uint found; };
@@ -23,7 +25,7 @@ layout(push_constant) uniform Push { uint W, H; float fraction; uint maxCandidat
 // Columns x0-1 .. x0+4 of row y (clamped into the image; the caller ignores outside neighbours).
 void row6(int x0, int y, out float v[6]) {
   uint base = uint(clamp(y, 0, int(pc.H) - 1)) * pc.W;
-  vec4 c = texel4(Saliency, (base + uint(x0)) / 4u);
+  vec4 c = texelFetch(Saliency4, int((base + uint(x0)) / 4u));
   v[0] = texel1(Saliency, base + uint(max(x0 - 1, 0)));
   v[1] = c.x;
   v[2] = c.y;

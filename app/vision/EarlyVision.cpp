@@ -31,10 +31,13 @@ core::Result<EarlyVision> EarlyVision::create(const gpu::GpuContext& ctx, const 
   ev.m_levels = s.levels;
   // Binding 0 of every early-vision kernel is read as a texel buffer (the downsample's is the pyramid
   // it writes through binding 1).
+  // `input4`: a binding that reads binding 0's buffer again as RGBA32F (edges_sobel's binding 4).
   auto make = [&](gpu::Kernel& k, const char* name, uint32_t buffers, uint32_t pushBytes,
-                  std::vector<gpu::SpecConstant> spec = {}, VkFormat input = VK_FORMAT_UNDEFINED) -> core::Status {
+                  std::vector<gpu::SpecConstant> spec = {}, VkFormat input = VK_FORMAT_UNDEFINED,
+                  uint32_t input4 = 0) -> core::Status {
     gpu::KernelDesc desc{name, buffers, 0, pushBytes, std::move(spec)};
     if (input != VK_FORMAT_UNDEFINED) desc.texels = {{0, input}};
+    if (input4) desc.texels.push_back({input4, VK_FORMAT_R32G32B32A32_SFLOAT});
     auto r = gpu::Kernel::create(ctx, desc);
     if (!r) return r.error();
     k = std::move(r.value());
@@ -53,9 +56,9 @@ core::Result<EarlyVision> EarlyVision::create(const gpu::GpuContext& ctx, const 
                        {gpu::specUint(0, 1u), gpu::specUint(1, 1u), gpu::specUint(2, 0u)}, kRgba));
     }
   }
-  SACCADE_TRY(make(ev.m_sobelKernel, "edges_sobel", 4, 12, {gpu::specUint(0, ev.row4() ? 1u : 0u)}, kGray));
-  SACCADE_TRY(make(ev.m_sobelMaskKernel, "edges_sobel", 4, 12, {gpu::specUint(0, ev.row4() ? 1u : 0u), gpu::specUint(1, 0u)},
-                   kGray));
+  SACCADE_TRY(make(ev.m_sobelKernel, "edges_sobel", 5, 12, {gpu::specUint(0, ev.row4() ? 1u : 0u)}, kGray, 4));
+  SACCADE_TRY(make(ev.m_sobelMaskKernel, "edges_sobel", 5, 12, {gpu::specUint(0, ev.row4() ? 1u : 0u), gpu::specUint(1, 0u)},
+                   kGray, 4));
 
   const VkDeviceSize px = static_cast<VkDeviceSize>(s.width) * static_cast<VkDeviceSize>(s.height);
   auto alloc = [&](Buffer& b, VkDeviceSize bytes, MemoryKind kind) -> core::Status {
@@ -134,7 +137,7 @@ core::Status EarlyVision::record(gpu::ComputeBatch& batch, const core::Frame& fr
   batch.mark("foveate");
 
   struct { uint32_t W, H; float threshold; } sobelPush{W, H, s.sobelThreshold};
-  batch.dispatch(debugOutputs ? m_sobelKernel : m_sobelMaskKernel, {m_gray, m_magnitude, m_mask, m_counter}, sobelPush,
+  batch.dispatch(debugOutputs ? m_sobelKernel : m_sobelMaskKernel, {m_gray, m_magnitude, m_mask, m_counter, m_gray}, sobelPush,
                  gpu::groupsFor(W, row4() ? 64 : 16), gpu::groupsFor(H, 16));
   batch.barrier();
   batch.mark("edges");

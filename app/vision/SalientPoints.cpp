@@ -156,10 +156,10 @@ core::Result<SalientPeaks> SalientPeaks::create(const gpu::GpuContext& ctx, int 
   auto mk = gpu::Kernel::create(ctx, {"salient_max", 2, 0, 4, {}, 0, {{0, VK_FORMAT_R32G32B32A32_SFLOAT}}});
   if (!mk) return mk.error();
   p.m_maxKernel = std::move(mk.value());
-  // The saliency as a texel buffer, the max as a uniform buffer; ROW4 (4 pixels per invocation) when
-  // rows are a multiple of 4 pixels.
-  auto pk = gpu::Kernel::create(ctx, {"salient_peaks", 4, 0, 16, {gpu::specUint(0, width % 4 == 0 ? 1u : 0u)}, 1u << 1,
-                                      {{0, VK_FORMAT_R32_SFLOAT}}});
+  // The saliency as a texel buffer (binding 0 as floats, binding 4 as vec4s), the max as a uniform
+  // buffer; ROW4 (4 pixels per invocation) when rows are a multiple of 4 pixels.
+  auto pk = gpu::Kernel::create(ctx, {"salient_peaks", 5, 0, 16, {gpu::specUint(0, width % 4 == 0 ? 1u : 0u)}, 1u << 1,
+                                      {{0, VK_FORMAT_R32_SFLOAT}, {4, VK_FORMAT_R32G32B32A32_SFLOAT}}});
   if (!pk) return pk.error();
   p.m_peaksKernel = std::move(pk.value());
   for (auto [buf, bytes] : {std::pair{&p.m_max, VkDeviceSize{4}},
@@ -179,7 +179,7 @@ void SalientPeaks::record(gpu::ComputeBatch& batch, const gpu::Buffer& saliency,
   batch.dispatch(m_maxKernel, {saliency, m_max}, n, gpu::groupsFor(n, 4096));
   batch.barrier();
   struct { uint32_t W, H; float fraction; uint32_t maxCandidates; } push{W, H, s.fraction, static_cast<uint32_t>(m_capacity)};
-  batch.dispatch(m_peaksKernel, {saliency, m_max, m_candidates, m_count}, push, gpu::groupsFor(W, W % 4 == 0 ? 64 : 16),
+  batch.dispatch(m_peaksKernel, {saliency, m_max, m_candidates, m_count, saliency}, push, gpu::groupsFor(W, W % 4 == 0 ? 64 : 16),
                  gpu::groupsFor(H, 16));
   batch.barrier();
   batch.mark("salient");
