@@ -29,11 +29,15 @@ core::Result<EarlyVision> EarlyVision::create(const gpu::GpuContext& ctx, const 
   ev.m_width = s.width;
   ev.m_height = s.height;
   ev.m_levels = s.levels;
-  // Binding 0 of every early-vision kernel but the pyramid's downsample is read as a texel buffer.
+  // Binding 0 of every early-vision kernel is read as a texel buffer (the downsample's is the pyramid
+  // it writes through binding 1).
+  // `input4`: a binding that reads binding 0's buffer again as RGBA32F (edges_sobel's binding 4).
   auto make = [&](gpu::Kernel& k, const char* name, uint32_t buffers, uint32_t pushBytes,
-                  std::vector<gpu::SpecConstant> spec = {}, VkFormat input = VK_FORMAT_UNDEFINED) -> core::Status {
+                  std::vector<gpu::SpecConstant> spec = {}, VkFormat input = VK_FORMAT_UNDEFINED,
+                  uint32_t input4 = 0) -> core::Status {
     gpu::KernelDesc desc{name, buffers, 0, pushBytes, std::move(spec)};
     if (input != VK_FORMAT_UNDEFINED) desc.texels = {{0, input}};
+    if (input4) desc.texels.push_back({input4, VK_FORMAT_R32G32B32A32_SFLOAT});
     auto r = gpu::Kernel::create(ctx, desc);
     if (!r) return r.error();
     k = std::move(r.value());
@@ -42,7 +46,7 @@ core::Result<EarlyVision> EarlyVision::create(const gpu::GpuContext& ctx, const 
   constexpr VkFormat kRgba8 = VK_FORMAT_R32_UINT, kRgba = VK_FORMAT_R32G32B32A32_SFLOAT, kGray = VK_FORMAT_R32_SFLOAT;
   SACCADE_TRY(make(ev.m_resizeKernel, "frame_resize", 3, 16, {}, kRgba8));
   if (ev.row4()) SACCADE_TRY(make(ev.m_resizeRow4Kernel, "frame_resize", 3, 16, {gpu::specUint(0, 1u)}, kRgba8));
-  SACCADE_TRY(make(ev.m_downsampleKernel, "foveate_downsample", 1, 24));
+  SACCADE_TRY(make(ev.m_downsampleKernel, "foveate_downsample", 2, 24, {}, kRgba));
   SACCADE_TRY(make(ev.m_blendKernel, "foveate_blend", 4, 28, {}, kRgba));
   if (ev.row4()) {
     SACCADE_TRY(make(ev.m_blendBlock4Kernel, "foveate_blend", 4, 28, {gpu::specUint(0, 1u)}, kRgba));
@@ -52,9 +56,9 @@ core::Result<EarlyVision> EarlyVision::create(const gpu::GpuContext& ctx, const 
                        {gpu::specUint(0, 1u), gpu::specUint(1, 1u), gpu::specUint(2, 0u)}, kRgba));
     }
   }
-  SACCADE_TRY(make(ev.m_sobelKernel, "edges_sobel", 4, 12, {gpu::specUint(0, ev.row4() ? 1u : 0u)}, kGray));
-  SACCADE_TRY(make(ev.m_sobelMaskKernel, "edges_sobel", 4, 12, {gpu::specUint(0, ev.row4() ? 1u : 0u), gpu::specUint(1, 0u)},
-                   kGray));
+  SACCADE_TRY(make(ev.m_sobelKernel, "edges_sobel", 5, 12, {gpu::specUint(0, ev.row4() ? 1u : 0u)}, kGray, 4));
+  SACCADE_TRY(make(ev.m_sobelMaskKernel, "edges_sobel", 5, 12, {gpu::specUint(0, ev.row4() ? 1u : 0u), gpu::specUint(1, 0u)},
+                   kGray, 4));
 
   const VkDeviceSize px = static_cast<VkDeviceSize>(s.width) * static_cast<VkDeviceSize>(s.height);
   auto alloc = [&](Buffer& b, VkDeviceSize bytes, MemoryKind kind) -> core::Status {
@@ -113,7 +117,7 @@ core::Status EarlyVision::record(gpu::ComputeBatch& batch, const core::Frame& fr
     const uint32_t sw = std::max(1u, W >> l), sh = std::max(1u, H >> l);
     const uint32_t dw = std::max(1u, W >> (l + 1)), dh = std::max(1u, H >> (l + 1));
     struct { uint32_t srcOffset, srcW, srcH, dstOffset, dstW, dstH; } push{offset, sw, sh, offset + sw * sh, dw, dh};
-    batch.dispatch(m_downsampleKernel, {m_pyramid}, push, gpu::groupsFor(dw, 16), gpu::groupsFor(dh, 16));
+    batch.dispatch(m_downsampleKernel, {m_pyramid, m_pyramid}, push, gpu::groupsFor(dw, 16), gpu::groupsFor(dh, 16));
     batch.barrier();
     offset += sw * sh;
   }
@@ -133,7 +137,7 @@ core::Status EarlyVision::record(gpu::ComputeBatch& batch, const core::Frame& fr
   batch.mark("foveate");
 
   struct { uint32_t W, H; float threshold; } sobelPush{W, H, s.sobelThreshold};
-  batch.dispatch(debugOutputs ? m_sobelKernel : m_sobelMaskKernel, {m_gray, m_magnitude, m_mask, m_counter}, sobelPush,
+  batch.dispatch(debugOutputs ? m_sobelKernel : m_sobelMaskKernel, {m_gray, m_magnitude, m_mask, m_counter, m_gray}, sobelPush,
                  gpu::groupsFor(W, row4() ? 64 : 16), gpu::groupsFor(H, 16));
   batch.barrier();
   batch.mark("edges");
