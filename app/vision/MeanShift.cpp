@@ -23,6 +23,9 @@ core::Status declareMeanShiftParams(core::ParamRegistry& r) {
   SACCADE_TRY(r.declareInt("meanshift.runner_head_px", 6, 1, 64, "px", "Rows at the top of the silhouette that make up the head anchor."));
   SACCADE_TRY(r.declareFloat("meanshift.runner_head_dx_px", -6.0, -64.0, 64.0, "px", "Runner middle minus head centre, x (working px): fitted to the rooftop poses on seed 1 (the sprites: running 2.5 logical px = 5.3 working px, the jump and fall poses more; medians over 5,000 frames: running -3.8, jumping -6.8, falling -4.8; app/vision/CNN.md)."));
   SACCADE_TRY(r.declareFloat("meanshift.runner_feet_dy_px", 16.8, -64.0, 64.0, "px", "Silhouette bottom minus runner middle, for a silhouette cut by the image's top edge (working px; the rooftop poses' feet 9-12 logical px below the sprite middle, mean 10.5 = 16.8 working px)."));
+  SACCADE_TRY(r.declareFloat("meanshift.runner_rise_trail_px", 12.0, 0.0, 1024.0, "px", "A silhouette cut by the image's top edge that reaches less than this far left of its top rows' centre is the jump pose (legs tucked: 6-11 working px on the rooftop runner; the fall pose 11-16), placed by runner_rise_dx_px and runner_rise_feet_dy_px (0: never)."));
+  SACCADE_TRY(r.declareFloat("meanshift.runner_rise_dx_px", -7.7, -64.0, 64.0, "px", "Runner middle minus the top rows' centre of the jump pose cut by the top edge (working px; the median over seed 1)."));
+  SACCADE_TRY(r.declareFloat("meanshift.runner_rise_feet_dy_px", 13.2, -64.0, 64.0, "px", "Silhouette bottom minus runner middle of the jump pose cut by the top edge (working px; the sprite's tucked feet 9 logical px below its middle; the median over seed 1)."));
   SACCADE_TRY(r.declareFloat("meanshift.runner_head_half_width_px", 4.8, 0.0, 64.0, "px", "Head centre minus its left edge pixel (working px; the rooftop head is 5 logical px = 10.7 working px wide): used from the visible edge when an occluder darker than the runner hides the head's other side."));
   SACCADE_TRY(r.declareFloat("meanshift.runner_head_dy_px", 18.8, -64.0, 64.0, "px", "Runner middle minus silhouette top, y (working px): fitted like runner_head_dx_px (medians: running 17.3, jumping 19.5, falling 19.3)."));
   SACCADE_TRY(r.declareFloat("meanshift.runner_dark_min", 0.13, 0.0, 1.0, "", "Gray (sharp image, [0,1]) at or above which a pixel can belong to a silhouette (the rooftop runner is 0.145; the darker girders, 0.116, are not it and would merge with it)."));
@@ -65,6 +68,9 @@ MeanShiftSettings MeanShiftSettings::from(const core::ParamRegistry& r) {
   s.runnerHeadDyPx = r.real("meanshift.runner_head_dy_px");
   s.runnerHeadHalfWidthPx = r.real("meanshift.runner_head_half_width_px");
   s.runnerFeetDyPx = r.real("meanshift.runner_feet_dy_px");
+  s.runnerRiseTrailPx = r.real("meanshift.runner_rise_trail_px");
+  s.runnerRiseDxPx = r.real("meanshift.runner_rise_dx_px");
+  s.runnerRiseFeetDyPx = r.real("meanshift.runner_rise_feet_dy_px");
   s.runnerMinPixels = r.integer32("meanshift.runner_min_pixels");
   s.runnerMaxWidthPx = r.real("meanshift.runner_max_width_px");
   s.runnerMaxHeightPx = r.real("meanshift.runner_max_height_px");
@@ -271,7 +277,13 @@ core::Point2f middleOf(const Silhouette& sil, const MeanShiftSettings& s) {
   // offsets of its own. A part of the figure shorter than a whole one beside an occluder (its
   // head hidden behind it) is placed from its bottom too.
   if (sil.fragment) return {static_cast<float>(sil.headX) + s.runnerFragmentDxPx, static_cast<float>(sil.y1 + 1) - s.runnerFeetDyPx};
-  if (sil.y0 == 0) return {static_cast<float>(sil.headX) + s.runnerHeadDxPx, static_cast<float>(sil.y1 + 1) - s.runnerFeetDyPx};
+  if (sil.y0 == 0) {
+    // High in a jump: rising (the jump pose: legs tucked under the body, its trail left of the
+    // top rows' centre short; the feet higher) or falling (legs hanging, arms up).
+    const bool rising = sil.headX - static_cast<double>(sil.x0) < static_cast<double>(s.runnerRiseTrailPx);
+    return {static_cast<float>(sil.headX) + (rising ? s.runnerRiseDxPx : s.runnerHeadDxPx),
+            static_cast<float>(sil.y1 + 1) - (rising ? s.runnerRiseFeetDyPx : s.runnerFeetDyPx)};
+  }
   const bool stumble = s.runnerStumbleTrailPx > 0 && sil.headX - static_cast<double>(sil.x0) >= static_cast<double>(s.runnerStumbleTrailPx);
   return {static_cast<float>(sil.headX) + (stumble ? s.runnerStumbleDxPx : s.runnerHeadDxPx),
           static_cast<float>(sil.y0) + (stumble ? s.runnerStumbleDyPx : s.runnerHeadDyPx)};

@@ -45,6 +45,9 @@ struct MeanShiftSettings {
   float runnerHeadDyPx = 18.8f;    // runner middle - silhouette top, working px
   float runnerHeadHalfWidthPx = 4.8f;  // head centre - its edge pixel, working px (one side occluded)
   float runnerFeetDyPx = 16.8f;    // silhouette bottom - runner middle, working px (head off the top edge)
+  float runnerRiseTrailPx = 12.0f;  // ... unless it reaches less than this left of its top rows' centre: the jump pose, whose
+  float runnerRiseDxPx = -7.7f;     // middle lies at these offsets from the top rows' centre and ...
+  float runnerRiseFeetDyPx = 13.2f; // ... the bottom (legs tucked), working px
   int runnerMinPixels = 40;        // smaller dark components are noise
   float runnerMaxWidthPx = 50.0f;  // larger components are background (girders, interiors), working px
   float runnerMaxHeightPx = 44.0f;

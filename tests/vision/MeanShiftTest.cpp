@@ -164,13 +164,22 @@ TEST_CASE("the runner's localize step moves the centroid onto the silhouette's h
   CHECK(split[0].y > 30.0f + s.runnerHeadDyPx + 5.0f);
 
   // The figure 5 px above the image's top edge (its head cut off): the middle's height comes from
-  // the feet (the bottom row, 31) instead of the visible top.
-  const auto atTop = figureImage(W, H, 100.0f, -5, 8);
+  // the feet (the bottom row, 31) instead of the visible top. Its top rows (0..5: the head's
+  // bottom, x 98..102 and 100, and the torso, x 94..99, twice) are centred at 1758 / 18 = 97.67.
+  // Legs spread 12 px: the silhouette reaches 15.7 px left of that centre (x 82), not the jump pose.
+  const auto atTop = figureImage(W, H, 100.0f, -5, 12);
   std::vector<core::SamplePoint> high;
   addCluster(high, 103, 14, ObjectClass::Runner, 40, rng, 2);
   const auto topObjs = vision::localizeObjects(high, s, {atTop.data(), W, H});
   REQUIRE(topObjs.size() == 1);
+  CHECK(topObjs[0].x == doctest::Approx(1758.0f / 18.0f + s.runnerHeadDxPx));
   CHECK(std::abs(topObjs[0].y - (32.0f - s.runnerFeetDyPx)) < 0.01f);
+  // Legs together (x 94..99): a trail of 3.7 px, less than runnerRiseTrailPx: the jump pose's offsets.
+  const auto tucked = figureImage(W, H, 100.0f, -5, 0);
+  const auto riseObjs = vision::localizeObjects(high, s, {tucked.data(), W, H});
+  REQUIRE(riseObjs.size() == 1);
+  CHECK(riseObjs[0].x == doctest::Approx(1758.0f / 18.0f + s.runnerRiseDxPx));
+  CHECK(riseObjs[0].y == doctest::Approx(32.0f - s.runnerRiseFeetDyPx));
 
   // Turned off by the parameter: the centroid again.
   s.runnerSilhouette = false;
