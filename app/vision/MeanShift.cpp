@@ -440,33 +440,43 @@ std::vector<core::DetectedObject> localizeObjects(const std::vector<core::Sample
   const auto inPrime = [&](core::Point2f p) { return !primed || p.x < s.runnerPrimeXPx; };
   const std::vector<core::Point2f> others = otherPoints(samples);
   std::vector<core::DetectedObject> out;
+  int seenRunners = 0, blindRunners = 0;  // runner objects in the prime with / without a silhouette (the centroid kept)
   for (auto cls : {core::ObjectClass::Runner, core::ObjectClass::NonLethal, core::ObjectClass::Lethal})
     for (auto& c : classClusters(samples, others, cls, s)) {
       if (c.dropped) continue;
       core::DetectedObject& o = c.object;
+      bool seen = false;
       if (cls == core::ObjectClass::Runner && s.runnerSilhouette)
-        if (const auto fix = runnerMiddle(gray, {o.x, o.y}, s)) o.x = fix->middle.x, o.y = fix->middle.y;
+        if (const auto fix = runnerMiddle(gray, {o.x, o.y}, s)) o.x = fix->middle.x, o.y = fix->middle.y, seen = true;
       if (cls == core::ObjectClass::Runner && !inPrime({o.x, o.y})) continue;
+      if (cls == core::ObjectClass::Runner) ++(seen ? seenRunners : blindRunners);
       out.push_back(o);
     }
-  // The runner prime's search: no runner cluster in the primed region, so look for the silhouette
-  // around its salient points, most salient first: the first with at least runnerPrimeWholePixels
-  // pixels (a whole figure) ends the search, else the largest one wins (the runner's figure, not a
-  // girder's blended fringe). A salient point inside the best silhouette's box so far would find
-  // that silhouette again: skipped. Support = the samples (any class) within the runner bandwidth.
-  const bool haveRunner = std::any_of(out.begin(), out.end(), [](const auto& o) { return o.cls == core::ObjectClass::Runner; });
-  if (primed && s.runnerSilhouette && gray.valid() && !haveRunner) {
+  // The runner prime's search: no runner cluster in the primed region has a silhouette, so look
+  // for one around its salient points, most salient first, then (none of them giving a whole
+  // figure: the runner in a hallway, dark on the dark interior, is seldom salient) around the
+  // points of a grid over the prime, runnerWindowPx apart. The first with at least
+  // runnerPrimeWholePixels pixels (a whole figure) ends the search, else the largest one wins
+  // (the runner's figure, not a girder's blended fringe). A point inside the best silhouette's box
+  // so far would find that silhouette again: skipped. Runner clusters without a silhouette (the
+  // CNN's runner on hallway clutter) give way to a whole figure only. Support = the samples (any
+  // class) within the runner bandwidth.
+  if (primed && s.runnerSilhouette && gray.valid() && seenRunners == 0) {
     std::optional<RunnerFix> best;
-    for (const auto& sp : salient) {
-      if (!inPrime({sp.x, sp.y})) continue;
-      if (best && sp.x >= static_cast<float>(best->silhouette.x0) && sp.x <= static_cast<float>(best->silhouette.x1) &&
-          sp.y >= static_cast<float>(best->silhouette.y0) && sp.y <= static_cast<float>(best->silhouette.y1))
-        continue;
-      const auto fix = runnerMiddle(gray, {sp.x, sp.y}, s);
+    const auto whole = [&] { return best && best->silhouette.pixels >= s.runnerPrimeWholePixels; };
+    const auto searchAt = [&](core::Point2f p) {
+      if (!inPrime(p) || (best && p.x >= static_cast<float>(best->silhouette.x0) && p.x <= static_cast<float>(best->silhouette.x1) &&
+                          p.y >= static_cast<float>(best->silhouette.y0) && p.y <= static_cast<float>(best->silhouette.y1)))
+        return;
+      const auto fix = runnerMiddle(gray, p, s);
       if (fix && inPrime(fix->middle) && (!best || fix->silhouette.pixels > best->silhouette.pixels)) best = fix;
-      if (best && best->silhouette.pixels >= s.runnerPrimeWholePixels) break;
-    }
-    if (best) {
+    };
+    for (size_t i = 0; i < salient.size() && !whole(); ++i) searchAt({salient[i].x, salient[i].y});
+    const float step = s.runnerWindowPx, xEnd = std::min(s.runnerPrimeXPx, static_cast<float>(gray.width));
+    for (float y = 0.5f * step; y < static_cast<float>(gray.height) && !whole(); y += step)
+      for (float x = 0.5f * step; x < xEnd && !whole(); x += step) searchAt({x, y});
+    if (best && (blindRunners == 0 || whole())) {
+      std::erase_if(out, [](const core::DetectedObject& o) { return o.cls == core::ObjectClass::Runner; });
       core::DetectedObject o;
       o.cls = core::ObjectClass::Runner;
       o.x = best->middle.x, o.y = best->middle.y;

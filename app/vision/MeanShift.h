@@ -62,9 +62,11 @@ struct MeanShiftSettings {
   float runnerStumbleDyPx = 11.4f;     // runner middle - silhouette top of that pose, working px
   // The runner prime (thesis 3.3.3: the hierarchy is primed to look for the character on the left):
   // runner objects lie at x < runnerPrimeXPx (working px; 0 = anywhere). Runner clusters beyond it
-  // are dropped; when the CNN leaves no runner there, the silhouette is searched around the
-  // salient points inside it, the first whole-figure-sized (else the largest) silhouette winning (the launch hallway's dark-on-dark runner, which
-  // the CNN does not recognise). Needs runnerSilhouette and the gray image.
+  // are dropped; when the CNN leaves no runner with a silhouette there, the silhouette is searched
+  // around the salient points inside it, then around a grid of points runnerWindowPx apart, the
+  // first whole-figure-sized (else the largest) silhouette winning (the hallways' dark-on-dark
+  // runner, which the CNN does not recognise); runner clusters without a silhouette give way to a
+  // whole figure only. Needs runnerSilhouette and the gray image.
   float runnerPrimeXPx = 256.0f;
   int runnerPrimeWholePixels = 150;  // the prime's search stops at a silhouette this large (a whole figure)
   // The crate recheck: the salient points sit on a crate's edges, so about half of the samples

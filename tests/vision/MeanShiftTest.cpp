@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 
 #include "core/Rng.h"
 #include "vision/MeanShift.h"
@@ -310,6 +311,40 @@ TEST_CASE("the runner prime drops runner clusters right of it and finds the silh
   s.runnerPrimeXPx = 40;
   const auto left = vision::localizeObjects(samples, s, gray, salient);
   CHECK(std::none_of(left.begin(), left.end(), [](const auto& o) { return o.cls == ObjectClass::Runner; }));
+}
+
+TEST_CASE("the runner prime's search scans the prime where no salient point finds the figure, and a whole figure replaces a runner cluster without a silhouette") {
+  const int W = 600, H = 100;
+  const auto img = figureImage(W, H, 60.0f, 30, 8);  // a whole figure (~200 px): head centre x 60, top 30
+  vision::MeanShiftSettings s;
+  core::Rng rng(9);
+  // The CNN's runner cluster on plain background at (150, 20), inside the prime: no silhouette
+  // there. The one salient point lies on it; its windows (+-32 px) do not reach the figure.
+  std::vector<core::SamplePoint> samples;
+  addCluster(samples, 150, 20, ObjectClass::Runner, 30, rng, 3);
+  const std::vector<core::SalientPoint> salient = {{150, 20, 1.0f}};
+  auto runnersOf = [](const std::vector<core::DetectedObject>& objs) {
+    std::vector<core::DetectedObject> r;
+    std::copy_if(objs.begin(), objs.end(), std::back_inserter(r), [](const auto& o) { return o.cls == ObjectClass::Runner; });
+    return r;
+  };
+  // The grid over the prime finds the figure, which replaces the cluster.
+  const auto found = runnersOf(vision::localizeObjects(samples, s, {img.data(), W, H}, salient));
+  REQUIRE(found.size() == 1);
+  CHECK(found[0].x == doctest::Approx(60.0f + s.runnerHeadDxPx));
+  CHECK(found[0].y == doctest::Approx(30.0f + s.runnerHeadDyPx));
+  // Only a small dark blob (64 px, fewer than runnerPrimeWholePixels) in the prime: the cluster stays.
+  std::vector<float> blobImg(static_cast<size_t>(W) * H, 0.7f);
+  for (int y = 46; y <= 53; ++y)
+    for (int x = 56; x <= 63; ++x) blobImg[static_cast<size_t>(y * W + x)] = 0.14f;
+  const auto kept = runnersOf(vision::localizeObjects(samples, s, {blobImg.data(), W, H}, salient));
+  REQUIRE(kept.size() == 1);
+  CHECK(std::abs(kept[0].x - 150.0f) < 3.0f);
+  CHECK(std::abs(kept[0].y - 20.0f) < 3.0f);
+  // Without the cluster the blob is the largest silhouette found: the runner.
+  const auto fringe = runnersOf(vision::localizeObjects({}, s, {blobImg.data(), W, H}, salient));
+  REQUIRE(fringe.size() == 1);
+  CHECK(fringe[0].x < 70.0f);
 }
 
 TEST_CASE("the crate recheck: a dropped crate cluster is a target, a confirming second look keeps it, a refuting one is discarded") {
