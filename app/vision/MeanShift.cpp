@@ -163,6 +163,7 @@ namespace {
 struct Silhouette {
   int x0, y0, x1, y1;
   double headX;
+  double headMeanX;  // the top rows' mean x, whatever borders them
   bool cut;
   int pixels;
   bool fragment;  // a part whose head an occluder hides (MeanShiftSettings::runnerFragment*)
@@ -265,7 +266,7 @@ std::optional<Silhouette> findSilhouette(const GrayView& g, core::Point2f c, con
           if (nx >= 0 && ny >= 0 && nx < g.width && ny < g.height && g.at(nx, ny) < s.runnerDarkMin) fragment = true;
         }
     }
-  return Silhouette{x0 + bx0, y0 + by0, x0 + bx1, y0 + by1, x0 + headX, cut, static_cast<int>(best.size()), fragment};
+  return Silhouette{x0 + bx0, y0 + by0, x0 + bx1, y0 + by1, x0 + headX, x0 + sx / n, cut, static_cast<int>(best.size()), fragment};
 }
 
 core::Point2f middleOf(const Silhouette& sil, const MeanShiftSettings& s) {
@@ -285,8 +286,10 @@ core::Point2f middleOf(const Silhouette& sil, const MeanShiftSettings& s) {
             static_cast<float>(sil.y1 + 1) - (rising ? s.runnerRiseFeetDyPx : s.runnerFeetDyPx)};
   }
   const bool stumble = s.runnerStumbleTrailPx > 0 && sil.headX - static_cast<double>(sil.x0) >= static_cast<double>(s.runnerStumbleTrailPx);
-  return {static_cast<float>(sil.headX) + (stumble ? s.runnerStumbleDxPx : s.runnerHeadDxPx),
-          static_cast<float>(sil.y0) + (stumble ? s.runnerStumbleDyPx : s.runnerHeadDyPx)};
+  // The stumble pose's forearm reaches forward within the head rows, so their far edge beside an
+  // occluder is the hand, not the head's: that pose takes the rows' mean.
+  if (stumble) return {static_cast<float>(sil.headMeanX) + s.runnerStumbleDxPx, static_cast<float>(sil.y0) + s.runnerStumbleDyPx};
+  return {static_cast<float>(sil.headX) + s.runnerHeadDxPx, static_cast<float>(sil.y0) + s.runnerHeadDyPx};
 }
 }  // namespace
 

@@ -237,6 +237,15 @@ TEST_CASE("the localize step keeps the centroid when the dark region is backgrou
   const auto lying = localized(stumbling);
   CHECK(lying.x == doctest::Approx(114.0f + s.runnerStumbleDxPx));
   CHECK(lying.y == doctest::Approx(40.0f + s.runnerStumbleDyPx));
+  // The same with a body 20 rows tall (y 48..67: 28 px in all, no fragment) and a girder bordering
+  // the head block on the left (x 108..109, rows 40..47): the head rows' far edge (118) -
+  // runnerHeadHalfWidthPx would be 113.2, but the stumble pose takes the rows' mean (114).
+  auto girderLeft = blobImage(76, 48, 115, 67, 0.14f);
+  for (int y = 40; y <= 47; ++y)
+    for (int x = 108; x <= 118; ++x) girderLeft[static_cast<size_t>(y * W + x)] = x < 110 ? 0.11f : 0.14f;
+  const auto besideGirder = localized(girderLeft);
+  CHECK(besideGirder.x == doctest::Approx(114.0f + s.runnerStumbleDxPx));
+  CHECK(besideGirder.y == doctest::Approx(40.0f + s.runnerStumbleDyPx));
   // A blob as wide (48 x 30 at x 76..123, y 36..65) whose top is centred on it (head centre 99.5,
   // 23.5 px from its left edge): not the stumble pose, the head anchor.
   const auto upright = localized(blobImage(76, 36, 123, 65, 0.14f));
