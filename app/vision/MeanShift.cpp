@@ -37,6 +37,8 @@ core::Status declareMeanShiftParams(core::ParamRegistry& r) {
   SACCADE_TRY(r.declareFloat("meanshift.runner_fragment_max_height_px", 25.0, 0.0, 1024.0, "px", "See runner_fragment_min_height_px (working px)."));
   SACCADE_TRY(r.declareFloat("meanshift.runner_fragment_dx_px", 1.0, -64.0, 64.0, "px", "Runner middle minus the top rows' centre of a part whose head a girder hides, x (working px; fitted on the fall-pose parts of 5,000 frames of seed 1: median +1.0)."));
   SACCADE_TRY(r.declareFloat("meanshift.runner_stumble_trail_px", 28.0, 0.0, 1024.0, "px", "A silhouette reaching at least this far left of its head centre is the stumble pose (bent forward, the head at the front: 35 working px on the rooftop runner, the other poses 9-26), placed by runner_stumble_dx/dy_px from its head (0: never)."));
+  SACCADE_TRY(r.declareFloat("meanshift.runner_stumble_narrow_trail_px", 14.0, 0.0, 1024.0, "px", "A silhouette at most runner_stumble_max_height_px tall that reaches at least this far left of its head centre, with no pixel darker than the band right of its head rows, is the stumble pose too: its trail cut short by a girder on its left (18-25 working px on the rooftop runner; the running poses 16-27, but 32-37 tall, and 28-30 only with a girder cutting their front) (0: never)."));
+  SACCADE_TRY(r.declareFloat("meanshift.runner_stumble_max_height_px", 31.0, 0.0, 1024.0, "px", "The tallest silhouette runner_stumble_narrow_trail_px applies to (working px; the stumble pose is 28-31 tall on the rooftop runner, the other whole poses 32-39)."));
   SACCADE_TRY(r.declareFloat("meanshift.runner_stumble_dx_px", -13.1, -64.0, 64.0, "px", "Runner middle minus head centre of the stumble pose, x (working px; median over the stumble frames of 5,000 of seed 1; the sprite: -6.6 logical px = -14 working px)."));
   SACCADE_TRY(r.declareFloat("meanshift.runner_stumble_dy_px", 11.4, -64.0, 64.0, "px", "Runner middle minus silhouette top of the stumble pose, y (working px; the sprite: 6.5 logical px = 10.4 working px)."));
   SACCADE_TRY(r.declareFloat("meanshift.runner_prime_x_px", 256.0, 0.0, 8192.0, "px", "The runner prime: runner objects lie left of this x (working px; 0 = anywhere). Runner clusters beyond it are dropped; with no runner left of it, the silhouette is searched around the salient points there (needs runner_localize = silhouette)."));
@@ -78,6 +80,8 @@ MeanShiftSettings MeanShiftSettings::from(const core::ParamRegistry& r) {
   s.runnerFragmentMaxHeightPx = r.real("meanshift.runner_fragment_max_height_px");
   s.runnerFragmentDxPx = r.real("meanshift.runner_fragment_dx_px");
   s.runnerStumbleTrailPx = r.real("meanshift.runner_stumble_trail_px");
+  s.runnerStumbleNarrowTrailPx = r.real("meanshift.runner_stumble_narrow_trail_px");
+  s.runnerStumbleMaxHeightPx = r.real("meanshift.runner_stumble_max_height_px");
   s.runnerStumbleDxPx = r.real("meanshift.runner_stumble_dx_px");
   s.runnerStumbleDyPx = r.real("meanshift.runner_stumble_dy_px");
   s.runnerPrimeXPx = r.real("meanshift.runner_prime_x_px");
@@ -164,6 +168,7 @@ struct Silhouette {
   int x0, y0, x1, y1;
   double headX;
   double headMeanX;  // the top rows' mean x, whatever borders them
+  bool occludedRight;  // a pixel darker than the band within 2 px right of the top rows
   bool cut;
   int pixels;
   bool fragment;  // a part whose head an occluder hides (MeanShiftSettings::runnerFragment*)
@@ -266,7 +271,7 @@ std::optional<Silhouette> findSilhouette(const GrayView& g, core::Point2f c, con
           if (nx >= 0 && ny >= 0 && nx < g.width && ny < g.height && g.at(nx, ny) < s.runnerDarkMin) fragment = true;
         }
     }
-  return Silhouette{x0 + bx0, y0 + by0, x0 + bx1, y0 + by1, x0 + headX, x0 + sx / n, cut, static_cast<int>(best.size()), fragment};
+  return Silhouette{x0 + bx0, y0 + by0, x0 + bx1, y0 + by1, x0 + headX, x0 + sx / n, occludedRight, cut, static_cast<int>(best.size()), fragment};
 }
 
 core::Point2f middleOf(const Silhouette& sil, const MeanShiftSettings& s) {
@@ -285,9 +290,15 @@ core::Point2f middleOf(const Silhouette& sil, const MeanShiftSettings& s) {
     return {static_cast<float>(sil.headX) + (rising ? s.runnerRiseDxPx : s.runnerHeadDxPx),
             static_cast<float>(sil.y1 + 1) - (rising ? s.runnerRiseFeetDyPx : s.runnerFeetDyPx)};
   }
-  const bool stumble = s.runnerStumbleTrailPx > 0 && sil.headX - static_cast<double>(sil.x0) >= static_cast<double>(s.runnerStumbleTrailPx);
-  // The stumble pose's forearm reaches forward within the head rows, so their far edge beside an
-  // occluder is the hand, not the head's: that pose takes the rows' mean.
+  // The stumble pose: its trail reaches far left of the head, or (a girder on its left cutting the
+  // trail short) less far but the figure is no taller than the pose, with nothing darker right of
+  // the head (a running figure whose front a girder cuts looks alike). Its forearm reaches forward
+  // within the head rows, so their far edge beside an occluder is the hand, not the head's: that
+  // pose takes the rows' mean.
+  const double trail = sil.headX - static_cast<double>(sil.x0);
+  const bool stumble = (s.runnerStumbleTrailPx > 0 && trail >= static_cast<double>(s.runnerStumbleTrailPx)) ||
+                       (s.runnerStumbleNarrowTrailPx > 0 && trail >= static_cast<double>(s.runnerStumbleNarrowTrailPx) &&
+                        static_cast<float>(sil.y1 - sil.y0 + 1) <= s.runnerStumbleMaxHeightPx && !sil.occludedRight);
   if (stumble) return {static_cast<float>(sil.headMeanX) + s.runnerStumbleDxPx, static_cast<float>(sil.y0) + s.runnerStumbleDyPx};
   return {static_cast<float>(sil.headX) + s.runnerHeadDxPx, static_cast<float>(sil.y0) + s.runnerHeadDyPx};
 }

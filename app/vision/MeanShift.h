@@ -58,6 +58,8 @@ struct MeanShiftSettings {
   float runnerFragmentMaxHeightPx = 25.0f;
   float runnerFragmentDxPx = 1.0f;          // runner middle - head centre of such a part, working px
   float runnerStumbleTrailPx = 28.0f;  // a silhouette reaching this far left of its head centre is the stumble pose
+  float runnerStumbleNarrowTrailPx = 14.0f;  // so is one reaching this far that is at most runnerStumbleMaxHeightPx
+  float runnerStumbleMaxHeightPx = 31.0f;    // tall with no occluder right of its head (its trail cut by a girder), working px
   float runnerStumbleDxPx = -13.1f;    // runner middle - head centre of that pose, working px
   float runnerStumbleDyPx = 11.4f;     // runner middle - silhouette top of that pose, working px
   // The runner prime (thesis 3.3.3: the hierarchy is primed to look for the character on the left):
@@ -134,7 +136,9 @@ std::vector<core::DetectedObject> localizeObjects(const std::vector<core::Sample
 // pixels within runnerLinkPx of each other are one component) inside the window around `around`
 // whose box fits the size limits: head centre x + runnerHeadDxPx, silhouette top + runnerHeadDyPx,
 // or for a component reaching at least runnerStumbleTrailPx left of its head centre (the stumble
-// pose, bent forward) head centre x + runnerStumbleDxPx, silhouette top + runnerStumbleDyPx.
+// pose, bent forward; also at least runnerStumbleNarrowTrailPx when at most
+// runnerStumbleMaxHeightPx tall with no occluder right of its head) the head rows' mean x +
+// runnerStumbleDxPx, silhouette top + runnerStumbleDyPx.
 // Nothing if no component qualifies. Working px.
 std::optional<core::Point2f> silhouetteMiddle(const GrayView& gray, core::Point2f around, const MeanShiftSettings& s);
 

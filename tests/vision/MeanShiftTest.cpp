@@ -246,11 +246,28 @@ TEST_CASE("the localize step keeps the centroid when the dark region is backgrou
   const auto besideGirder = localized(girderLeft);
   CHECK(besideGirder.x == doctest::Approx(114.0f + s.runnerStumbleDxPx));
   CHECK(besideGirder.y == doctest::Approx(40.0f + s.runnerStumbleDyPx));
-  // A blob as wide (48 x 30 at x 76..123, y 36..65) whose top is centred on it (head centre 99.5,
-  // 23.5 px from its left edge): not the stumble pose, the head anchor.
-  const auto upright = localized(blobImage(76, 36, 123, 65, 0.14f));
+  // A blob as wide and 34 px tall (48 x 34 at x 76..123, y 36..69) whose top is centred on it
+  // (head centre 99.5, 23.5 px from its left edge): taller than runnerStumbleMaxHeightPx, not the
+  // stumble pose: the head anchor.
+  const auto upright = localized(blobImage(76, 36, 123, 69, 0.14f));
   CHECK(upright.x == doctest::Approx(99.5f + s.runnerHeadDxPx));
   CHECK(upright.y == doctest::Approx(36.0f + s.runnerHeadDyPx));
+  // The stumble pose with its trail cut short by a girder: a head block (x 110..118, y 36..41) on a
+  // body reaching left to x 90 (y 42..65), 30 px tall: the head centre (114) 24 px right of the
+  // left edge (less than runnerStumbleTrailPx, at least runnerStumbleNarrowTrailPx): the stumble pose.
+  auto narrowed = blobImage(90, 42, 118, 65, 0.14f);
+  for (int y = 36; y <= 41; ++y)
+    for (int x = 110; x <= 118; ++x) narrowed[static_cast<size_t>(y * W + x)] = 0.14f;
+  const auto cutShort = localized(narrowed);
+  CHECK(cutShort.x == doctest::Approx(114.0f + s.runnerStumbleDxPx));
+  CHECK(cutShort.y == doctest::Approx(36.0f + s.runnerStumbleDyPx));
+  // A girder right of the head rows (x 119..121, y 36..41): a running figure whose front the
+  // girder cuts, not the stumble pose: the head anchor from the visible left edge (110 + half width).
+  for (int y = 36; y <= 41; ++y)
+    for (int x = 119; x <= 121; ++x) narrowed[static_cast<size_t>(y * W + x)] = 0.11f;
+  const auto frontCut = localized(narrowed);
+  CHECK(frontCut.x == doctest::Approx(110.0f + s.runnerHeadHalfWidthPx + s.runnerHeadDxPx));
+  CHECK(frontCut.y == doctest::Approx(36.0f + s.runnerHeadDyPx));
 }
 
 TEST_CASE("per-class bandwidths: a crate cluster beside clutter splits only with the smaller crate bandwidth") {
