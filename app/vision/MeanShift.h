@@ -3,7 +3,8 @@
 // dropped when "other" points make up more than half of the points around it. Centroids become
 // Blackboard objects; a runner centroid is then refined on the pixels (the localize step: the
 // head anchor of its dark silhouette in the sharp gray image), and the runner prime keeps runner
-// objects in the left part of the image, searching the silhouette there when the CNN found none.
+// objects in the left part of the image, searching the silhouette there when the CNN found none
+// with a silhouette.
 // The crate recheck: dropped non-lethal clusters are the targets of a second CNN pass that the
 // pipeline runs (crateRecheckTargets, keepConfirmedRechecks) before the final clustering.
 // The crate localize step: after it, a grid around each crate object, classified by one more CNN
