@@ -23,6 +23,9 @@ core::Status declareMeanShiftParams(core::ParamRegistry& r) {
   SACCADE_TRY(r.declareInt("meanshift.runner_head_px", 6, 1, 64, "px", "Rows at the top of the silhouette that make up the head anchor."));
   SACCADE_TRY(r.declareFloat("meanshift.runner_head_dx_px", -6.0, -64.0, 64.0, "px", "Runner middle minus head centre, x (working px): fitted to the rooftop poses on seed 1 (the sprites: running 2.5 logical px = 5.3 working px, the jump and fall poses more; medians over 5,000 frames: running -3.8, jumping -6.8, falling -4.8; app/vision/CNN.md)."));
   SACCADE_TRY(r.declareFloat("meanshift.runner_feet_dy_px", 16.8, -64.0, 64.0, "px", "Silhouette bottom minus runner middle, for a silhouette cut by the image's top edge (working px; the rooftop poses' feet 9-12 logical px below the sprite middle, mean 10.5 = 16.8 working px)."));
+  SACCADE_TRY(r.declareFloat("meanshift.runner_rise_trail_px", 12.0, 0.0, 1024.0, "px", "A silhouette cut by the image's top edge that reaches less than this far left of its top rows' centre is the jump pose (legs tucked: 6-11 working px on the rooftop runner; the fall pose 11-16), placed by runner_rise_dx_px and runner_rise_feet_dy_px (0: never)."));
+  SACCADE_TRY(r.declareFloat("meanshift.runner_rise_dx_px", -7.7, -64.0, 64.0, "px", "Runner middle minus the top rows' centre of the jump pose cut by the top edge (working px; the median over seed 1)."));
+  SACCADE_TRY(r.declareFloat("meanshift.runner_rise_feet_dy_px", 13.2, -64.0, 64.0, "px", "Silhouette bottom minus runner middle of the jump pose cut by the top edge (working px; the sprite's tucked feet 9 logical px below its middle; the median over seed 1)."));
   SACCADE_TRY(r.declareFloat("meanshift.runner_head_half_width_px", 4.8, 0.0, 64.0, "px", "Head centre minus its left edge pixel (working px; the rooftop head is 5 logical px = 10.7 working px wide): used from the visible edge when an occluder darker than the runner hides the head's other side."));
   SACCADE_TRY(r.declareFloat("meanshift.runner_head_dy_px", 18.8, -64.0, 64.0, "px", "Runner middle minus silhouette top, y (working px): fitted like runner_head_dx_px (medians: running 17.3, jumping 19.5, falling 19.3)."));
   SACCADE_TRY(r.declareFloat("meanshift.runner_dark_min", 0.13, 0.0, 1.0, "", "Gray (sharp image, [0,1]) at or above which a pixel can belong to a silhouette (the rooftop runner is 0.145; the darker girders, 0.116, are not it and would merge with it)."));
@@ -34,9 +37,11 @@ core::Status declareMeanShiftParams(core::ParamRegistry& r) {
   SACCADE_TRY(r.declareFloat("meanshift.runner_fragment_max_height_px", 25.0, 0.0, 1024.0, "px", "See runner_fragment_min_height_px (working px)."));
   SACCADE_TRY(r.declareFloat("meanshift.runner_fragment_dx_px", 1.0, -64.0, 64.0, "px", "Runner middle minus the top rows' centre of a part whose head a girder hides, x (working px; fitted on the fall-pose parts of 5,000 frames of seed 1: median +1.0)."));
   SACCADE_TRY(r.declareFloat("meanshift.runner_stumble_trail_px", 28.0, 0.0, 1024.0, "px", "A silhouette reaching at least this far left of its head centre is the stumble pose (bent forward, the head at the front: 35 working px on the rooftop runner, the other poses 9-26), placed by runner_stumble_dx/dy_px from its head (0: never)."));
+  SACCADE_TRY(r.declareFloat("meanshift.runner_stumble_narrow_trail_px", 14.0, 0.0, 1024.0, "px", "A silhouette at most runner_stumble_max_height_px tall that reaches at least this far left of its head centre, with no pixel darker than the band right of its head rows, is the stumble pose too: its trail cut short by a girder on its left (18-25 working px on the rooftop runner; the running poses 16-27, but 32-37 tall, and 28-30 only with a girder cutting their front) (0: never)."));
+  SACCADE_TRY(r.declareFloat("meanshift.runner_stumble_max_height_px", 31.0, 0.0, 1024.0, "px", "The tallest silhouette runner_stumble_narrow_trail_px applies to (working px; the stumble pose is 28-31 tall on the rooftop runner, the other whole poses 32-39)."));
   SACCADE_TRY(r.declareFloat("meanshift.runner_stumble_dx_px", -13.1, -64.0, 64.0, "px", "Runner middle minus head centre of the stumble pose, x (working px; median over the stumble frames of 5,000 of seed 1; the sprite: -6.6 logical px = -14 working px)."));
   SACCADE_TRY(r.declareFloat("meanshift.runner_stumble_dy_px", 11.4, -64.0, 64.0, "px", "Runner middle minus silhouette top of the stumble pose, y (working px; the sprite: 6.5 logical px = 10.4 working px)."));
-  SACCADE_TRY(r.declareFloat("meanshift.runner_prime_x_px", 256.0, 0.0, 8192.0, "px", "The runner prime: runner objects lie left of this x (working px; 0 = anywhere). Runner clusters beyond it are dropped; with no runner left of it, the silhouette is searched around the salient points there (needs runner_localize = silhouette)."));
+  SACCADE_TRY(r.declareFloat("meanshift.runner_prime_x_px", 256.0, 0.0, 8192.0, "px", "The runner prime: runner objects lie left of this x (working px; 0 = anywhere). Runner clusters beyond it are dropped; with no runner silhouette left of it, the silhouette is searched around the salient points there, then around a grid runner_window_px apart, and a whole figure replaces runner clusters without a silhouette (needs runner_localize = silhouette)."));
   SACCADE_TRY(r.declareInt("meanshift.runner_prime_whole_px", 150, 1, 100000, "px", "The prime's search ends at the first silhouette with at least this many pixels (the whole rooftop runner: 240-330 working px); with none that large, the largest found is the runner."));
   SACCADE_TRY(r.declareInt("meanshift.crate_recheck_samples", 100, 0, 400, "", "The crate recheck: a non-lethal cluster that the other-fraction rule drops gets this many more samples drawn around its centroid (salient.sample_sigma_px), classified by a second CNN pass; then every class is clustered again (0 = off)."));
   SACCADE_TRY(r.declareFloat("meanshift.crate_recheck_min_fraction", 0.5, 0.0, 1.0, "", "A rechecked cluster's new samples join the clustering only if at least this share of them is classified non-lethal (the second look confirms the crate); otherwise they are discarded and the cluster stays dropped."));
@@ -65,6 +70,9 @@ MeanShiftSettings MeanShiftSettings::from(const core::ParamRegistry& r) {
   s.runnerHeadDyPx = r.real("meanshift.runner_head_dy_px");
   s.runnerHeadHalfWidthPx = r.real("meanshift.runner_head_half_width_px");
   s.runnerFeetDyPx = r.real("meanshift.runner_feet_dy_px");
+  s.runnerRiseTrailPx = r.real("meanshift.runner_rise_trail_px");
+  s.runnerRiseDxPx = r.real("meanshift.runner_rise_dx_px");
+  s.runnerRiseFeetDyPx = r.real("meanshift.runner_rise_feet_dy_px");
   s.runnerMinPixels = r.integer32("meanshift.runner_min_pixels");
   s.runnerMaxWidthPx = r.real("meanshift.runner_max_width_px");
   s.runnerMaxHeightPx = r.real("meanshift.runner_max_height_px");
@@ -72,6 +80,8 @@ MeanShiftSettings MeanShiftSettings::from(const core::ParamRegistry& r) {
   s.runnerFragmentMaxHeightPx = r.real("meanshift.runner_fragment_max_height_px");
   s.runnerFragmentDxPx = r.real("meanshift.runner_fragment_dx_px");
   s.runnerStumbleTrailPx = r.real("meanshift.runner_stumble_trail_px");
+  s.runnerStumbleNarrowTrailPx = r.real("meanshift.runner_stumble_narrow_trail_px");
+  s.runnerStumbleMaxHeightPx = r.real("meanshift.runner_stumble_max_height_px");
   s.runnerStumbleDxPx = r.real("meanshift.runner_stumble_dx_px");
   s.runnerStumbleDyPx = r.real("meanshift.runner_stumble_dy_px");
   s.runnerPrimeXPx = r.real("meanshift.runner_prime_x_px");
@@ -157,6 +167,8 @@ namespace {
 struct Silhouette {
   int x0, y0, x1, y1;
   double headX;
+  double headMeanX;  // the top rows' mean x, whatever borders them
+  bool occludedRight;  // a pixel darker than the band within 2 px right of the top rows
   bool cut;
   int pixels;
   bool fragment;  // a part whose head an occluder hides (MeanShiftSettings::runnerFragment*)
@@ -259,7 +271,7 @@ std::optional<Silhouette> findSilhouette(const GrayView& g, core::Point2f c, con
           if (nx >= 0 && ny >= 0 && nx < g.width && ny < g.height && g.at(nx, ny) < s.runnerDarkMin) fragment = true;
         }
     }
-  return Silhouette{x0 + bx0, y0 + by0, x0 + bx1, y0 + by1, x0 + headX, cut, static_cast<int>(best.size()), fragment};
+  return Silhouette{x0 + bx0, y0 + by0, x0 + bx1, y0 + by1, x0 + headX, x0 + sx / n, occludedRight, cut, static_cast<int>(best.size()), fragment};
 }
 
 core::Point2f middleOf(const Silhouette& sil, const MeanShiftSettings& s) {
@@ -271,10 +283,24 @@ core::Point2f middleOf(const Silhouette& sil, const MeanShiftSettings& s) {
   // offsets of its own. A part of the figure shorter than a whole one beside an occluder (its
   // head hidden behind it) is placed from its bottom too.
   if (sil.fragment) return {static_cast<float>(sil.headX) + s.runnerFragmentDxPx, static_cast<float>(sil.y1 + 1) - s.runnerFeetDyPx};
-  if (sil.y0 == 0) return {static_cast<float>(sil.headX) + s.runnerHeadDxPx, static_cast<float>(sil.y1 + 1) - s.runnerFeetDyPx};
-  const bool stumble = s.runnerStumbleTrailPx > 0 && sil.headX - static_cast<double>(sil.x0) >= static_cast<double>(s.runnerStumbleTrailPx);
-  return {static_cast<float>(sil.headX) + (stumble ? s.runnerStumbleDxPx : s.runnerHeadDxPx),
-          static_cast<float>(sil.y0) + (stumble ? s.runnerStumbleDyPx : s.runnerHeadDyPx)};
+  if (sil.y0 == 0) {
+    // High in a jump: rising (the jump pose: legs tucked under the body, its trail left of the
+    // top rows' centre short; the feet higher) or falling (legs hanging, arms up).
+    const bool rising = sil.headX - static_cast<double>(sil.x0) < static_cast<double>(s.runnerRiseTrailPx);
+    return {static_cast<float>(sil.headX) + (rising ? s.runnerRiseDxPx : s.runnerHeadDxPx),
+            static_cast<float>(sil.y1 + 1) - (rising ? s.runnerRiseFeetDyPx : s.runnerFeetDyPx)};
+  }
+  // The stumble pose: its trail reaches far left of the head, or (a girder on its left cutting the
+  // trail short) less far but the figure is no taller than the pose, with nothing darker right of
+  // the head (a running figure whose front a girder cuts looks alike). Its forearm reaches forward
+  // within the head rows, so their far edge beside an occluder is the hand, not the head's: that
+  // pose takes the rows' mean.
+  const double trail = sil.headX - static_cast<double>(sil.x0);
+  const bool stumble = (s.runnerStumbleTrailPx > 0 && trail >= static_cast<double>(s.runnerStumbleTrailPx)) ||
+                       (s.runnerStumbleNarrowTrailPx > 0 && trail >= static_cast<double>(s.runnerStumbleNarrowTrailPx) &&
+                        static_cast<float>(sil.y1 - sil.y0 + 1) <= s.runnerStumbleMaxHeightPx && !sil.occludedRight);
+  if (stumble) return {static_cast<float>(sil.headMeanX) + s.runnerStumbleDxPx, static_cast<float>(sil.y0) + s.runnerStumbleDyPx};
+  return {static_cast<float>(sil.headX) + s.runnerHeadDxPx, static_cast<float>(sil.y0) + s.runnerHeadDyPx};
 }
 }  // namespace
 
@@ -428,33 +454,43 @@ std::vector<core::DetectedObject> localizeObjects(const std::vector<core::Sample
   const auto inPrime = [&](core::Point2f p) { return !primed || p.x < s.runnerPrimeXPx; };
   const std::vector<core::Point2f> others = otherPoints(samples);
   std::vector<core::DetectedObject> out;
+  int seenRunners = 0, blindRunners = 0;  // runner objects in the prime with / without a silhouette (the centroid kept)
   for (auto cls : {core::ObjectClass::Runner, core::ObjectClass::NonLethal, core::ObjectClass::Lethal})
     for (auto& c : classClusters(samples, others, cls, s)) {
       if (c.dropped) continue;
       core::DetectedObject& o = c.object;
+      bool seen = false;
       if (cls == core::ObjectClass::Runner && s.runnerSilhouette)
-        if (const auto fix = runnerMiddle(gray, {o.x, o.y}, s)) o.x = fix->middle.x, o.y = fix->middle.y;
+        if (const auto fix = runnerMiddle(gray, {o.x, o.y}, s)) o.x = fix->middle.x, o.y = fix->middle.y, seen = true;
       if (cls == core::ObjectClass::Runner && !inPrime({o.x, o.y})) continue;
+      if (cls == core::ObjectClass::Runner) ++(seen ? seenRunners : blindRunners);
       out.push_back(o);
     }
-  // The runner prime's search: no runner cluster in the primed region, so look for the silhouette
-  // around its salient points, most salient first: the first with at least runnerPrimeWholePixels
-  // pixels (a whole figure) ends the search, else the largest one wins (the runner's figure, not a
-  // girder's blended fringe). A salient point inside the best silhouette's box so far would find
-  // that silhouette again: skipped. Support = the samples (any class) within the runner bandwidth.
-  const bool haveRunner = std::any_of(out.begin(), out.end(), [](const auto& o) { return o.cls == core::ObjectClass::Runner; });
-  if (primed && s.runnerSilhouette && gray.valid() && !haveRunner) {
+  // The runner prime's search: no runner cluster in the primed region has a silhouette, so look
+  // for one around its salient points, most salient first, then (none of them giving a whole
+  // figure: the runner in a hallway, dark on the dark interior, is seldom salient) around the
+  // points of a grid over the prime, runnerWindowPx apart. The first with at least
+  // runnerPrimeWholePixels pixels (a whole figure) ends the search, else the largest one wins
+  // (the runner's figure, not a girder's blended fringe). A point inside the best silhouette's box
+  // so far would find that silhouette again: skipped. Runner clusters without a silhouette (the
+  // CNN's runner on hallway clutter) give way to a whole figure only. Support = the samples (any
+  // class) within the runner bandwidth.
+  if (primed && s.runnerSilhouette && gray.valid() && seenRunners == 0) {
     std::optional<RunnerFix> best;
-    for (const auto& sp : salient) {
-      if (!inPrime({sp.x, sp.y})) continue;
-      if (best && sp.x >= static_cast<float>(best->silhouette.x0) && sp.x <= static_cast<float>(best->silhouette.x1) &&
-          sp.y >= static_cast<float>(best->silhouette.y0) && sp.y <= static_cast<float>(best->silhouette.y1))
-        continue;
-      const auto fix = runnerMiddle(gray, {sp.x, sp.y}, s);
+    const auto whole = [&] { return best && best->silhouette.pixels >= s.runnerPrimeWholePixels; };
+    const auto searchAt = [&](core::Point2f p) {
+      if (!inPrime(p) || (best && p.x >= static_cast<float>(best->silhouette.x0) && p.x <= static_cast<float>(best->silhouette.x1) &&
+                          p.y >= static_cast<float>(best->silhouette.y0) && p.y <= static_cast<float>(best->silhouette.y1)))
+        return;
+      const auto fix = runnerMiddle(gray, p, s);
       if (fix && inPrime(fix->middle) && (!best || fix->silhouette.pixels > best->silhouette.pixels)) best = fix;
-      if (best && best->silhouette.pixels >= s.runnerPrimeWholePixels) break;
-    }
-    if (best) {
+    };
+    for (size_t i = 0; i < salient.size() && !whole(); ++i) searchAt({salient[i].x, salient[i].y});
+    const float step = s.runnerWindowPx, xEnd = std::min(s.runnerPrimeXPx, static_cast<float>(gray.width));
+    for (float y = 0.5f * step; y < static_cast<float>(gray.height) && !whole(); y += step)
+      for (float x = 0.5f * step; x < xEnd && !whole(); x += step) searchAt({x, y});
+    if (best && (blindRunners == 0 || whole())) {
+      std::erase_if(out, [](const core::DetectedObject& o) { return o.cls == core::ObjectClass::Runner; });
       core::DetectedObject o;
       o.cls = core::ObjectClass::Runner;
       o.x = best->middle.x, o.y = best->middle.y;

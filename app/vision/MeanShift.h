@@ -3,7 +3,8 @@
 // dropped when "other" points make up more than half of the points around it. Centroids become
 // Blackboard objects; a runner centroid is then refined on the pixels (the localize step: the
 // head anchor of its dark silhouette in the sharp gray image), and the runner prime keeps runner
-// objects in the left part of the image, searching the silhouette there when the CNN found none.
+// objects in the left part of the image, searching the silhouette there when the CNN found none
+// with a silhouette.
 // The crate recheck: dropped non-lethal clusters are the targets of a second CNN pass that the
 // pipeline runs (crateRecheckTargets, keepConfirmedRechecks) before the final clustering.
 // The crate localize step: after it, a grid around each crate object, classified by one more CNN
@@ -45,6 +46,9 @@ struct MeanShiftSettings {
   float runnerHeadDyPx = 18.8f;    // runner middle - silhouette top, working px
   float runnerHeadHalfWidthPx = 4.8f;  // head centre - its edge pixel, working px (one side occluded)
   float runnerFeetDyPx = 16.8f;    // silhouette bottom - runner middle, working px (head off the top edge)
+  float runnerRiseTrailPx = 12.0f;  // ... unless it reaches less than this left of its top rows' centre: the jump pose, whose
+  float runnerRiseDxPx = -7.7f;     // middle lies at these offsets from the top rows' centre and ...
+  float runnerRiseFeetDyPx = 13.2f; // ... the bottom (legs tucked), working px
   int runnerMinPixels = 40;        // smaller dark components are noise
   float runnerMaxWidthPx = 50.0f;  // larger components are background (girders, interiors), working px
   float runnerMaxHeightPx = 44.0f;
@@ -55,13 +59,17 @@ struct MeanShiftSettings {
   float runnerFragmentMaxHeightPx = 25.0f;
   float runnerFragmentDxPx = 1.0f;          // runner middle - head centre of such a part, working px
   float runnerStumbleTrailPx = 28.0f;  // a silhouette reaching this far left of its head centre is the stumble pose
+  float runnerStumbleNarrowTrailPx = 14.0f;  // so is one reaching this far that is at most runnerStumbleMaxHeightPx
+  float runnerStumbleMaxHeightPx = 31.0f;    // tall with no occluder right of its head (its trail cut by a girder), working px
   float runnerStumbleDxPx = -13.1f;    // runner middle - head centre of that pose, working px
   float runnerStumbleDyPx = 11.4f;     // runner middle - silhouette top of that pose, working px
   // The runner prime (thesis 3.3.3: the hierarchy is primed to look for the character on the left):
   // runner objects lie at x < runnerPrimeXPx (working px; 0 = anywhere). Runner clusters beyond it
-  // are dropped; when the CNN leaves no runner there, the silhouette is searched around the
-  // salient points inside it, the first whole-figure-sized (else the largest) silhouette winning (the launch hallway's dark-on-dark runner, which
-  // the CNN does not recognise). Needs runnerSilhouette and the gray image.
+  // are dropped; when the CNN leaves no runner with a silhouette there, the silhouette is searched
+  // around the salient points inside it, then around a grid of points runnerWindowPx apart, the
+  // first whole-figure-sized (else the largest) silhouette winning (the hallways' dark-on-dark
+  // runner, which the CNN does not recognise); runner clusters without a silhouette give way to a
+  // whole figure only. Needs runnerSilhouette and the gray image.
   float runnerPrimeXPx = 256.0f;
   int runnerPrimeWholePixels = 150;  // the prime's search stops at a silhouette this large (a whole figure)
   // The crate recheck: the salient points sit on a crate's edges, so about half of the samples
@@ -129,7 +137,9 @@ std::vector<core::DetectedObject> localizeObjects(const std::vector<core::Sample
 // pixels within runnerLinkPx of each other are one component) inside the window around `around`
 // whose box fits the size limits: head centre x + runnerHeadDxPx, silhouette top + runnerHeadDyPx,
 // or for a component reaching at least runnerStumbleTrailPx left of its head centre (the stumble
-// pose, bent forward) head centre x + runnerStumbleDxPx, silhouette top + runnerStumbleDyPx.
+// pose, bent forward; also at least runnerStumbleNarrowTrailPx when at most
+// runnerStumbleMaxHeightPx tall with no occluder right of its head) the head rows' mean x +
+// runnerStumbleDxPx, silhouette top + runnerStumbleDyPx.
 // Nothing if no component qualifies. Working px.
 std::optional<core::Point2f> silhouetteMiddle(const GrayView& gray, core::Point2f around, const MeanShiftSettings& s);
 

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 
 #include "core/Rng.h"
 #include "vision/MeanShift.h"
@@ -164,13 +165,22 @@ TEST_CASE("the runner's localize step moves the centroid onto the silhouette's h
   CHECK(split[0].y > 30.0f + s.runnerHeadDyPx + 5.0f);
 
   // The figure 5 px above the image's top edge (its head cut off): the middle's height comes from
-  // the feet (the bottom row, 31) instead of the visible top.
-  const auto atTop = figureImage(W, H, 100.0f, -5, 8);
+  // the feet (the bottom row, 31) instead of the visible top. Its top rows (0..5: the head's
+  // bottom, x 98..102 and 100, and the torso, x 94..99, twice) are centred at 1758 / 18 = 97.67.
+  // Legs spread 12 px: the silhouette reaches 15.7 px left of that centre (x 82), not the jump pose.
+  const auto atTop = figureImage(W, H, 100.0f, -5, 12);
   std::vector<core::SamplePoint> high;
   addCluster(high, 103, 14, ObjectClass::Runner, 40, rng, 2);
   const auto topObjs = vision::localizeObjects(high, s, {atTop.data(), W, H});
   REQUIRE(topObjs.size() == 1);
+  CHECK(topObjs[0].x == doctest::Approx(1758.0f / 18.0f + s.runnerHeadDxPx));
   CHECK(std::abs(topObjs[0].y - (32.0f - s.runnerFeetDyPx)) < 0.01f);
+  // Legs together (x 94..99): a trail of 3.7 px, less than runnerRiseTrailPx: the jump pose's offsets.
+  const auto tucked = figureImage(W, H, 100.0f, -5, 0);
+  const auto riseObjs = vision::localizeObjects(high, s, {tucked.data(), W, H});
+  REQUIRE(riseObjs.size() == 1);
+  CHECK(riseObjs[0].x == doctest::Approx(1758.0f / 18.0f + s.runnerRiseDxPx));
+  CHECK(riseObjs[0].y == doctest::Approx(32.0f - s.runnerRiseFeetDyPx));
 
   // Turned off by the parameter: the centroid again.
   s.runnerSilhouette = false;
@@ -227,11 +237,37 @@ TEST_CASE("the localize step keeps the centroid when the dark region is backgrou
   const auto lying = localized(stumbling);
   CHECK(lying.x == doctest::Approx(114.0f + s.runnerStumbleDxPx));
   CHECK(lying.y == doctest::Approx(40.0f + s.runnerStumbleDyPx));
-  // A blob as wide (48 x 30 at x 76..123, y 36..65) whose top is centred on it (head centre 99.5,
-  // 23.5 px from its left edge): not the stumble pose, the head anchor.
-  const auto upright = localized(blobImage(76, 36, 123, 65, 0.14f));
+  // The same with a body 20 rows tall (y 48..67: 28 px in all, no fragment) and a girder bordering
+  // the head block on the left (x 108..109, rows 40..47): the head rows' far edge (118) -
+  // runnerHeadHalfWidthPx would be 113.2, but the stumble pose takes the rows' mean (114).
+  auto girderLeft = blobImage(76, 48, 115, 67, 0.14f);
+  for (int y = 40; y <= 47; ++y)
+    for (int x = 108; x <= 118; ++x) girderLeft[static_cast<size_t>(y * W + x)] = x < 110 ? 0.11f : 0.14f;
+  const auto besideGirder = localized(girderLeft);
+  CHECK(besideGirder.x == doctest::Approx(114.0f + s.runnerStumbleDxPx));
+  CHECK(besideGirder.y == doctest::Approx(40.0f + s.runnerStumbleDyPx));
+  // A blob as wide and 34 px tall (48 x 34 at x 76..123, y 36..69) whose top is centred on it
+  // (head centre 99.5, 23.5 px from its left edge): taller than runnerStumbleMaxHeightPx, not the
+  // stumble pose: the head anchor.
+  const auto upright = localized(blobImage(76, 36, 123, 69, 0.14f));
   CHECK(upright.x == doctest::Approx(99.5f + s.runnerHeadDxPx));
   CHECK(upright.y == doctest::Approx(36.0f + s.runnerHeadDyPx));
+  // The stumble pose with its trail cut short by a girder: a head block (x 110..118, y 36..41) on a
+  // body reaching left to x 90 (y 42..65), 30 px tall: the head centre (114) 24 px right of the
+  // left edge (less than runnerStumbleTrailPx, at least runnerStumbleNarrowTrailPx): the stumble pose.
+  auto narrowed = blobImage(90, 42, 118, 65, 0.14f);
+  for (int y = 36; y <= 41; ++y)
+    for (int x = 110; x <= 118; ++x) narrowed[static_cast<size_t>(y * W + x)] = 0.14f;
+  const auto cutShort = localized(narrowed);
+  CHECK(cutShort.x == doctest::Approx(114.0f + s.runnerStumbleDxPx));
+  CHECK(cutShort.y == doctest::Approx(36.0f + s.runnerStumbleDyPx));
+  // A girder right of the head rows (x 119..121, y 36..41): a running figure whose front the
+  // girder cuts, not the stumble pose: the head anchor from the visible left edge (110 + half width).
+  for (int y = 36; y <= 41; ++y)
+    for (int x = 119; x <= 121; ++x) narrowed[static_cast<size_t>(y * W + x)] = 0.11f;
+  const auto frontCut = localized(narrowed);
+  CHECK(frontCut.x == doctest::Approx(110.0f + s.runnerHeadHalfWidthPx + s.runnerHeadDxPx));
+  CHECK(frontCut.y == doctest::Approx(36.0f + s.runnerHeadDyPx));
 }
 
 TEST_CASE("per-class bandwidths: a crate cluster beside clutter splits only with the smaller crate bandwidth") {
@@ -301,6 +337,40 @@ TEST_CASE("the runner prime drops runner clusters right of it and finds the silh
   s.runnerPrimeXPx = 40;
   const auto left = vision::localizeObjects(samples, s, gray, salient);
   CHECK(std::none_of(left.begin(), left.end(), [](const auto& o) { return o.cls == ObjectClass::Runner; }));
+}
+
+TEST_CASE("the runner prime's search scans the prime where no salient point finds the figure, and a whole figure replaces a runner cluster without a silhouette") {
+  const int W = 600, H = 100;
+  const auto img = figureImage(W, H, 60.0f, 30, 8);  // a whole figure (~200 px): head centre x 60, top 30
+  vision::MeanShiftSettings s;
+  core::Rng rng(9);
+  // The CNN's runner cluster on plain background at (150, 20), inside the prime: no silhouette
+  // there. The one salient point lies on it; its windows (+-32 px) do not reach the figure.
+  std::vector<core::SamplePoint> samples;
+  addCluster(samples, 150, 20, ObjectClass::Runner, 30, rng, 3);
+  const std::vector<core::SalientPoint> salient = {{150, 20, 1.0f}};
+  auto runnersOf = [](const std::vector<core::DetectedObject>& objs) {
+    std::vector<core::DetectedObject> r;
+    std::copy_if(objs.begin(), objs.end(), std::back_inserter(r), [](const auto& o) { return o.cls == ObjectClass::Runner; });
+    return r;
+  };
+  // The grid over the prime finds the figure, which replaces the cluster.
+  const auto found = runnersOf(vision::localizeObjects(samples, s, {img.data(), W, H}, salient));
+  REQUIRE(found.size() == 1);
+  CHECK(found[0].x == doctest::Approx(60.0f + s.runnerHeadDxPx));
+  CHECK(found[0].y == doctest::Approx(30.0f + s.runnerHeadDyPx));
+  // Only a small dark blob (64 px, fewer than runnerPrimeWholePixels) in the prime: the cluster stays.
+  std::vector<float> blobImg(static_cast<size_t>(W) * H, 0.7f);
+  for (int y = 46; y <= 53; ++y)
+    for (int x = 56; x <= 63; ++x) blobImg[static_cast<size_t>(y * W + x)] = 0.14f;
+  const auto kept = runnersOf(vision::localizeObjects(samples, s, {blobImg.data(), W, H}, salient));
+  REQUIRE(kept.size() == 1);
+  CHECK(std::abs(kept[0].x - 150.0f) < 3.0f);
+  CHECK(std::abs(kept[0].y - 20.0f) < 3.0f);
+  // Without the cluster the blob is the largest silhouette found: the runner.
+  const auto fringe = runnersOf(vision::localizeObjects({}, s, {blobImg.data(), W, H}, salient));
+  REQUIRE(fringe.size() == 1);
+  CHECK(fringe[0].x < 70.0f);
 }
 
 TEST_CASE("the crate recheck: a dropped crate cluster is a target, a confirming second look keeps it, a refuting one is discarded") {
