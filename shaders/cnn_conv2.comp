@@ -38,8 +38,8 @@ layout(push_constant) uniform Push { uint SW, SH, QP4, TP4, blockBase, count; } 
 
 const uint NT = 4u + K2 - 1u;                 // Q values of the output parity per Q row
 const uint NV = (NT + 3u) / 4u;               // aligned vec4s holding them in the parity's half
-const uint E = 2u;                            // listed entries per invocation (they share every weight)
-const uint NB = 2u;                           // maps per block of accumulators
+const uint E = 4u;                            // listed entries per invocation (they share every weight)
+const uint NB = 1u;                           // maps per block of accumulators
 
 void main() {
   // No early return (uniform loads stay scalar on lavapipe: cnn_conv1.comp).

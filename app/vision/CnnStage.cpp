@@ -52,7 +52,7 @@ constexpr uint32_t kMapSlackFloats = 16;
 // with the rows per parity).
 constexpr uint32_t kQBlockW = 4, kTRun = 4, kBlockH = 4;
 constexpr uint32_t kConvLocal = 32;  // invocations per cnn_conv1 / cnn_conv2 workgroup
-constexpr uint32_t kConv2Entries = 2;  // listed entries per cnn_conv2 invocation (its E)
+constexpr uint32_t kConv2Entries = 4;  // listed entries per cnn_conv2 invocation (its E)
 constexpr uint32_t kPadLocal = 64;   // cnn_pad.comp's local size
 // A sample at clamped centre (cx, cy) reads conv2 outputs T in [c, c+19) per axis (see
 // cnn_conv1.comp; ref/CnnRef.cpp); a T run reads Q as cnn_conv2.comp says; a Q block at (bx, by)
