@@ -54,9 +54,10 @@ constexpr uint32_t kQBlockW = 4, kTRun = 4, kBlockH = 4;
 constexpr uint32_t kConvLocal = 32;  // invocations per cnn_conv1 / cnn_conv2 workgroup
 constexpr uint32_t kConv2Entries = 4;  // listed entries per cnn_conv2 invocation (its E)
 constexpr uint32_t kPadLocal = 64;   // cnn_pad.comp's local size
-// A sample at clamped centre (cx, cy) reads conv2 outputs T in [c, c+19) per axis (see
-// cnn_conv1.comp; ref/CnnRef.cpp); a T run reads Q as cnn_conv2.comp says; a Q block at (bx, by)
-// reads G vec4 columns bx .. bx+2 and rows 4 by .. 4 by + 8 (G blocks by .. by+2).
+// A sample at clamped centre (cx, cy) reads conv2 outputs T in [c, c+19) and pooled maps Q in
+// [c, c+25) per axis (see cnn_conv1.comp; ref/CnnRef.cpp); a Q block at (bx, by) reads G vec4
+// columns bx .. bx+2 and rows 4 by .. 4 by + 8 (G blocks by .. by+2).
+constexpr uint32_t kSpanT = 2 * (kCnnConv2 - 1) + 1, kSpanQ = kSpanT + 2 * (kCnnK2 - 1);
 constexpr uint32_t kGReach = 2;
 enum Level { kG = 0, kQ = 1, kT = 2, kLevels = 3 };
 
@@ -70,21 +71,32 @@ BlockGrid blockGrid(uint32_t SW, uint32_t SH, uint32_t GP, uint32_t GH) {
           {(GH + kBlockH - 1) / kBlockH, (SH + kBlockH - 1) / kBlockH, 2 * SH}};
 }
 
-// Clears the marks of blocks already computed (`computed`, when not empty) and adds the rest to it.
-void dropComputed(std::vector<uint8_t>& marks, std::vector<uint8_t>& computed) {
-  if (computed.size() != marks.size()) {
-    computed = marks;
-    return;
-  }
+// Clears the marks of blocks already computed (`computed`, when not empty) and, with `add`, adds
+// the rest to it.
+void dropComputed(std::vector<uint8_t>& marks, std::vector<uint8_t>& computed, bool add = true) {
+  if (computed.size() != marks.size()) computed.assign(marks.size(), 0);
   for (size_t i = 0; i < marks.size(); ++i) {
     marks[i] &= static_cast<uint8_t>(!computed[i]);
-    computed[i] |= marks[i];
+    if (add) computed[i] |= marks[i];
   }
+}
+
+// The Q blocks T run `bx` of T grid row `row` (2 y + p) reads, all 4 outputs: columns 8 bx + p +
+// 2 (r + v) and rows y + 2 u (r, u, v < 4); f(first, last Q column block, Q row block) per row.
+template <class F>
+void runFootprint(const BlockGrid& grid, uint32_t row, uint32_t bx, F&& f) {
+  constexpr uint32_t kReach = 2 * (kTRun - 1) + 2 * (kCnnK2 - 1);
+  const uint32_t y = row / 2, x0 = 2 * kTRun * bx + row % 2;
+  const uint32_t qx0 = std::min(x0 / kQBlockW, grid.w[kQ] - 1), qx1 = std::min((x0 + kReach) / kQBlockW, grid.w[kQ] - 1);
+  const uint32_t qy1 = std::min((y + 2 * (kCnnK2 - 1)) / kBlockH, grid.h[kQ] - 1);
+  for (uint32_t qy = std::min(y / kBlockH, grid.h[kQ] - 1); qy <= qy1; ++qy) f(qx0, qx1, qy);
 }
 
 // The G, Q and T block lists (x | y << 16, row-major) written at their grid bases into `out`;
 // counts[kLevels]. Without samples (null) every block is listed. `computed` (per level; emptied
-// for a new image) drops the blocks computed on this image before and takes the listed ones.
+// for a new image) drops the blocks computed on this image before and takes the listed ones; a T
+// run counts as computed only when the Q blocks of all its 4 outputs are (the samples' Q spans
+// cover only the outputs they read), so a later pass recomputes a run it needs more of.
 void buildBlockLists(const CnnSample* samples, uint32_t n, uint32_t W, uint32_t H, const BlockGrid& grid,
                      std::vector<uint8_t> marks[kLevels], std::vector<uint8_t> computed[kLevels], uint32_t* out,
                      uint32_t counts[kLevels]) {
@@ -92,6 +104,10 @@ void buildBlockLists(const CnnSample* samples, uint32_t n, uint32_t W, uint32_t 
   if (samples) {
     for (uint32_t i = 0; i < n; ++i) {
       const uint32_t cx = std::min(samples[i].x, W - 1), cy = std::min(samples[i].y, H - 1);
+      const uint32_t qx1 = std::min((cx + kSpanQ - 1) / kQBlockW, grid.w[kQ] - 1);
+      const uint32_t qy1 = std::min((cy + kSpanQ - 1) / kBlockH, grid.h[kQ] - 1);
+      for (uint32_t y = cy / kBlockH; y <= qy1; ++y)
+        std::fill_n(marks[kQ].begin() + y * grid.w[kQ] + cx / kQBlockW, qx1 - cx / kQBlockW + 1, uint8_t{1});
       // T: rows cy + 2 a and columns cx + 2 b (a, b < kCnnConv2), the runs of cx's parity holding them.
       const uint32_t tx0 = (cx / 2) / kTRun, tx1 = std::min((cx / 2 + kCnnConv2 - 1) / kTRun, grid.w[kT] - 1);
       for (uint32_t a = 0; a < kCnnConv2; ++a) {
@@ -100,22 +116,18 @@ void buildBlockLists(const CnnSample* samples, uint32_t n, uint32_t W, uint32_t 
       }
     }
   }
-  dropComputed(marks[kT], computed[kT]);
-  // Q: what the marked T runs read, all 4 outputs of each (so a run computed is whole, for a later
-  // pass over the same image): columns 8 bx + p + 2 (r + v) and rows y + 2 u (r, u, v < 4).
-  if (samples) {
-    constexpr uint32_t kReach = 2 * (kTRun - 1) + 2 * (kCnnK2 - 1);
-    for (uint32_t row = 0; row < grid.h[kT]; ++row)
-      for (uint32_t bx = 0; bx < grid.w[kT]; ++bx) {
-        if (!marks[kT][row * grid.w[kT] + bx]) continue;
-        const uint32_t y = row / 2, x0 = 2 * kTRun * bx + row % 2;
-        const uint32_t qx0 = std::min(x0 / kQBlockW, grid.w[kQ] - 1), qx1 = std::min((x0 + kReach) / kQBlockW, grid.w[kQ] - 1);
-        const uint32_t qy1 = std::min((y + 2 * (kCnnK2 - 1)) / kBlockH, grid.h[kQ] - 1);
-        for (uint32_t qy = std::min(y / kBlockH, grid.h[kQ] - 1); qy <= qy1; ++qy)
-          std::fill_n(marks[kQ].begin() + qy * grid.w[kQ] + qx0, qx1 - qx0 + 1, uint8_t{1});
-      }
-  }
   dropComputed(marks[kQ], computed[kQ]);
+  dropComputed(marks[kT], computed[kT], false);
+  for (uint32_t row = 0; row < grid.h[kT]; ++row)  // the listed runs whose whole footprint is computed
+    for (uint32_t bx = 0; bx < grid.w[kT]; ++bx) {
+      const uint32_t i = row * grid.w[kT] + bx;
+      if (!marks[kT][i]) continue;
+      bool whole = true;
+      runFootprint(grid, row, bx, [&](uint32_t qx0, uint32_t qx1, uint32_t qy) {
+        for (uint32_t qx = qx0; qx <= qx1; ++qx) whole = whole && computed[kQ][qy * grid.w[kQ] + qx];
+      });
+      computed[kT][i] = whole;
+    }
   for (uint32_t y = 0; y < grid.h[kQ]; ++y)  // G: what the marked Q blocks read
     for (uint32_t x = 0; x < grid.w[kQ]; ++x) {
       if (!marks[kQ][y * grid.w[kQ] + x]) continue;
