@@ -31,7 +31,8 @@ struct KernelDesc {
   std::vector<SpecConstant> spec;  // specialization constants
   uint32_t uniformMask = 0;        // bit i: buffer binding i is a uniform buffer (small read-only data:
                                    // weights; on lavapipe a load at a constant offset is one scalar load
-                                   // and a broadcast, a storage-buffer load a loop over the lanes)
+                                   // and a broadcast outside control flow, a gather of the lanes after an
+                                   // early return or in a loop; a storage-buffer load a loop over the lanes)
   // Buffer bindings read as uniform texel buffers (`samplerBuffer` / `usamplerBuffer` + texelFetch)
   // through a view of this format: on lavapipe a texel fetch is a vector gather for all lanes at
   // once, where a storage-buffer load is a loop over the lanes with a branch per lane and component.
