@@ -71,8 +71,8 @@ BlockGrid blockGrid(uint32_t SW, uint32_t SH, uint32_t GP, uint32_t GH) {
           {(GH + kBlockH - 1) / kBlockH, (SH + kBlockH - 1) / kBlockH, 2 * SH}};
 }
 
-// Clears the marks of blocks already computed (`computed`, when not empty) and, with `add`, adds
-// the rest to it.
+// Clears the marks of the blocks computed on this image before (`computed`; sized on first use)
+// and, with `add`, records the rest as computed.
 void dropComputed(std::vector<uint8_t>& marks, std::vector<uint8_t>& computed, bool add = true) {
   if (computed.size() != marks.size()) computed.assign(marks.size(), 0);
   for (size_t i = 0; i < marks.size(); ++i) {
