@@ -11,11 +11,11 @@
 // Push: SW, SH (dense map extents), QP4 = QP/4, TP4 = TP/4 (row strides in vec4), blockBase, count.
 // Specialization: 0 local size (32), 2 M1 (5), 3 K1 (5), 4 M2 (4), 5 K2 (4), 7 weight vec4s
 // (common/cnn.glsl).
-// One invocation per listed entry: the 4 outputs of every map, M2 x 4 accumulators (llvmpipe keeps
-// every lane's value of a local in a vector register: more would spill); per Q row it fetches the
-// 2 aligned vec4s of the row's parity-p half that hold the 7 values the taps read (reads past a
-// row's end only feed outputs that are not valid) and it stores one vec4 per map. Per output the sums run
-// over m, the tap row and the tap column in that order (the CPU reference's order).
+// One invocation per E listed entries: their 4 outputs of every map; per entry and Q row it fetches
+// the 2 aligned vec4s of the row's parity-p half that hold the 7 values the taps read (reads past a
+// row's end only feed outputs that are not valid), then accumulates NB maps at a time and stores one
+// vec4 per entry and map. Per output the sums run over m, the tap row and the tap column in that
+// order (the CPU reference's order).
 // Dispatch: ceil(count / (E x local size)) workgroups.
 #version 450
 #extension GL_EXT_control_flow_attributes : require
