@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <unordered_map>
 
 namespace saccade::vision {
@@ -45,6 +46,7 @@ core::Status declareMeanShiftParams(core::ParamRegistry& r) {
   SACCADE_TRY(r.declareInt("meanshift.runner_prime_whole_px", 150, 1, 100000, "px", "The prime's search ends at the first silhouette with at least this many pixels (the whole rooftop runner: 240-330 working px); with none that large, the largest found is the runner."));
   SACCADE_TRY(r.declareInt("meanshift.crate_recheck_samples", 100, 0, 400, "", "The crate recheck: a non-lethal cluster that the other-fraction rule drops gets this many more samples drawn around its centroid (salient.sample_sigma_px), classified by a second CNN pass; then every class is clustered again (0 = off)."));
   SACCADE_TRY(r.declareFloat("meanshift.crate_recheck_min_fraction", 0.5, 0.0, 1.0, "", "A rechecked cluster's new samples join the clustering only if at least this share of them is classified non-lethal (the second look confirms the crate); otherwise they are discarded and the cluster stays dropped."));
+  SACCADE_TRY(r.declareInt("meanshift.crate_recheck_entry_px", 0, 0, 4096, "px", "The crate recheck also takes the non-lethal clusters below min_support whose centroid lies within this many working px of the image's right edge, where the scrolling world brings new crates in and the periphery gets few samples (0 = off)."));
   SACCADE_TRY(r.declareInt("meanshift.crate_localize_radius_px", 20, 0, 64, "px", "The crate localize step: a crate object moves to the mean of the points of a square grid of this half-side around it that one more CNN pass calls non-lethal (0 = off)."));
   SACCADE_TRY(r.declareInt("meanshift.crate_localize_step_px", 5, 1, 32, "px", "Spacing of the crate localize step's grid, working px."));
   return {};
@@ -88,6 +90,7 @@ MeanShiftSettings MeanShiftSettings::from(const core::ParamRegistry& r) {
   s.runnerPrimeWholePixels = r.integer32("meanshift.runner_prime_whole_px");
   s.crateRecheckSamples = r.integer32("meanshift.crate_recheck_samples");
   s.crateRecheckMinFraction = r.real("meanshift.crate_recheck_min_fraction");
+  s.crateRecheckEntryPx = r.integer32("meanshift.crate_recheck_entry_px");
   s.crateLocalizeRadiusPx = r.integer32("meanshift.crate_localize_radius_px");
   s.crateLocalizeStepPx = r.integer32("meanshift.crate_localize_step_px");
   return s;
@@ -341,7 +344,7 @@ struct ClassCluster {
   bool dropped = false;
 };
 std::vector<ClassCluster> classClusters(const std::vector<core::SamplePoint>& samples, const std::vector<core::Point2f>& others,
-                                        core::ObjectClass cls, const MeanShiftSettings& s) {
+                                        core::ObjectClass cls, const MeanShiftSettings& s, int minSupportOverride = 0) {
   const float h = s.bandwidthFor(cls), h2 = h * h;
   const Grid otherGrid(others, h);
   std::vector<core::Point2f> pts;
@@ -358,7 +361,7 @@ std::vector<ClassCluster> classClusters(const std::vector<core::SamplePoint>& sa
   }
   std::vector<ClassCluster> out;
   for (size_t k = 0; k < ms.modes.size(); ++k) {
-    if (count[k] < (cls == core::ObjectClass::Lethal ? s.bombMinSupport : s.minSupport)) continue;
+    if (count[k] < (minSupportOverride > 0 ? minSupportOverride : cls == core::ObjectClass::Lethal ? s.bombMinSupport : s.minSupport)) continue;
     ClassCluster c;
     core::DetectedObject& o = c.object;
     o.cls = cls;
@@ -384,11 +387,14 @@ std::vector<core::Point2f> otherPoints(const std::vector<core::SamplePoint>& sam
 }
 }  // namespace
 
-std::vector<core::Point2f> crateRecheckTargets(const std::vector<core::SamplePoint>& samples, const MeanShiftSettings& s) {
+std::vector<core::Point2f> crateRecheckTargets(const std::vector<core::SamplePoint>& samples, const MeanShiftSettings& s, int width) {
   std::vector<core::Point2f> out;
   if (s.crateRecheckSamples <= 0) return out;
-  for (const auto& c : classClusters(samples, otherPoints(samples), core::ObjectClass::NonLethal, s))
-    if (c.dropped) out.push_back({c.object.x, c.object.y});
+  const bool entry = s.crateRecheckEntryPx > 0 && width > 0;
+  for (const auto& c : classClusters(samples, otherPoints(samples), core::ObjectClass::NonLethal, s, entry ? 1 : 0)) {
+    const bool small = c.object.support < s.minSupport;
+    if (small ? c.object.x >= static_cast<float>(width - s.crateRecheckEntryPx) : c.dropped) out.push_back({c.object.x, c.object.y});
+  }
   return out;
 }
 
@@ -431,20 +437,49 @@ std::vector<core::SamplePoint> crateLocalizeSamples(const std::vector<core::Dete
 }
 
 void applyCrateLocalize(std::vector<core::DetectedObject>& objects, const std::vector<core::SamplePoint>& grid,
-                        const MeanShiftSettings& s) {
+                        const MeanShiftSettings& s, int trackedConfirmPoints, float trackedMatchPx) {
   const auto per = static_cast<size_t>(crateLocalizeGridSize(s));
-  if (per == 0) return;
+  if (per == 0) {
+    if (trackedConfirmPoints > 0) std::erase_if(objects, [](const core::DetectedObject& o) { return o.tracked; });
+    return;
+  }
   size_t t = 0;
   for (auto& o : objects) {
     if (o.cls != core::ObjectClass::NonLethal) continue;
-    if (t + per > grid.size()) break;  // the CNN's capacity cut the grid
+    if (t + per > grid.size()) {  // the CNN's capacity cut the grid: a tracked crate goes unconfirmed
+      o.support = o.tracked && trackedConfirmPoints > 0 ? -1 : o.support;
+      continue;
+    }
     double sx = 0, sy = 0;
     int n = 0;
     for (size_t i = t; i < t + per; ++i)
       if (grid[i].cls == core::ObjectClass::NonLethal) sx += grid[i].x, sy += grid[i].y, ++n;
-    if (n >= s.minSupport) o.x = static_cast<float>(sx / n), o.y = static_cast<float>(sy / n);
+    if (o.tracked) {
+      o.support = n >= trackedConfirmPoints ? n : -1;  // -1: unconfirmed, removed below
+      o.clusterSize = static_cast<int>(per);
+    }
+    static const int topK = std::getenv("CRATE_TOPK") ? std::atoi(std::getenv("CRATE_TOPK")) : 0;
+    if (topK > 0 && n > topK) {
+      std::vector<std::pair<float, size_t>> sc;
+      for (size_t i = t; i < t + per; ++i)
+        if (grid[i].cls == core::ObjectClass::NonLethal) sc.push_back({-grid[i].score, i});
+      std::stable_sort(sc.begin(), sc.end());
+      sx = 0, sy = 0;
+      for (int k = 0; k < topK; ++k) sx += grid[sc[static_cast<size_t>(k)].second].x * n / topK, sy += grid[sc[static_cast<size_t>(k)].second].y * n / topK;
+    }
+    if (n >= s.minSupport && o.support >= 0) o.x = static_cast<float>(sx / n), o.y = static_cast<float>(sy / n);
     t += per;
   }
+  // Unconfirmed tracked crates go; so does a confirmed one whose grid mean lies within
+  // trackedMatchPx of a crate this frame found (the same crate twice).
+  const float m2 = trackedMatchPx * trackedMatchPx;
+  std::erase_if(objects, [&](const core::DetectedObject& o) {
+    if (!o.tracked) return false;
+    if (o.support < 0) return true;
+    return std::any_of(objects.begin(), objects.end(), [&](const core::DetectedObject& f) {
+      return f.cls == core::ObjectClass::NonLethal && !f.tracked && dist2({f.x, f.y}, {o.x, o.y}) <= m2;
+    });
+  });
 }
 
 std::vector<core::DetectedObject> localizeObjects(const std::vector<core::SamplePoint>& samples,

@@ -79,6 +79,7 @@ struct MeanShiftSettings {
   // the final clustering. 0 = off. Run by the pipeline (both backends), not by localizeObjects.
   int crateRecheckSamples = 100;
   float crateRecheckMinFraction = 0.5f;  // a recheck counts only if this share of its samples is non-lethal
+  int crateRecheckEntryPx = 0;  // clusters below minSupport within this of the right edge (where crates enter) are rechecked too, working px
   // The crate localize step: the cluster mean follows the samples, which follow the salient
   // points on one side of a crate and the patches beside it that hold part of it, so it can lie
   // past the crate's edge. A square grid (half-side crateLocalizeRadiusPx, spacing
@@ -110,7 +111,10 @@ MeanShiftResult meanShift(const std::vector<core::Point2f>& points, float bandwi
 
 // The centroids of the non-lethal clusters that the other-fraction rule drops (none when
 // crateRecheckSamples is 0): where the pipeline draws the crate recheck's samples.
-std::vector<core::Point2f> crateRecheckTargets(const std::vector<core::SamplePoint>& samples, const MeanShiftSettings& settings);
+// With crateRecheckEntryPx, also the clusters below minSupport whose centroid lies at x >= width -
+// crateRecheckEntryPx (the crates that scroll in at the right edge, in the sparsely sampled periphery).
+std::vector<core::Point2f> crateRecheckTargets(const std::vector<core::SamplePoint>& samples, const MeanShiftSettings& settings,
+                                               int width = 0);
 
 // The recheck's samples are appended to `samples` from `firstRecheck` on, `perTarget` per target
 // (fewer for the last if the CNN's capacity cut them): keeps a target's samples only where at
@@ -123,9 +127,13 @@ void keepConfirmedRechecks(std::vector<core::SamplePoint>& samples, size_t first
 int crateLocalizeGridSize(const MeanShiftSettings& settings);
 std::vector<core::SamplePoint> crateLocalizeSamples(const std::vector<core::DetectedObject>& objects, int width, int height,
                                                     const MeanShiftSettings& settings);
-// Moves each non-lethal object to the mean of its classified grid points called non-lethal.
+// Moves each non-lethal object to the mean of its classified grid points called non-lethal. A
+// tracked crate (DetectedObject::tracked, from the crate track) gets support = its grid's non-lethal
+// points and is removed where fewer than trackedConfirmPoints of them are non-lethal (with
+// trackedConfirmPoints > 0 also when the CNN's capacity cut its grid or the step is off) or where it
+// ends within trackedMatchPx of an untracked crate object (the same crate twice).
 void applyCrateLocalize(std::vector<core::DetectedObject>& objects, const std::vector<core::SamplePoint>& grid,
-                        const MeanShiftSettings& settings);
+                        const MeanShiftSettings& settings, int trackedConfirmPoints = 0, float trackedMatchPx = 0.0f);
 
 // `gray` is needed only for the runner's silhouette step (ignored when invalid), `salient` (most
 // salient first, as selectSalientPoints orders them) only for the runner prime's search.
