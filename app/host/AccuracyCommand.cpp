@@ -12,7 +12,6 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <memory>
 #include <tuple>
 
@@ -136,12 +135,6 @@ void addAccuracyCommand(CLI::App& root, CommandList& out) {
       int W = 0, H = 0;
       vision::VisionPipeline::workingSize(params, W, H);
       const core::Point2f gaze{(gx + 0.5f) * static_cast<float>(W) / 960.0f - 0.5f, (gy + 0.5f) * static_cast<float>(H) / 320.0f - 0.5f};
-      if (const char* d = std::getenv("DBG_DUMP"); d && (tick == std::atoll(d) || tick == std::atoll(d) + o->every)) {
-        std::FILE* f = std::fopen(("/tmp/crate3/f" + std::to_string(tick) + ".ppm").c_str(), "wb");
-        std::fprintf(f, "P6 960 320 255\n");
-        for (size_t i = 0; i < frame.rgba.size(); i += 4) std::fwrite(&frame.rgba[i], 1, 3, f);
-        std::fclose(f);
-      }
       auto bb = pipeline.value()->run(frame, gaze, params);
       if (!bb) return reportError(bb.error());
       ++c.frames;
@@ -152,7 +145,6 @@ void addAccuracyCommand(CLI::App& root, CommandList& out) {
         const float tdy = -(truth.cameraY - prevCameraY) * 2.0f * static_cast<float>(H) / 320.0f;
         const float err = std::hypot(bb->worldShift.x - tdx, bb->worldShift.y - tdy);
         ++c.shiftFrames, c.shiftWithin4 += err <= 4.0f, c.shiftWithin8 += err <= 8.0f;
-        if (std::getenv("DBG_SHIFT")) std::printf("SHIFT %lld %.1f %.1f truth %.1f %.1f\n", (long long)tick, bb->worldShift.x, bb->worldShift.y, tdx, tdy);
       }
       prevCameraX = truth.cameraX, prevCameraY = truth.cameraY, prevTick = tick;
 
@@ -165,22 +157,6 @@ void addAccuracyCommand(CLI::App& root, CommandList& out) {
         if (ob.cls == core::ObjectClass::Lethal) bombs.push_back(p);
       }
       c.trackedCrates += static_cast<int>(trackedCrates.size());
-      if (const char* t0 = std::getenv("DBG_T0"); t0 && tick >= std::atoll(t0) && tick <= std::atoll(t0) + 100000) {
-        std::printf("T %lld shift %d %.0f %.0f |", (long long)tick, bb->worldShiftValid, bb->worldShift.x, bb->worldShift.y);
-        for (const auto& ob : bb->objects)
-          if (ob.cls == core::ObjectClass::NonLethal) { const auto p = bb->toFrame({ob.x, ob.y}); std::printf(" (%.0f,%.0f%s)", p.x, p.y, ob.tracked ? "T" : ""); }
-        std::printf(" | truth");
-        for (const auto& ob : truth.objects)
-          if (ob.cls == games::rooftop::ObjectClass::Crate) std::printf(" [%.0f-%.0f,%.0f-%.0f]", ob.box.x * 2, (ob.box.x + ob.box.w) * 2, ob.box.y * 2, (ob.box.y + ob.box.h) * 2);
-        std::printf("\n");
-      }
-      if (std::getenv("DBG_SHIFT"))
-        for (const auto& ob : bb->objects)
-          if (ob.tracked) {
-            const auto p = bb->toFrame({ob.x, ob.y});
-            const bool real = std::any_of(truth.objects.begin(), truth.objects.end(), [&](const auto& t) { return t.cls == games::rooftop::ObjectClass::Crate && inside(p, t.box, 0.0f); });
-            std::printf("TRACKED %lld n %d real %d at %.0f %.0f\n", (long long)tick, ob.support, real, p.x, p.y);
-          }
       for (const auto& p : trackedCrates)
         c.trackedFalse += std::none_of(truth.objects.begin(), truth.objects.end(), [&](const auto& ob) {
           return ob.cls == games::rooftop::ObjectClass::Crate && inside(p, ob.box, 10.0f);

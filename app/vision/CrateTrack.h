@@ -46,8 +46,10 @@ struct CrateTrackSettings {
 class WorldShift {
  public:
   // One frame: for each point of `around` (the previous frame's, working px), the displacement of
-  // the world around it since the previous call's frame (content at p then lies at p + shift now);
-  // nothing on the first call, after a size change, or for a window that leaves the image.
+  // the world around it since the previous call's frame (content at p then lies at p + shift now):
+  // the searched shift with the smallest cost among those that keep 3/4 of its window on the image
+  // (so a wrong one where the true shift takes the window off the image: what it predicts lies off
+  // the image or is left to the confirmation look); nothing on the first call or after a size change.
   std::vector<std::optional<core::Point2f>> update(const GrayView& gray, const CrateTrackSettings& settings,
                                                    const std::vector<core::Point2f>& around);
   void reset() { m_prev.clear(), m_prevCoarse.clear(), m_prior.reset(); }

@@ -17,6 +17,7 @@ core::Status declareSalientParams(core::ParamRegistry& r) {
   SACCADE_TRY(r.declareFloat("salient.sample_sigma_px", 6.0, 0.5, 64.0, "px", "Standard deviation of the sample points around a salient point."));
   SACCADE_TRY(r.declareFloat("salient.roof_step_px", 10.0, 0.0, 256.0, "px", "Roof samples: one CNN sample every this many px along each horizontal Hough segment, roof_dy_px above it, where crates stand (0 = none)."));
   SACCADE_TRY(r.declareFloat("salient.roof_extend_px", 96.0, 0.0, 1024.0, "px", "The roof samples continue this far past both ends of each horizontal Hough segment, on its line (working px; 0 = the segment only): a building top goes on where the segment walk stopped, often at the crate standing on it (app/vision/CNN.md)."));
+  SACCADE_TRY(r.declareFloat("salient.roof_bottom_px", 4.0, 0.0, 1024.0, "px", "The roof samples also run along the whole width as if a building top lay this many working px above the image's bottom edge (0 = not): a crate standing on a roof at the bottom rows, whose edge gives no Hough segment, gets samples too (app/vision/CNN.md)."));
   SACCADE_TRY(r.declareFloat("salient.roof_dy_px", 12.0, 0.0, 128.0, "px", "How far above a horizontal Hough segment the roof samples lie, working px (the rooftop crates are 16-29 px tall)."));
   return {};
 }
@@ -31,6 +32,7 @@ SalientSettings SalientSettings::from(const core::ParamRegistry& r) {
   s.roofStepPx = r.real("salient.roof_step_px");
   s.roofDyPx = r.real("salient.roof_dy_px");
   s.roofExtendPx = r.real("salient.roof_extend_px");
+  s.roofBottomPx = r.real("salient.roof_bottom_px");
   return s;
 }
 
@@ -70,10 +72,18 @@ std::vector<core::SamplePoint> drawSamples(const std::vector<core::SalientPoint>
   return out;
 }
 
-std::vector<core::SamplePoint> roofSamples(const std::vector<core::LineSegment>& lines, int W, int H, const SalientSettings& s) {
+std::vector<core::SamplePoint> roofSamples(const std::vector<core::LineSegment>& segments, int W, int H, const SalientSettings& s) {
   std::vector<core::SamplePoint> out;
   if (s.roofStepPx <= 0) return out;
-  for (const auto& l : lines) {
+  std::vector<core::LineSegment> bottom;
+  if (s.roofBottomPx > 0) {  // a roof along the bottom rows: across the whole width, not extended
+    core::LineSegment l;
+    l.x0 = s.roofExtendPx, l.x1 = static_cast<float>(W - 1) - s.roofExtendPx;
+    l.y0 = l.y1 = static_cast<float>(H) - s.roofBottomPx;
+    bottom.push_back(l);
+  }
+  for (const std::vector<core::LineSegment>* list : {&segments, static_cast<const std::vector<core::LineSegment>*>(&bottom)})
+  for (const auto& l : *list) {
     if (!l.horizontal) continue;
     for (float x = l.x0 - s.roofExtendPx; x <= l.x1 + s.roofExtendPx; x += s.roofStepPx) {
       if (x < 0 || x > static_cast<float>(W - 1)) continue;

@@ -30,6 +30,7 @@ struct SalientSettings {
   float roofStepPx = 10.0f;   // roof samples: one every this many px along each horizontal Hough segment (0 = none)
   float roofExtendPx = 96.0f; // ... and this far past both ends of the segment, on its line, working px (0 = the segment only)
   float roofDyPx = 12.0f;     // ... this far above the segment, working px (where a crate's middle stands)
+  float roofBottomPx = 4.0f;  // ... and along a roof across the whole width this far above the image's bottom edge (0 = none)
   int maxCandidates = 8192;   // candidate list capacity (rebuild)
   static SalientSettings from(const core::ParamRegistry& registry);
 };
@@ -50,7 +51,9 @@ std::vector<core::SamplePoint> drawSamples(const std::vector<core::SalientPoint>
 // a low-contrast crate (a filing cabinet in front of a hut) may hold no salient point. A point every
 // roofStepPx along each horizontal segment and on its line roofExtendPx past both ends (the walk
 // stops where the edge breaks, often at the crate standing on it), roofDyPx above it (points off
-// the image skipped). Deterministic; the pipeline puts them before the salient points' samples
+// the image skipped); with roofBottomPx, along the whole width too as if a building top lay
+// roofBottomPx above the image's bottom edge (the roof the camera keeps the runner on, at the bottom
+// rows, gives no segment). Deterministic; the pipeline puts them before the salient points' samples
 // (both backends), so cnn.max_samples never cuts them.
 std::vector<core::SamplePoint> roofSamples(const std::vector<core::LineSegment>& lines, int width, int height,
                                            const SalientSettings& settings);

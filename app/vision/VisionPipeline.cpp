@@ -227,7 +227,7 @@ class GpuPipeline final : public VisionPipeline {
       SACCADE_TRY(cnnPass(grid, W, H));
       bb.stages.push_back({"crate_localize", m_batch->totalMs(), msSince(th)});
     }
-    applyCrateLocalize(bb.objects, grid, meanShift, crateTrack.confirmPoints, crateTrack.matchPx);
+    applyCrateLocalize(bb.objects, grid, meanShift, crateTrack.confirmPoints, crateTrack.matchPx, sharp);
     m_host.crates.update(bb.objects, crateTrack);
 
     if (taps)
@@ -402,7 +402,7 @@ class CpuPipeline final : public VisionPipeline {
       cnnPass(grid);
       bb.stages.push_back({"crate_localize", 0.0, msSince(ts)});
     }
-    applyCrateLocalize(bb.objects, grid, meanShift, crateTrack.confirmPoints, crateTrack.matchPx);
+    applyCrateLocalize(bb.objects, grid, meanShift, crateTrack.confirmPoints, crateTrack.matchPx, sharp);
     m_host.crates.update(bb.objects, crateTrack);
 
     if (taps) {
