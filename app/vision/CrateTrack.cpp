@@ -9,11 +9,11 @@
 namespace saccade::vision {
 
 core::Status declareCrateTrackParams(core::ParamRegistry& r) {
-  SACCADE_TRY(r.declareInt("track.crate_min_seen", 2, 0, 1000, "frames", "The crate track: a crate the clustering found on at least this many frames is carried, moved by the world's displacement measured on the pixels, onto frames that miss it (0 = off)."));
+  SACCADE_TRY(r.declareInt("track.crate_min_seen", 0, 0, 1000, "frames", "The crate track: a crate the clustering found on at least this many frames is carried, moved by the world's displacement measured on the pixels, onto frames that miss it (0 = off, the default: on the rooftop frames it found 1-2 crates more per 1,000 for 0.03-0.05 more false positives a frame, app/vision/CNN.md)."));
   SACCADE_TRY(r.declareInt("track.crate_max_unseen", 2, 0, 1000, "frames", "The crate track carries a crate on at most this many frames in a row without the clustering finding it (0 = off)."));
-  SACCADE_TRY(r.declareInt("track.crate_confirm_points", 0, 0, 10000, "", "A carried crate is kept only where at least this many points of the crate localize step's grid around it are called non-lethal (0: no confirmation; needs meanshift.crate_localize_radius_px)."));
+  SACCADE_TRY(r.declareInt("track.crate_confirm_points", 5, 0, 10000, "", "A carried crate is kept only where at least this many points of the crate localize step's grid around it are called non-lethal, or behind a foreground girder (0: no confirmation; needs meanshift.crate_localize_radius_px)."));
   SACCADE_TRY(r.declareInt("track.crate_max_shift_px", 208, 0, 4096, "px", "Largest leftward displacement of the world between two frames the crate track searches (working px; the rooftop camera's top speed moves it ~200 px in 7 ticks)."));
-  SACCADE_TRY(r.declareInt("track.crate_max_rise_px", 32, 0, 1024, "px", "Largest vertical displacement of the world between two frames the crate track searches, either way (working px)."));
+  SACCADE_TRY(r.declareInt("track.crate_max_rise_px", 48, 0, 1024, "px", "Largest vertical displacement of the world between two frames the crate track searches, either way (working px)."));
   SACCADE_TRY(r.declareFloat("track.crate_match_px", 20.0, 0.0, 1024.0, "px", "A crate object this close to a predicted crate is that crate, found again (working px)."));
   return {};
 }

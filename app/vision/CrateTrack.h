@@ -23,11 +23,11 @@ namespace saccade::vision {
 core::Status declareCrateTrackParams(core::ParamRegistry& registry);
 
 struct CrateTrackSettings {
-  int minSeen = 2;            // frames a crate is found by the clustering before the track carries it (0: the track is off)
+  int minSeen = 0;            // frames a crate is found by the clustering before the track carries it (0: the track is off)
   int maxUnseen = 2;          // frames in a row the track carries a crate the clustering does not find
-  int confirmPoints = 0;      // grid points called non-lethal that a carried crate needs (0: none)
+  int confirmPoints = 5;      // grid points called non-lethal that a carried crate needs, unless behind a girder (0: none)
   int maxShiftPx = 208;       // largest leftward world displacement between two frames searched, working px
-  int maxRisePx = 32;         // largest vertical displacement searched (either way), working px
+  int maxRisePx = 48;         // largest vertical displacement searched (either way), working px
   float matchPx = 20.0f;      // a crate object this close to a prediction is the predicted crate, found again, working px
   bool on() const { return minSeen > 0 && maxUnseen > 0; }
   static CrateTrackSettings from(const core::ParamRegistry& registry);

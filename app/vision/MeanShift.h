@@ -79,7 +79,7 @@ struct MeanShiftSettings {
   // the final clustering. 0 = off. Run by the pipeline (both backends), not by localizeObjects.
   int crateRecheckSamples = 100;
   float crateRecheckMinFraction = 0.5f;  // a recheck counts only if this share of its samples is non-lethal
-  int crateRecheckEntryPx = 0;  // clusters below minSupport within this of the right edge (where crates enter) are rechecked too, working px
+  int crateRecheckEntryPx = 256;  // clusters below minSupport within this of the right edge (where crates enter) are rechecked too, working px
   // The crate localize step: the cluster mean follows the samples, which follow the salient
   // points on one side of a crate and the patches beside it that hold part of it, so it can lie
   // past the crate's edge. A square grid (half-side crateLocalizeRadiusPx, spacing

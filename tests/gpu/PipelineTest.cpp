@@ -195,6 +195,7 @@ TEST_CASE("with the shipped models the crate recheck, the crate localize step an
   ValidationGuard guard;
   core::ParamRegistry params;
   REQUIRE(vision::declareVisionParams(params).ok());
+  REQUIRE(params.applyOverride("track.crate_min_seen=2").ok());  // the crate track on (off by default)
   const ShippedBackends p = shippedBackends(params, 1);
   // Past the launch crates: ticks 483-532 hold crates whose first-pass clusters the other-fraction
   // rule drops.

@@ -4,6 +4,7 @@
 // the crate localize step, its top-scoring mean, and the entry recheck's targets.
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <vector>
@@ -63,7 +64,11 @@ TEST_CASE("the world shift: the window around a crate finds the scroll, not wher
 
 TEST_CASE("the crate track carries a crate seen on min_seen frames onto frames that miss it, for at most max_unseen frames") {
   vision::CrateTracker tracker;
-  const vision::CrateTrackSettings s;  // seen twice, then carried on at most 2 frames
+  vision::CrateTrackSettings s;  // off by default; on: seen twice, then carried on at most 2 frames
+  CHECK_FALSE(s.on());
+  s.minSeen = 2;
+  REQUIRE(s.on());
+  REQUIRE(s.maxUnseen == 2);
   // The camera moves 30 px right per frame; the crate stands at world (700, 150).
   const auto screen = [](int frame) { return core::Point2f{700.0f - 30.0f * static_cast<float>(frame), 150.0f}; };
   for (int f = 0; f < 7; ++f) {
@@ -101,9 +106,16 @@ TEST_CASE("the crate track carries a crate seen on min_seen frames onto frames t
     CHECK(p.empty());  // the second frame 0 drops the track; on frame 2 it has been seen once since
     restart.update(objs, s);
   }
-  vision::CrateTrackSettings off;
-  off.minSeen = 0;
-  CHECK_FALSE(off.on());
+  // Off: nothing predicted.
+  vision::CrateTracker offTracker;
+  const vision::CrateTrackSettings off;
+  for (int f = 0; f < 3; ++f) {
+    const auto img = frameAt(30 * f, 0);
+    std::vector<core::DetectedObject> objs;
+    if (f < 2) objs.push_back(crateAt(screen(f).x, screen(f).y));
+    CHECK(offTracker.predict({img.data(), kW, kH}, 7 * f, objs, off).empty());
+    offTracker.update(objs, off);
+  }
 }
 
 TEST_CASE("the crate localize step confirms a tracked crate, keeps one behind a girder and drops one found twice") {
@@ -156,6 +168,8 @@ TEST_CASE("the crate localize step's top-scoring mean and the entry recheck's ta
   std::vector<core::SamplePoint> s;
   for (float x : {1000.0f, 1002.0f, 500.0f, 502.0f}) s.push_back({x, 100.0f, ObjectClass::NonLethal, 0.9f});
   vision::MeanShiftSettings rs;
+  REQUIRE(rs.crateRecheckEntryPx == 256);  // the default
+  rs.crateRecheckEntryPx = 0;
   CHECK(vision::crateRecheckTargets(s, rs, kW).empty());
   rs.crateRecheckEntryPx = 256;
   const auto t = vision::crateRecheckTargets(s, rs, kW);

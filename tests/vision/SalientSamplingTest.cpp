@@ -48,6 +48,7 @@ TEST_CASE("samples are normal around each point, clamped, and the same for the s
 TEST_CASE("roof samples: one every roof_step_px along each horizontal segment, roof_dy_px above it") {
   vision::SalientSettings s;  // step 10, 12 px above
   s.roofExtendPx = 0;         // the segment only
+  s.roofBottomPx = 0;         // no roof along the bottom rows (below)
   std::vector<core::LineSegment> lines(4);
   lines[0] = {100, 200, 130, 200, true};  // a building top: x 100, 110, 120, 130 at y 188
   lines[1] = {0, 100, 20, 110, true};     // sloped: y follows the segment
@@ -64,6 +65,15 @@ TEST_CASE("roof samples: one every roof_step_px along each horizontal segment, r
   CHECK(r[5].y == 93.0f);
   CHECK(r[6].x == 20.0f);
   CHECK(r[6].y == 98.0f);
+  // The roof along the bottom rows (the default, 4 px above the bottom edge): the whole width,
+  // after the segments' samples, at 256 - 4 - 12.
+  s.roofBottomPx = 4;
+  const auto b = vision::roofSamples(lines, 1024, 256, s);
+  REQUIRE(b.size() == 7 + 103);
+  CHECK(b[7].x == 0.0f);
+  CHECK(b[7].y == 240.0f);
+  CHECK(b.back().x == 1020.0f);
+  CHECK(b.back().y == 240.0f);
   s.roofStepPx = 0;  // off
   CHECK(vision::roofSamples(lines, 1024, 256, s).empty());
 }
@@ -71,6 +81,7 @@ TEST_CASE("roof samples: one every roof_step_px along each horizontal segment, r
 TEST_CASE("roof samples continue roof_extend_px past both ends of a horizontal segment, on its line, inside the image") {
   vision::SalientSettings s;  // step 10, 12 px above
   s.roofExtendPx = 20;
+  s.roofBottomPx = 0;
   std::vector<core::LineSegment> lines(3);
   lines[0] = {100, 200, 130, 200, true};    // x 80 .. 150 at y 188
   lines[1] = {5, 100, 25, 110, true};       // sloped: extended on its line (y -5 px per 10 px left); x < 0 skipped
