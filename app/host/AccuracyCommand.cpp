@@ -7,7 +7,9 @@
 // Diagnostics explain the misses: per object, whether any sample point fell on it, whether its
 // samples were classified as it, and (runner) how far and in which direction the nearest runner
 // centroid lay; the CNN's confusion matrix on the pipeline's own samples, labelled by the
-// training rule (host/PatchLabels.h); false positives per class.
+// training rule (host/PatchLabels.h); false positives per class; with the crate track on, how often
+// its measured world shift lies within 4 / 8 working px of the camera's true displacement and how
+// many of the crates it carried were false positives.
 #include <algorithm>
 #include <array>
 #include <cmath>

@@ -1,13 +1,14 @@
 // The crate track (thesis 3.3.3, "track"): the world stands still while the camera scrolls, so a
-// crate object of one frame lies, in the next, where the world's displacement between the two frames
-// moves it. The pipeline (both backends, on the host, after mean-shift) predicts the previous frame's
-// crate objects into this frame; a prediction with no crate object of this frame near it gets the
-// crate localize step's grid (MeanShift.h), and is kept, on the grid's non-lethal mean, only where
-// at least track.crate_confirm_points of the grid points are called non-lethal (the CNN confirms the
-// crate there; clutter it does not confirm is not carried on). The displacement is measured on the
-// pixels (WorldShift: the sharp gray's edge image matched against the previous frame's), never taken
-// from the game. CPU only, deterministic: the same gray and objects give the same track on both
-// backends.
+// crate seen in one frame lies, in the next, where the world's displacement between the two frames
+// moves it. The pipeline (both backends, on the host, after mean-shift) keeps tracks of the crate
+// objects; a track the clustering found on track.crate_min_seen frames that this frame's objects
+// miss becomes a tracked crate object at its predicted place (for at most track.crate_max_unseen
+// frames in a row), which the crate localize step's grid (MeanShift.h) places and confirms: kept
+// with at least track.crate_confirm_points grid points called non-lethal, or behind a foreground
+// girder. The displacement is measured on the pixels (WorldShift: a window around each track on the
+// sharp gray matched against the previous frame's), never taken from the game. Off by default
+// (min_seen 0: it found few crates more for more false positives, app/vision/CNN.md). CPU only,
+// deterministic: the same gray and objects give the same track on both backends.
 #pragma once
 
 #include <cstdint>
@@ -34,11 +35,14 @@ struct CrateTrackSettings {
 };
 
 // The displacement of the scrolling world between consecutive frames, measured on the sharp gray
-// around each of the previous frame's crates: a window of 48 x 48 working px around it (the crate,
-// its roof edge, what stands beside it: all part of the world) is matched against this frame by the
+// around each of the previous frame's crates: a window of 40 x 44 working px around it (+-20 px in
+// x, 16 above and 28 below its centre: the crate, its roof edge, a little facade; the sky beside a
+// crate shows the parallax skyline, which moves otherwise) is matched against this frame by the
 // mean gray difference capped at 0.15 (an occluder costs no more than that), at 4x4 block means over
 // the whole range first, then at full resolution (every other pixel) within +-4 px of the three best
-// block shifts; a shift counts only where 3/4 of the window stay on the image. Local windows,
+// block shifts; a shift counts only where 3/4 of the window stay on the image. Once measured, the
+// next two frames search dx within +-8 px of the last median dx (the camera's x speed changes by
+// less than a pixel a frame; a crate behind a girder then still gets its dy). Local windows,
 // because the whole image is not the world: the parallax skyline moves at 0.01-0.1 and the
 // foreground girders at 3 and 5 times the scroll, and a global match followed them on most frames
 // (app/vision/CNN.md); one window per crate, because a joint match is biased where a crate's window

@@ -5,10 +5,12 @@
 // head anchor of its dark silhouette in the sharp gray image), and the runner prime keeps runner
 // objects in the left part of the image, searching the silhouette there when the CNN found none
 // with a silhouette.
-// The crate recheck: dropped non-lethal clusters are the targets of a second CNN pass that the
-// pipeline runs (crateRecheckTargets, keepConfirmedRechecks) before the final clustering.
+// The crate recheck: dropped non-lethal clusters (and those below min support near the right edge,
+// where crates scroll in) are the targets of a second CNN pass that the pipeline runs
+// (crateRecheckTargets, keepConfirmedRechecks) before the final clustering.
 // The crate localize step: after it, a grid around each crate object, classified by one more CNN
-// pass, moves the object onto the crate (crateLocalizeSamples, applyCrateLocalize).
+// pass, moves the object onto the crate (crateLocalizeSamples, applyCrateLocalize); it also
+// confirms the crate track's carried crates (CrateTrack.h).
 // CPU only (the thesis did it on the CPU too); shared by both backends, which both hand it the
 // sharp gray and the salient points.
 #pragma once
