@@ -144,6 +144,18 @@ core::Status EarlyVision::record(gpu::ComputeBatch& batch, const core::Frame& fr
   return {};
 }
 
+core::Status EarlyVision::recordSharpGrayReadback(gpu::ComputeBatch& batch) {
+  const VkDeviceSize bytes = static_cast<VkDeviceSize>(m_width) * static_cast<VkDeviceSize>(m_height) * 4;
+  if (!m_sharpGrayHost.valid()) {
+    auto r = Buffer::create(*m_ctx, bytes, MemoryKind::Host);
+    if (!r) return r.error();
+    m_sharpGrayHost = std::move(r.value());
+  }
+  batch.copy(m_sharpGray, m_sharpGrayHost, bytes);
+  batch.barrier();
+  return {};
+}
+
 uint32_t EarlyVision::edgeCount() const { return *static_cast<const uint32_t*>(m_counter.mapped()); }
 
 namespace {

@@ -34,6 +34,10 @@ class EarlyVision {
   core::Status record(gpu::ComputeBatch& batch, const core::Frame& frame, core::Point2f gaze,
                       const EarlyVisionSettings& settings, const gpu::Buffer* aimPlanes = nullptr,
                       uint32_t planePitch = 0, bool debugOutputs = true);
+  // Records a copy of the sharp gray into a Host buffer of the stage (after record(), before the batch
+  // is submitted; it ends with a barrier): sharpGrayHost() then reads it with no submission of its own
+  // (readSharpGray's download makes a staging buffer and a batch per call).
+  core::Status recordSharpGrayReadback(gpu::ComputeBatch& batch);
   // Whether record() blends 4x4 blocks (foveate_blend's BLOCK4) with these settings.
   bool blockBlend(const EarlyVisionSettings& settings) const { return row4() && settings.radiusPx >= 6.0f; }
 
@@ -52,6 +56,12 @@ class EarlyVision {
   // Gray of the unfoveated working image (pyramid level 0), float W*H: the CNN's input when cnn.input = sharp.
   const gpu::Buffer& sharpGrayBuffer() const { return m_sharpGray; }
   const gpu::Buffer& maskBuffer() const { return m_mask; }
+  // The sharp gray in host memory (W*H), valid after a batch with recordSharpGrayReadback() completed;
+  // empty before the first one.
+  std::span<const float> sharpGrayHost() const {
+    if (!m_sharpGrayHost.valid()) return {};
+    return m_sharpGrayHost.as<const float>().first(static_cast<size_t>(m_width) * static_cast<size_t>(m_height));
+  }
   // The edge mask in host memory (W*H, 0 or 1), valid after the batch completed.
   std::span<const uint32_t> mask() const { return m_mask.as<const uint32_t>().first(static_cast<size_t>(m_width) * static_cast<size_t>(m_height)); }
   int width() const { return m_width; }
@@ -73,6 +83,7 @@ class EarlyVision {
   gpu::Buffer m_fovea;    // foveated image, vec4
   gpu::Buffer m_gray;     // float per pixel, gray of the foveated image (written by foveate_blend)
   gpu::Buffer m_sharpGray;  // float per pixel, gray of pyramid level 0 (written by frame_resize)
+  gpu::Buffer m_sharpGrayHost;  // Host: copy of m_sharpGray (recordSharpGrayReadback), made on first use
   gpu::Buffer m_magnitude;
   gpu::Buffer m_mask;
   gpu::Buffer m_counter;  // Host: uint edge count

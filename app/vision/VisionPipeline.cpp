@@ -171,6 +171,8 @@ class GpuPipeline final : public VisionPipeline {
     // then only the debug taps read the foveated image.
     const gpu::Buffer* aimPlanes = m_earlyStage->blockBlend(m_early) ? m_aimStage->quarterPlanes() : nullptr;
     SACCADE_TRY(m_earlyStage->record(*m_batch, frame, gaze, m_early, aimPlanes, m_aimStage->planePitch(), taps != nullptr));
+    // The localize step reads the sharp gray on the host: copied in this batch, not downloaded later.
+    if (meanShift.runnerSilhouette) SACCADE_TRY(m_earlyStage->recordSharpGrayReadback(*m_batch));
     m_houghStage->record(*m_batch, m_earlyStage->maskBuffer());
     SACCADE_TRY(m_aimStage->record(*m_batch, m_earlyStage->foveaBuffer(), m_aim, aimPlanes != nullptr));
     m_salientStage->record(*m_batch, m_aimStage->saliencyBuffer(), m_salient);
@@ -202,10 +204,7 @@ class GpuPipeline final : public VisionPipeline {
     }
     th = core::monotonicNs();
     GrayView sharp;
-    if (meanShift.runnerSilhouette) {  // the localize step reads the sharp gray on the host
-      SACCADE_TRY(m_earlyStage->readSharpGray(m_sharpGray));
-      sharp = {m_sharpGray.data(), W, H};
-    }
+    if (meanShift.runnerSilhouette) sharp = {m_earlyStage->sharpGrayHost().data(), W, H};  // copied in the first batch
     bb.objects = localizeObjects(bb.samples, meanShift, sharp, bb.salient);
     m_host.track(bb, p);
     bb.stages.push_back({"meanshift", 0.0, msSince(th)});
@@ -287,7 +286,6 @@ class GpuPipeline final : public VisionPipeline {
   std::unique_ptr<SalientPeaks> m_salientStage;
   std::unique_ptr<CnnStage> m_cnnStage;
   std::unique_ptr<gpu::ComputeBatch> m_batch;
-  std::vector<float> m_sharpGray;  // host copy of the sharp gray, read only for the localize step
   std::vector<core::StageTiming> m_kernels;  // this frame's kernel times so far (setKernelTiming)
   int m_cnnPasses = 0;                       // CNN passes over this frame so far
   bool m_kernelTiming = false;
