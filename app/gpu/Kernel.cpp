@@ -1,13 +1,51 @@
 // Implementation of Kernel (Kernel.h).
 #include "gpu/Kernel.h"
 
+#include <algorithm>
 #include <cstring>
+#include <span>
+#include <string>
 
 #include "gpu/Context.h"
 #include "gpu/VkCheck.h"
 #include "shaders/Shaders.h"
 
 namespace saccade::gpu {
+
+namespace {
+
+// The descriptor bindings a SPIR-V module declares (OpDecorate Binding / DescriptorSet), sorted and
+// unique; `otherSet` is set when a variable lies in a descriptor set other than 0 (Kernel pushes set 0
+// only). An empty result with `malformed` set: the words are not a SPIR-V module.
+struct SpirvBindings {
+  std::vector<uint32_t> bindings;
+  bool otherSet = false, malformed = false;
+};
+SpirvBindings spirvBindings(std::span<const uint32_t> words) {
+  constexpr uint32_t kMagic = 0x07230203u, kOpDecorate = 71, kBinding = 33, kDescriptorSet = 34;
+  SpirvBindings r;
+  if (words.size() < 5 || words[0] != kMagic) {
+    r.malformed = true;
+    return r;
+  }
+  for (size_t i = 5; i < words.size();) {
+    const uint32_t count = words[i] >> 16, op = words[i] & 0xffffu;
+    if (count == 0 || i + count > words.size()) {
+      r.malformed = true;
+      return r;
+    }
+    if (op == kOpDecorate && count >= 4) {
+      if (words[i + 2] == kBinding) r.bindings.push_back(words[i + 3]);
+      if (words[i + 2] == kDescriptorSet && words[i + 3] != 0) r.otherSet = true;
+    }
+    i += count;
+  }
+  std::sort(r.bindings.begin(), r.bindings.end());
+  r.bindings.erase(std::unique(r.bindings.begin(), r.bindings.end()), r.bindings.end());
+  return r;
+}
+
+}  // namespace
 
 SpecConstant specFloat(uint32_t id, float v) {
   uint32_t bits;
@@ -31,6 +69,18 @@ core::Result<Kernel> Kernel::create(const GpuContext& ctx, const KernelDesc& des
   for (const KernelDesc::TexelBinding& t : desc.texels)
     if (t.binding >= desc.buffers || (desc.uniformMask >> t.binding) & 1u)
       return core::makeError(core::ErrorCode::Runtime, "kernel '" + desc.name + "': bad texel-buffer binding");
+  // The desc's binding count must be the shader's: a pipeline whose layout lacks a binding the shader
+  // reads is undefined behaviour (lavapipe died of a bus error), so it is one clear error here.
+  const SpirvBindings declared = spirvBindings(words);
+  const uint32_t count = desc.buffers + desc.images;
+  if (declared.malformed) return core::makeError(core::ErrorCode::Runtime, "kernel '" + desc.name + "': malformed SPIR-V");
+  if (declared.otherSet)
+    return core::makeError(core::ErrorCode::Runtime, "kernel '" + desc.name + "': a binding outside descriptor set 0");
+  const uint32_t shaderCount = declared.bindings.empty() ? 0u : declared.bindings.back() + 1u;
+  if (shaderCount != count)
+    return core::makeError(core::ErrorCode::Runtime, "kernel '" + desc.name + "': " + std::to_string(count) +
+                                                         " bindings given, the shader declares bindings 0.." +
+                                                         std::to_string(static_cast<int>(shaderCount) - 1));
   Kernel k;
   k.m_device = ctx.device();
   k.m_desc = desc;

@@ -105,6 +105,18 @@ TEST_CASE("kernels are built from embedded SPIR-V, unknown names and bad push si
   CHECK_FALSE(badPush.ok());
 }
 
+TEST_CASE("a kernel's binding count must be the shader's (one error, no pipeline with a short layout)") {
+  ValidationGuard guard;
+  gpu::KernelDesc desc{"foveate_downsample", 1, 0, 24, {}, 0, {{0, VK_FORMAT_R32G32B32A32_SFLOAT}}};  // the shader has 2
+  auto fewer = gpu::Kernel::create(gpuContext(), desc);
+  REQUIRE_FALSE(fewer.ok());
+  CHECK(fewer.error().message == "kernel 'foveate_downsample': 1 bindings given, the shader declares bindings 0..1");
+  desc.buffers = 3;
+  auto more = gpu::Kernel::create(gpuContext(), desc);
+  REQUIRE_FALSE(more.ok());
+  CHECK(more.error().message == "kernel 'foveate_downsample': 3 bindings given, the shader declares bindings 0..1");
+}
+
 TEST_CASE("texel views are made once per format; a texel binding must be a storage-buffer binding") {
   ValidationGuard guard;
   auto buffer = gpu::Buffer::create(gpuContext(), 64, gpu::MemoryKind::Host);
