@@ -81,6 +81,23 @@ void dropComputed(std::vector<uint8_t>& marks, std::vector<uint8_t>& computed, b
   }
 }
 
+// f(i) for every nonzero mark, in order; skips 8 zero marks at a time (the grids are mostly empty:
+// ~110 k marks at 1024x256, a few thousand set in a frame's first pass, tens in its later ones).
+template <class F>
+void forEachMarked(const std::vector<uint8_t>& marks, F&& f) {
+  const size_t n = marks.size();
+  size_t i = 0;
+  for (; i + 8 <= n; i += 8) {
+    uint64_t word;
+    std::memcpy(&word, marks.data() + i, 8);
+    if (word == 0) continue;
+    for (size_t j = i; j < i + 8; ++j)
+      if (marks[j]) f(j);
+  }
+  for (; i < n; ++i)
+    if (marks[i]) f(i);
+}
+
 // The Q blocks T run `bx` of T grid row `row` (2 y + p) reads, all 4 outputs: columns 8 bx + p +
 // 2 (r + v) and rows y + 2 u (r, u, v < 4); f(first, last Q column block, Q row block) per row.
 template <class F>
@@ -118,29 +135,27 @@ void buildBlockLists(const CnnSample* samples, uint32_t n, uint32_t W, uint32_t 
   }
   dropComputed(marks[kQ], computed[kQ]);
   dropComputed(marks[kT], computed[kT], false);
-  for (uint32_t row = 0; row < grid.h[kT]; ++row)  // the listed runs whose whole footprint is computed
-    for (uint32_t bx = 0; bx < grid.w[kT]; ++bx) {
-      const uint32_t i = row * grid.w[kT] + bx;
-      if (!marks[kT][i]) continue;
-      bool whole = true;
-      runFootprint(grid, row, bx, [&](uint32_t qx0, uint32_t qx1, uint32_t qy) {
-        for (uint32_t qx = qx0; qx <= qx1; ++qx) whole = whole && computed[kQ][qy * grid.w[kQ] + qx];
-      });
-      computed[kT][i] = whole;
-    }
-  for (uint32_t y = 0; y < grid.h[kQ]; ++y)  // G: what the marked Q blocks read
-    for (uint32_t x = 0; x < grid.w[kQ]; ++x) {
-      if (!marks[kQ][y * grid.w[kQ] + x]) continue;
-      for (uint32_t gy = y; gy <= std::min(y + kGReach, grid.h[kG] - 1); ++gy)
-        std::fill_n(marks[kG].begin() + gy * grid.w[kG] + x, std::min(kGReach + 1, grid.w[kG] - x), uint8_t{1});
-    }
+  forEachMarked(marks[kT], [&](size_t i) {  // the listed runs whose whole footprint is computed
+    const uint32_t row = static_cast<uint32_t>(i / grid.w[kT]), bx = static_cast<uint32_t>(i % grid.w[kT]);
+    bool whole = true;
+    runFootprint(grid, row, bx, [&](uint32_t qx0, uint32_t qx1, uint32_t qy) {
+      for (uint32_t qx = qx0; qx <= qx1; ++qx) whole = whole && computed[kQ][qy * grid.w[kQ] + qx];
+    });
+    computed[kT][i] = whole;
+  });
+  forEachMarked(marks[kQ], [&](size_t i) {  // G: what the marked Q blocks read
+    const uint32_t y = static_cast<uint32_t>(i / grid.w[kQ]), x = static_cast<uint32_t>(i % grid.w[kQ]);
+    for (uint32_t gy = y; gy <= std::min(y + kGReach, grid.h[kG] - 1); ++gy)
+      std::fill_n(marks[kG].begin() + gy * grid.w[kG] + x, std::min(kGReach + 1, grid.w[kG] - x), uint8_t{1});
+  });
   dropComputed(marks[kG], computed[kG]);
-  for (int level = 0; level < kLevels; ++level) {
+  for (int level = 0; level < kLevels; ++level) {  // row-major: x | y << 16
     uint32_t* dst = out + grid.base(level);
     uint32_t count = 0;
-    for (uint32_t y = 0; y < grid.h[level]; ++y)
-      for (uint32_t x = 0; x < grid.w[level]; ++x)
-        if (marks[level][y * grid.w[level] + x]) dst[count++] = x | (y << 16);
+    const uint32_t w = grid.w[level];
+    forEachMarked(marks[level], [&](size_t i) {
+      dst[count++] = static_cast<uint32_t>(i % w) | (static_cast<uint32_t>(i / w) << 16);
+    });
     counts[level] = count;
   }
 }
