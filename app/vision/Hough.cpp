@@ -12,6 +12,7 @@ using gpu::MemoryKind;
 
 namespace {
 constexpr uint32_t kVoteLocal = 256;  // hough_vote.comp's local size
+constexpr uint32_t kVotePoints = 4;  // and its points per invocation (PPI)
 }  // namespace
 
 core::Result<Hough> Hough::create(const gpu::GpuContext& ctx, int width, int height, const HoughSettings& s) {
@@ -70,8 +71,8 @@ void Hough::record(gpu::ComputeBatch& batch, const gpu::Buffer& mask) {
   struct { uint32_t W, H, maxPoints; } compactPush{W, H, maxPoints};
   batch.dispatch(m_compactKernel, {mask, m_points, m_pointCount}, compactPush, gpu::groupsFor(W * H, 4 * 256));
   batch.barrier();
-  // One invocation per point: the count is only known on the GPU, so a kernel writes the groups.
-  struct { uint32_t perGroup, maxCount; } argsPush{kVoteLocal, maxPoints};
+  // kVotePoints points per invocation: the count is only known on the GPU, so a kernel writes the groups.
+  struct { uint32_t perGroup, maxCount; } argsPush{kVoteLocal * kVotePoints, maxPoints};
   batch.dispatch(m_argsKernel, {m_pointCount, m_voteArgs}, argsPush, 1);
   batch.barrier();
   struct { uint32_t maxPoints, nRho; int32_t rhoOffset; } votePush{maxPoints, static_cast<uint32_t>(g.nRho), g.rhoOffset};
