@@ -7,7 +7,7 @@
 // (K*count), 4 partial uint[] (K*G*256: partial[(n*G + g)*256 + bin]).
 // Push: count, G (= groups in x), global (0 per feature, 1 global). Spec: 0 K, 1 VEC4 (count a
 // multiple of 4: 4 values per vec4 load and uvec4 bin store; on lavapipe every buffer access is a
-// loop over the lanes).
+// loop over the lanes; a run of equal bins among the 4 is counted with one atomic).
 // Dispatch: G x K.
 #version 450
 #extension GL_EXT_control_flow_attributes : require
@@ -45,10 +45,16 @@ void main() {
     for (uint q = g * 256u + t; q < pc.count / 4u; q += pc.G * 256u) {
       vec4 f = texel4(Features, base / 4u + q);
       uvec4 b;
-      for (uint c = 0u; c < 4u; ++c) {
-        b[c] = aimBin(range > 0.0 ? (f[c] - lo) / range : 0.0);
-        atomicAdd(sHist[b[c]], 1u);
+      [[unroll]] for (uint c = 0u; c < 4u; ++c) b[c] = aimBin(range > 0.0 ? (f[c] - lo) / range : 0.0);
+      // A run of equal bins among the 4 adds its length with one atomic (neighbouring pixels of
+      // smooth features often share a bin; on lavapipe each atomic is a locked add per lane).
+      uvec4 len = uvec4(1u);
+      [[unroll]] for (uint i = 0u; i < 3u; ++i) {
+        uint c = 2u - i;
+        len[c] += b[c + 1u] == b[c] ? len[c + 1u] : 0u;
       }
+      [[unroll]] for (uint c = 0u; c < 4u; ++c)
+        if (c == 0u || b[c - 1u] != b[c]) atomicAdd(sHist[b[c]], len[c]);
       bins4[base / 4u + q] = b;
     }
   } else {
