@@ -4,12 +4,13 @@
 // arbitrary (votes are integer atomics, so the accumulator does not depend on it). No shared
 // memory or barrier (lavapipe runs barriers as coroutine switches).
 // Each invocation reads 4 consecutive mask pixels with one uvec4 load (on lavapipe every buffer
-// access is a loop over the lanes).
+// access is a loop over the lanes) and stores its points in a loop over its edges (none in most).
 // Bindings: 0 mask (texel buffer, RGBA32UI: W*H uints 0/1 read as ceil(W*H/4) texels, pixels past W*H ignored),
 // 1 points uint[] (x | y << 16, capacity maxPoints), 2 counter uint[1] (total edges found, may
 // exceed maxPoints; zeroed by the host).
 // Push: W, H, maxPoints. Dispatch: ceil(W*H / 1024).
 #version 450
+#extension GL_EXT_control_flow_attributes : require
 #extension GL_KHR_shader_subgroup_arithmetic : require
 #extension GL_KHR_shader_subgroup_ballot : require
 
@@ -21,19 +22,21 @@ layout(push_constant) uniform Push { uint W, H, maxPoints; } pc;
 
 void main() {
   uint q = gl_GlobalInvocationID.x, n = pc.W * pc.H;
-  uvec4 m = q * 4u < n ? texelFetch(Mask4, int(q)) : uvec4(0u);
-  bvec4 edge;
-  uint count = 0u;
-  for (uint k = 0u; k < 4u; ++k) {
-    edge[k] = q * 4u + k < n && m[k] != 0u;
-    count += edge[k] ? 1u : 0u;
-  }
+  uint W = pc.W, maxPoints = pc.maxPoints;  // read before any control flow (scalar loads on lavapipe)
+  uvec4 m = texelFetch(Mask4, int(min(q, (n - 1u) / 4u)));
+  uint bits = 0u;  // bit k: pixel 4 q + k is an edge
+  [[unroll]] for (uint k = 0u; k < 4u; ++k) bits |= q * 4u + k < n && m[k] != 0u ? 1u << k : 0u;
+  uint count = bitCount(bits);
   uint slot = subgroupExclusiveAdd(count), sum = subgroupAdd(count), base = 0u;
   if (subgroupElect() && sum != 0u) base = atomicAdd(total, sum);
   base = subgroupBroadcastFirst(base);
-  for (uint k = 0u; k < 4u; ++k) {
-    if (!edge[k]) continue;
+  // One store site in a loop over this invocation's edges: the loop ends when every lane is done,
+  // so the usual subgroup without edges stores nothing (on lavapipe a store site is a loop over the
+  // lanes whatever the mask: four unrolled sites cost four passes).
+  while (bits != 0u) {
+    uint k = uint(findLSB(bits));
+    bits &= bits - 1u;
     uint at = base + slot++, i = q * 4u + k;
-    if (at < pc.maxPoints) points[at] = (i % pc.W) | ((i / pc.W) << 16);
+    if (at < maxPoints) points[at] = (i % W) | ((i / W) << 16);
   }
 }
