@@ -34,14 +34,15 @@ void row6(int x0, int y, out float v[6]) {
   v[5] = texel1(Saliency, base + uint(min(x0 + 4, int(pc.W) - 1)));
 }
 
-void emit(uvec2 p, float v) {
+void emit(uvec2 p, float v, uint maxCandidates) {
   uint at = atomicAdd(found, 1u);
-  if (at < pc.maxCandidates) candidates[at] = uvec2(p.x | (p.y << 16), floatBitsToUint(v));
+  if (at < maxCandidates) candidates[at] = uvec2(p.x | (p.y << 16), floatBitsToUint(v));
 }
 
 void main() {
   uvec2 p = gl_GlobalInvocationID.xy;
   float maxV = uintBitsToFloat(maxBits);
+  uint maxCandidates = pc.maxCandidates;  // read before any control flow (scalar on lavapipe)
   if (ROW4) {
     // No early return before the loads (on lavapipe a push constant read after a divergent return is
     // a gather of the lanes; frame_resize.comp): invocations outside the image test a clamped pixel
@@ -67,8 +68,17 @@ void main() {
           peak[i] = peak[i] && !(neighbour && (u > v || (u == v && (dy < 0 || (dy == 0 && dx < 0)))));
         }
     }
-    [[unroll]] for (int i = 0; i < 4; ++i)
-      if (peak[i]) emit(uvec2(uint(x0 + i), q.y), r[1][i + 1]);
+    // One emit site in a loop over this invocation's peaks: the loop ends at once where no lane has
+    // one (almost everywhere); on lavapipe an atomic or a store site is a loop over the lanes
+    // whatever the mask, so four unrolled sites cost four passes. The host sorts the candidates.
+    uint bits = 0u;
+    [[unroll]] for (uint i = 0u; i < 4u; ++i) bits |= peak[i] ? 1u << i : 0u;
+    while (bits != 0u) {
+      uint i = uint(findLSB(bits));
+      bits &= bits - 1u;
+      float v = i == 0u ? r[1][1] : i == 1u ? r[1][2] : i == 2u ? r[1][3] : r[1][4];
+      emit(uvec2(uint(x0) + i, q.y), v, maxCandidates);
+    }
     return;
   }
   if (p.x >= pc.W || p.y >= pc.H) return;
@@ -84,5 +94,5 @@ void main() {
       if (u > v || (u == v && j < i)) return;
     }
   }
-  emit(p, v);
+  emit(p, v, maxCandidates);
 }
