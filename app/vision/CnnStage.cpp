@@ -73,11 +73,28 @@ BlockGrid blockGrid(uint32_t SW, uint32_t SH, uint32_t GP, uint32_t GH) {
 
 // Clears the marks of the blocks computed on this image before (`computed`; sized on first use)
 // and, with `add`, records the rest as computed.
+// Marks are 0 or 1, so 8 at a time as one word: m & ~c clears the computed ones (the compiler does
+// not vectorize the byte loop: the two byte arrays may alias).
 void dropComputed(std::vector<uint8_t>& marks, std::vector<uint8_t>& computed, bool add = true) {
   if (computed.size() != marks.size()) computed.assign(marks.size(), 0);
-  for (size_t i = 0; i < marks.size(); ++i) {
-    marks[i] &= static_cast<uint8_t>(!computed[i]);
-    if (add) computed[i] |= marks[i];
+  uint8_t* m = marks.data();
+  uint8_t* c = computed.data();
+  const size_t n = marks.size();
+  size_t i = 0;
+  for (; i + 8 <= n; i += 8) {
+    uint64_t mw, cw;
+    std::memcpy(&mw, m + i, 8);
+    std::memcpy(&cw, c + i, 8);
+    mw &= ~cw;
+    std::memcpy(m + i, &mw, 8);
+    if (add) {
+      cw |= mw;
+      std::memcpy(c + i, &cw, 8);
+    }
+  }
+  for (; i < n; ++i) {
+    m[i] &= static_cast<uint8_t>(!c[i]);
+    if (add) c[i] |= m[i];
   }
 }
 
