@@ -1,6 +1,7 @@
 // Implementation of ComputeBatch and the transfer helpers (ComputeBatch.h).
 #include "gpu/ComputeBatch.h"
 
+#include <array>
 #include <cassert>
 #include <cstring>
 #include <utility>
@@ -81,10 +82,15 @@ bool ComputeBatch::bind(const Kernel& kernel, std::initializer_list<Binding> bin
   assert(m_recording && "dispatch outside begin()/submitAndWait()");
   assert(bindings.size() == kernel.desc().buffers + kernel.desc().images && "binding count does not match the kernel");
   assert(pushBytes == kernel.desc().pushBytes && "push-constant size does not match the kernel");
-  std::vector<VkDescriptorBufferInfo> bufferInfos(bindings.size());
-  std::vector<VkDescriptorImageInfo> imageInfos(bindings.size());
-  std::vector<VkBufferView> texelViews(bindings.size());
-  std::vector<VkWriteDescriptorSet> writes;
+  // Fixed arrays: a dispatch records no heap allocation of its own (dozens per frame).
+  if (bindings.size() > kMaxKernelBindings) {  // Kernel::create allows no more; a mismatch asserts above
+    if (m_error.ok()) m_error = core::makeError(core::ErrorCode::Runtime, "kernel '" + kernel.desc().name + "': too many bindings");
+    return false;
+  }
+  std::array<VkDescriptorBufferInfo, kMaxKernelBindings> bufferInfos{};
+  std::array<VkDescriptorImageInfo, kMaxKernelBindings> imageInfos{};
+  std::array<VkBufferView, kMaxKernelBindings> texelViews{};
+  std::array<VkWriteDescriptorSet, kMaxKernelBindings> writes{};
   uint32_t i = 0;
   for (const Binding& b : bindings) {
     VkWriteDescriptorSet w{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
@@ -109,13 +115,11 @@ bool ComputeBatch::bind(const Kernel& kernel, std::initializer_list<Binding> bin
       w.descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_IMAGE;
       w.pImageInfo = &imageInfos[i];
     }
-    writes.push_back(w);
+    writes[i] = w;
     ++i;
   }
   vkCmdBindPipeline(m_cmd, VK_PIPELINE_BIND_POINT_COMPUTE, kernel.pipeline());
-  if (!writes.empty())
-    m_ctx->cmdPushDescriptorSet()(m_cmd, VK_PIPELINE_BIND_POINT_COMPUTE, kernel.layout(), 0,
-                                  static_cast<uint32_t>(writes.size()), writes.data());
+  if (i > 0) m_ctx->cmdPushDescriptorSet()(m_cmd, VK_PIPELINE_BIND_POINT_COMPUTE, kernel.layout(), 0, i, writes.data());
   if (pushBytes) vkCmdPushConstants(m_cmd, kernel.layout(), VK_SHADER_STAGE_COMPUTE_BIT, 0, pushBytes, push);
   return true;
 }

@@ -73,6 +73,9 @@ core::Result<Kernel> Kernel::create(const GpuContext& ctx, const KernelDesc& des
   // reads is undefined behaviour (lavapipe died of a bus error), so it is one clear error here.
   const SpirvBindings declared = spirvBindings(words);
   const uint32_t count = desc.buffers + desc.images;
+  if (count > kMaxKernelBindings)
+    return core::makeError(core::ErrorCode::Runtime, "kernel '" + desc.name + "': more than " +
+                                                         std::to_string(kMaxKernelBindings) + " bindings");
   if (declared.malformed) return core::makeError(core::ErrorCode::Runtime, "kernel '" + desc.name + "': malformed SPIR-V");
   if (declared.otherSet)
     return core::makeError(core::ErrorCode::Runtime, "kernel '" + desc.name + "': a binding outside descriptor set 0");

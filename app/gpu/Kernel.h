@@ -16,6 +16,9 @@ namespace saccade::gpu {
 
 class GpuContext;
 
+// The most bindings a kernel has (Kernel::create rejects more; ComputeBatch binds them from fixed arrays).
+constexpr uint32_t kMaxKernelBindings = 16;
+
 struct SpecConstant {
   uint32_t id;
   uint32_t bits;  // an int, uint or float's bit pattern (see specFloat)
