@@ -9,6 +9,7 @@
 // Push: W, H, GP4 = GP/4, GH, blockBase, count (listed blocks). Specialization: 0 P (30).
 // Dispatch: ceil(4 * count / 64) workgroups of 64; invocation i writes row i % 4 of block i / 4.
 #version 450
+#extension GL_EXT_control_flow_attributes : require
 #include "texel.glsl"
 
 layout(local_size_x = 64) in;
@@ -20,13 +21,15 @@ layout(std430, binding = 2) readonly buffer Blocks { uint blocks[]; };
 layout(push_constant) uniform Push { uint W, H, GP4, GH, blockBase, count; } pc;
 
 void main() {
+  // No early return (uniform loads stay scalar on lavapipe: cnn_conv1.comp): an invocation past the
+  // list or the image computes on a clamped entry and stores nothing.
+  uint W = pc.W, H = pc.H, GP4 = pc.GP4, GH = pc.GH, count = pc.count;
   uint i = gl_GlobalInvocationID.x;
-  if (i / 4u >= pc.count) return;
-  uint block = blocks[pc.blockBase + i / 4u];
+  uint block = blocks[pc.blockBase + min(i / 4u, count - 1u)];
   uint q = block & 0xffffu, y = (block >> 16) * 4u + i % 4u;
-  if (q >= pc.GP4 || y >= pc.GH) return;
-  uint row = uint(clamp(int(y) - int(P / 2u), 0, int(pc.H) - 1)) * pc.W;
+  bool valid = i / 4u < count && q < GP4 && y < GH;
+  uint row = uint(clamp(int(y) - int(P / 2u), 0, int(H) - 1)) * W;
   vec4 v;
-  for (uint i = 0u; i < 4u; ++i) v[i] = texel1(Gray, row + uint(clamp(int(4u * q + i) - int(P / 2u), 0, int(pc.W) - 1)));
-  g[y * pc.GP4 + q] = v;
+  [[unroll]] for (uint k = 0u; k < 4u; ++k) v[k] = texel1(Gray, row + uint(clamp(int(4u * q + k) - int(P / 2u), 0, int(W) - 1)));
+  if (valid) g[y * GP4 + q] = v;
 }
