@@ -78,7 +78,12 @@ core::Result<AimStage> AimStage::create(const gpu::GpuContext& ctx, const AimBas
   SACCADE_TRY(make(st.m_histogram, "aim_histogram", 5, 12, {gpu::specUint(0, K), gpu::specUint(1, N % 4 == 0 ? 1u : 0u)},
                    kKeysUniform, kFloats));
   SACCADE_TRY(make(st.m_histSum, "aim_hist_sum", 3, 8, {}));
-  SACCADE_TRY(make(st.m_info, "aim_info", 3, 4, {gpu::specUint(0, K)}));
+  {
+    gpu::KernelDesc info{"aim_info", 3, 0, 4, {gpu::specUint(0, K)}, 0, {{0, VK_FORMAT_R32_UINT}, {1, VK_FORMAT_R32_SFLOAT}}};
+    auto r = gpu::Kernel::create(ctx, info);
+    if (!r) return r.error();
+    st.m_info = std::move(r.value());
+  }
   const uint32_t blurRow4 = g.vw % 4 == 0 ? 1u : 0u;  // aim_blur's 4-output path
   SACCADE_TRY(make(st.m_blurX, "aim_blur", 2, 16, {gpu::specUint(0, 1u), gpu::specUint(1, blurRow4)}, 0, kFloats));
   SACCADE_TRY(make(st.m_blurY, "aim_blur", 2, 16, {gpu::specUint(0, 0u), gpu::specUint(1, blurRow4)}, 0, kFloats));
