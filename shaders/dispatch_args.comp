@@ -1,8 +1,8 @@
 // dispatch_args: the workgroup counts of an indirect dispatch over a count only the GPU knows (a
-// compaction's atomic counter), so the next kernel runs one invocation per item with no loop: on
+// compaction's atomic counter), so the next kernel runs a fixed number of items per invocation with no loop: on
 // lavapipe a loop or a divergent branch makes every later uniform load a gather of the lanes.
 // Bindings: 0 count: uniform buffer, uint; 1 args uint[3] (VkDispatchIndirectCommand).
-// Push: perGroup (the next kernel's local size), maxCount (the count is capped at it).
+// Push: perGroup (items per workgroup of the next kernel: hough_vote's 4 x 256), maxCount (the count is capped at it).
 // Dispatch: 1 x 1 x 1.
 #version 450
 
