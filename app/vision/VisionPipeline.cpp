@@ -181,6 +181,8 @@ class GpuPipeline final : public VisionPipeline {
     // then only the debug taps read the foveated image.
     const gpu::Buffer* aimPlanes = m_earlyStage->blockBlend(m_early) ? m_aimStage->quarterPlanes() : nullptr;
     SACCADE_TRY(m_earlyStage->record(*m_batch, frame, gaze, m_early, aimPlanes, m_aimStage->planePitch(), taps != nullptr));
+    // The localize step reads the sharp gray on the host: copied in this batch, not downloaded later.
+    if (meanShift.runnerSilhouette || CrateTrackSettings::from(p).on()) SACCADE_TRY(m_earlyStage->recordSharpGrayReadback(*m_batch));
     m_houghStage->record(*m_batch, m_earlyStage->maskBuffer());
     SACCADE_TRY(m_aimStage->record(*m_batch, m_earlyStage->foveaBuffer(), m_aim, aimPlanes != nullptr));
     m_salientStage->record(*m_batch, m_aimStage->saliencyBuffer(), m_salient);
@@ -213,10 +215,7 @@ class GpuPipeline final : public VisionPipeline {
     th = core::monotonicNs();
     const CrateTrackSettings crateTrack = CrateTrackSettings::from(p);
     GrayView sharp;
-    if (meanShift.runnerSilhouette || crateTrack.on()) {  // the localize step and the crate track read the sharp gray on the host
-      SACCADE_TRY(m_earlyStage->readSharpGray(m_sharpGray));
-      sharp = {m_sharpGray.data(), W, H};
-    }
+    if (meanShift.runnerSilhouette || crateTrack.on()) sharp = {m_earlyStage->sharpGrayHost().data(), W, H};  // copied in the first batch
     bb.objects = localizeObjects(bb.samples, meanShift, meanShift.runnerSilhouette ? sharp : GrayView{}, bb.salient);
     m_host.track(bb, p);
     bb.stages.push_back({"meanshift", 0.0, msSince(th)});
@@ -301,7 +300,6 @@ class GpuPipeline final : public VisionPipeline {
   std::unique_ptr<SalientPeaks> m_salientStage;
   std::unique_ptr<CnnStage> m_cnnStage;
   std::unique_ptr<gpu::ComputeBatch> m_batch;
-  std::vector<float> m_sharpGray;  // host copy of the sharp gray, read only for the localize step
   std::vector<core::StageTiming> m_kernels;  // this frame's kernel times so far (setKernelTiming)
   int m_cnnPasses = 0;                       // CNN passes over this frame so far
   bool m_kernelTiming = false;
