@@ -43,8 +43,6 @@ struct DetectedObject {
   float x = 0, y = 0;   // centroid of the cluster's points of this class, working px
   int support = 0;      // points of this class in the cluster
   int clusterSize = 0;  // all points in the cluster
-  bool tracked = false; // a crate carried from the previous frame by the crate track (vision/CrateTrack.h): support and
-                        // clusterSize are then its confirmation grid's non-lethal points and grid size
 };
 
 // The runner carried across frames (vision/RunnerTrack.h): the runner object it follows this frame,
@@ -77,8 +75,6 @@ struct Blackboard {
   std::vector<SamplePoint> samples;
   std::vector<DetectedObject> objects;
   RunnerTrack runnerTrack;
-  bool worldShiftValid = false;        // the crate track measured the world's displacement since the previous frame:
-  Point2f worldShift;                  // content at p then lies at p + worldShift now, working px (vision/CrateTrack.h)
   std::vector<StageTiming> stages;
   std::vector<StageTiming> kernels;  // GPU time per kernel over the frame (VisionPipeline::setKernelTiming)
   double totalGpuMs = 0, totalWallMs = 0;

@@ -7,9 +7,7 @@
 // Diagnostics explain the misses: per object, whether any sample point fell on it, whether its
 // samples were classified as it, and (runner) how far and in which direction the nearest runner
 // centroid lay; the CNN's confusion matrix on the pipeline's own samples, labelled by the
-// training rule (host/PatchLabels.h); false positives per class; with the crate track on, how often
-// its measured world shift lies within 4 / 8 working px of the camera's true displacement and how
-// many of the crates it carried were false positives.
+// training rule (host/PatchLabels.h); false positives per class.
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -56,11 +54,6 @@ struct Counts {
   std::array<int, 3> fpByClass{};  // runner, crate, bomb
   std::array<std::array<int64_t, 4>, 4> confusion{};  // pipeline samples: [truth label][CNN class]
   int64_t ambiguousSamples = 0;
-  // The crate track: frames whose world shift was measured, and of them those within 4 / 8 working
-  // px of the camera's true displacement (the previous scored frame of the same game); tracked crate
-  // objects kept, of them false positives, and the crates hit by tracked objects only.
-  int shiftFrames = 0, shiftWithin4 = 0, shiftWithin8 = 0;
-  int trackedCrates = 0, trackedFalse = 0, trackedOnlyHits = 0;
 };
 
 bool inside(core::Point2f p, const games::rooftop::TruthBox& b, float pad) {
@@ -114,12 +107,9 @@ void addAccuracyCommand(CLI::App& root, CommandList& out) {
     std::unique_ptr<std::FILE, int (*)(std::FILE*)> misses(nullptr, &std::fclose);
     if (!o->misses.empty() && !(misses.reset(std::fopen(o->misses.c_str(), "w")), misses))
       return reportError(core::makeError(core::ErrorCode::BadInput, "--misses: cannot write '" + o->misses + "'"));
-    float prevCameraX = 0, prevCameraY = 0;
-    int64_t prevTick = -1;  // the previous scored frame of this game (-1: none)
     for (int64_t tick = 0; c.frames < o->frames; ++tick) {
       game.step(oracle.act(game.world()));
       if (game.isOver()) {
-        prevTick = -1;
         game.reset(++seed);
         oracle.reset(seed);
         continue;
@@ -141,28 +131,13 @@ void addAccuracyCommand(CLI::App& root, CommandList& out) {
       if (!bb) return reportError(bb.error());
       ++c.frames;
 
-      if (bb->worldShiftValid && prevTick >= 0) {
-        // The camera's true displacement (logical px, shake included) in working px.
-        const float tdx = -(truth.cameraX - prevCameraX) * 2.0f * static_cast<float>(W) / 960.0f;
-        const float tdy = -(truth.cameraY - prevCameraY) * 2.0f * static_cast<float>(H) / 320.0f;
-        const float err = std::hypot(bb->worldShift.x - tdx, bb->worldShift.y - tdy);
-        ++c.shiftFrames, c.shiftWithin4 += err <= 4.0f, c.shiftWithin8 += err <= 8.0f;
-      }
-      prevCameraX = truth.cameraX, prevCameraY = truth.cameraY, prevTick = tick;
-
-      std::vector<core::Point2f> runners, crates, bombs, trackedCrates;
+      std::vector<core::Point2f> runners, crates, bombs;
       for (const auto& ob : bb->objects) {
         const core::Point2f p = bb->toFrame({ob.x, ob.y});
         if (ob.cls == core::ObjectClass::Runner) runners.push_back(p);
         if (ob.cls == core::ObjectClass::NonLethal) crates.push_back(p);
-        if (ob.cls == core::ObjectClass::NonLethal && ob.tracked) trackedCrates.push_back(p);
         if (ob.cls == core::ObjectClass::Lethal) bombs.push_back(p);
       }
-      c.trackedCrates += static_cast<int>(trackedCrates.size());
-      for (const auto& p : trackedCrates)
-        c.trackedFalse += std::none_of(truth.objects.begin(), truth.objects.end(), [&](const auto& ob) {
-          return ob.cls == games::rooftop::ObjectClass::Crate && inside(p, ob.box, 10.0f);
-        });
       // A predicted runner track (no runner object this frame) is the pipeline's runner position:
       // scored like a runner centroid, a false positive when far off.
       const auto& track = bb->runnerTrack;
@@ -247,13 +222,7 @@ void addAccuracyCommand(CLI::App& root, CommandList& out) {
         const auto& list = ob.cls == games::rooftop::ObjectClass::Crate ? crates : bombs;
         const bool hit = std::any_of(list.begin(), list.end(), [&](core::Point2f p) { return inside(p, ob.box, 0); });
         const bool isCrate = ob.cls == games::rooftop::ObjectClass::Crate;
-        if (isCrate) {
-          ++c.crates, c.crateHits += hit;
-          const auto untracked = [&](core::Point2f p) {
-            return inside(p, ob.box, 0) && std::none_of(trackedCrates.begin(), trackedCrates.end(), [&](core::Point2f t) { return t.x == p.x && t.y == p.y; });
-          };
-          c.trackedOnlyHits += hit && std::none_of(crates.begin(), crates.end(), untracked);
-        }
+        if (isCrate) { ++c.crates; c.crateHits += hit; }
         else { ++c.bombs; c.bombHits += hit; }
         const size_t k = isCrate ? 0 : 1;
         int on = 0, asClass = 0;
@@ -350,9 +319,6 @@ void addAccuracyCommand(CLI::App& root, CommandList& out) {
                   k ? "bomb" : "crate", c.objNoSamples[k], c.objNoCluster[k],
                   nObj[k] ? static_cast<double>(c.objSamples[k]) / nObj[k] : 0.0, share(c.objSamplesAsClass[k], c.objSamples[k]),
                   k ? "lethal" : "non-lethal");
-    std::printf("  crate track: world shift measured on %d frames, %.1f%% within 4 px and %.1f%% within 8 px of the camera's; %d tracked crates kept, %d of them false positives; %d crates hit by tracked crates only\n",
-                c.shiftFrames, share(c.shiftWithin4, c.shiftFrames), share(c.shiftWithin8, c.shiftFrames), c.trackedCrates,
-                c.trackedFalse, c.trackedOnlyHits);
     std::printf("  false positives per frame: runner %.3f, crate %.3f, bomb %.3f\n", static_cast<double>(c.fpByClass[0]) / c.frames,
                 static_cast<double>(c.fpByClass[1]) / c.frames, static_cast<double>(c.fpByClass[2]) / c.frames);
     int64_t labelled = 0, agree = 0;
@@ -377,9 +343,6 @@ void addAccuracyCommand(CLI::App& root, CommandList& out) {
                          {"runner_track_rate", rate(c.runnerTrackHits, c.runnerFrames)},
                          {"crate_miss_no_samples", c.objNoSamples[0]}, {"crate_miss_no_cluster", c.objNoCluster[0]},
                          {"bomb_miss_no_samples", c.objNoSamples[1]}, {"bomb_miss_no_cluster", c.objNoCluster[1]},
-                         {"world_shift_frames", c.shiftFrames}, {"world_shift_within_4px", c.shiftWithin4},
-                         {"tracked_crates", c.trackedCrates}, {"tracked_crates_false", c.trackedFalse},
-                         {"crates_hit_by_track_only", c.trackedOnlyHits},
                          {"false_pos_per_frame_by_class", {static_cast<double>(c.fpByClass[0]) / c.frames,
                                                            static_cast<double>(c.fpByClass[1]) / c.frames,
                                                            static_cast<double>(c.fpByClass[2]) / c.frames}},

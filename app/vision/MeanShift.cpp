@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
 #include <unordered_map>
 
 namespace saccade::vision {
@@ -48,7 +47,6 @@ core::Status declareMeanShiftParams(core::ParamRegistry& r) {
   SACCADE_TRY(r.declareFloat("meanshift.crate_recheck_min_fraction", 0.5, 0.0, 1.0, "", "A rechecked cluster's new samples join the clustering only if at least this share of them is classified non-lethal (the second look confirms the crate); otherwise they are discarded and the cluster stays dropped."));
   SACCADE_TRY(r.declareInt("meanshift.crate_recheck_entry_px", 256, 0, 4096, "px", "The crate recheck also takes the non-lethal clusters below min_support whose centroid lies within this many working px of the image's right edge, where the scrolling world brings new crates in and the periphery gets few samples (0 = off)."));
   SACCADE_TRY(r.declareInt("meanshift.crate_localize_radius_px", 20, 0, 64, "px", "The crate localize step: a crate object moves to the mean of the points of a square grid of this half-side around it that one more CNN pass calls non-lethal (0 = off)."));
-  SACCADE_TRY(r.declareInt("meanshift.crate_localize_top", 0, 0, 1000, "", "The crate localize step moves a crate object to the mean of this many of its grid points with the highest non-lethal score (0: of all its grid points called non-lethal)."));
   SACCADE_TRY(r.declareInt("meanshift.crate_localize_step_px", 5, 1, 32, "px", "Spacing of the crate localize step's grid, working px."));
   return {};
 }
@@ -94,7 +92,6 @@ MeanShiftSettings MeanShiftSettings::from(const core::ParamRegistry& r) {
   s.crateRecheckEntryPx = r.integer32("meanshift.crate_recheck_entry_px");
   s.crateLocalizeRadiusPx = r.integer32("meanshift.crate_localize_radius_px");
   s.crateLocalizeStepPx = r.integer32("meanshift.crate_localize_step_px");
-  s.crateLocalizeTop = r.integer32("meanshift.crate_localize_top");
   return s;
 }
 
@@ -438,67 +435,21 @@ std::vector<core::SamplePoint> crateLocalizeSamples(const std::vector<core::Dete
   return out;
 }
 
-namespace {
-// Whether at least half the pixels within kOccluderHalfPx of `p` are darker than the runner's band
-// (runnerDarkMin): a foreground girder drawn over the place.
-constexpr int kOccluderHalfPx = 12;
-bool occluded(const GrayView& gray, core::Point2f p, const MeanShiftSettings& s) {
-  if (!gray.valid()) return false;
-  const int cx = static_cast<int>(std::lround(p.x)), cy = static_cast<int>(std::lround(p.y));
-  int dark = 0, all = 0;
-  for (int y = std::max(0, cy - kOccluderHalfPx); y <= std::min(gray.height - 1, cy + kOccluderHalfPx); ++y)
-    for (int x = std::max(0, cx - kOccluderHalfPx); x <= std::min(gray.width - 1, cx + kOccluderHalfPx); ++x)
-      ++all, dark += gray.at(x, y) < s.runnerDarkMin;
-  return all > 0 && 2 * dark >= all;
-}
-}  // namespace
-
 void applyCrateLocalize(std::vector<core::DetectedObject>& objects, const std::vector<core::SamplePoint>& grid,
-                        const MeanShiftSettings& s, int trackedConfirmPoints, float trackedMatchPx, const GrayView& gray) {
+                        const MeanShiftSettings& s) {
   const auto per = static_cast<size_t>(crateLocalizeGridSize(s));
-  if (per == 0) {
-    if (trackedConfirmPoints > 0) std::erase_if(objects, [](const core::DetectedObject& o) { return o.tracked; });
-    return;
-  }
+  if (per == 0) return;
   size_t t = 0;
   for (auto& o : objects) {
     if (o.cls != core::ObjectClass::NonLethal) continue;
-    if (t + per > grid.size()) {  // the CNN's capacity cut the grid: a tracked crate goes unconfirmed
-      o.support = o.tracked && trackedConfirmPoints > 0 ? -1 : o.support;
-      continue;
-    }
+    if (t + per > grid.size()) break;  // the CNN's capacity cut the grid
     double sx = 0, sy = 0;
     int n = 0;
     for (size_t i = t; i < t + per; ++i)
       if (grid[i].cls == core::ObjectClass::NonLethal) sx += grid[i].x, sy += grid[i].y, ++n;
-    if (o.tracked) {
-      o.support = n >= trackedConfirmPoints ? n : -1;  // -1: unconfirmed, removed below
-      o.clusterSize = static_cast<int>(per);
-    }
-    if (s.crateLocalizeTop > 0 && n > s.crateLocalizeTop) {
-      // The mean of the crateLocalizeTop points with the highest non-lethal score (ties: grid order).
-      std::vector<std::pair<float, size_t>> ranked;
-      for (size_t i = t; i < t + per; ++i)
-        if (grid[i].cls == core::ObjectClass::NonLethal) ranked.push_back({-grid[i].score, i});
-      std::stable_sort(ranked.begin(), ranked.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
-      sx = 0, sy = 0;
-      for (int k = 0; k < s.crateLocalizeTop; ++k) sx += grid[ranked[static_cast<size_t>(k)].second].x, sy += grid[ranked[static_cast<size_t>(k)].second].y;
-      sx *= static_cast<double>(n) / s.crateLocalizeTop, sy *= static_cast<double>(n) / s.crateLocalizeTop;
-    }
-    if (o.tracked && o.support < 0 && occluded(gray, {o.x, o.y}, s)) o.support = 0;  // behind a girder: the CNN cannot confirm it
-    if (n >= s.minSupport && o.support >= 0) o.x = static_cast<float>(sx / n), o.y = static_cast<float>(sy / n);
+    if (n >= s.minSupport) o.x = static_cast<float>(sx / n), o.y = static_cast<float>(sy / n);
     t += per;
   }
-  // Unconfirmed tracked crates go; so does a confirmed one whose grid mean lies within
-  // trackedMatchPx of a crate this frame found (the same crate twice).
-  const float m2 = trackedMatchPx * trackedMatchPx;
-  std::erase_if(objects, [&](const core::DetectedObject& o) {
-    if (!o.tracked) return false;
-    if (o.support < 0) return true;
-    return std::any_of(objects.begin(), objects.end(), [&](const core::DetectedObject& f) {
-      return f.cls == core::ObjectClass::NonLethal && !f.tracked && dist2({f.x, f.y}, {o.x, o.y}) <= m2;
-    });
-  });
 }
 
 std::vector<core::DetectedObject> localizeObjects(const std::vector<core::SamplePoint>& samples,

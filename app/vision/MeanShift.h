@@ -9,8 +9,7 @@
 // where crates scroll in) are the targets of a second CNN pass that the pipeline runs
 // (crateRecheckTargets, keepConfirmedRechecks) before the final clustering.
 // The crate localize step: after it, a grid around each crate object, classified by one more CNN
-// pass, moves the object onto the crate (crateLocalizeSamples, applyCrateLocalize); it also
-// confirms the crate track's carried crates (CrateTrack.h).
+// pass, moves the object onto the crate (crateLocalizeSamples, applyCrateLocalize).
 // CPU only (the thesis did it on the CPU too); shared by both backends, which both hand it the
 // sharp gray and the salient points.
 #pragma once
@@ -90,7 +89,6 @@ struct MeanShiftSettings {
   // else it stays). 0 = off. Run by the pipeline (both backends).
   int crateLocalizeRadiusPx = 20;
   int crateLocalizeStepPx = 5;
-  int crateLocalizeTop = 0;   // > 0: the mean of this many highest-scoring non-lethal grid points instead of all of them
   float bandwidthFor(core::ObjectClass c) const {
     return c == core::ObjectClass::NonLethal ? crateBandwidthPx : c == core::ObjectClass::Lethal ? bombBandwidthPx : bandwidthPx;
   }
@@ -130,16 +128,9 @@ void keepConfirmedRechecks(std::vector<core::SamplePoint>& samples, size_t first
 int crateLocalizeGridSize(const MeanShiftSettings& settings);
 std::vector<core::SamplePoint> crateLocalizeSamples(const std::vector<core::DetectedObject>& objects, int width, int height,
                                                     const MeanShiftSettings& settings);
-// Moves each non-lethal object to the mean of its classified grid points called non-lethal. A
-// tracked crate (DetectedObject::tracked, from the crate track) gets support = its grid's non-lethal
-// points and is removed where fewer than trackedConfirmPoints of them are non-lethal (with
-// trackedConfirmPoints > 0 also when the CNN's capacity cut its grid or the step is off), unless
-// `gray` shows it behind a foreground girder (half the pixels within 12 px darker than
-// runnerDarkMin: the CNN cannot see it there), or where it ends within trackedMatchPx of an
-// untracked crate object (the same crate twice).
+// Moves each non-lethal object to the mean of its classified grid points called non-lethal.
 void applyCrateLocalize(std::vector<core::DetectedObject>& objects, const std::vector<core::SamplePoint>& grid,
-                        const MeanShiftSettings& settings, int trackedConfirmPoints = 0, float trackedMatchPx = 0.0f,
-                        const GrayView& gray = {});
+                        const MeanShiftSettings& settings);
 
 // `gray` is needed only for the runner's silhouette step (ignored when invalid), `salient` (most
 // salient first, as selectSalientPoints orders them) only for the runner prime's search.

@@ -5,7 +5,6 @@
 
 #include "vision/HoughLines.h"
 #include "vision/MeanShift.h"
-#include "vision/CrateTrack.h"
 #include "vision/RunnerTrack.h"
 #include "vision/SalientPoints.h"
 #include "vision/CnnParams.h"
@@ -28,7 +27,6 @@ core::Status declareVisionParams(core::ParamRegistry& r) {
   SACCADE_TRY(declareSalientParams(r));
   SACCADE_TRY(declareMeanShiftParams(r));
   SACCADE_TRY(declareTrackParams(r));
-  SACCADE_TRY(declareCrateTrackParams(r));
   SACCADE_TRY(declareCnnParams(r));
   SACCADE_TRY(declareAimParams(r));
   SACCADE_TRY(r.declareFloat("edges.sobel_threshold", 0.08, 0.0, 8.0, "", "Sobel magnitude (gray in [0,1]) above which a pixel is an edge."));

@@ -15,7 +15,6 @@
 #include "vision/AimParams.h"
 #include "vision/CnnParams.h"
 #include "vision/CnnStage.h"
-#include "vision/CrateTrack.h"
 #include "vision/EarlyVision.h"
 #include "vision/Hough.h"
 #include "vision/MeanShift.h"
@@ -57,22 +56,13 @@ namespace {
 double msSince(int64_t t0) { return static_cast<double>(core::monotonicNs() - t0) * 1e-6; }
 
 // Host-side steps shared by both backends: salient selection + sampling, the blackboard's
-// object list from classified samples, and the runner and crate tracks across frames.
+// object list from classified samples, and the runner track across frames.
 struct HostSteps {
   uint64_t seed;
   RunnerTracker tracker;
-  CrateTracker crates;
-  void restart(uint64_t s) { seed = s, tracker.reset(), crates.reset(); }
+  void restart(uint64_t s) { seed = s, tracker.reset(); }
   void track(core::Blackboard& bb, const core::ParamRegistry& p) {
     bb.runnerTrack = tracker.update(bb.objects, bb.frameIndex, bb.workWidth, bb.workHeight, RunnerTrackSettings::from(p));
-  }
-  // The crate track's predictions (CrateTrack.h) join the objects as tracked crates, which the
-  // crate localize step's grid then confirms or removes.
-  void predictCrates(core::Blackboard& bb, const GrayView& gray, const CrateTrackSettings& s) {
-    const int64_t t = core::monotonicNs();
-    appendTrackedCrates(bb.objects, crates.predict(gray, bb.frameIndex, bb.objects, s));
-    if (const auto shift = crates.lastShift()) bb.worldShiftValid = true, bb.worldShift = *shift;
-    if (s.on()) bb.stages.push_back({"crate_track", 0.0, msSince(t)});
   }
   std::vector<core::SamplePoint> sample(std::vector<SalientCandidate> candidates, float maxValue, int64_t frameIndex,
                                         int W, int H, const SalientSettings& s, core::Blackboard& bb) const {
@@ -129,7 +119,7 @@ void startBlackboard(core::Blackboard& bb, const core::Frame& frame, core::Point
 class GpuPipeline final : public VisionPipeline {
  public:
   GpuPipeline(std::unique_ptr<gpu::GpuContext> owned, const gpu::GpuContext& ctx, PipelineModels models, uint64_t seed)
-      : m_ownedCtx(std::move(owned)), m_ctx(ctx), m_models(std::move(models)), m_host{seed, {}, {}} {}
+      : m_ownedCtx(std::move(owned)), m_ctx(ctx), m_models(std::move(models)), m_host{seed, {}} {}
 
   core::Status build(const core::ParamRegistry& p) {
     m_early = EarlyVisionSettings::from(p);
@@ -182,7 +172,7 @@ class GpuPipeline final : public VisionPipeline {
     const gpu::Buffer* aimPlanes = m_earlyStage->blockBlend(m_early) ? m_aimStage->quarterPlanes() : nullptr;
     SACCADE_TRY(m_earlyStage->record(*m_batch, frame, gaze, m_early, aimPlanes, m_aimStage->planePitch(), taps != nullptr));
     // The localize step reads the sharp gray on the host: copied in this batch, not downloaded later.
-    if (meanShift.runnerSilhouette || CrateTrackSettings::from(p).on()) SACCADE_TRY(m_earlyStage->recordSharpGrayReadback(*m_batch));
+    if (meanShift.runnerSilhouette) SACCADE_TRY(m_earlyStage->recordSharpGrayReadback(*m_batch));
     m_houghStage->record(*m_batch, m_earlyStage->maskBuffer());
     SACCADE_TRY(m_aimStage->record(*m_batch, m_earlyStage->foveaBuffer(), m_aim, aimPlanes != nullptr));
     m_salientStage->record(*m_batch, m_aimStage->saliencyBuffer(), m_salient);
@@ -213,21 +203,17 @@ class GpuPipeline final : public VisionPipeline {
       bb.stages.push_back({"crate_recheck", gpuMs, msSince(th)});
     }
     th = core::monotonicNs();
-    const CrateTrackSettings crateTrack = CrateTrackSettings::from(p);
     GrayView sharp;
-    if (meanShift.runnerSilhouette || crateTrack.on()) sharp = {m_earlyStage->sharpGrayHost().data(), W, H};  // copied in the first batch
-    bb.objects = localizeObjects(bb.samples, meanShift, meanShift.runnerSilhouette ? sharp : GrayView{}, bb.salient);
+    if (meanShift.runnerSilhouette) sharp = {m_earlyStage->sharpGrayHost().data(), W, H};  // copied in the first batch
+    bb.objects = localizeObjects(bb.samples, meanShift, sharp, bb.salient);
     m_host.track(bb, p);
     bb.stages.push_back({"meanshift", 0.0, msSince(th)});
-    m_host.predictCrates(bb, sharp, crateTrack);
-    auto grid = crateLocalizeSamples(bb.objects, W, H, meanShift);
-    if (!grid.empty()) {
+    if (auto grid = crateLocalizeSamples(bb.objects, W, H, meanShift); !grid.empty()) {
       th = core::monotonicNs();
       SACCADE_TRY(cnnPass(grid, W, H));
+      applyCrateLocalize(bb.objects, grid, meanShift);
       bb.stages.push_back({"crate_localize", m_batch->totalMs(), msSince(th)});
     }
-    applyCrateLocalize(bb.objects, grid, meanShift, crateTrack.confirmPoints, crateTrack.matchPx, sharp);
-    m_host.crates.update(bb.objects, crateTrack);
 
     if (taps)
       SACCADE_TRY(fillTaps(*taps, HostSteps::cnnSamples(bb.samples, static_cast<uint32_t>(std::min(firstPass, DebugTaps::kMaxTapPatches)))));
@@ -309,7 +295,7 @@ class GpuPipeline final : public VisionPipeline {
 // ---------------------------------------------------------------------------------------------
 class CpuPipeline final : public VisionPipeline {
  public:
-  CpuPipeline(PipelineModels models, uint64_t seed) : m_models(std::move(models)), m_host{seed, {}, {}} {}
+  CpuPipeline(PipelineModels models, uint64_t seed) : m_models(std::move(models)), m_host{seed, {}} {}
 
   core::Result<core::Blackboard> run(const core::Frame& frame, core::Point2f gaze, const core::ParamRegistry& p,
                                      DebugTaps* taps) override {
@@ -388,20 +374,15 @@ class CpuPipeline final : public VisionPipeline {
       bb.stages.push_back({"crate_recheck", 0.0, msSince(ts)});
     }
     ts = core::monotonicNs();
-    const GrayView sharp{ev.sharpGray.ptr<float>(), W, H};
-    bb.objects = localizeObjects(bb.samples, meanShift, sharp, bb.salient);
+    bb.objects = localizeObjects(bb.samples, meanShift, {ev.sharpGray.ptr<float>(), W, H}, bb.salient);
     m_host.track(bb, p);
     bb.stages.push_back({"meanshift", 0.0, msSince(ts)});
-    const CrateTrackSettings crateTrack = CrateTrackSettings::from(p);
-    m_host.predictCrates(bb, sharp, crateTrack);
-    auto grid = crateLocalizeSamples(bb.objects, W, H, meanShift);
-    if (!grid.empty()) {
+    if (auto grid = crateLocalizeSamples(bb.objects, W, H, meanShift); !grid.empty()) {
       ts = core::monotonicNs();
       cnnPass(grid);
+      applyCrateLocalize(bb.objects, grid, meanShift);
       bb.stages.push_back({"crate_localize", 0.0, msSince(ts)});
     }
-    applyCrateLocalize(bb.objects, grid, meanShift, crateTrack.confirmPoints, crateTrack.matchPx, sharp);
-    m_host.crates.update(bb.objects, crateTrack);
 
     if (taps) {
       taps->width = W;

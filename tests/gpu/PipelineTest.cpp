@@ -191,15 +191,14 @@ TEST_CASE("with the shipped models both backends localize the same runner on its
   CHECK(compared >= 3);
 }
 
-TEST_CASE("with the shipped models the crate recheck, the crate localize step and the crate track run on both backends and give the same crates") {
+TEST_CASE("with the shipped models the crate recheck and the crate localize step run on both backends and give the same crates") {
   ValidationGuard guard;
   core::ParamRegistry params;
   REQUIRE(vision::declareVisionParams(params).ok());
-  REQUIRE(params.applyOverride("track.crate_min_seen=2").ok());  // the crate track on (off by default)
   const ShippedBackends p = shippedBackends(params, 1);
   // Past the launch crates: ticks 483-532 hold crates whose first-pass clusters the other-fraction
   // rule drops.
-  int rechecked = 0, localized = 0, crates = 0, shifted = 0;
+  int rechecked = 0, localized = 0, crates = 0;
   forOracleFrames(0, 532, [](int tick) { return tick >= 483 && (tick - 483) % 7 == 0; }, [&](const core::Frame& f) {
     const core::Point2f gaze{500, 128};
     vision::DebugTaps gt, ct;
@@ -221,15 +220,6 @@ TEST_CASE("with the shipped models the crate recheck, the crate localize step an
     rechecked += hasRecheck(c);
     localized += hasLocalize(c);
     CHECK(g.samples.size() == c.samples.size());  // the same targets, the same confirmed rechecks
-    // The crate track (consecutive frames): the same world shift, the same carried crates.
-    CHECK(g.worldShiftValid == c.worldShiftValid);
-    CHECK(g.worldShift.x == c.worldShift.x);
-    CHECK(g.worldShift.y == c.worldShift.y);
-    shifted += c.worldShiftValid;
-    const auto trackedOf = [](const core::Blackboard& bb) {
-      return std::count_if(bb.objects.begin(), bb.objects.end(), [](const auto& o) { return o.tracked; });
-    };
-    CHECK(trackedOf(g) == trackedOf(c));
     for (const auto& co : c.objects) {
       if (co.cls != core::ObjectClass::NonLethal) continue;
       CAPTURE(co.x);
@@ -238,9 +228,7 @@ TEST_CASE("with the shipped models the crate recheck, the crate localize step an
       ++crates;
     }
   });
-  MESSAGE("frames with a crate recheck: " << rechecked << ", with the crate localize step: " << localized << ", crate objects compared: " << crates
-                                            << ", with a world shift: " << shifted);
-  CHECK(shifted >= 3);
+  MESSAGE("frames with a crate recheck: " << rechecked << ", with the crate localize step: " << localized << ", crate objects compared: " << crates);
   CHECK(rechecked >= 3);
   CHECK(localized >= 3);
   CHECK(crates >= 3);

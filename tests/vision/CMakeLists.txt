@@ -1,6 +1,6 @@
 # Vision CPU suite: code that needs no Vulkan device (AIM basis files and FastICA, CNN weights,
-# reference and trainer, salient-point thinning, mean-shift, the runner and crate tracks, the shipped presets). Label: cpu.
-saccade_add_test_suite(saccade_tests_vision cpu AimCpuTest.cpp CnnTest.cpp EarlyVisionCpuTest.cpp SalientSamplingTest.cpp MeanShiftTest.cpp RunnerTrackTest.cpp CrateTrackTest.cpp
+# reference and trainer, salient-point thinning, mean-shift, the runner track, the shipped presets). Label: cpu.
+saccade_add_test_suite(saccade_tests_vision cpu AimCpuTest.cpp CnnTest.cpp EarlyVisionCpuTest.cpp SalientSamplingTest.cpp MeanShiftTest.cpp RunnerTrackTest.cpp
   PresetsTest.cpp)
 target_link_libraries(saccade_tests_vision PRIVATE saccade_vision)
 

@@ -410,6 +410,27 @@ TEST_CASE("the crate recheck: a dropped crate cluster is a target, a confirming 
   CHECK(vision::crateRecheckTargets(s, ms).empty());
 }
 
+TEST_CASE("the crate recheck takes clusters below min_support too where crates scroll in at the right edge") {
+  core::Rng rng(11);
+  // Two crate clusters of 2 samples (min_support 3): one in the right 256 px, where a crate that
+  // just scrolled in gets few samples, one in the middle; and a full cluster the rules keep.
+  std::vector<core::SamplePoint> s;
+  addCluster(s, 900, 120, ObjectClass::NonLethal, 2, rng, 2);
+  addCluster(s, 500, 120, ObjectClass::NonLethal, 2, rng, 2);
+  addCluster(s, 300, 120, ObjectClass::NonLethal, 12, rng, 3);
+  vision::MeanShiftSettings ms;  // crateRecheckEntryPx 256
+  REQUIRE(ms.minSupport == 3);
+  const auto targets = vision::crateRecheckTargets(s, ms, 1024);
+  REQUIRE(targets.size() == 1);  // the entering one only: the kept cluster and the middle one are no targets
+  CHECK(std::abs(targets[0].x - 900) < 4);
+  CHECK(std::abs(targets[0].y - 120) < 4);
+  CHECK(vision::crateRecheckTargets(s, ms).empty());  // no width given: the dropped clusters only (none here)
+  ms.crateRecheckEntryPx = 0;  // off
+  CHECK(vision::crateRecheckTargets(s, ms, 1024).empty());
+  ms.crateRecheckEntryPx = 600;  // wider: the middle one too
+  CHECK(vision::crateRecheckTargets(s, ms, 1024).size() == 2);
+}
+
 TEST_CASE("the crate localize step: a grid around each crate object, which moves to the mean of the grid points called non-lethal") {
   vision::MeanShiftSettings ms;  // radius 20, step 5: a 9 x 9 grid
   REQUIRE(vision::crateLocalizeGridSize(ms) == 81);
