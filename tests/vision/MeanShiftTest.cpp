@@ -194,10 +194,13 @@ TEST_CASE("the localize step keeps the centroid when the dark region is backgrou
   std::vector<core::SamplePoint> samples;
   addCluster(samples, 100, 50, ObjectClass::Runner, 30, rng, 3);
   const auto centroid = vision::localizeObjects(samples, s)[0];
-  auto blobImage = [&](int x0, int y0, int x1, int y1, float v) {
-    std::vector<float> img(static_cast<size_t>(W) * H, 0.7f);
+  auto fillBox = [&](std::vector<float>& img, int x0, int y0, int x1, int y1, float v) {  // inclusive bounds
     for (int y = y0; y <= y1; ++y)
       for (int x = x0; x <= x1; ++x) img[static_cast<size_t>(y * W + x)] = v;
+  };
+  auto blobImage = [&](int x0, int y0, int x1, int y1, float v) {
+    std::vector<float> img(static_cast<size_t>(W) * H, 0.7f);
+    fillBox(img, x0, y0, x1, y1, v);
     return img;
   };
   auto localized = [&](const std::vector<float>& img) {
@@ -232,8 +235,7 @@ TEST_CASE("the localize step keeps the centroid when the dark region is backgrou
   // 9 x 8 (x 110..118, y 40..47): the head centre (114) lies 38 px right of the silhouette's left
   // edge, more than runnerStumbleTrailPx: the head plus the stumble pose's offsets.
   auto stumbling = blobImage(76, 48, 115, 57, 0.14f);
-  for (int y = 40; y <= 47; ++y)
-    for (int x = 110; x <= 118; ++x) stumbling[static_cast<size_t>(y * W + x)] = 0.14f;
+  fillBox(stumbling, 110, 40, 118, 47, 0.14f);
   const auto lying = localized(stumbling);
   CHECK(lying.x == doctest::Approx(114.0f + s.runnerStumbleDxPx));
   CHECK(lying.y == doctest::Approx(40.0f + s.runnerStumbleDyPx));
@@ -241,8 +243,8 @@ TEST_CASE("the localize step keeps the centroid when the dark region is backgrou
   // the head block on the left (x 108..109, rows 40..47): the head rows' far edge (118) -
   // runnerHeadHalfWidthPx would be 113.2, but the stumble pose takes the rows' mean (114).
   auto girderLeft = blobImage(76, 48, 115, 67, 0.14f);
-  for (int y = 40; y <= 47; ++y)
-    for (int x = 108; x <= 118; ++x) girderLeft[static_cast<size_t>(y * W + x)] = x < 110 ? 0.11f : 0.14f;
+  fillBox(girderLeft, 108, 40, 109, 47, 0.11f);
+  fillBox(girderLeft, 110, 40, 118, 47, 0.14f);
   const auto besideGirder = localized(girderLeft);
   CHECK(besideGirder.x == doctest::Approx(114.0f + s.runnerStumbleDxPx));
   CHECK(besideGirder.y == doctest::Approx(40.0f + s.runnerStumbleDyPx));
@@ -256,15 +258,13 @@ TEST_CASE("the localize step keeps the centroid when the dark region is backgrou
   // body reaching left to x 90 (y 42..65), 30 px tall: the head centre (114) 24 px right of the
   // left edge (less than runnerStumbleTrailPx, at least runnerStumbleNarrowTrailPx): the stumble pose.
   auto narrowed = blobImage(90, 42, 118, 65, 0.14f);
-  for (int y = 36; y <= 41; ++y)
-    for (int x = 110; x <= 118; ++x) narrowed[static_cast<size_t>(y * W + x)] = 0.14f;
+  fillBox(narrowed, 110, 36, 118, 41, 0.14f);
   const auto cutShort = localized(narrowed);
   CHECK(cutShort.x == doctest::Approx(114.0f + s.runnerStumbleDxPx));
   CHECK(cutShort.y == doctest::Approx(36.0f + s.runnerStumbleDyPx));
   // A girder right of the head rows (x 119..121, y 36..41): a running figure whose front the
   // girder cuts, not the stumble pose: the head anchor from the visible left edge (110 + half width).
-  for (int y = 36; y <= 41; ++y)
-    for (int x = 119; x <= 121; ++x) narrowed[static_cast<size_t>(y * W + x)] = 0.11f;
+  fillBox(narrowed, 119, 36, 121, 41, 0.11f);
   const auto frontCut = localized(narrowed);
   CHECK(frontCut.x == doctest::Approx(110.0f + s.runnerHeadHalfWidthPx + s.runnerHeadDxPx));
   CHECK(frontCut.y == doctest::Approx(36.0f + s.runnerHeadDyPx));
